@@ -1,0 +1,41 @@
+# Penumbra: a Vulkan raster + compute path-tracing hybrid renderer.
+# Top level: toolchain settings, dependencies, then one subdirectory per room.
+cmake_minimum_required(VERSION 3.22)
+project(Penumbra VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PENUMBRA_BUILD_TESTS "Build the test suite" ON)
+option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PENUMBRA_WERROR "Treat compiler warnings as errors" OFF)
+
+set(PENUMBRA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
+  -Wno-missing-field-initializers) # VkXxx info{sType} value-initialises the rest: the Vulkan idiom
+if(PENUMBRA_WERROR)
+  list(APPEND PENUMBRA_WARNINGS -Werror)
+endif()
+if(PENUMBRA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Vulkan 1.3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR>=3.1)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(glm REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+include(cmake/Shaders.cmake)
+
+add_subdirectory(shaders)
+add_subdirectory(engine)
+add_subdirectory(samples)
+
+if(PENUMBRA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,34 @@
+# The README's two commands: `make demo` and `make test`. Both install missing packages,
+# configure and build first, so they work from a fresh clone.
+PRESET ?= release
+BUILD_DIR := build/$(PRESET)
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+RENDER := $(BUILD_DIR)/samples/render/penumbra-render
+
+.PHONY: all deps configure build demo test test-asan clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake --preset $(PRESET) >/dev/null
+
+build: configure
+	@cmake --build --preset $(PRESET) -j $(JOBS)
+
+demo: build
+	@mkdir -p out
+	$(RENDER) --width 640 --height 360 --spp 16 --out out/demo.png
+	@echo "wrote out/demo.png"
+
+test: build
+	ctest --preset $(PRESET) -j $(JOBS)
+
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+test-asan:
+	@$(MAKE) --no-print-directory test PRESET=asan
+
+clean:
+	rm -rf build out

@@ -1,0 +1,29 @@
+# libpenumbra: the engine. Public headers in include/penumbra; everything else private.
+add_library(penumbra STATIC
+  src/vk/check.cpp
+  src/vk/commands.cpp
+  src/vk/context.cpp
+  src/vk/device_select.cpp
+  src/vk/memory.cpp
+  src/vk/pipeline.cpp
+  src/vk/resources.cpp
+  src/vk/timestamps.cpp
+  src/io/exr.cpp
+  src/io/file_util.cpp
+  src/io/metrics.cpp
+  src/io/png.cpp
+  src/scene/demo_scene.cpp
+  src/render/gpu_scene.cpp
+  src/render/passes.cpp
+  src/render/renderer.cpp)
+target_include_directories(penumbra
+  PUBLIC include
+  PRIVATE src)
+target_link_libraries(penumbra
+  PUBLIC glm::glm
+  PRIVATE Vulkan::Vulkan penumbra_shaders penumbra_shared_headers PkgConfig::OPENEXR PkgConfig::STB)
+target_compile_options(penumbra PRIVATE ${PENUMBRA_WARNINGS})
+# Engine internals for white-box tests (vk, io, render) without widening the public API.
+add_library(penumbra_internal INTERFACE)
+target_include_directories(penumbra_internal INTERFACE src)
+target_link_libraries(penumbra_internal INTERFACE penumbra Vulkan::Vulkan penumbra_shaders penumbra_shared_headers)

@@ -1,0 +1,46 @@
+// Image files and image metrics.
+// PNG: 8-bit RGBA, display-encoded values, as they are. EXR: linear float data (half or
+// float channels), RGBA. Writes are atomic: the data goes to a temporary file in the same
+// folder that is renamed over the target only when complete, so a failure never leaves a
+// half-written file. Reads bound their memory (size limits below) and report a damaged
+// file as an error naming it, never by crashing.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+
+#include "penumbra/error.h"
+#include "penumbra/image.h"
+
+namespace penumbra {
+
+constexpr uint32_t kMaxImageDimension = 16384;         // per side, for every image read
+constexpr uint64_t kMaxImagePixels = uint64_t(1) << 26; // 64 Mpixel: at most 1 GiB as float RGBA
+
+Result<void> writePng(const std::filesystem::path& path, const Image8& image);
+Result<Image8> readPng(const std::filesystem::path& path);
+
+enum class ExrPixelType { Half, Float };
+Result<void> writeExr(const std::filesystem::path& path, const ImageF& image, ExrPixelType type = ExrPixelType::Float);
+// RGBA from R, G, B, A channels; a luminance-only (Y) file becomes grey; missing alpha is 1.
+Result<ImageF> readExr(const std::filesystem::path& path);
+
+// Checks that `path` can be written before work starts: a known extension, an existing
+// folder, not a folder itself. Returns the same errors a failed write would.
+Result<void> checkOutputPath(const std::filesystem::path& path, const char* const* extensions);
+
+// Differences between `test` and `reference` over the RGB channels (alpha ignored).
+struct ImageMetrics {
+    double mse = 0;
+    double rmse = 0;
+    double relMse = 0;        // mean of (t - r)^2 / (r^2 + epsilon)
+    double maxAbs = 0;
+    double percentileAbs = 0; // the `percentile`-th percentile of |t - r|
+};
+struct MetricsOptions {
+    double epsilon = 1e-2;     // keeps relMSE finite where the reference is black
+    double percentile = 99.0;  // 0..100
+};
+Result<ImageMetrics> computeMetrics(const ImageF& test, const ImageF& reference, const MetricsOptions& options = {});
+
+} // namespace penumbra

@@ -1,0 +1,75 @@
+// Renderer: owns a Vulkan device (chosen automatically, or by name/index) and renders a
+// Scene with RenderSettings into CPU images. Errors come back as values.
+//
+//   auto r = penumbra::Renderer::create({});
+//   auto out = r->render(penumbra::makeDemoScene(), settings);
+//   // out->display: 8-bit display-encoded; out->mean: linear radiance; out->variance
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "penumbra/error.h"
+#include "penumbra/image.h"
+#include "penumbra/scene.h"
+#include "penumbra/settings.h"
+#include "penumbra/timings.h"
+
+namespace penumbra {
+
+struct RendererCreateInfo {
+    // Enable VK_LAYER_KHRONOS_validation with synchronization validation. Also enabled by
+    // the environment variable PENUMBRA_VALIDATION=1.
+    bool validation = false;
+    // Device index or case-insensitive name substring. Empty: PENUMBRA_DEVICE if set,
+    // otherwise the first discrete, then integrated, then CPU device that qualifies.
+    std::string device;
+};
+
+struct DeviceReport {
+    uint32_t index = 0;
+    std::string name;
+    std::string kind;   // discrete, integrated, virtual, cpu, other
+    std::string driver; // driver name and version string, e.g. "llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"
+    std::string apiVersion;
+    std::vector<std::string> rejections; // why Penumbra cannot use it; empty when usable
+};
+
+struct RenderOutput {
+    Image8 display;   // display-encoded per RenderSettings::encoding, alpha 255
+    ImageF mean;      // linear radiance, the per-pixel mean over all samples (before exposure)
+    ImageF variance;  // per-pixel sample variance of one sample (zero when spp == 1)
+    uint32_t spp = 0;
+    FrameTimings timings;
+};
+
+class Renderer {
+public:
+    static Result<Renderer> create(const RendererCreateInfo& info);
+    static Result<std::vector<DeviceReport>> listDevices();
+
+    Renderer(Renderer&&) noexcept;
+    Renderer& operator=(Renderer&&) noexcept;
+    ~Renderer();
+
+    Result<RenderOutput> render(const Scene& scene, const RenderSettings& settings);
+
+    const DeviceReport& device() const;
+    bool validationEnabled() const;
+    // Validation messages (warnings and errors) seen since creation.
+    size_t validationMessageCount() const;
+    std::vector<std::string> validationMessages() const;
+
+    struct Impl;
+
+private:
+    explicit Renderer(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> m_impl;
+};
+
+// Checks a scene before upload: indices in range, matching attribute counts, materials exist.
+Result<void> validateScene(const Scene& scene);
+
+} // namespace penumbra

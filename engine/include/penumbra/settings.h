@@ -1,0 +1,38 @@
+// RenderSettings: everything that says how to render, independent of what is rendered.
+// Filled by the CLI, the viewer or a host application; validated by Renderer::render.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace penumbra {
+
+// How linear radiance becomes display values (SEED-NOTES section 1).
+enum class OutputEncoding {
+    SrgbFramebuffer, // write linear values to an _SRGB attachment: the hardware applies the exact sRGB curve
+    SrgbExact,       // UNORM attachment, the exact piecewise sRGB curve applied in the shader
+    Pow22,           // UNORM attachment, the lecture's pure power law rgb = L^(1/2.2)
+    Linear,          // no encoding (for devices with gamma 1, or data inspection)
+};
+
+std::string_view toString(OutputEncoding e);
+std::optional<OutputEncoding> parseOutputEncoding(std::string_view s);
+
+struct RenderSettings {
+    uint32_t width = 512;
+    uint32_t height = 512;
+    // Samples per pixel. 1 samples each pixel centre (a plain raster image); N > 1 averages N
+    // uniformly jittered positions in the pixel: an unbiased box-filtered estimate whose
+    // per-pixel variance is also returned.
+    uint32_t spp = 1;
+    uint64_t seed = 0; // fixes every random choice: same seed, same driver, same bits
+    OutputEncoding encoding = OutputEncoding::SrgbFramebuffer;
+    float exposure = 0.0f; // EV: linear radiance is scaled by 2^exposure before encoding
+
+    static constexpr uint32_t kMaxDimension = 16384;
+    static constexpr uint32_t kMaxSpp = 1u << 20;
+};
+
+} // namespace penumbra

@@ -1,0 +1,24 @@
+// FrameTimings: what a render cost, per pass on the GPU (timestamp queries) and per phase
+// on the CPU (steady clock), in milliseconds.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace penumbra {
+
+struct PassTiming {
+    std::string name;
+    double gpuMs = 0.0;    // summed over all dispatches/draws of this pass in the frame
+    unsigned count = 0;    // how many times the pass ran (e.g. once per sample)
+};
+
+struct FrameTimings {
+    std::vector<PassTiming> passes;
+    double gpuTotalMs = 0.0; // first timestamp to last
+    double uploadMs = 0.0;   // CPU: scene upload including the wait for the copy
+    double renderMs = 0.0;   // CPU: record, submit and wait for the passes
+    double readbackMs = 0.0; // CPU: copy results to host images
+};
+
+} // namespace penumbra

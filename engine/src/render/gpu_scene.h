@@ -1,0 +1,26 @@
+// The scene in GPU buffers: vertices, indices, materials (storage buffers) and lighting
+// uniforms, uploaded through one staging buffer.
+#pragma once
+
+#include "penumbra/scene.h"
+#include "vk/commands.h"
+#include "vk/resources.h"
+
+namespace penumbra::vk {
+class Context;
+}
+
+namespace penumbra::render {
+
+struct GpuScene {
+    vk::Buffer vertices;  // gpu::VertexGpu[]
+    vk::Buffer indices;   // uint32_t[]
+    vk::Buffer materials; // gpu::MaterialGpu[]
+    vk::Buffer uniforms;  // gpu::SceneUniforms
+    uint32_t indexCount = 0;
+
+    static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
+                                   const Scene& scene);
+};
+
+} // namespace penumbra::render

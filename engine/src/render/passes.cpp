@@ -1,0 +1,139 @@
+// Pipelines and command recording for the raster, accumulate and encode passes.
+#include "render/passes.h"
+
+#include "accumulate.comp.spv.h"
+#include "encode.frag.spv.h"
+#include "fullscreen.vert.spv.h"
+#include "raster.frag.spv.h"
+#include "raster.vert.spv.h"
+#include "vk/context.h"
+
+namespace penumbra::render {
+
+namespace {
+
+void setViewport(VkCommandBuffer cmd, VkExtent2D e) {
+    VkViewport vp{0.0f, 0.0f, float(e.width), float(e.height), 0.0f, 1.0f};
+    VkRect2D scissor{{0, 0}, e};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+VkRenderingAttachmentInfo attachment(const vk::Image& image, VkAttachmentLoadOp load, VkClearValue clear) {
+    VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    a.imageView = image.view();
+    a.imageLayout = VK_IMAGE_LAYOUT_GENERAL;
+    a.loadOp = load;
+    a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    a.clearValue = clear;
+    return a;
+}
+
+} // namespace
+
+Result<RasterPass> RasterPass::create(vk::Context& ctx) {
+    vk::GraphicsDesc d;
+    d.vertex = PENUMBRA_SPIRV(kSpirv_raster_vert);
+    d.fragment = PENUMBRA_SPIRV(kSpirv_raster_frag);
+    d.colorFormats = {kRadianceFormat};
+    d.depthFormat = kDepthFormat;
+    d.cullMode = VK_CULL_MODE_NONE; // thin and open geometry is shaded from both sides
+    d.bindings = {{gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+                  {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+                  {gpu::kBindRasterScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    d.pushConstantBytes = sizeof(gpu::RasterParams);
+    d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT;
+    RasterPass p;
+    auto pipeline = vk::Pipeline::graphics(ctx, d);
+    PENUMBRA_TRY(pipeline);
+    p.m_pipeline = std::move(*pipeline);
+    return p;
+}
+
+void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene,
+                        const glm::vec3& background, const vk::Image& radiance, const vk::Image& depth,
+                        const gpu::RasterParams& params) const {
+    VkClearValue clearColor{};
+    clearColor.color = {{background.r, background.g, background.b, 1.0f}};
+    VkClearValue clearDepth{};
+    clearDepth.depthStencil = {1.0f, 0};
+    VkRenderingAttachmentInfo color = attachment(radiance, VK_ATTACHMENT_LOAD_OP_CLEAR, clearColor);
+    VkRenderingAttachmentInfo depthAtt = attachment(depth, VK_ATTACHMENT_LOAD_OP_CLEAR, clearDepth);
+    depthAtt.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, radiance.extent()};
+    info.layerCount = 1;
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &color;
+    info.pDepthAttachment = &depthAtt;
+    vkCmdBeginRendering(cmd, &info);
+    setViewport(cmd, radiance.extent());
+    vk::bindWithParams(cmd, m_pipeline, params);
+    vk::PushDescriptors()
+        .storageBuffer(gpu::kBindRasterVertices, scene.vertices.handle())
+        .storageBuffer(gpu::kBindRasterMaterials, scene.materials.handle())
+        .uniformBuffer(gpu::kBindRasterScene, scene.uniforms.handle())
+        .push(ctx, cmd, m_pipeline);
+    vkCmdBindIndexBuffer(cmd, scene.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
+    vkCmdEndRendering(cmd);
+}
+
+Result<AccumulatePass> AccumulatePass::create(vk::Context& ctx) {
+    const vk::BindingDesc bindings[] = {
+        {gpu::kBindAccumulateSample, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
+        {gpu::kBindAccumulateMean, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
+        {gpu::kBindAccumulateM2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT}};
+    AccumulatePass p;
+    auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_accumulate_comp), bindings,
+                                          sizeof(gpu::AccumulateParams));
+    PENUMBRA_TRY(pipeline);
+    p.m_pipeline = std::move(*pipeline);
+    return p;
+}
+
+void AccumulatePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& sample,
+                            const vk::Image& mean, const vk::Image& m2, uint32_t sampleIndex) const {
+    const VkExtent2D e = sample.extent();
+    vk::bindWithParams(cmd, m_pipeline, gpu::AccumulateParams{{e.width, e.height}, sampleIndex, 0});
+    vk::PushDescriptors()
+        .storageImage(gpu::kBindAccumulateSample, sample.view())
+        .storageImage(gpu::kBindAccumulateMean, mean.view())
+        .storageImage(gpu::kBindAccumulateM2, m2.view())
+        .push(ctx, cmd, m_pipeline);
+    const uint32_t t = gpu::kAccumulateTile;
+    vkCmdDispatch(cmd, (e.width + t - 1) / t, (e.height + t - 1) / t, 1);
+}
+
+Result<EncodePass> EncodePass::create(vk::Context& ctx, VkFormat targetFormat) {
+    vk::GraphicsDesc d;
+    d.vertex = PENUMBRA_SPIRV(kSpirv_fullscreen_vert);
+    d.fragment = PENUMBRA_SPIRV(kSpirv_encode_frag);
+    d.colorFormats = {targetFormat};
+    d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    d.pushConstantBytes = sizeof(gpu::EncodeParams);
+    d.pushConstantStages = VK_SHADER_STAGE_FRAGMENT_BIT;
+    EncodePass p;
+    auto pipeline = vk::Pipeline::graphics(ctx, d);
+    PENUMBRA_TRY(pipeline);
+    p.m_pipeline = std::move(*pipeline);
+    return p;
+}
+
+void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& radiance,
+                        const vk::Image& target, const gpu::EncodeParams& params) const {
+    VkRenderingAttachmentInfo color = attachment(target, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, target.extent()};
+    info.layerCount = 1;
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &color;
+    vkCmdBeginRendering(cmd, &info);
+    setViewport(cmd, target.extent());
+    vk::bindWithParams(cmd, m_pipeline, params);
+    vk::PushDescriptors().storageImage(gpu::kBindEncodeRadiance, radiance.view()).push(ctx, cmd, m_pipeline);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+}
+
+} // namespace penumbra::render

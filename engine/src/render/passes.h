@@ -1,0 +1,53 @@
+// The passes of the raster pipeline, each a pipeline plus a record() that declares, in
+// its comment, what it reads and writes. The renderer sequences them and places the
+// barriers between them.
+#pragma once
+
+#include "render/gpu_scene.h"
+#include "shared/accumulate.h"
+#include "shared/encode.h"
+#include "shared/raster.h"
+#include "vk/pipeline.h"
+#include "vk/resources.h"
+
+namespace penumbra::render {
+
+constexpr VkFormat kRadianceFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // linear radiance, full float
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+// Reads the scene buffers; writes `radiance` (colour attachment, cleared to the
+// background) and `depth` (cleared to 1). Both images in GENERAL layout.
+class RasterPass {
+public:
+    static Result<RasterPass> create(vk::Context& ctx);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const glm::vec3& background,
+                const vk::Image& radiance, const vk::Image& depth, const gpu::RasterParams& params) const;
+
+private:
+    vk::Pipeline m_pipeline;
+};
+
+// Reads `sample`; reads and writes `mean` and `m2` (storage images, GENERAL).
+class AccumulatePass {
+public:
+    static Result<AccumulatePass> create(vk::Context& ctx);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& sample, const vk::Image& mean,
+                const vk::Image& m2, uint32_t sampleIndex) const;
+
+private:
+    vk::Pipeline m_pipeline;
+};
+
+// Reads `radiance` (storage image); writes `target` (colour attachment, GENERAL), whose
+// format is _SRGB for kEncodeSrgbFramebuffer and UNORM otherwise.
+class EncodePass {
+public:
+    static Result<EncodePass> create(vk::Context& ctx, VkFormat targetFormat);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& radiance, const vk::Image& target,
+                const gpu::EncodeParams& params) const;
+
+private:
+    vk::Pipeline m_pipeline;
+};
+
+} // namespace penumbra::render

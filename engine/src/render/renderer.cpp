@@ -1,0 +1,320 @@
+// Renderer: device ownership, scene upload, pass sequencing with barriers, readback.
+// Per sample: raster (jittered) -> accumulate (Welford mean and M2). Then: encode ->
+// copy mean, M2 and the display image to host-visible buffers.
+#include "penumbra/renderer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/random.h"
+#include "render/gpu_scene.h"
+#include "render/passes.h"
+#include "vk/check.h"
+#include "vk/commands.h"
+#include "vk/context.h"
+#include "vk/sync.h"
+#include "vk/timestamps.h"
+
+namespace penumbra {
+
+std::string_view toString(OutputEncoding e) {
+    switch (e) {
+    case OutputEncoding::SrgbFramebuffer: return "srgb-framebuffer";
+    case OutputEncoding::SrgbExact: return "srgb-exact";
+    case OutputEncoding::Pow22: return "pow22";
+    case OutputEncoding::Linear: return "linear";
+    }
+    return "?";
+}
+
+std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
+    for (OutputEncoding e : {OutputEncoding::SrgbFramebuffer, OutputEncoding::SrgbExact, OutputEncoding::Pow22,
+                             OutputEncoding::Linear})
+        if (s == toString(e)) return e;
+    return std::nullopt;
+}
+
+Result<void> validateScene(const Scene& scene) {
+    if (scene.meshes.empty()) return badInput("scene: has no meshes");
+    for (const Mesh& m : scene.meshes) {
+        const std::string where = "scene: mesh '" + m.name + "'";
+        if (m.positions.empty() || m.indices.empty()) return badInput(where + " is empty");
+        if (m.normals.size() != m.positions.size()) return badInput(where + ": normal count differs from position count");
+        if (m.indices.size() % 3) return badInput(where + ": index count is not a multiple of 3");
+        for (uint32_t i : m.indices)
+            if (i >= m.positions.size()) return badInput(where + ": index " + std::to_string(i) + " out of range");
+        if (m.material >= scene.materials.size()) return badInput(where + ": material index out of range");
+    }
+    return {};
+}
+
+namespace {
+
+constexpr uint32_t kSamplesPerSubmit = 32; // bounds one command buffer's length
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string versionString(uint32_t v) {
+    return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) + "." +
+           std::to_string(VK_API_VERSION_PATCH(v));
+}
+
+DeviceReport report(uint32_t index, const vk::DeviceCandidate& c) {
+    return {index, c.name, std::string(vk::toString(c.kind)), c.driver, versionString(c.apiVersion), c.rejections};
+}
+
+// Vulkan clip space: y down, depth 0..1.
+glm::mat4 clipFromWorld(const Camera& cam, float aspect) {
+    glm::mat4 proj = glm::perspectiveRH_ZO(cam.yFov, aspect, cam.zNear, cam.zFar);
+    proj[1][1] *= -1.0f;
+    return proj * glm::lookAtRH(cam.position, cam.target, cam.up);
+}
+
+Result<void> validateSettings(const RenderSettings& s) {
+    if (s.width == 0 || s.height == 0 || s.width > RenderSettings::kMaxDimension ||
+        s.height > RenderSettings::kMaxDimension)
+        return badInput("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                        " is outside 1.." + std::to_string(RenderSettings::kMaxDimension));
+    if (s.spp == 0 || s.spp > RenderSettings::kMaxSpp)
+        return badInput("spp " + std::to_string(s.spp) + " is outside 1.." + std::to_string(RenderSettings::kMaxSpp));
+    if (!std::isfinite(s.exposure) || std::fabs(s.exposure) > 64.0f) return badInput("exposure must be within +-64 EV");
+    return {};
+}
+
+// Images of one frame, all in GENERAL layout after the first command buffer.
+struct FrameTargets {
+    vk::Image sample, depth, mean, m2, display;
+    vk::Buffer meanReadback, m2Readback, displayReadback;
+};
+
+} // namespace
+
+struct Renderer::Impl {
+    // Declaration order is destruction order reversed: the context goes last.
+    std::unique_ptr<vk::Context> ctx;
+    std::unique_ptr<vk::MemoryAllocator> alloc;
+    vk::Submitter submitter;
+    render::RasterPass raster;
+    render::AccumulatePass accumulate;
+    std::map<VkFormat, render::EncodePass> encoders;
+    DeviceReport device;
+
+    Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat);
+    Result<const render::EncodePass*> encoder(VkFormat format);
+    Result<RenderOutput> render(const Scene& scene, const RenderSettings& s);
+};
+
+Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFormat displayFormat) {
+    FrameTargets t;
+    VkDevice d = ctx->device();
+    const VkImageUsageFlags storage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    struct ImageSpec {
+        vk::Image* image;
+        vk::ImageDesc desc;
+    };
+    const ImageSpec images[] = {
+        {&t.sample, {w, h, render::kRadianceFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT}},
+        {&t.depth, {w, h, render::kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT}},
+        {&t.mean, {w, h, render::kRadianceFormat, storage}},
+        {&t.m2, {w, h, render::kRadianceFormat, storage}},
+        {&t.display, {w, h, displayFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}},
+    };
+    for (const auto& spec : images) {
+        auto img = vk::Image::create(d, *alloc, spec.desc);
+        PENUMBRA_TRY(img);
+        *spec.image = std::move(*img);
+    }
+    const VkDeviceSize floatBytes = VkDeviceSize(w) * h * 16, byteBytes = VkDeviceSize(w) * h * 4;
+    struct BufferSpec {
+        vk::Buffer* buffer;
+        VkDeviceSize size;
+    };
+    for (const auto& spec : {BufferSpec{&t.meanReadback, floatBytes}, BufferSpec{&t.m2Readback, floatBytes},
+                             BufferSpec{&t.displayReadback, byteBytes}}) {
+        auto b = vk::Buffer::create(d, *alloc, spec.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback);
+        PENUMBRA_TRY(b);
+        *spec.buffer = std::move(*b);
+    }
+    return t;
+}
+
+Result<const render::EncodePass*> Renderer::Impl::encoder(VkFormat format) {
+    if (auto it = encoders.find(format); it != encoders.end()) return &it->second;
+    auto pass = render::EncodePass::create(*ctx, format);
+    PENUMBRA_TRY(pass);
+    return &encoders.emplace(format, std::move(*pass)).first->second;
+}
+
+Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+    PENUMBRA_TRY(validateSettings(s));
+    PENUMBRA_TRY(validateScene(scene));
+    RenderOutput out;
+    out.spp = s.spp;
+
+    auto t0 = std::chrono::steady_clock::now();
+    auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, scene);
+    PENUMBRA_TRY(gpuScene);
+    out.timings.uploadMs = msSince(t0);
+
+    t0 = std::chrono::steady_clock::now();
+    const bool srgbTarget = s.encoding == OutputEncoding::SrgbFramebuffer;
+    const VkFormat displayFormat = srgbTarget ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+    auto encode = encoder(displayFormat);
+    PENUMBRA_TRY(encode);
+    auto targets = createTargets(s.width, s.height, displayFormat);
+    PENUMBRA_TRY(targets);
+    FrameTargets& t = *targets;
+    auto timestamps = vk::TimestampQueries::create(*ctx, 4 * s.spp + 4);
+    PENUMBRA_TRY(timestamps);
+
+    gpu::RasterParams rasterParams{};
+    rasterParams.clipFromWorld = clipFromWorld(scene.camera, float(s.width) / float(s.height));
+
+    uint64_t previous = 0;
+    for (uint32_t first = 0; first < s.spp; first += kSamplesPerSubmit) {
+        auto cmd = submitter.begin();
+        PENUMBRA_TRY(cmd);
+        if (first == 0) {
+            timestamps->reset(*cmd);
+            for (const vk::Image* img : {&t.sample, &t.mean, &t.m2, &t.display})
+                vk::toGeneral(*cmd, img->handle(), VK_IMAGE_ASPECT_COLOR_BIT);
+            vk::toGeneral(*cmd, t.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT);
+        }
+        for (uint32_t i = first; i < std::min(s.spp, first + kSamplesPerSubmit); ++i) {
+            // spp == 1 samples pixel centres; otherwise a uniform position in the pixel.
+            glm::vec2 jitter(0.0f);
+            if (s.spp > 1) {
+                const uint64_t key = splitMix64(s.seed ^ splitMix64(i));
+                jitter = glm::vec2(uniformFloat(key), uniformFloat(splitMix64(key))) - 0.5f;
+            }
+            rasterParams.jitterNdc = 2.0f * jitter / glm::vec2(float(s.width), float(s.height));
+            // The previous accumulate read `sample`; depth is cleared again (write after write).
+            vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+            timestamps->begin(*cmd, "raster");
+            raster.record(*ctx, *cmd, *gpuScene, scene.background, t.sample, t.depth, rasterParams);
+            timestamps->end(*cmd);
+            vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            timestamps->begin(*cmd, "accumulate");
+            accumulate.record(*ctx, *cmd, t.sample, t.mean, t.m2, i);
+            timestamps->end(*cmd);
+            vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        }
+        auto value = submitter.submit(*cmd);
+        PENUMBRA_TRY(value);
+        PENUMBRA_TRY(submitter.wait(previous)); // keep at most two batches in flight
+        previous = *value;
+    }
+
+    // Encode, then copy mean, M2 and the display image out.
+    auto cmd = submitter.begin();
+    PENUMBRA_TRY(cmd);
+    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    static constexpr uint32_t kModes[] = {gpu::kEncodeSrgbFramebuffer, gpu::kEncodeSrgbExact, gpu::kEncodePow22,
+                                          gpu::kEncodeLinear};
+    timestamps->begin(*cmd, "encode");
+    (*encode)->record(*ctx, *cmd, t.mean, t.display, {std::exp2(s.exposure), kModes[int(s.encoding)]});
+    timestamps->end(*cmd);
+    const vk::ImageState copySource{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                    VK_ACCESS_2_TRANSFER_READ_BIT};
+    const vk::ImageState afterCompute{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+    vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                   {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT},
+                   copySource);
+    vk::transition(*cmd, t.mean.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                   {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT},
+                   copySource);
+    vk::transition(*cmd, t.m2.handle(), VK_IMAGE_ASPECT_COLOR_BIT, afterCompute, copySource);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {s.width, s.height, 1};
+    const VkImageLayout src = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    vkCmdCopyImageToBuffer(*cmd, t.mean.handle(), src, t.meanReadback.handle(), 1, &region);
+    vkCmdCopyImageToBuffer(*cmd, t.m2.handle(), src, t.m2Readback.handle(), 1, &region);
+    vkCmdCopyImageToBuffer(*cmd, t.display.handle(), src, t.displayReadback.handle(), 1, &region);
+    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
+    auto value = submitter.submit(*cmd);
+    PENUMBRA_TRY(value);
+    PENUMBRA_TRY(submitter.wait(*value));
+    out.timings.renderMs = msSince(t0);
+    PENUMBRA_TRY(timestamps->collect(out.timings));
+
+    t0 = std::chrono::steady_clock::now();
+    out.display = Image8(s.width, s.height);
+    out.mean = ImageF(s.width, s.height);
+    out.variance = ImageF(s.width, s.height);
+    std::memcpy(out.display.pixels.data(), t.displayReadback.mapped(), out.display.pixels.size());
+    std::memcpy(out.mean.pixels.data(), t.meanReadback.mapped(), out.mean.pixels.size() * sizeof(float));
+    const float* m2 = static_cast<const float*>(t.m2Readback.mapped());
+    const float toVariance = s.spp > 1 ? 1.0f / float(s.spp - 1) : 0.0f; // unbiased sample variance
+    for (size_t i = 0; i < out.variance.pixels.size(); ++i) out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
+    out.timings.readbackMs = msSince(t0);
+    return out;
+}
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+Renderer::~Renderer() = default;
+
+Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
+    vk::ContextOptions options;
+    options.validation = info.validation || vk::validationRequestedByEnvironment();
+    options.deviceOverride = info.device;
+    if (options.deviceOverride.empty())
+        if (const char* env = std::getenv("PENUMBRA_DEVICE")) options.deviceOverride = env;
+    auto ctx = vk::Context::create(options);
+    PENUMBRA_TRY(ctx);
+    auto impl = std::make_unique<Impl>();
+    impl->ctx = std::move(*ctx);
+    impl->alloc = std::make_unique<vk::MemoryAllocator>(impl->ctx->physicalDevice(), impl->ctx->device());
+    auto submitter = vk::Submitter::create(*impl->ctx);
+    PENUMBRA_TRY(submitter);
+    impl->submitter = std::move(*submitter);
+    auto raster = render::RasterPass::create(*impl->ctx);
+    PENUMBRA_TRY(raster);
+    impl->raster = std::move(*raster);
+    auto accumulate = render::AccumulatePass::create(*impl->ctx);
+    PENUMBRA_TRY(accumulate);
+    impl->accumulate = std::move(*accumulate);
+    impl->device = report(impl->ctx->deviceIndex(), impl->ctx->deviceInfo());
+    return Renderer(std::move(impl));
+}
+
+Result<std::vector<DeviceReport>> Renderer::listDevices() {
+    auto cs = vk::Context::listDevices();
+    PENUMBRA_TRY(cs);
+    std::vector<DeviceReport> out;
+    for (uint32_t i = 0; i < cs->size(); ++i) out.push_back(report(i, (*cs)[i]));
+    return out;
+}
+
+Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& settings) {
+    return m_impl->render(scene, settings);
+}
+
+const DeviceReport& Renderer::device() const { return m_impl->device; }
+bool Renderer::validationEnabled() const { return m_impl->ctx->validationEnabled(); }
+size_t Renderer::validationMessageCount() const { return m_impl->ctx->validationLog().count(); }
+std::vector<std::string> Renderer::validationMessages() const { return m_impl->ctx->validationLog().messages(); }
+
+} // namespace penumbra

@@ -1,0 +1,84 @@
+// The Vulkan context: instance (with the debug-utils messenger), the chosen physical
+// device, the logical device and its one graphics+compute queue. Not movable: the
+// messenger holds a pointer to this object's validation log.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "penumbra/error.h"
+#include "vk/device_select.h"
+
+namespace penumbra::vk {
+
+// Messages from the validation layer (and warnings/errors from loader and driver).
+// Every message is printed to stderr as it arrives, and kept for tests to inspect.
+class ValidationLog {
+public:
+    void add(std::string message, bool counts);
+    size_t count() const;                  // validation/performance warnings and errors
+    std::vector<std::string> messages() const;
+    void clear();
+
+private:
+    mutable std::mutex m_mutex;
+    std::vector<std::string> m_messages;
+    size_t m_count = 0;
+};
+
+struct ContextOptions {
+    bool validation = false;    // VK_LAYER_KHRONOS_validation with synchronization validation
+    std::string deviceOverride; // index or name substring; empty: automatic choice
+};
+
+// True when PENUMBRA_VALIDATION is set to something other than "0" or "".
+bool validationRequestedByEnvironment();
+
+class Context {
+public:
+    static Result<std::unique_ptr<Context>> create(const ContextOptions& options);
+    // Every device with what Penumbra would reject it for (creates a short-lived instance).
+    static Result<std::vector<DeviceCandidate>> listDevices();
+
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    VkInstance instance() const { return m_instance; }
+    VkPhysicalDevice physicalDevice() const { return m_physicalDevice; }
+    VkDevice device() const { return m_device; }
+    VkQueue queue() const { return m_queue; }
+    uint32_t queueFamily() const { return m_queueFamily; }
+    const VkPhysicalDeviceProperties& properties() const { return m_properties; }
+    const DeviceCandidate& deviceInfo() const { return m_deviceInfo; }
+    uint32_t deviceIndex() const { return m_deviceIndex; } // as --list-devices numbers it
+    bool timestampsSupported() const { return m_timestamps; }
+    bool validationEnabled() const { return m_validation; }
+    ValidationLog& validationLog() { return m_log; }
+
+    PFN_vkCmdPushDescriptorSetKHR cmdPushDescriptorSet = nullptr;
+
+private:
+    Context() = default;
+    Result<void> createInstance(bool validation);
+    Result<void> createDevice(const std::string& deviceOverride);
+
+    ValidationLog m_log;
+    VkInstance m_instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT m_messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice m_physicalDevice = VK_NULL_HANDLE;
+    VkDevice m_device = VK_NULL_HANDLE;
+    VkQueue m_queue = VK_NULL_HANDLE;
+    uint32_t m_queueFamily = 0;
+    VkPhysicalDeviceProperties m_properties{};
+    DeviceCandidate m_deviceInfo;
+    uint32_t m_deviceIndex = 0;
+    bool m_timestamps = false;
+    bool m_validation = false;
+};
+
+} // namespace penumbra::vk

@@ -1,0 +1,95 @@
+// Compute and graphics pipelines (dynamic rendering: no VkRenderPass), each with its own
+// push-descriptor set layout and push-constant range. PushDescriptors collects the
+// resources of one dispatch or draw and pushes them with vkCmdPushDescriptorSetKHR.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "penumbra/error.h"
+
+namespace penumbra::vk {
+
+class Context;
+
+// SPIR-V embedded by cmake/Shaders.cmake: PENUMBRA_SPIRV(kSpirv_raster_vert).
+struct SpirvCode {
+    const uint32_t* words = nullptr;
+    size_t bytes = 0;
+};
+#define PENUMBRA_SPIRV(array) ::penumbra::vk::SpirvCode{array, sizeof(array)}
+
+struct BindingDesc {
+    uint32_t binding;
+    VkDescriptorType type;
+    VkShaderStageFlags stages;
+};
+
+struct GraphicsDesc {
+    SpirvCode vertex;
+    SpirvCode fragment;
+    std::vector<VkFormat> colorFormats;
+    VkFormat depthFormat = VK_FORMAT_UNDEFINED; // no depth attachment
+    VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
+    std::vector<BindingDesc> bindings;
+    uint32_t pushConstantBytes = 0;
+    VkShaderStageFlags pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+};
+
+class Pipeline {
+public:
+    Pipeline() = default;
+    static Result<Pipeline> compute(Context& ctx, SpirvCode code, std::span<const BindingDesc> bindings,
+                                    uint32_t pushConstantBytes);
+    static Result<Pipeline> graphics(Context& ctx, const GraphicsDesc& desc);
+    ~Pipeline() { reset(); }
+    Pipeline(Pipeline&& o) noexcept { *this = std::move(o); }
+    Pipeline& operator=(Pipeline&& o) noexcept;
+    Pipeline(const Pipeline&) = delete;
+    Pipeline& operator=(const Pipeline&) = delete;
+
+    VkPipeline handle() const { return m_pipeline; }
+    VkPipelineLayout layout() const { return m_layout; }
+    VkPipelineBindPoint bindPoint() const { return m_bindPoint; }
+    VkShaderStageFlags pushStages() const { return m_pushStages; }
+    void reset();
+
+private:
+    Result<void> createLayout(std::span<const BindingDesc> bindings, uint32_t pushBytes, VkShaderStageFlags stages);
+
+    VkDevice m_device = VK_NULL_HANDLE;
+    VkDescriptorSetLayout m_setLayout = VK_NULL_HANDLE;
+    VkPipelineLayout m_layout = VK_NULL_HANDLE;
+    VkPipeline m_pipeline = VK_NULL_HANDLE;
+    VkPipelineBindPoint m_bindPoint = VK_PIPELINE_BIND_POINT_COMPUTE;
+    VkShaderStageFlags m_pushStages = 0;
+};
+
+class PushDescriptors {
+public:
+    PushDescriptors& storageBuffer(uint32_t binding, VkBuffer buffer);
+    PushDescriptors& uniformBuffer(uint32_t binding, VkBuffer buffer);
+    PushDescriptors& storageImage(uint32_t binding, VkImageView view); // layout GENERAL
+    void push(const Context& ctx, VkCommandBuffer cmd, const Pipeline& pipeline) const;
+
+private:
+    static constexpr size_t kMax = 16;
+    VkWriteDescriptorSet& next(uint32_t binding, VkDescriptorType type);
+    std::array<VkWriteDescriptorSet, kMax> m_writes{};
+    std::array<VkDescriptorBufferInfo, kMax> m_buffers{};
+    std::array<VkDescriptorImageInfo, kMax> m_images{};
+    size_t m_count = 0;
+};
+
+// Binds the pipeline and pushes `params` as its push constants.
+template <typename Params>
+void bindWithParams(VkCommandBuffer cmd, const Pipeline& p, const Params& params) {
+    vkCmdBindPipeline(cmd, p.bindPoint(), p.handle());
+    vkCmdPushConstants(cmd, p.layout(), p.pushStages(), 0, sizeof(Params), &params);
+}
+
+} // namespace penumbra::vk

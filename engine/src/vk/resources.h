@@ -1,0 +1,76 @@
+// Move-only RAII handles for buffers and images, with their suballocated memory.
+// Destruction is immediate: the owner must make sure the GPU is done with them (the
+// renderer waits on its timeline semaphore before resources go out of scope).
+#pragma once
+
+#include <cstring>
+#include <utility>
+
+#include <vulkan/vulkan.h>
+
+#include "penumbra/error.h"
+#include "vk/memory.h"
+
+namespace penumbra::vk {
+
+class Buffer {
+public:
+    Buffer() = default;
+    static Result<Buffer> create(VkDevice device, MemoryAllocator& alloc, VkDeviceSize size, VkBufferUsageFlags usage,
+                                 MemoryUsage memory);
+    ~Buffer() { reset(); }
+    Buffer(Buffer&& o) noexcept { *this = std::move(o); }
+    Buffer& operator=(Buffer&& o) noexcept;
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
+
+    VkBuffer handle() const { return m_buffer; }
+    VkDeviceSize size() const { return m_size; }
+    void* mapped() const { return m_allocation.mapped; } // null unless host-visible
+    void upload(const void* data, size_t bytes, size_t offset = 0) const {
+        std::memcpy(static_cast<char*>(m_allocation.mapped) + offset, data, bytes);
+    }
+    void reset();
+
+private:
+    VkDevice m_device = VK_NULL_HANDLE;
+    MemoryAllocator* m_alloc = nullptr;
+    VkBuffer m_buffer = VK_NULL_HANDLE;
+    VkDeviceSize m_size = 0;
+    Allocation m_allocation;
+};
+
+struct ImageDesc {
+    uint32_t width = 1;
+    uint32_t height = 1;
+    VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
+    VkImageUsageFlags usage = 0;
+    VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+};
+
+class Image {
+public:
+    Image() = default;
+    static Result<Image> create(VkDevice device, MemoryAllocator& alloc, const ImageDesc& desc);
+    ~Image() { reset(); }
+    Image(Image&& o) noexcept { *this = std::move(o); }
+    Image& operator=(Image&& o) noexcept;
+    Image(const Image&) = delete;
+    Image& operator=(const Image&) = delete;
+
+    VkImage handle() const { return m_image; }
+    VkImageView view() const { return m_view; }
+    const ImageDesc& desc() const { return m_desc; }
+    VkExtent2D extent() const { return {m_desc.width, m_desc.height}; }
+    void reset();
+
+private:
+    VkDevice m_device = VK_NULL_HANDLE;
+    MemoryAllocator* m_alloc = nullptr;
+    VkImage m_image = VK_NULL_HANDLE;
+    VkImageView m_view = VK_NULL_HANDLE;
+    ImageDesc m_desc;
+    Allocation m_allocation;
+};
+
+} // namespace penumbra::vk

@@ -1,0 +1,151 @@
+// Table-driven option parsing: every option names its value kind and range, so every
+// error message says which option, what it got, and what it expects.
+#include "cli_options.h"
+
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <string_view>
+#include <vector>
+
+namespace penumbra::cli {
+
+namespace {
+
+template <typename T> Result<T> parseInteger(std::string_view opt, std::string_view v, T lo, T hi) {
+    T x{};
+    auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+    if (ec != std::errc() || end != v.data() + v.size() || v.empty() || x < lo || x > hi)
+        return badInput(std::string(opt) + ": expected an integer in " + std::to_string(lo) + ".." +
+                        std::to_string(hi) + ", got '" + std::string(v) + "'");
+    return x;
+}
+
+Result<float> parseFloat(std::string_view opt, std::string_view v, float lo, float hi) {
+    float x = 0;
+    auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+    if (ec != std::errc() || end != v.data() + v.size() || v.empty() || !std::isfinite(x) || x < lo || x > hi)
+        return badInput(std::string(opt) + ": expected a number in " + std::to_string(lo) + ".." +
+                        std::to_string(hi) + ", got '" + std::string(v) + "'");
+    return x;
+}
+
+struct Option {
+    const char* name;
+    bool takesValue;
+    std::function<Result<void>(CliOptions&, std::string_view)> apply;
+};
+
+template <typename T> Result<void> assign(T& target, Result<T> value) {
+    PENUMBRA_TRY(value);
+    target = *value;
+    return {};
+}
+
+const std::vector<Option>& options() {
+    constexpr uint32_t kMaxDim = RenderSettings::kMaxDimension;
+    static const std::vector<Option> table = {
+        {"--help", false, [](CliOptions& o, std::string_view) { o.help = true; return Result<void>(); }},
+        {"--list-devices", false, [](CliOptions& o, std::string_view) { o.listDevices = true; return Result<void>(); }},
+        {"--stats", false, [](CliOptions& o, std::string_view) { o.stats = true; return Result<void>(); }},
+        {"--validation", false, [](CliOptions& o, std::string_view) { o.validation = true; return Result<void>(); }},
+        {"--device", true,
+         [](CliOptions& o, std::string_view v) {
+             if (v.empty()) return Result<void>(badInput("--device: expected a device index or name"));
+             o.device = v;
+             return Result<void>();
+         }},
+        {"--out", true,
+         [](CliOptions& o, std::string_view v) {
+             o.out = v;
+             return Result<void>();
+         }},
+        {"--width", true,
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.width, parseInteger<uint32_t>("--width", v, 1, kMaxDim));
+         }},
+        {"--height", true,
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.height, parseInteger<uint32_t>("--height", v, 1, kMaxDim));
+         }},
+        {"--spp", true,
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.spp, parseInteger<uint32_t>("--spp", v, 1, RenderSettings::kMaxSpp));
+         }},
+        {"--seed", true,
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.seed, parseInteger<uint64_t>("--seed", v, 0, UINT64_MAX));
+         }},
+        {"--exposure", true,
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.exposure, parseFloat("--exposure", v, -64.0f, 64.0f));
+         }},
+        {"--output-encoding", true,
+         [](CliOptions& o, std::string_view v) {
+             auto e = parseOutputEncoding(v);
+             if (!e)
+                 return Result<void>(badInput("--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
+                                              "linear, got '" + std::string(v) + "'"));
+             o.settings.encoding = *e;
+             return Result<void>();
+         }},
+    };
+    return table;
+}
+
+} // namespace
+
+Result<CliOptions> parse(int argc, const char* const* argv) {
+    CliOptions o;
+    for (int i = 1; i < argc; ++i) {
+        std::string_view arg = argv[i];
+        if (arg == "-h") arg = "--help";
+        std::string_view name = arg, value;
+        const bool inlineValue = arg.starts_with("--") && arg.find('=') != std::string_view::npos;
+        if (inlineValue) {
+            name = arg.substr(0, arg.find('='));
+            value = arg.substr(arg.find('=') + 1);
+        }
+        const Option* opt = nullptr;
+        for (const Option& candidate : options())
+            if (name == candidate.name) opt = &candidate;
+        if (!opt) {
+            if (!arg.starts_with("-")) return badInput("unexpected argument '" + std::string(arg) + "' (see --help)");
+            return badInput("unknown option '" + std::string(name) + "' (see --help)");
+        }
+        if (opt->takesValue && !inlineValue) {
+            if (i + 1 >= argc) return badInput(std::string(opt->name) + ": needs a value");
+            value = argv[++i];
+        } else if (!opt->takesValue && inlineValue) {
+            return badInput(std::string(opt->name) + ": takes no value");
+        }
+        PENUMBRA_TRY(opt->apply(o, value));
+    }
+    return o;
+}
+
+const char* usage() {
+    return R"(penumbra-render: render a scene offscreen with Penumbra.
+
+usage: penumbra-render [options]
+
+  --out FILE             output image: .png (display-encoded, 8-bit) or .exr (linear radiance,
+                         float); default render.png
+  --width W, --height H  image size in pixels (1..16384; default 512x512)
+  --spp N                samples per pixel (default 1: pixel centres; N > 1: jittered, averaged)
+  --seed N               seed for every random choice (default 0)
+  --output-encoding E    srgb-framebuffer (default; the _SRGB attachment encodes), srgb-exact,
+                         pow22 (rgb = L^(1/2.2)) or linear
+  --exposure EV          scale radiance by 2^EV before encoding (default 0)
+  --device NAME|INDEX    Vulkan device by index or name substring (also PENUMBRA_DEVICE)
+  --list-devices         print every Vulkan device and why Penumbra would reject it
+  --validation           enable the Khronos validation layer (also PENUMBRA_VALIDATION=1);
+                         any validation message then fails the render
+  --stats                print timings per pass and totals as JSON on stdout
+  --help                 this text
+
+exit codes: 0 ok, 1 render failure, 2 bad input or usage
+)";
+}
+
+} // namespace penumbra::cli

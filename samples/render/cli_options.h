@@ -1,0 +1,25 @@
+// penumbra-render's command line: parsing into options, with one clear error line for
+// anything wrong (the caller prints it and exits with code 2).
+#pragma once
+
+#include <string>
+
+#include "penumbra/error.h"
+#include "penumbra/settings.h"
+
+namespace penumbra::cli {
+
+struct CliOptions {
+    RenderSettings settings;
+    std::string device;             // --device: index or name substring
+    std::string out = "render.png"; // --out: .png (display-encoded) or .exr (linear radiance)
+    bool help = false;
+    bool listDevices = false;
+    bool stats = false;
+    bool validation = false;
+};
+
+Result<CliOptions> parse(int argc, const char* const* argv);
+const char* usage();
+
+} // namespace penumbra::cli

@@ -1,0 +1,97 @@
+// penumbra-render: parse options, render, write the image, optionally print stats.
+// Every failure is one line on stderr: "penumbra-render: <what>: <problem>".
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "cli_options.h"
+#include "penumbra/image_io.h"
+#include "penumbra/renderer.h"
+
+namespace {
+
+using namespace penumbra;
+
+int fail(const Error& e) {
+    std::fprintf(stderr, "penumbra-render: %s\n", e.message.c_str());
+    return e.kind == ErrorKind::BadInput ? 2 : 1;
+}
+
+std::string jsonString(const std::string& s) {
+    std::string r = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') r += '\\', r += c;
+        else if (static_cast<unsigned char>(c) < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+            r += buf;
+        } else r += c;
+    }
+    return r + "\"";
+}
+
+int listDevices() {
+    auto devices = Renderer::listDevices();
+    if (!devices) return fail(devices.error());
+    for (const DeviceReport& d : *devices) {
+        std::printf("[%u] %s (%s, Vulkan %s, %s): ", d.index, d.name.c_str(), d.kind.c_str(), d.apiVersion.c_str(),
+                    d.driver.c_str());
+        if (d.rejections.empty()) std::printf("usable\n");
+        for (size_t i = 0; i < d.rejections.size(); ++i)
+            std::printf("%s%s", i ? ", " : "rejected: ", d.rejections[i].c_str());
+        if (!d.rejections.empty()) std::printf("\n");
+    }
+    return 0;
+}
+
+void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput& out, double totalMs) {
+    const FrameTimings& t = out.timings;
+    std::printf("{\n  \"device\": %s,\n  \"driver\": %s,\n", jsonString(r.device().name).c_str(),
+                jsonString(r.device().driver).c_str());
+    std::printf("  \"width\": %u, \"height\": %u, \"spp\": %u, \"seed\": %llu,\n", o.settings.width,
+                o.settings.height, out.spp, static_cast<unsigned long long>(o.settings.seed));
+    std::printf("  \"output_encoding\": %s,\n", jsonString(std::string(toString(o.settings.encoding))).c_str());
+    std::printf("  \"passes\": [");
+    for (size_t i = 0; i < t.passes.size(); ++i)
+        std::printf("%s\n    {\"name\": %s, \"gpu_ms\": %.3f, \"count\": %u}", i ? "," : "",
+                    jsonString(t.passes[i].name).c_str(), t.passes[i].gpuMs, t.passes[i].count);
+    std::printf("\n  ],\n  \"gpu_total_ms\": %.3f,\n", t.gpuTotalMs);
+    std::printf("  \"cpu_ms\": {\"upload\": %.3f, \"render\": %.3f, \"readback\": %.3f, \"total\": %.3f}\n}\n",
+                t.uploadMs, t.renderMs, t.readbackMs, totalMs);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const auto start = std::chrono::steady_clock::now();
+    auto parsed = cli::parse(argc, argv);
+    if (!parsed) return fail(parsed.error());
+    const cli::CliOptions& o = *parsed;
+    if (o.help) {
+        std::fputs(cli::usage(), stdout);
+        return 0;
+    }
+    if (o.listDevices) return listDevices();
+
+    static const char* const kOutputs[] = {".png", ".exr", nullptr};
+    if (auto ok = checkOutputPath(o.out, kOutputs); !ok) return fail(ok.error());
+
+    auto renderer = Renderer::create({o.validation, o.device});
+    if (!renderer) return fail(renderer.error());
+    auto out = renderer->render(makeDemoScene(), o.settings);
+    if (!out) return fail(out.error());
+    if (renderer->validationEnabled() && renderer->validationMessageCount() > 0)
+        return fail(renderFailure(std::to_string(renderer->validationMessageCount()) +
+                                  " validation message(s) during the render (printed above)"));
+
+    const bool exr = std::filesystem::path(o.out).extension() == ".exr";
+    auto written = exr ? writeExr(o.out, out->mean) : writePng(o.out, out->display);
+    if (!written) return fail(written.error());
+    if (o.stats) {
+        const double totalMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        printStats(*renderer, o, *out, totalMs);
+    }
+    return 0;
+}

@@ -1,0 +1,11 @@
+# Every pass shader, compiled to embedded SPIR-V at build time (cmake/Shaders.cmake).
+penumbra_add_shaders(penumbra_shaders
+  passes/raster.vert
+  passes/raster.frag
+  passes/accumulate.comp
+  passes/fullscreen.vert
+  passes/encode.frag)
+# The shared headers are also C++ headers.
+add_library(penumbra_shared_headers INTERFACE)
+target_include_directories(penumbra_shared_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(penumbra_shared_headers INTERFACE glm::glm)

@@ -1,0 +1,23 @@
+// Raster pass, vertex stage: pulls vertices from the storage buffer and applies this
+// sample's sub-pixel jitter in clip space.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shared/raster.h"
+#include "shared/scene_gpu.h"
+
+layout(scalar, set = 0, binding = kBindRasterVertices) readonly buffer Vertices { VertexGpu vertices[]; };
+layout(scalar, push_constant) uniform Push { RasterParams params; };
+
+layout(location = 0) out vec3 outWorldPos;
+layout(location = 1) out vec3 outNormal;
+layout(location = 2) flat out uint outMaterial;
+
+void main() {
+    VertexGpu v = vertices[gl_VertexIndex];
+    vec4 clip = params.clipFromWorld * vec4(v.position, 1.0);
+    clip.xy += params.jitterNdc * clip.w;
+    gl_Position = clip;
+    outWorldPos = v.position;
+    outNormal = v.normal;
+    outMaterial = v.material;
+}

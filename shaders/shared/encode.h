@@ -1,0 +1,24 @@
+// The encode pass: linear radiance -> display values in an 8-bit target.
+#ifndef PENUMBRA_SHARED_ENCODE_H
+#define PENUMBRA_SHARED_ENCODE_H
+#include "shared/compat.h"
+
+PENUMBRA_GPU_BEGIN
+
+const uint kBindEncodeRadiance = 0; // storage image rgba32f, read: linear radiance (mean)
+
+// Encoding modes, matching penumbra::OutputEncoding.
+const uint kEncodeSrgbFramebuffer = 0; // write linear; the _SRGB attachment encodes
+const uint kEncodeSrgbExact = 1;       // exact piecewise sRGB in the shader, UNORM attachment
+const uint kEncodePow22 = 2;           // rgb = L^(1/2.2), UNORM attachment
+const uint kEncodeLinear = 3;          // no encoding, UNORM attachment
+
+// 8 bytes.
+struct EncodeParams {
+    float exposureScale; // 2^EV
+    uint mode;           // kEncode*
+};
+PENUMBRA_GPU_SIZE(EncodeParams, 8);
+
+PENUMBRA_GPU_END
+#endif

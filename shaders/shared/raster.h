@@ -1,0 +1,20 @@
+// The raster pass: push constants and binding slots.
+#ifndef PENUMBRA_SHARED_RASTER_H
+#define PENUMBRA_SHARED_RASTER_H
+#include "shared/compat.h"
+
+PENUMBRA_GPU_BEGIN
+
+const uint kBindRasterVertices = 0;  // storage buffer, VertexGpu[]
+const uint kBindRasterMaterials = 1; // storage buffer, MaterialGpu[]
+const uint kBindRasterScene = 2;     // uniform buffer, SceneUniforms
+
+// 72 bytes (within the 128 bytes every Vulkan device offers).
+struct RasterParams {
+    mat4 clipFromWorld;
+    vec2 jitterNdc; // sub-pixel offset of this sample, in normalized device coordinates
+};
+PENUMBRA_GPU_SIZE(RasterParams, 72);
+
+PENUMBRA_GPU_END
+#endif
