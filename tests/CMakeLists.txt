@@ -1,1 +1,49 @@
-# Tests come next.
+# The test suite: unit (CPU only), vk (device-level), render (images), cli (end to end).
+# Every test that touches Vulkan runs with the validation layer on and fails on any
+# message; LP_NATIVE_VECTOR_WIDTH pins lavapipe's SIMD width (and subgroup size) so
+# images are bit-repeatable on any x86 CPU.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(PENUMBRA_TEST_OUTPUT_DIR ${PROJECT_SOURCE_DIR}/build/test-output)
+set(PENUMBRA_TEST_ENV "PENUMBRA_VALIDATION=1;LP_NATIVE_VECTOR_WIDTH=256")
+if(PENUMBRA_SANITIZE)
+  list(APPEND PENUMBRA_TEST_ENV
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp:print_suppressions=0"
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
+add_library(penumbra_test_support STATIC support/image_compare.cpp)
+target_include_directories(penumbra_test_support PUBLIC support)
+target_link_libraries(penumbra_test_support PUBLIC penumbra GTest::gtest)
+target_compile_definitions(penumbra_test_support PUBLIC
+  PENUMBRA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  PENUMBRA_TEST_OUTPUT_DIR="${PENUMBRA_TEST_OUTPUT_DIR}"
+  PENUMBRA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+function(penumbra_test name)
+  cmake_parse_arguments(ARG "GPU" "" "SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE penumbra_test_support penumbra_internal penumbra_cli)
+  if(ARG_GPU)
+    target_sources(${name} PRIVATE support/gpu_test_main.cpp)
+  else()
+    target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  endif()
+  target_compile_options(${name} PRIVATE ${PENUMBRA_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 600)
+endfunction()
+
+penumbra_test(penumbra_unit_tests SOURCES
+  unit/range_allocator_test.cpp unit/device_select_test.cpp unit/metrics_test.cpp
+  unit/image_io_test.cpp unit/cli_options_test.cpp unit/ztest_test.cpp)
+penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp)
+penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp)
+
+foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device help list-devices stats exr)
+  add_test(NAME cli.${case}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:penumbra-render> ${case}
+            ${PENUMBRA_TEST_OUTPUT_DIR}/cli)
+  set_tests_properties(cli.${case} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 120)
+endforeach()

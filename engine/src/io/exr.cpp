@@ -3,6 +3,7 @@
 // so a hostile header cannot make the library allocate gigabytes.
 #include <algorithm>
 #include <mutex>
+#include <vector>
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -41,12 +42,18 @@ Result<void> writeExr(const fs::path& path, const ImageF& image, ExrPixelType ty
             header.compression() = Imf::ZIP_COMPRESSION;
             const char* names[] = {"R", "G", "B", "A"};
             for (const char* n : names) header.channels().insert(n, Imf::Channel(pt));
-            // OpenEXR converts float slices to the file's half channels itself.
-            Imf::FrameBuffer fb;
+            // Slices must match the file's channel type: convert to half here when asked.
+            std::vector<half> halves;
             char* base = reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()));
+            size_t bytes = sizeof(float);
+            if (pt == Imf::HALF) {
+                halves.assign(image.pixels.begin(), image.pixels.end());
+                base = reinterpret_cast<char*>(halves.data());
+                bytes = sizeof(half);
+            }
+            Imf::FrameBuffer fb;
             for (int c = 0; c < 4; ++c)
-                fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), 4 * sizeof(float),
-                                               4 * sizeof(float) * image.width));
+                fb.insert(names[c], Imf::Slice(pt, base + c * bytes, 4 * bytes, 4 * bytes * image.width));
             Imf::OutputFile file(temp.c_str(), header);
             file.setFrameBuffer(fb);
             file.writePixels(int(image.height));

@@ -1,6 +1,7 @@
 // Instance, messenger, device choice and logical device creation.
 #include "vk/context.h"
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -10,6 +11,8 @@
 namespace penumbra::vk {
 
 namespace {
+
+std::atomic<size_t> g_processMessages{0};
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 constexpr const char* kRequiredDeviceExtensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
@@ -36,6 +39,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT 
     std::string line = std::string(counts ? "validation " : "vulkan ") + (isError ? "error: " : "warning: ") +
                        (data->pMessage ? data->pMessage : "(no message)");
     std::fprintf(stderr, "penumbra: %s\n", line.c_str());
+    if (counts) ++g_processMessages;
     static_cast<ValidationLog*>(user)->add(std::move(line), counts);
     return VK_FALSE; // never abort the call: the layer decides whether it is skipped
 }
@@ -167,6 +171,8 @@ void ValidationLog::clear() {
     m_messages.clear();
     m_count = 0;
 }
+
+size_t processValidationMessageCount() { return g_processMessages.load(); }
 
 bool validationRequestedByEnvironment() {
     const char* v = std::getenv("PENUMBRA_VALIDATION");

@@ -35,6 +35,10 @@ struct ContextOptions {
     std::string deviceOverride; // index or name substring; empty: automatic choice
 };
 
+// Counted messages over the whole process, including those during device and instance
+// destruction (which no Context outlives to report).
+size_t processValidationMessageCount();
+
 // True when PENUMBRA_VALIDATION is set to something other than "0" or "".
 bool validationRequestedByEnvironment();
 

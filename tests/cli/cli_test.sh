@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# penumbra-render end to end: exit codes, one-line errors, no output file on failure.
+#   cli_test.sh <penumbra-render> <case> <scratch dir>
+set -u
+bin=$1; case=$2; dir=$3/$case
+rm -rf "$dir"; mkdir -p "$dir"
+out=$dir/stdout; err=$dir/stderr
+fail() { echo "FAIL ($case): $*"; echo "--- stdout"; cat "$out"; echo "--- stderr"; cat "$err"; exit 1; }
+expect_one_line_error() { # <expected exit code> <text the line must contain> <file that must not exist>
+  [ "$rc" -eq "$1" ] || fail "exit code $rc, expected $1"
+  [ "$(wc -l < "$err")" -eq 1 ] || fail "expected exactly one line on stderr"
+  grep -qF -- "$2" "$err" || fail "stderr does not mention '$2'"
+  [ ! -e "$3" ] || fail "$3 was written"
+  echo "ok: exit $rc: $(cat "$err")"
+}
+case $case in
+  bad-out-dir) "$bin" --out /nonexistent/dir/x.png >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "/nonexistent/dir/x.png" /nonexistent/dir/x.png ;;
+  negative-width) "$bin" --width -5 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--width" "$dir/x.png" ;;
+  unknown-option) "$bin" --frobnicate --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--frobnicate" "$dir/x.png" ;;
+  bad-extension) "$bin" --out "$dir/x.jpg" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 ".jpg" "$dir/x.jpg" ;;
+  bad-device) "$bin" --device no-such-device --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "no-such-device" "$dir/x.png" ;;
+  help) "$bin" --help >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; grep -q -- "--list-devices" "$out" || fail "usage lacks --list-devices"; echo ok ;;
+  list-devices) "$bin" --list-devices >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; grep -q "usable" "$out" || fail "no usable device listed"; cat "$out" ;;
+  stats) "$bin" --width 64 --height 48 --spp 4 --stats --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"
+    head -c 8 "$dir/x.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "x.png is not a PNG"
+    for k in '"passes"' '"raster"' '"accumulate"' '"encode"' '"gpu_total_ms"' '"cpu_ms"'; do
+      grep -q "$k" "$out" || fail "stats lack $k"; done
+    ls "$dir" | grep -q tmp && fail "temporary file left behind"
+    cat "$out" ;;
+  exr) "$bin" --width 32 --height 32 --out "$dir/x.exr" >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"
+    head -c 4 "$dir/x.exr" | od -An -tx1 | grep -q "76 2f 31 01" || fail "x.exr is not an EXR"; echo ok ;;
+  *) echo "unknown case $case"; exit 2 ;;
+esac

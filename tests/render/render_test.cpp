@@ -1,0 +1,152 @@
+// Renders of the demo scene on the test device: a raster golden, a statistical reference
+// (Z-test), determinism, and the output encodings against their formulas.
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test.h"
+#include "image_compare.h"
+#include "penumbra/renderer.h"
+
+using namespace penumbra;
+
+namespace {
+
+RenderSettings small(uint32_t spp, uint64_t seed = 0, OutputEncoding e = OutputEncoding::SrgbFramebuffer) {
+    RenderSettings s;
+    s.width = 128;
+    s.height = 128;
+    s.spp = spp;
+    s.seed = seed;
+    s.encoding = e;
+    return s;
+}
+
+RenderOutput render(const RenderSettings& s) {
+    auto out = test::renderer().render(makeDemoScene(), s);
+    EXPECT_TRUE(out) << out.error().message;
+    return out ? std::move(*out) : RenderOutput{};
+}
+
+double srgbExact(double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+}
+
+// Largest difference, in levels, between the display image and f(mean) quantised to 8 bits.
+template <typename F> int worstEncodingError(const RenderOutput& out, F f) {
+    int worst = 0;
+    for (size_t p = 0; p < out.mean.pixelCount(); ++p)
+        for (size_t c = 0; c < 3; ++c) {
+            const int expected = int(std::lround(255.0 * f(double(out.mean.pixels[p * 4 + c]))));
+            worst = std::max(worst, std::abs(expected - int(out.display.pixels[p * 4 + c])));
+        }
+    return worst;
+}
+
+class Render : public test::GpuTest {};
+
+} // namespace
+
+TEST_F(Render, DemoRasterMatchesGolden) {
+    RenderOutput out = render(small(1));
+    // Guard against a golden of nothing: the image must have real content.
+    std::set<uint32_t> colours;
+    double luminance = 0;
+    for (size_t p = 0; p < out.display.pixelCount(); ++p) {
+        const uint8_t* px = &out.display.pixels[p * 4];
+        colours.insert(uint32_t(px[0]) << 16 | uint32_t(px[1]) << 8 | px[2]);
+        luminance += (0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2]) / 255.0;
+    }
+    luminance /= double(out.display.pixelCount());
+    std::printf("%zu distinct colours, mean display luminance %.3f\n", colours.size(), luminance);
+    EXPECT_GT(colours.size(), 500u);
+    EXPECT_GT(luminance, 0.2);
+    EXPECT_LT(luminance, 0.9);
+    EXPECT_TRUE(test::matchesGolden("demo_raster_128", out.display));
+}
+
+TEST_F(Render, JitteredMeanPassesZTestAgainstReference) {
+    const std::string name = "demo_mean_128";
+    if (test::updatingGoldens()) {
+        // The reference: 1024 jittered samples with a seed the test never uses.
+        RenderOutput ref = render(small(1024, 0xC0FFEE));
+        test::writeReference(name, ref.mean, ref.variance, 1024);
+    }
+    RenderOutput out = render(small(16, 1));
+    test::ZTestOptions options;
+    options.otherDriverNote = "Rasterization rules are exact; a statistical pass is expected on any conformant driver.";
+    EXPECT_TRUE(test::matchesReference(name, out.mean, 16, options));
+}
+
+TEST_F(Render, ZTestRejectsA2PercentBrighterImage) {
+    RenderOutput out = render(small(16, 2));
+    for (auto& v : out.mean.pixels) v *= 1.02f;
+    EXPECT_FALSE(test::matchesReference("demo_mean_128", out.mean, 16));
+}
+
+TEST_F(Render, SameSettingsGiveIdenticalBits) {
+    RenderOutput a = render(small(6, 42)), b = render(small(6, 42)), c = render(small(6, 43));
+    ASSERT_EQ(a.display.pixels.size(), b.display.pixels.size());
+    EXPECT_EQ(a.display.pixels, b.display.pixels);
+    EXPECT_EQ(std::memcmp(a.mean.pixels.data(), b.mean.pixels.data(), a.mean.pixels.size() * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(a.variance.pixels.data(), b.variance.pixels.data(), a.variance.pixels.size() * 4), 0);
+    EXPECT_NE(a.display.pixels, c.display.pixels) << "the seed must change the jitter";
+}
+
+TEST_F(Render, OneSampleHasZeroVarianceManyHaveSome) {
+    RenderOutput one = render(small(1)), many = render(small(8, 3));
+    double v1 = 0, v8 = 0;
+    for (size_t i = 0; i < one.variance.pixels.size(); ++i) v1 += one.variance.pixels[i], v8 += many.variance.pixels[i];
+    EXPECT_EQ(v1, 0.0);
+    EXPECT_GT(v8, 0.0) << "jittered samples see edges and checker borders differently";
+}
+
+TEST_F(Render, EncodingsFollowTheirFormulas) {
+    const RenderOutput fb = render(small(1, 0, OutputEncoding::SrgbFramebuffer));
+    const RenderOutput exact = render(small(1, 0, OutputEncoding::SrgbExact));
+    const RenderOutput pow22 = render(small(1, 0, OutputEncoding::Pow22));
+    const RenderOutput linear = render(small(1, 0, OutputEncoding::Linear));
+    const int fbErr = worstEncodingError(fb, srgbExact);
+    const int exactErr = worstEncodingError(exact, srgbExact);
+    const int powErr = worstEncodingError(pow22, [](double x) { return std::pow(std::clamp(x, 0.0, 1.0), 1 / 2.2); });
+    const int linErr = worstEncodingError(linear, [](double x) { return std::clamp(x, 0.0, 1.0); });
+    std::printf("worst error vs formula, levels: srgb-framebuffer %d, srgb-exact %d, pow22 %d, linear %d\n", fbErr,
+                exactErr, powErr, linErr);
+    EXPECT_LE(fbErr, 1);
+    EXPECT_LE(exactErr, 1);
+    EXPECT_LE(powErr, 1);
+    EXPECT_LE(linErr, 1);
+    // The two gamma routes differ, most in the darks (sRGB's linear toe): state by how much.
+    int worst = 0;
+    for (size_t i = 0; i < fb.display.pixels.size(); ++i)
+        worst = std::max(worst, std::abs(int(fb.display.pixels[i]) - int(pow22.display.pixels[i])));
+    std::printf("srgb-framebuffer vs pow22: up to %d levels apart on the demo\n", worst);
+    EXPECT_GT(worst, 1);
+    EXPECT_LT(worst, 16);
+}
+
+TEST_F(Render, ExposureScalesRadianceBeforeEncoding) {
+    RenderSettings s = small(1, 0, OutputEncoding::Linear);
+    s.exposure = -1.0f;
+    const RenderOutput half = render(s);
+    const int err = worstEncodingError(half, [](double x) { return std::clamp(0.5 * x, 0.0, 1.0); });
+    EXPECT_LE(err, 1);
+}
+
+TEST_F(Render, BadSettingsAreErrorsNotCrashes) {
+    RenderSettings s = small(1);
+    s.width = 0;
+    auto r = test::renderer().render(makeDemoScene(), s);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().kind, ErrorKind::BadInput);
+    Scene broken = makeDemoScene();
+    broken.meshes[1].indices.push_back(1u << 30);
+    broken.meshes[1].indices.push_back(0);
+    broken.meshes[1].indices.push_back(0);
+    auto b = test::renderer().render(broken, small(1));
+    ASSERT_FALSE(b);
+    EXPECT_NE(b.error().message.find("out of range"), std::string::npos) << b.error().message;
+}

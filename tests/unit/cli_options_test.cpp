@@ -1,0 +1,52 @@
+// penumbra-render option parsing: values, ranges and the error lines users see.
+#include <gtest/gtest.h>
+
+#include "cli_options.h"
+
+using penumbra::cli::parse;
+
+namespace {
+template <size_t N> auto run(const char* const (&args)[N]) { return parse(int(N), args); }
+} // namespace
+
+TEST(CliOptions, ParsesValuesInBothForms) {
+    const char* const args[] = {"penumbra-render", "--width", "64", "--height=32", "--spp", "8", "--seed=7",
+                                "--out", "x.exr", "--stats", "--output-encoding", "pow22", "--exposure=-1.5"};
+    auto o = run(args);
+    ASSERT_TRUE(o) << o.error().message;
+    EXPECT_EQ(o->settings.width, 64u);
+    EXPECT_EQ(o->settings.height, 32u);
+    EXPECT_EQ(o->settings.spp, 8u);
+    EXPECT_EQ(o->settings.seed, 7u);
+    EXPECT_EQ(o->out, "x.exr");
+    EXPECT_TRUE(o->stats);
+    EXPECT_EQ(o->settings.encoding, penumbra::OutputEncoding::Pow22);
+    EXPECT_FLOAT_EQ(o->settings.exposure, -1.5f);
+}
+
+TEST(CliOptions, BadValuesGiveOneClearLine) {
+    struct Case {
+        std::vector<const char*> args;
+        const char* expected;
+    };
+    const Case cases[] = {
+        {{"r", "--width", "-5"}, "--width: expected an integer in 1..16384, got '-5'"},
+        {{"r", "--width", "12abc"}, "--width: expected an integer in 1..16384, got '12abc'"},
+        {{"r", "--height", "0"}, "--height: expected an integer in 1..16384, got '0'"},
+        {{"r", "--spp"}, "--spp: needs a value"},
+        {{"r", "--frobnicate"}, "unknown option '--frobnicate' (see --help)"},
+        {{"r", "stray"}, "unexpected argument 'stray' (see --help)"},
+        {{"r", "--stats=yes"}, "--stats: takes no value"},
+        {{"r", "--output-encoding", "srgb"}, "--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
+                                             "linear, got 'srgb'"},
+        {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
+        {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},
+    };
+    for (const Case& c : cases) {
+        auto o = parse(int(c.args.size()), c.args.data());
+        ASSERT_FALSE(o) << c.args[1];
+        EXPECT_EQ(o.error().kind, penumbra::ErrorKind::BadInput);
+        EXPECT_EQ(o.error().message.rfind(c.expected, 0), 0u) << o.error().message;
+        EXPECT_EQ(o.error().message.find('\n'), std::string::npos);
+    }
+}

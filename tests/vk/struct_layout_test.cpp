@@ -1,0 +1,102 @@
+// Host and shader must agree on every shared struct byte for byte: member offsets from
+// the SPIR-V that renders (OpMemberDecorate Offset) against offsetof in C++, and the
+// member lists must match exactly, so a new member cannot be forgotten here.
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "accumulate.comp.spv.h"
+#include "encode.frag.spv.h"
+#include "fullscreen.vert.spv.h"
+#include "raster.frag.spv.h"
+#include "raster.vert.spv.h"
+#include "shared/accumulate.h"
+#include "shared/encode.h"
+#include "shared/raster.h"
+#include "shared/scene_gpu.h"
+
+namespace {
+
+using Layout = std::map<std::string, size_t>; // member name -> byte offset
+
+// struct name -> member layout, from one SPIR-V module.
+std::map<std::string, Layout> reflect(const uint32_t* words, size_t count) {
+    constexpr uint32_t kOpName = 5, kOpMemberName = 6, kOpMemberDecorate = 72, kDecorationOffset = 35;
+    std::map<uint32_t, std::string> names;
+    std::map<uint32_t, std::map<uint32_t, std::string>> memberNames;
+    std::map<uint32_t, std::map<uint32_t, size_t>> offsets;
+    auto str = [](const uint32_t* w) { return std::string(reinterpret_cast<const char*>(w)); };
+    for (size_t i = 5; i < count;) {
+        const uint32_t op = words[i] & 0xFFFF, len = words[i] >> 16;
+        if (len == 0 || i + len > count) break;
+        const uint32_t* a = &words[i + 1];
+        if (op == kOpName) names[a[0]] = str(a + 1);
+        if (op == kOpMemberName) memberNames[a[0]][a[1]] = str(a + 2);
+        if (op == kOpMemberDecorate && a[2] == kDecorationOffset) offsets[a[0]][a[1]] = a[3];
+        i += len;
+    }
+    std::map<std::string, Layout> out;
+    for (const auto& [id, members] : offsets)
+        for (const auto& [index, offset] : members) out[names[id]][memberNames[id][index]] = offset;
+    return out;
+}
+
+#define MEMBER(S, m) {#m, offsetof(penumbra::gpu::S, m)}
+const std::map<std::string, Layout>& hostLayouts() {
+    static const std::map<std::string, Layout> layouts = {
+        {"VertexGpu", {MEMBER(VertexGpu, position), MEMBER(VertexGpu, normal), MEMBER(VertexGpu, material)}},
+        {"MaterialGpu",
+         {MEMBER(MaterialGpu, baseColor), MEMBER(MaterialGpu, pattern), MEMBER(MaterialGpu, patternColor),
+          MEMBER(MaterialGpu, patternScale)}},
+        {"SceneUniforms",
+         {MEMBER(SceneUniforms, sunDirection), MEMBER(SceneUniforms, sunIrradiance), MEMBER(SceneUniforms, ambientSky),
+          MEMBER(SceneUniforms, ambientGround), MEMBER(SceneUniforms, background)}},
+        {"RasterParams", {MEMBER(RasterParams, clipFromWorld), MEMBER(RasterParams, jitterNdc)}},
+        {"AccumulateParams",
+         {MEMBER(AccumulateParams, size), MEMBER(AccumulateParams, sampleIndex), MEMBER(AccumulateParams, pad0)}},
+        {"EncodeParams", {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode)}},
+    };
+    return layouts;
+}
+#undef MEMBER
+
+#define SPIRV(x) {#x, x, sizeof(x) / 4}
+struct Module {
+    const char* name;
+    const uint32_t* words;
+    size_t count;
+};
+const Module kModules[] = {SPIRV(kSpirv_raster_vert), SPIRV(kSpirv_raster_frag), SPIRV(kSpirv_accumulate_comp),
+                           SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag)};
+#undef SPIRV
+
+} // namespace
+
+TEST(StructLayout, ReflectedOffsetsMatchOffsetof) {
+    std::map<std::string, int> seen;
+    for (const Module& m : kModules) {
+        ASSERT_EQ(m.words[0], 0x07230203u) << m.name << " is not SPIR-V";
+        for (const auto& [name, layout] : reflect(m.words, m.count)) {
+            auto host = hostLayouts().find(name);
+            if (host == hostLayouts().end()) continue; // a block wrapper, not a shared struct
+            ++seen[name];
+            EXPECT_EQ(layout, host->second) << name << " in " << m.name << " differs from the C++ layout";
+        }
+    }
+    for (const auto& [name, layout] : hostLayouts()) {
+        EXPECT_GT(seen[name], 0) << name << " is used by no shader: nothing checks its layout";
+        std::printf("%s: checked in %d shader(s), %zu members\n", name.c_str(), seen[name], layout.size());
+    }
+}
+
+TEST(StructLayout, ReflectionSeesADeliberateMismatch) {
+    // The same comparison must fail when a host offset is wrong.
+    auto layouts = reflect(kSpirv_raster_vert, sizeof(kSpirv_raster_vert) / 4);
+    Layout wrong = hostLayouts().at("VertexGpu");
+    wrong["normal"] = 16; // std430 would put a vec3 after a vec3 at 16, scalar at 12
+    EXPECT_NE(layouts.at("VertexGpu"), wrong);
+    EXPECT_EQ(layouts.at("VertexGpu").at("normal"), 12u);
+}
