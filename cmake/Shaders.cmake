@@ -17,7 +17,7 @@ function(penumbra_add_shaders target)
     set(out ${out_dir}/${name}.spv.h)
     add_custom_command(
       OUTPUT ${out}
-      COMMAND ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.3 -g
+      COMMAND ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.3 -g --spirv-val
               -I${PROJECT_SOURCE_DIR}/shaders
               --depfile ${out}.d --vn kSpirv_${ident} -o ${out} ${abs}
       DEPENDS ${abs}

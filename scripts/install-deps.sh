@@ -8,9 +8,9 @@ packages=(
   # toolchain
   g++ make cmake ninja-build pkg-config
   # Vulkan: loader + headers, lavapipe (the CPU driver tests run on), validation layer, tools
-  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
-  # build-time shader compiler and SPIR-V tools
-  glslang-tools spirv-tools
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
+  # build-time shader compiler (its --spirv-val runs the SPIR-V validator it carries)
+  glslang-tools
   # libraries
   libglm-dev libopenexr-dev libstb-dev libgtest-dev
 )
