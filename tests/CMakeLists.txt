@@ -6,11 +6,15 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(PENUMBRA_TEST_OUTPUT_DIR ${PROJECT_SOURCE_DIR}/build/test-output)
+# Environment for every test process. The GPU test main also pins LP_NATIVE_VECTOR_WIDTH
+# itself (unless set), so a test binary run by hand repeats the same bits.
 set(PENUMBRA_TEST_ENV "PENUMBRA_VALIDATION=1;LP_NATIVE_VECTOR_WIDTH=256")
 if(PENUMBRA_SANITIZE)
+  # For processes started by scripts (cli tests); test binaries carry the same defaults
+  # compiled in (sanitizers/defaults.cpp).
   list(APPEND PENUMBRA_TEST_ENV
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp:print_suppressions=0"
-    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0"
+    "ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0:malloc_context_size=64"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
@@ -31,8 +35,12 @@ function(penumbra_test name)
   else()
     target_link_libraries(${name} PRIVATE GTest::gtest_main)
   endif()
+  if(PENUMBRA_SANITIZE)
+    target_sources(${name} PRIVATE sanitizers/defaults.cpp)
+  endif()
   target_compile_options(${name} PRIVATE ${PENUMBRA_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 600)
+  # gtest_discover_tests flattens list-valued properties, so only one variable goes here.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "PENUMBRA_VALIDATION=1" TIMEOUT 600)
 endfunction()
 
 penumbra_test(penumbra_unit_tests SOURCES

@@ -45,6 +45,9 @@ vk::ContextOptions contextOptions() {
 
 int main(int argc, char** argv) {
     ::testing::InitGoogleTest(&argc, argv);
+    // lavapipe's SIMD width (and subgroup size) otherwise follows the CPU: 8 lanes with AVX2,
+    // 16 with AVX-512. Pinned before the driver loads, so images repeat to the bit.
+    setenv("LP_NATIVE_VECTOR_WIDTH", "256", 0);
     // Listing tests (ctest discovery) needs no device.
     if (!::testing::GTEST_FLAG(list_tests)) {
         const auto& d = penumbra::test::renderer().device();
