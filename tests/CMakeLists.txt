@@ -14,7 +14,7 @@ if(PENUMBRA_SANITIZE)
   # compiled in (sanitizers/defaults.cpp).
   list(APPEND PENUMBRA_TEST_ENV
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp:print_suppressions=0"
-    "ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0:malloc_context_size=64"
+    "ASAN_OPTIONS=detect_leaks=1"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 

@@ -5,7 +5,7 @@
 
 PENUMBRA_GPU_BEGIN
 
-const uint kBindEncodeRadiance = 0; // storage image rgba32f, read: linear radiance (mean)
+const uint kBindEncodeRadiance = 0; // storage buffer vec4[], read: linear radiance (mean), row-major
 
 // Encoding modes, matching penumbra::OutputEncoding.
 const uint kEncodeSrgbFramebuffer = 0; // write linear; the _SRGB attachment encodes
@@ -13,12 +13,13 @@ const uint kEncodeSrgbExact = 1;       // exact piecewise sRGB in the shader, UN
 const uint kEncodePow22 = 2;           // rgb = L^(1/2.2), UNORM attachment
 const uint kEncodeLinear = 3;          // no encoding, UNORM attachment
 
-// 8 bytes.
+// 12 bytes.
 struct EncodeParams {
     float exposureScale; // 2^EV
     uint mode;           // kEncode*
+    uint width;          // row length of the radiance buffer, pixels
 };
-PENUMBRA_GPU_SIZE(EncodeParams, 8);
+PENUMBRA_GPU_SIZE(EncodeParams, 12);
 
 PENUMBRA_GPU_END
 #endif

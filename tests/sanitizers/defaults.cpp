@@ -1,9 +1,17 @@
-// Sanitizer defaults compiled into the test binaries of the asan preset: whole stacks
-// (Mesa and LLVM have no frame pointers) and suppressions for leaks that belong to the
-// Vulkan loader, lavapipe/LLVM and the validation layer, so a report means Penumbra's own.
-extern "C" const char* __asan_default_options() {
-    return "detect_leaks=1:fast_unwind_on_malloc=0:malloc_context_size=64";
-}
+// Sanitizer defaults compiled into the test binaries of the asan preset. Leaks that belong
+// to the Vulkan loader, lavapipe/LLVM and the validation layer are suppressed, so a report
+// means a leak in Penumbra's own code.
+//
+// The loader dlclose()s the driver and the layer at vkDestroyInstance, long before
+// LeakSanitizer runs at exit; their leaked blocks would then have stacks in unmapped
+// code ("<unknown module>") that no suppression can match. Pinning them with
+// RTLD_NODELETE keeps their stacks symbolizable. (The slow unwinder,
+// fast_unwind_on_malloc=0, is not an option: with lavapipe it deadlocks the process.)
+#include <dlfcn.h>
+
+#include <initializer_list>
+
+extern "C" const char* __asan_default_options() { return "detect_leaks=1"; }
 extern "C" const char* __ubsan_default_options() { return "print_stacktrace=1:halt_on_error=1"; }
 extern "C" const char* __lsan_default_suppressions() {
     return "leak:libvulkan.so\n"
@@ -11,3 +19,12 @@ extern "C" const char* __lsan_default_suppressions() {
            "leak:libLLVM\n"
            "leak:libVkLayer_khronos_validation.so\n";
 }
+
+namespace {
+struct PinVulkanLibraries {
+    PinVulkanLibraries() {
+        for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"})
+            (void)dlopen(lib, RTLD_NOW | RTLD_NODELETE | RTLD_GLOBAL);
+    }
+} g_pin;
+} // namespace

@@ -57,7 +57,7 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"RasterParams", {MEMBER(RasterParams, clipFromWorld), MEMBER(RasterParams, jitterNdc)}},
         {"AccumulateParams",
          {MEMBER(AccumulateParams, size), MEMBER(AccumulateParams, sampleIndex), MEMBER(AccumulateParams, pad0)}},
-        {"EncodeParams", {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode)}},
+        {"EncodeParams", {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width)}},
     };
     return layouts;
 }

@@ -82,8 +82,8 @@ void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuSc
 Result<AccumulatePass> AccumulatePass::create(vk::Context& ctx) {
     const vk::BindingDesc bindings[] = {
         {gpu::kBindAccumulateSample, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-        {gpu::kBindAccumulateMean, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-        {gpu::kBindAccumulateM2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT}};
+        {gpu::kBindAccumulateMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+        {gpu::kBindAccumulateM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}};
     AccumulatePass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_accumulate_comp), bindings,
                                           sizeof(gpu::AccumulateParams));
@@ -93,13 +93,13 @@ Result<AccumulatePass> AccumulatePass::create(vk::Context& ctx) {
 }
 
 void AccumulatePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& sample,
-                            const vk::Image& mean, const vk::Image& m2, uint32_t sampleIndex) const {
+                            const vk::Buffer& mean, const vk::Buffer& m2, uint32_t sampleIndex) const {
     const VkExtent2D e = sample.extent();
     vk::bindWithParams(cmd, m_pipeline, gpu::AccumulateParams{{e.width, e.height}, sampleIndex, 0});
     vk::PushDescriptors()
         .storageImage(gpu::kBindAccumulateSample, sample.view())
-        .storageImage(gpu::kBindAccumulateMean, mean.view())
-        .storageImage(gpu::kBindAccumulateM2, m2.view())
+        .storageBuffer(gpu::kBindAccumulateMean, mean.handle())
+        .storageBuffer(gpu::kBindAccumulateM2, m2.handle())
         .push(ctx, cmd, m_pipeline);
     const uint32_t t = gpu::kAccumulateTile;
     vkCmdDispatch(cmd, (e.width + t - 1) / t, (e.height + t - 1) / t, 1);
@@ -110,7 +110,7 @@ Result<EncodePass> EncodePass::create(vk::Context& ctx, VkFormat targetFormat) {
     d.vertex = PENUMBRA_SPIRV(kSpirv_fullscreen_vert);
     d.fragment = PENUMBRA_SPIRV(kSpirv_encode_frag);
     d.colorFormats = {targetFormat};
-    d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.pushConstantBytes = sizeof(gpu::EncodeParams);
     d.pushConstantStages = VK_SHADER_STAGE_FRAGMENT_BIT;
     EncodePass p;
@@ -120,7 +120,7 @@ Result<EncodePass> EncodePass::create(vk::Context& ctx, VkFormat targetFormat) {
     return p;
 }
 
-void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& radiance,
+void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance,
                         const vk::Image& target, const gpu::EncodeParams& params) const {
     VkRenderingAttachmentInfo color = attachment(target, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
@@ -131,7 +131,7 @@ void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::I
     vkCmdBeginRendering(cmd, &info);
     setViewport(cmd, target.extent());
     vk::bindWithParams(cmd, m_pipeline, params);
-    vk::PushDescriptors().storageImage(gpu::kBindEncodeRadiance, radiance.view()).push(ctx, cmd, m_pipeline);
+    vk::PushDescriptors().storageBuffer(gpu::kBindEncodeRadiance, radiance.handle()).push(ctx, cmd, m_pipeline);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
 }

@@ -27,23 +27,24 @@ private:
     vk::Pipeline m_pipeline;
 };
 
-// Reads `sample`; reads and writes `mean` and `m2` (storage images, GENERAL).
+// Reads `sample` (storage image, GENERAL); reads and writes `mean` and `m2` (storage
+// buffers, one vec4 per pixel).
 class AccumulatePass {
 public:
     static Result<AccumulatePass> create(vk::Context& ctx);
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& sample, const vk::Image& mean,
-                const vk::Image& m2, uint32_t sampleIndex) const;
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& sample, const vk::Buffer& mean,
+                const vk::Buffer& m2, uint32_t sampleIndex) const;
 
 private:
     vk::Pipeline m_pipeline;
 };
 
-// Reads `radiance` (storage image); writes `target` (colour attachment, GENERAL), whose
-// format is _SRGB for kEncodeSrgbFramebuffer and UNORM otherwise.
+// Reads `radiance` (storage buffer, one vec4 per pixel); writes `target` (colour
+// attachment, GENERAL), whose format is _SRGB for kEncodeSrgbFramebuffer, else UNORM.
 class EncodePass {
 public:
     static Result<EncodePass> create(vk::Context& ctx, VkFormat targetFormat);
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& radiance, const vk::Image& target,
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, const vk::Image& target,
                 const gpu::EncodeParams& params) const;
 
 private:

@@ -88,11 +88,22 @@ Result<void> validateSettings(const RenderSettings& s) {
     return {};
 }
 
-// Images of one frame, all in GENERAL layout after the first command buffer.
+// Everything one frame writes. Images stay in GENERAL after their first transition;
+// mean and M2 are storage buffers (one vec4 per pixel), the display image is copied out
+// from TRANSFER_SRC_OPTIMAL.
 struct FrameTargets {
-    vk::Image sample, depth, mean, m2, display;
+    vk::Image sample, depth, display;
+    vk::Buffer mean, m2;
     vk::Buffer meanReadback, m2Readback, displayReadback;
 };
+
+// Sub-pixel offset of sample i, in pixels: the centre for a single sample, otherwise
+// uniform in the pixel (an unbiased box-filter estimate).
+glm::vec2 jitter(uint64_t seed, uint32_t i, uint32_t spp) {
+    if (spp == 1) return glm::vec2(0.0f);
+    const uint64_t key = splitMix64(seed ^ splitMix64(i));
+    return glm::vec2(uniformFloat(key), uniformFloat(splitMix64(key))) - 0.5f;
+}
 
 } // namespace
 
@@ -108,13 +119,16 @@ struct Renderer::Impl {
 
     Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat);
     Result<const render::EncodePass*> encoder(VkFormat format);
+    Result<void> renderSamples(const Scene& scene, const render::GpuScene& gpuScene, const RenderSettings& s,
+                               FrameTargets& t, vk::TimestampQueries& timestamps);
+    Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
+                         vk::TimestampQueries& timestamps);
     Result<RenderOutput> render(const Scene& scene, const RenderSettings& s);
 };
 
 Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFormat displayFormat) {
     FrameTargets t;
     VkDevice d = ctx->device();
-    const VkImageUsageFlags storage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     struct ImageSpec {
         vk::Image* image;
         vk::ImageDesc desc;
@@ -122,8 +136,6 @@ Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFor
     const ImageSpec images[] = {
         {&t.sample, {w, h, render::kRadianceFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT}},
         {&t.depth, {w, h, render::kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT}},
-        {&t.mean, {w, h, render::kRadianceFormat, storage}},
-        {&t.m2, {w, h, render::kRadianceFormat, storage}},
         {&t.display, {w, h, displayFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}},
     };
     for (const auto& spec : images) {
@@ -135,10 +147,19 @@ Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFor
     struct BufferSpec {
         vk::Buffer* buffer;
         VkDeviceSize size;
+        VkBufferUsageFlags usage;
+        vk::MemoryUsage memory;
     };
-    for (const auto& spec : {BufferSpec{&t.meanReadback, floatBytes}, BufferSpec{&t.m2Readback, floatBytes},
-                             BufferSpec{&t.displayReadback, byteBytes}}) {
-        auto b = vk::Buffer::create(d, *alloc, spec.size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback);
+    const VkBufferUsageFlags accum = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    const BufferSpec buffers[] = {
+        {&t.mean, floatBytes, accum, vk::MemoryUsage::GpuOnly},
+        {&t.m2, floatBytes, accum, vk::MemoryUsage::GpuOnly},
+        {&t.meanReadback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
+        {&t.m2Readback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
+        {&t.displayReadback, byteBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
+    };
+    for (const auto& spec : buffers) {
+        auto b = vk::Buffer::create(d, *alloc, spec.size, spec.usage, spec.memory);
         PENUMBRA_TRY(b);
         *spec.buffer = std::move(*b);
     }
@@ -150,6 +171,86 @@ Result<const render::EncodePass*> Renderer::Impl::encoder(VkFormat format) {
     auto pass = render::EncodePass::create(*ctx, format);
     PENUMBRA_TRY(pass);
     return &encoders.emplace(format, std::move(*pass)).first->second;
+}
+
+// Per sample: raster with this sample's jitter, then fold it into mean and M2. Batches of
+// kSamplesPerSubmit per command buffer, at most two batches in flight.
+Result<void> Renderer::Impl::renderSamples(const Scene& scene, const render::GpuScene& gpuScene,
+                                           const RenderSettings& s, FrameTargets& t,
+                                           vk::TimestampQueries& timestamps) {
+    gpu::RasterParams params{};
+    params.clipFromWorld = clipFromWorld(scene.camera, float(s.width) / float(s.height));
+    const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
+    uint64_t previous = 0;
+    for (uint32_t first = 0; first < s.spp; first += kSamplesPerSubmit) {
+        auto cmd = submitter.begin();
+        PENUMBRA_TRY(cmd);
+        if (first == 0) {
+            timestamps.reset(*cmd);
+            vk::toGeneral(*cmd, t.sample.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
+            vk::toGeneral(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
+            vk::toGeneral(*cmd, t.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT);
+        }
+        for (uint32_t i = first; i < std::min(s.spp, first + kSamplesPerSubmit); ++i) {
+            params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
+            // The previous accumulate read `sample` (write after read); depth is cleared again.
+            vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+            timestamps.begin(*cmd, "raster");
+            raster.record(*ctx, *cmd, gpuScene, scene.background, t.sample, t.depth, params);
+            timestamps.end(*cmd);
+            // The sample is read, and mean/M2 are read and written, by this accumulate and the next.
+            vk::memoryBarrier(*cmd,
+                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            timestamps.begin(*cmd, "accumulate");
+            accumulate.record(*ctx, *cmd, t.sample, t.mean, t.m2, i);
+            timestamps.end(*cmd);
+        }
+        auto value = submitter.submit(*cmd);
+        PENUMBRA_TRY(value);
+        PENUMBRA_TRY(submitter.wait(previous));
+        previous = *value;
+    }
+    return {};
+}
+
+// Encode the mean for display, then copy mean, M2 and the display image to the host.
+Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
+                                     vk::TimestampQueries& timestamps) {
+    static constexpr uint32_t kModes[] = {gpu::kEncodeSrgbFramebuffer, gpu::kEncodeSrgbExact, gpu::kEncodePow22,
+                                          gpu::kEncodeLinear};
+    auto cmd = submitter.begin();
+    PENUMBRA_TRY(cmd);
+    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
+    timestamps.begin(*cmd, "encode");
+    encode.record(*ctx, *cmd, t.mean, t.display, {std::exp2(s.exposure), kModes[int(s.encoding)], s.width});
+    timestamps.end(*cmd);
+    vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                   {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT},
+                   {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+    const VkBufferCopy whole{0, 0, t.mean.size()};
+    vkCmdCopyBuffer(*cmd, t.mean.handle(), t.meanReadback.handle(), 1, &whole);
+    vkCmdCopyBuffer(*cmd, t.m2.handle(), t.m2Readback.handle(), 1, &whole);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {s.width, s.height, 1};
+    vkCmdCopyImageToBuffer(*cmd, t.display.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.displayReadback.handle(),
+                           1, &region);
+    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
+    auto value = submitter.submit(*cmd);
+    PENUMBRA_TRY(value);
+    return submitter.wait(*value);
 }
 
 Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSettings& s) {
@@ -164,101 +265,21 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     out.timings.uploadMs = msSince(t0);
 
     t0 = std::chrono::steady_clock::now();
-    const bool srgbTarget = s.encoding == OutputEncoding::SrgbFramebuffer;
-    const VkFormat displayFormat = srgbTarget ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+    const VkFormat displayFormat =
+        s.encoding == OutputEncoding::SrgbFramebuffer ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
     auto encode = encoder(displayFormat);
     PENUMBRA_TRY(encode);
     auto targets = createTargets(s.width, s.height, displayFormat);
     PENUMBRA_TRY(targets);
-    FrameTargets& t = *targets;
-    auto timestamps = vk::TimestampQueries::create(*ctx, 4 * s.spp + 4);
+    auto timestamps = vk::TimestampQueries::create(*ctx, 4 * s.spp + 2);
     PENUMBRA_TRY(timestamps);
-
-    gpu::RasterParams rasterParams{};
-    rasterParams.clipFromWorld = clipFromWorld(scene.camera, float(s.width) / float(s.height));
-
-    uint64_t previous = 0;
-    for (uint32_t first = 0; first < s.spp; first += kSamplesPerSubmit) {
-        auto cmd = submitter.begin();
-        PENUMBRA_TRY(cmd);
-        if (first == 0) {
-            timestamps->reset(*cmd);
-            for (const vk::Image* img : {&t.sample, &t.mean, &t.m2, &t.display})
-                vk::toGeneral(*cmd, img->handle(), VK_IMAGE_ASPECT_COLOR_BIT);
-            vk::toGeneral(*cmd, t.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT);
-        }
-        for (uint32_t i = first; i < std::min(s.spp, first + kSamplesPerSubmit); ++i) {
-            // spp == 1 samples pixel centres; otherwise a uniform position in the pixel.
-            glm::vec2 jitter(0.0f);
-            if (s.spp > 1) {
-                const uint64_t key = splitMix64(s.seed ^ splitMix64(i));
-                jitter = glm::vec2(uniformFloat(key), uniformFloat(splitMix64(key))) - 0.5f;
-            }
-            rasterParams.jitterNdc = 2.0f * jitter / glm::vec2(float(s.width), float(s.height));
-            // The previous accumulate read `sample`; depth is cleared again (write after write).
-            vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
-                                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-            timestamps->begin(*cmd, "raster");
-            raster.record(*ctx, *cmd, *gpuScene, scene.background, t.sample, t.depth, rasterParams);
-            timestamps->end(*cmd);
-            vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-            timestamps->begin(*cmd, "accumulate");
-            accumulate.record(*ctx, *cmd, t.sample, t.mean, t.m2, i);
-            timestamps->end(*cmd);
-            vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-        }
-        auto value = submitter.submit(*cmd);
-        PENUMBRA_TRY(value);
-        PENUMBRA_TRY(submitter.wait(previous)); // keep at most two batches in flight
-        previous = *value;
-    }
-
-    // Encode, then copy mean, M2 and the display image out.
-    auto cmd = submitter.begin();
-    PENUMBRA_TRY(cmd);
-    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    static constexpr uint32_t kModes[] = {gpu::kEncodeSrgbFramebuffer, gpu::kEncodeSrgbExact, gpu::kEncodePow22,
-                                          gpu::kEncodeLinear};
-    timestamps->begin(*cmd, "encode");
-    (*encode)->record(*ctx, *cmd, t.mean, t.display, {std::exp2(s.exposure), kModes[int(s.encoding)]});
-    timestamps->end(*cmd);
-    const vk::ImageState copySource{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                    VK_ACCESS_2_TRANSFER_READ_BIT};
-    const vk::ImageState afterCompute{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
-    vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
-                   {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT},
-                   copySource);
-    vk::transition(*cmd, t.mean.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
-                   {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT},
-                   copySource);
-    vk::transition(*cmd, t.m2.handle(), VK_IMAGE_ASPECT_COLOR_BIT, afterCompute, copySource);
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {s.width, s.height, 1};
-    const VkImageLayout src = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    vkCmdCopyImageToBuffer(*cmd, t.mean.handle(), src, t.meanReadback.handle(), 1, &region);
-    vkCmdCopyImageToBuffer(*cmd, t.m2.handle(), src, t.m2Readback.handle(), 1, &region);
-    vkCmdCopyImageToBuffer(*cmd, t.display.handle(), src, t.displayReadback.handle(), 1, &region);
-    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                      VK_ACCESS_2_HOST_READ_BIT);
-    auto value = submitter.submit(*cmd);
-    PENUMBRA_TRY(value);
-    PENUMBRA_TRY(submitter.wait(*value));
+    PENUMBRA_TRY(renderSamples(scene, *gpuScene, s, *targets, *timestamps));
+    PENUMBRA_TRY(resolve(s, **encode, *targets, *timestamps));
     out.timings.renderMs = msSince(t0);
     PENUMBRA_TRY(timestamps->collect(out.timings));
 
     t0 = std::chrono::steady_clock::now();
+    const FrameTargets& t = *targets;
     out.display = Image8(s.width, s.height);
     out.mean = ImageF(s.width, s.height);
     out.variance = ImageF(s.width, s.height);
