@@ -2,6 +2,7 @@
 // (Z-test), determinism, and the output encodings against their formulas.
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -82,6 +83,7 @@ TEST_F(Render, JitteredMeanPassesZTestAgainstReference) {
 }
 
 TEST_F(Render, ZTestRejectsA2PercentBrighterImage) {
+    if (test::updatingGoldens()) GTEST_SKIP() << "the reference is being rewritten by another test in parallel";
     RenderOutput out = render(small(16, 2));
     for (auto& v : out.mean.pixels) v *= 1.02f;
     EXPECT_FALSE(test::matchesReference("demo_mean_128", out.mean, 16));
@@ -134,6 +136,20 @@ TEST_F(Render, ExposureScalesRadianceBeforeEncoding) {
     const RenderOutput half = render(s);
     const int err = worstEncodingError(half, [](double x) { return std::clamp(0.5 * x, 0.0, 1.0); });
     EXPECT_LE(err, 1);
+}
+
+TEST_F(Render, TimingsCoverEverySampleAcrossBatches) {
+    RenderSettings s = small(70, 5); // three command buffers: 32 + 32 + 6 samples
+    s.width = s.height = 32;
+    const RenderOutput out = render(s);
+    std::map<std::string, unsigned> counts;
+    double sum = 0;
+    for (const auto& p : out.timings.passes) counts[p.name] = p.count, sum += p.gpuMs;
+    EXPECT_EQ(counts["raster"], 70u);
+    EXPECT_EQ(counts["accumulate"], 70u);
+    EXPECT_EQ(counts["encode"], 1u);
+    EXPECT_NEAR(out.timings.gpuTotalMs, sum, 1e-9);
+    EXPECT_GT(sum, 0.0);
 }
 
 TEST_F(Render, BadSettingsAreErrorsNotCrashes) {

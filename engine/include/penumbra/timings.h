@@ -15,7 +15,7 @@ struct PassTiming {
 
 struct FrameTimings {
     std::vector<PassTiming> passes;
-    double gpuTotalMs = 0.0; // first timestamp to last
+    double gpuTotalMs = 0.0; // sum over passes: GPU time spent in passes
     double uploadMs = 0.0;   // CPU: scene upload including the wait for the copy
     double renderMs = 0.0;   // CPU: record, submit and wait for the passes
     double readbackMs = 0.0; // CPU: copy results to host images

@@ -3,6 +3,7 @@
 // copy mean, M2 and the display image to host-visible buffers.
 #include "penumbra/renderer.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -115,14 +116,16 @@ struct Renderer::Impl {
     render::RasterPass raster;
     render::AccumulatePass accumulate;
     std::map<VkFormat, render::EncodePass> encoders;
+    // One timestamp pool per command buffer in flight: batch b uses timers[b % 2].
+    std::array<vk::TimestampQueries, 2> timers;
     DeviceReport device;
 
     Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat);
     Result<const render::EncodePass*> encoder(VkFormat format);
-    Result<void> renderSamples(const Scene& scene, const render::GpuScene& gpuScene, const RenderSettings& s,
-                               FrameTargets& t, vk::TimestampQueries& timestamps);
+    Result<uint32_t> renderSamples(const Scene& scene, const render::GpuScene& gpuScene, const RenderSettings& s,
+                                   FrameTargets& t, FrameTimings& timings);
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
-                         vk::TimestampQueries& timestamps);
+                         vk::TimestampQueries& timer);
     Result<RenderOutput> render(const Scene& scene, const RenderSettings& s);
 };
 
@@ -174,19 +177,22 @@ Result<const render::EncodePass*> Renderer::Impl::encoder(VkFormat format) {
 }
 
 // Per sample: raster with this sample's jitter, then fold it into mean and M2. Batches of
-// kSamplesPerSubmit per command buffer, at most two batches in flight.
-Result<void> Renderer::Impl::renderSamples(const Scene& scene, const render::GpuScene& gpuScene,
-                                           const RenderSettings& s, FrameTargets& t,
-                                           vk::TimestampQueries& timestamps) {
+// kSamplesPerSubmit per command buffer, at most two in flight; returns the batch count.
+Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render::GpuScene& gpuScene,
+                                               const RenderSettings& s, FrameTargets& t, FrameTimings& timings) {
     gpu::RasterParams params{};
     params.clipFromWorld = clipFromWorld(scene.camera, float(s.width) / float(s.height));
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     uint64_t previous = 0;
-    for (uint32_t first = 0; first < s.spp; first += kSamplesPerSubmit) {
+    uint32_t batch = 0;
+    for (uint32_t first = 0; first < s.spp; first += kSamplesPerSubmit, ++batch) {
         auto cmd = submitter.begin();
         PENUMBRA_TRY(cmd);
+        // This pool's previous batch (two back) has finished: read it, then reuse it.
+        vk::TimestampQueries& timestamps = timers[batch % 2];
+        PENUMBRA_TRY(timestamps.drain(timings));
+        timestamps.reset(*cmd);
         if (first == 0) {
-            timestamps.reset(*cmd);
             vk::toGeneral(*cmd, t.sample.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
             vk::toGeneral(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
             vk::toGeneral(*cmd, t.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT);
@@ -218,7 +224,7 @@ Result<void> Renderer::Impl::renderSamples(const Scene& scene, const render::Gpu
         PENUMBRA_TRY(submitter.wait(previous));
         previous = *value;
     }
-    return {};
+    return batch;
 }
 
 // Encode the mean for display, then copy mean, M2 and the display image to the host.
@@ -228,6 +234,7 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                                           gpu::kEncodeLinear};
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
+    timestamps.reset(*cmd);
     vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
@@ -271,12 +278,13 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     PENUMBRA_TRY(encode);
     auto targets = createTargets(s.width, s.height, displayFormat);
     PENUMBRA_TRY(targets);
-    auto timestamps = vk::TimestampQueries::create(*ctx, 4 * s.spp + 2);
-    PENUMBRA_TRY(timestamps);
-    PENUMBRA_TRY(renderSamples(scene, *gpuScene, s, *targets, *timestamps));
-    PENUMBRA_TRY(resolve(s, **encode, *targets, *timestamps));
+    auto batches = renderSamples(scene, *gpuScene, s, *targets, out.timings);
+    PENUMBRA_TRY(batches);
+    vk::TimestampQueries& resolveTimer = timers[*batches % 2]; // its last batch has finished
+    PENUMBRA_TRY(resolveTimer.drain(out.timings));
+    PENUMBRA_TRY(resolve(s, **encode, *targets, resolveTimer));
     out.timings.renderMs = msSince(t0);
-    PENUMBRA_TRY(timestamps->collect(out.timings));
+    for (auto& timer : timers) PENUMBRA_TRY(timer.drain(out.timings)); // everything has finished
 
     t0 = std::chrono::steady_clock::now();
     const FrameTargets& t = *targets;
@@ -317,6 +325,12 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
     auto accumulate = render::AccumulatePass::create(*impl->ctx);
     PENUMBRA_TRY(accumulate);
     impl->accumulate = std::move(*accumulate);
+    for (auto& timer : impl->timers) {
+        // Two timestamps per pass: raster and accumulate per sample, plus the resolve's encode.
+        auto t = vk::TimestampQueries::create(*impl->ctx, 4 * kSamplesPerSubmit + 2);
+        PENUMBRA_TRY(t);
+        timer = std::move(*t);
+    }
     impl->device = report(impl->ctx->deviceIndex(), impl->ctx->deviceInfo());
     return Renderer(std::move(impl));
 }

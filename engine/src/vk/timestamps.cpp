@@ -41,7 +41,7 @@ TimestampQueries::~TimestampQueries() {
 void TimestampQueries::reset(VkCommandBuffer cmd) {
     if (!m_pool) return;
     vkCmdResetQueryPool(cmd, m_pool, 0, m_capacity);
-    m_used = 0;
+    m_used = 0; // results not drained are dropped
     m_spans.clear();
 }
 
@@ -56,7 +56,7 @@ void TimestampQueries::end(VkCommandBuffer cmd) {
     vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, m_pool, m_used++);
 }
 
-Result<void> TimestampQueries::collect(FrameTimings& out) const {
+Result<void> TimestampQueries::drain(FrameTimings& out) {
     if (!m_pool || m_used == 0) return {};
     std::vector<uint64_t> ticks(m_used);
     PENUMBRA_VK_CHECK(vkGetQueryPoolResults(m_device, m_pool, 0, m_used, ticks.size() * sizeof(uint64_t), ticks.data(),
@@ -71,8 +71,10 @@ Result<void> TimestampQueries::collect(FrameTimings& out) const {
         if (!t) t = &out.passes.emplace_back(PassTiming{s.pass, 0.0, 0});
         t->gpuMs += ms;
         t->count += 1;
+        out.gpuTotalMs += ms;
     }
-    out.gpuTotalMs = double(ticks[m_used - 1] - ticks[0]) * toMs;
+    m_used = 0;
+    m_spans.clear();
     return {};
 }
 

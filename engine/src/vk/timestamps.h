@@ -1,5 +1,7 @@
 // GPU timestamps per pass: begin()/end() around a pass's commands, results summed per
-// pass name. Devices without timestamp support record nothing and report zeros.
+// pass name. A pool covers one command buffer: reset() it there, and drain() it on the
+// host once that command buffer has finished. Devices without timestamp support record
+// nothing and report zeros.
 #pragma once
 
 #include <string>
@@ -24,11 +26,11 @@ public:
     TimestampQueries(const TimestampQueries&) = delete;
     TimestampQueries& operator=(const TimestampQueries&) = delete;
 
-    void reset(VkCommandBuffer cmd);                    // before the first begin() of a frame
-    void begin(VkCommandBuffer cmd, const char* pass);  // name must outlive collect()
+    void reset(VkCommandBuffer cmd);                    // before the first begin() in a command buffer
+    void begin(VkCommandBuffer cmd, const char* pass);  // `pass` must outlive drain(); no-op when full
     void end(VkCommandBuffer cmd);
-    // After the GPU finished: per-pass sums and the first-to-last span, in milliseconds.
-    Result<void> collect(FrameTimings& out) const;
+    // After the command buffer finished: adds the per-pass times to `out` and empties the pool.
+    Result<void> drain(FrameTimings& out);
 
 private:
     struct Span {
