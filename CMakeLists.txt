@@ -21,6 +21,12 @@ if(PENUMBRA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Linked into every Penumbra executable: sanitizer defaults in the asan build, nothing otherwise.
+add_library(penumbra_executable_defaults INTERFACE)
+if(PENUMBRA_SANITIZE)
+  target_sources(penumbra_executable_defaults INTERFACE ${PROJECT_SOURCE_DIR}/cmake/sanitizer_defaults.cpp)
+  target_link_libraries(penumbra_executable_defaults INTERFACE ${CMAKE_DL_LIBS})
+endif()
 
 find_package(Vulkan 1.3 REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -7,16 +7,9 @@ include(GoogleTest)
 
 set(PENUMBRA_TEST_OUTPUT_DIR ${PROJECT_SOURCE_DIR}/build/test-output)
 # Environment for every test process. The GPU test main also pins LP_NATIVE_VECTOR_WIDTH
-# itself (unless set), so a test binary run by hand repeats the same bits.
+# itself (unless set), so a test binary run by hand repeats the same bits. Sanitizer
+# options are compiled into the executables (cmake/sanitizer_defaults.cpp).
 set(PENUMBRA_TEST_ENV "PENUMBRA_VALIDATION=1;LP_NATIVE_VECTOR_WIDTH=256")
-if(PENUMBRA_SANITIZE)
-  # For processes started by scripts (cli tests); test binaries carry the same defaults
-  # compiled in (sanitizers/defaults.cpp).
-  list(APPEND PENUMBRA_TEST_ENV
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp:print_suppressions=0"
-    "ASAN_OPTIONS=detect_leaks=1"
-    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
 
 add_library(penumbra_test_support STATIC support/image_compare.cpp)
 target_include_directories(penumbra_test_support PUBLIC support)
@@ -29,14 +22,12 @@ target_compile_definitions(penumbra_test_support PUBLIC
 function(penumbra_test name)
   cmake_parse_arguments(ARG "GPU" "" "SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE penumbra_test_support penumbra_internal penumbra_cli)
+  target_link_libraries(${name} PRIVATE penumbra_test_support penumbra_internal penumbra_cli
+                                        penumbra_executable_defaults)
   if(ARG_GPU)
     target_sources(${name} PRIVATE support/gpu_test_main.cpp)
   else()
     target_link_libraries(${name} PRIVATE GTest::gtest_main)
-  endif()
-  if(PENUMBRA_SANITIZE)
-    target_sources(${name} PRIVATE sanitizers/defaults.cpp)
   endif()
   target_compile_options(${name} PRIVATE ${PENUMBRA_WARNINGS})
   # gtest_discover_tests flattens list-valued properties, so only one variable goes here.

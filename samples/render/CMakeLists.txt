@@ -5,5 +5,5 @@ target_link_libraries(penumbra_cli PUBLIC penumbra)
 target_compile_options(penumbra_cli PRIVATE ${PENUMBRA_WARNINGS})
 
 add_executable(penumbra-render main.cpp)
-target_link_libraries(penumbra-render PRIVATE penumbra_cli)
+target_link_libraries(penumbra-render PRIVATE penumbra_cli penumbra_executable_defaults)
 target_compile_options(penumbra-render PRIVATE ${PENUMBRA_WARNINGS})

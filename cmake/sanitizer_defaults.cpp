@@ -1,4 +1,5 @@
-// Sanitizer defaults compiled into the test binaries of the asan preset. Leaks that belong
+// Sanitizer defaults compiled into every executable of the asan preset (never into the
+// engine library, so a host application keeps its own). Leaks that belong
 // to the Vulkan loader, lavapipe/LLVM and the validation layer are suppressed, so a report
 // means a leak in Penumbra's own code.
 //
