@@ -12,8 +12,12 @@
 
 #include <initializer_list>
 
-extern "C" const char* __asan_default_options() { return "detect_leaks=1"; }
-extern "C" const char* __ubsan_default_options() { return "print_stacktrace=1:halt_on_error=1"; }
+extern "C" const char* __asan_default_options() {
+    return "detect_leaks=1";
+}
+extern "C" const char* __ubsan_default_options() {
+    return "print_stacktrace=1:halt_on_error=1";
+}
 extern "C" const char* __lsan_default_suppressions() {
     return "leak:libvulkan.so\n"
            "leak:libvulkan_lvp.so\n"

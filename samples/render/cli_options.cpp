@@ -25,8 +25,8 @@ Result<float> parseFloat(std::string_view opt, std::string_view v, float lo, flo
     float x = 0;
     auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
     if (ec != std::errc() || end != v.data() + v.size() || v.empty() || !std::isfinite(x) || x < lo || x > hi)
-        return badInput(std::string(opt) + ": expected a number in " + std::to_string(lo) + ".." +
-                        std::to_string(hi) + ", got '" + std::string(v) + "'");
+        return badInput(std::string(opt) + ": expected a number in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                        ", got '" + std::string(v) + "'");
     return x;
 }
 
@@ -45,10 +45,26 @@ template <typename T> Result<void> assign(T& target, Result<T> value) {
 const std::vector<Option>& options() {
     constexpr uint32_t kMaxDim = RenderSettings::kMaxDimension;
     static const std::vector<Option> table = {
-        {"--help", false, [](CliOptions& o, std::string_view) { o.help = true; return Result<void>(); }},
-        {"--list-devices", false, [](CliOptions& o, std::string_view) { o.listDevices = true; return Result<void>(); }},
-        {"--stats", false, [](CliOptions& o, std::string_view) { o.stats = true; return Result<void>(); }},
-        {"--validation", false, [](CliOptions& o, std::string_view) { o.validation = true; return Result<void>(); }},
+        {"--help", false,
+         [](CliOptions& o, std::string_view) {
+             o.help = true;
+             return Result<void>();
+         }},
+        {"--list-devices", false,
+         [](CliOptions& o, std::string_view) {
+             o.listDevices = true;
+             return Result<void>();
+         }},
+        {"--stats", false,
+         [](CliOptions& o, std::string_view) {
+             o.stats = true;
+             return Result<void>();
+         }},
+        {"--validation", false,
+         [](CliOptions& o, std::string_view) {
+             o.validation = true;
+             return Result<void>();
+         }},
         {"--device", true,
          [](CliOptions& o, std::string_view v) {
              if (v.empty()) return Result<void>(badInput("--device: expected a device index or name"));
@@ -85,7 +101,8 @@ const std::vector<Option>& options() {
              auto e = parseOutputEncoding(v);
              if (!e)
                  return Result<void>(badInput("--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
-                                              "linear, got '" + std::string(v) + "'"));
+                                              "linear, got '" +
+                                              std::string(v) + "'"));
              o.settings.encoding = *e;
              return Result<void>();
          }},

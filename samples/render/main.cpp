@@ -21,12 +21,14 @@ int fail(const Error& e) {
 std::string jsonString(const std::string& s) {
     std::string r = "\"";
     for (char c : s) {
-        if (c == '"' || c == '\\') r += '\\', r += c;
+        if (c == '"' || c == '\\')
+            r += '\\', r += c;
         else if (static_cast<unsigned char>(c) < 0x20) {
             char buf[8];
             std::snprintf(buf, sizeof(buf), "\\u%04x", c);
             r += buf;
-        } else r += c;
+        } else
+            r += c;
     }
     return r + "\"";
 }
@@ -49,8 +51,8 @@ void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput&
     const FrameTimings& t = out.timings;
     std::printf("{\n  \"device\": %s,\n  \"driver\": %s,\n", jsonString(r.device().name).c_str(),
                 jsonString(r.device().driver).c_str());
-    std::printf("  \"width\": %u, \"height\": %u, \"spp\": %u, \"seed\": %llu,\n", o.settings.width,
-                o.settings.height, out.spp, static_cast<unsigned long long>(o.settings.seed));
+    std::printf("  \"width\": %u, \"height\": %u, \"spp\": %u, \"seed\": %llu,\n", o.settings.width, o.settings.height,
+                out.spp, static_cast<unsigned long long>(o.settings.seed));
     std::printf("  \"output_encoding\": %s,\n", jsonString(std::string(toString(o.settings.encoding))).c_str());
     std::printf("  \"passes\": [");
     for (size_t i = 0; i < t.passes.size(); ++i)

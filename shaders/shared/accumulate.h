@@ -15,8 +15,8 @@ const uint kAccumulateTile = 8;       // 8x8 threads per workgroup
 
 // 16 bytes.
 struct AccumulateParams {
-    uvec2 size;        // image size, pixels
-    uint sampleIndex;  // 0 for the first sample
+    uvec2 size;       // image size, pixels
+    uint sampleIndex; // 0 for the first sample
     uint pad0;
 };
 PENUMBRA_GPU_SIZE(AccumulateParams, 16);

@@ -10,15 +10,15 @@
 #ifdef __cplusplus
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
 #include <glm/glm.hpp>
+#include <type_traits>
 #define PENUMBRA_GPU_BEGIN                                                                                             \
     namespace penumbra::gpu {                                                                                          \
     using namespace glm;                                                                                               \
     using uint = std::uint32_t;
 #define PENUMBRA_GPU_END }
 #define PENUMBRA_GPU_SIZE(T, bytes)                                                                                    \
-    static_assert(sizeof(T) == (bytes), #T " must be " #bytes " bytes, as in GLSL scalar layout");                    \
+    static_assert(sizeof(T) == (bytes), #T " must be " #bytes " bytes, as in GLSL scalar layout");                     \
     static_assert(std::is_standard_layout_v<T> && std::is_trivially_copyable_v<T>, #T " must be plain data")
 #else
 #extension GL_EXT_scalar_block_layout : require

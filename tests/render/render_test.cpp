@@ -85,7 +85,8 @@ TEST_F(Render, JitteredMeanPassesZTestAgainstReference) {
 TEST_F(Render, ZTestRejectsA2PercentBrighterImage) {
     if (test::updatingGoldens()) GTEST_SKIP() << "the reference is being rewritten by another test in parallel";
     RenderOutput out = render(small(16, 2));
-    for (auto& v : out.mean.pixels) v *= 1.02f;
+    for (auto& v : out.mean.pixels)
+        v *= 1.02f;
     EXPECT_FALSE(test::matchesReference("demo_mean_128", out.mean, 16));
 }
 
@@ -101,7 +102,8 @@ TEST_F(Render, SameSettingsGiveIdenticalBits) {
 TEST_F(Render, OneSampleHasZeroVarianceManyHaveSome) {
     RenderOutput one = render(small(1)), many = render(small(8, 3));
     double v1 = 0, v8 = 0;
-    for (size_t i = 0; i < one.variance.pixels.size(); ++i) v1 += one.variance.pixels[i], v8 += many.variance.pixels[i];
+    for (size_t i = 0; i < one.variance.pixels.size(); ++i)
+        v1 += one.variance.pixels[i], v8 += many.variance.pixels[i];
     EXPECT_EQ(v1, 0.0);
     EXPECT_GT(v8, 0.0) << "jittered samples see edges and checker borders differently";
 }
@@ -144,7 +146,8 @@ TEST_F(Render, TimingsCoverEverySampleAcrossBatches) {
     const RenderOutput out = render(s);
     std::map<std::string, unsigned> counts;
     double sum = 0;
-    for (const auto& p : out.timings.passes) counts[p.name] = p.count, sum += p.gpuMs;
+    for (const auto& p : out.timings.passes)
+        counts[p.name] = p.count, sum += p.gpuMs;
     EXPECT_EQ(counts["raster"], 70u);
     EXPECT_EQ(counts["accumulate"], 70u);
     EXPECT_EQ(counts["encode"], 1u);

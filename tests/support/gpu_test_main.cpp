@@ -25,7 +25,9 @@ Renderer& renderer() {
     return *g_renderer;
 }
 
-void releaseRenderer() { g_renderer.reset(); }
+void releaseRenderer() {
+    g_renderer.reset();
+}
 
 vk::ContextOptions contextOptions() {
     vk::ContextOptions o;
@@ -37,7 +39,8 @@ vk::ContextOptions contextOptions() {
 ::testing::AssertionResult noValidationMessagesSince(const vk::ValidationLog& log, size_t before) {
     if (log.count() <= before) return ::testing::AssertionSuccess();
     auto result = ::testing::AssertionFailure() << (log.count() - before) << " validation message(s):";
-    for (const auto& m : log.messages()) result << "\n  " << m;
+    for (const auto& m : log.messages())
+        result << "\n  " << m;
     return result;
 }
 
@@ -52,8 +55,8 @@ int main(int argc, char** argv) {
     if (!::testing::GTEST_FLAG(list_tests)) {
         const auto& d = penumbra::test::renderer().device();
         const char* width = std::getenv("LP_NATIVE_VECTOR_WIDTH");
-        std::printf("test device: [%u] %s; driver: %s; Vulkan %s; LP_NATIVE_VECTOR_WIDTH=%s\n", d.index,
-                    d.name.c_str(), d.driver.c_str(), d.apiVersion.c_str(), width ? width : "(unset)");
+        std::printf("test device: [%u] %s; driver: %s; Vulkan %s; LP_NATIVE_VECTOR_WIDTH=%s\n", d.index, d.name.c_str(),
+                    d.driver.c_str(), d.apiVersion.c_str(), width ? width : "(unset)");
         penumbra::test::setCurrentDriver(d.name + " | " + d.driver);
     }
     const int rc = RUN_ALL_TESTS();

@@ -19,7 +19,9 @@ namespace {
 
 std::string g_driver = "unknown";
 
-fs::path goldenDir() { return PENUMBRA_GOLDEN_DIR; }
+fs::path goldenDir() {
+    return PENUMBRA_GOLDEN_DIR;
+}
 fs::path outputDir(const std::string& name) {
     fs::path d = fs::path(PENUMBRA_TEST_OUTPUT_DIR) / name;
     fs::create_directories(d);
@@ -38,7 +40,8 @@ std::map<std::string, std::string> readManifest(const std::string& name) {
 
 void writeManifest(const std::string& name, const std::map<std::string, std::string>& m) {
     std::ofstream out(goldenDir() / (name + ".txt"));
-    for (const auto& [k, v] : m) out << k << ": " << v << "\n";
+    for (const auto& [k, v] : m)
+        out << k << ": " << v << "\n";
 }
 
 Image8 amplifiedDiff(const Image8& a, const Image8& b, int gain) {
@@ -54,22 +57,26 @@ bool updatingGoldens() {
     const char* v = std::getenv("PENUMBRA_UPDATE_GOLDENS");
     return v && *v && std::string(v) != "0";
 }
-std::string currentDriver() { return g_driver; }
-void setCurrentDriver(std::string driver) { g_driver = std::move(driver); }
+std::string currentDriver() {
+    return g_driver;
+}
+void setCurrentDriver(std::string driver) {
+    g_driver = std::move(driver);
+}
 
 ::testing::AssertionResult matchesGolden(const std::string& name, const Image8& actual, const GoldenOptions& options) {
     const fs::path path = goldenDir() / (name + ".png");
     if (updatingGoldens()) {
         if (auto w = writePng(path, actual); !w) return ::testing::AssertionFailure() << w.error().message;
-        writeManifest(name, {{"driver", g_driver}, {"size", std::to_string(actual.width) + "x" +
-                                                                std::to_string(actual.height)}});
+        writeManifest(
+            name, {{"driver", g_driver}, {"size", std::to_string(actual.width) + "x" + std::to_string(actual.height)}});
         std::printf("updated golden %s\n", path.c_str());
         return ::testing::AssertionSuccess();
     }
     auto expected = readPng(path);
     if (!expected)
-        return ::testing::AssertionFailure() << expected.error().message
-                                             << " (create it with PENUMBRA_UPDATE_GOLDENS=1 make test)";
+        return ::testing::AssertionFailure()
+               << expected.error().message << " (create it with PENUMBRA_UPDATE_GOLDENS=1 make test)";
     const std::string goldenDriver = readManifest(name)["driver"];
     const bool sameDriver = goldenDriver == g_driver;
     const GoldenTolerance tol = sameDriver ? options.sameDriver : options.otherDriver;
@@ -78,15 +85,16 @@ void setCurrentDriver(std::string driver) { g_driver = std::move(driver); }
                     "of pixels\n",
                     name.c_str(), goldenDriver.c_str(), g_driver.c_str(), tol.maxAbs, 100.0 * tol.maxFractionOver);
     if (!expected->sameSize(actual))
-        return ::testing::AssertionFailure() << name << ": size " << actual.width << "x" << actual.height
-                                             << " differs from the golden's " << expected->width << "x"
-                                             << expected->height;
+        return ::testing::AssertionFailure()
+               << name << ": size " << actual.width << "x" << actual.height << " differs from the golden's "
+               << expected->width << "x" << expected->height;
     size_t over = 0;
     int worst = 0;
     for (size_t p = 0; p < actual.pixelCount(); ++p) {
         int pixelWorst = 0;
         for (size_t c = 0; c < 4; ++c)
-            pixelWorst = std::max(pixelWorst, std::abs(int(actual.pixels[p * 4 + c]) - int(expected->pixels[p * 4 + c])));
+            pixelWorst =
+                std::max(pixelWorst, std::abs(int(actual.pixels[p * 4 + c]) - int(expected->pixels[p * 4 + c])));
         worst = std::max(worst, pixelWorst);
         over += pixelWorst > tol.maxAbs;
     }
@@ -142,7 +150,8 @@ ZTestResult zTest(const ImageF& mean, uint32_t spp, const ImageF& refMean, const
 void writeReference(const std::string& name, const ImageF& mean, const ImageF& variance, uint32_t spp) {
     (void)writeExr(goldenDir() / (name + ".mean.exr"), mean);
     (void)writeExr(goldenDir() / (name + ".variance.exr"), variance);
-    writeManifest(name, {{"driver", g_driver}, {"spp", std::to_string(spp)},
+    writeManifest(name, {{"driver", g_driver},
+                         {"spp", std::to_string(spp)},
                          {"size", std::to_string(mean.width) + "x" + std::to_string(mean.height)}});
     std::printf("updated reference %s (%u spp)\n", name.c_str(), spp);
 }
@@ -165,8 +174,8 @@ void writeReference(const std::string& name, const ImageF& mean, const ImageF& v
     std::ostringstream summary;
     summary << name << ": " << 100.0 * r.passFraction << "% of pixels pass the Z-test (" << r.failedPixels
             << " fail; per-test alpha " << r.perTestAlpha << " from alpha " << options.alpha
-            << " Sidak-corrected; worst |z| " << r.worstZ << "); required " << 100.0 * options.minPassFraction
-            << "%; " << spp << " spp against " << refSpp << " spp";
+            << " Sidak-corrected; worst |z| " << r.worstZ << "); required " << 100.0 * options.minPassFraction << "%; "
+            << spp << " spp against " << refSpp << " spp";
     if (r.passFraction >= options.minPassFraction) {
         std::printf("%s\n", summary.str().c_str());
         return ::testing::AssertionSuccess();

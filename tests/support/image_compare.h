@@ -24,14 +24,14 @@ struct GoldenTolerance {
 };
 
 struct GoldenOptions {
-    GoldenTolerance sameDriver;                  // Filament's Mesa bound by default
-    GoldenTolerance otherDriver{16, 0.01};       // stated looser bound for other drivers/versions
+    GoldenTolerance sameDriver;            // Filament's Mesa bound by default
+    GoldenTolerance otherDriver{16, 0.01}; // stated looser bound for other drivers/versions
 };
 
 struct ZTestOptions {
-    double alpha = 0.01;            // family-wise, Sidak-corrected over all pixel channels
+    double alpha = 0.01; // family-wise, Sidak-corrected over all pixel channels
     double minPassFraction = 0.9975;
-    std::string otherDriverNote;    // printed when the reference comes from another driver
+    std::string otherDriverNote; // printed when the reference comes from another driver
 };
 
 bool updatingGoldens();

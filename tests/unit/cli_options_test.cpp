@@ -6,12 +6,15 @@
 using penumbra::cli::parse;
 
 namespace {
-template <size_t N> auto run(const char* const (&args)[N]) { return parse(int(N), args); }
+template <size_t N> auto run(const char* const (&args)[N]) {
+    return parse(int(N), args);
+}
 } // namespace
 
 TEST(CliOptions, ParsesValuesInBothForms) {
-    const char* const args[] = {"penumbra-render", "--width", "64", "--height=32", "--spp", "8", "--seed=7",
-                                "--out", "x.exr", "--stats", "--output-encoding", "pow22", "--exposure=-1.5"};
+    const char* const args[] = {
+        "penumbra-render", "--width",           "64",    "--height=32",    "--spp", "8", "--seed=7", "--out", "x.exr",
+        "--stats",         "--output-encoding", "pow22", "--exposure=-1.5"};
     auto o = run(args);
     ASSERT_TRUE(o) << o.error().message;
     EXPECT_EQ(o->settings.width, 64u);
@@ -37,8 +40,9 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
         {{"r", "--frobnicate"}, "unknown option '--frobnicate' (see --help)"},
         {{"r", "stray"}, "unexpected argument 'stray' (see --help)"},
         {{"r", "--stats=yes"}, "--stats: takes no value"},
-        {{"r", "--output-encoding", "srgb"}, "--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
-                                             "linear, got 'srgb'"},
+        {{"r", "--output-encoding", "srgb"},
+         "--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
+         "linear, got 'srgb'"},
         {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},
     };

@@ -19,7 +19,8 @@ fs::path scratch(const std::string& name) {
 
 TEST(ImageIo, PngRoundTripIsExact) {
     Image8 img(7, 5);
-    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = uint8_t(i * 37 + 11);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = uint8_t(i * 37 + 11);
     const auto path = scratch("roundtrip.png");
     ASSERT_TRUE(writePng(path, img));
     auto back = readPng(path);
@@ -31,7 +32,8 @@ TEST(ImageIo, PngRoundTripIsExact) {
 
 TEST(ImageIo, ExrRoundTripFloatExactHalfWithinPrecision) {
     ImageF img(9, 4);
-    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = 0.001f * float(i * i) + 1e-4f;
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = 0.001f * float(i * i) + 1e-4f;
     const auto f32 = scratch("roundtrip32.exr"), f16 = scratch("roundtrip16.exr");
     ASSERT_TRUE(writeExr(f32, img, ExrPixelType::Float));
     ASSERT_TRUE(writeExr(f16, img, ExrPixelType::Half));

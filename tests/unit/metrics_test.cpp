@@ -10,7 +10,8 @@ using namespace penumbra;
 namespace {
 ImageF filled(uint32_t w, uint32_t h, float v) {
     ImageF img(w, h);
-    for (auto& p : img.pixels) p = v;
+    for (auto& p : img.pixels)
+        p = v;
     return img;
 }
 } // namespace

@@ -21,11 +21,13 @@ TEST(RangeAllocator, AlignsAndExhausts) {
 TEST(RangeAllocator, CoalescesOnFree) {
     RangeAllocator a(4096);
     std::vector<VkDeviceSize> offsets;
-    for (int i = 0; i < 16; ++i) offsets.push_back(*a.allocate(256, 256));
+    for (int i = 0; i < 16; ++i)
+        offsets.push_back(*a.allocate(256, 256));
     EXPECT_EQ(a.freeBytes(), 0u);
     EXPECT_FALSE(a.allocate(1, 1));
     // Free in a scattered order; the list must merge back to one range.
-    for (int i : {3, 1, 2, 0, 15, 8, 9, 4, 5, 6, 7, 10, 12, 11, 14, 13}) a.free(offsets[i], 256);
+    for (int i : {3, 1, 2, 0, 15, 8, 9, 4, 5, 6, 7, 10, 12, 11, 14, 13})
+        a.free(offsets[i], 256);
     EXPECT_EQ(a.freeBytes(), 4096u);
     EXPECT_EQ(a.freeRangeCount(), 1u);
     EXPECT_EQ(*a.allocate(4096, 4096), 0u);

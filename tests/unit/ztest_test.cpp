@@ -43,8 +43,8 @@ TEST(ZTest, UnbiasedEstimatePasses) {
     for (uint32_t seed : {1u, 2u, 3u}) {
         auto s = make(16, 1024, 0.0, 0.0, seed);
         auto r = test::zTest(s.test, 16, s.refMean, s.refVar, 1024, 0.01);
-        std::printf("seed %u: %.4f%% pass, worst |z| %.2f, per-test alpha %.3g\n", seed, 100 * r.passFraction,
-                    r.worstZ, r.perTestAlpha);
+        std::printf("seed %u: %.4f%% pass, worst |z| %.2f, per-test alpha %.3g\n", seed, 100 * r.passFraction, r.worstZ,
+                    r.perTestAlpha);
         EXPECT_GE(r.passFraction, 0.9975);
     }
 }
@@ -59,7 +59,8 @@ TEST(ZTest, BiasInOnePercentOfPixelsFails) {
 TEST(ZTest, DeterministicPixelsMustAgree) {
     auto s = make(16, 1024, 0.0, 0.0, 5);
     // Pixels with zero variance (every 7th) shifted by 1e-3: must fail there.
-    for (size_t p = 0; p < s.test.pixelCount(); p += 7) s.test.pixels[p * 4] += 1e-3f;
+    for (size_t p = 0; p < s.test.pixelCount(); p += 7)
+        s.test.pixels[p * 4] += 1e-3f;
     auto r = test::zTest(s.test, 16, s.refMean, s.refVar, 1024, 0.01);
     EXPECT_NEAR(double(r.failedPixels), std::ceil(double(s.test.pixelCount()) / 7.0), 1.0);
 }

@@ -25,8 +25,8 @@ TEST(DeviceMemory, SmallBuffersShareBlocksAndAreReturned) {
                                       vk::MemoryUsage::GpuOnly);
         ASSERT_TRUE(big);
         EXPECT_EQ(alloc.blockCount(), 2u) << "a buffer over half a block gets a dedicated allocation";
-        auto upload = vk::Buffer::create((*ctx)->device(), alloc, 256, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                         vk::MemoryUsage::Upload);
+        auto upload =
+            vk::Buffer::create((*ctx)->device(), alloc, 256, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
         ASSERT_TRUE(upload);
         EXPECT_NE(upload->mapped(), nullptr) << "upload memory is persistently mapped";
         buffers.clear();

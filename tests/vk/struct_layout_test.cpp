@@ -40,11 +40,13 @@ std::map<std::string, Layout> reflect(const uint32_t* words, size_t count) {
     }
     std::map<std::string, Layout> out;
     for (const auto& [id, members] : offsets)
-        for (const auto& [index, offset] : members) out[names[id]][memberNames[id][index]] = offset;
+        for (const auto& [index, offset] : members)
+            out[names[id]][memberNames[id][index]] = offset;
     return out;
 }
 
-#define MEMBER(S, m) {#m, offsetof(penumbra::gpu::S, m)}
+#define MEMBER(S, m)                                                                                                   \
+    { #m, offsetof(penumbra::gpu::S, m) }
 const std::map<std::string, Layout>& hostLayouts() {
     static const std::map<std::string, Layout> layouts = {
         {"VertexGpu", {MEMBER(VertexGpu, position), MEMBER(VertexGpu, normal), MEMBER(VertexGpu, material)}},
@@ -57,13 +59,15 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"RasterParams", {MEMBER(RasterParams, clipFromWorld), MEMBER(RasterParams, jitterNdc)}},
         {"AccumulateParams",
          {MEMBER(AccumulateParams, size), MEMBER(AccumulateParams, sampleIndex), MEMBER(AccumulateParams, pad0)}},
-        {"EncodeParams", {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width)}},
+        {"EncodeParams",
+         {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width)}},
     };
     return layouts;
 }
 #undef MEMBER
 
-#define SPIRV(x) {#x, x, sizeof(x) / 4}
+#define SPIRV(x)                                                                                                       \
+    { #x, x, sizeof(x) / 4 }
 struct Module {
     const char* name;
     const uint32_t* words;

@@ -25,7 +25,8 @@ TEST(Validation, DeliberateErrorIsCaughtAndFailsTheTest) {
 
     EXPECT_GT(log.count(), before);
     bool found = false;
-    for (const auto& m : log.messages()) found = found || m.find("VUID-VkBufferCreateInfo-size-00912") != std::string::npos;
+    for (const auto& m : log.messages())
+        found = found || m.find("VUID-VkBufferCreateInfo-size-00912") != std::string::npos;
     EXPECT_TRUE(found) << "the message names the rule that was broken";
     // The check every GPU test runs must turn this into a failure that prints the message.
     EXPECT_NONFATAL_FAILURE(EXPECT_TRUE(test::noValidationMessagesSince(log, before)),

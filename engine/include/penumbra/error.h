@@ -20,9 +20,15 @@ struct Error {
     std::string message; // one line: "<what/where>: <what was wrong>[; <what was expected>]"
 };
 
-inline Error badInput(std::string message) { return {ErrorKind::BadInput, std::move(message)}; }
-inline Error unsupported(std::string message) { return {ErrorKind::Unsupported, std::move(message)}; }
-inline Error renderFailure(std::string message) { return {ErrorKind::RenderFailure, std::move(message)}; }
+inline Error badInput(std::string message) {
+    return {ErrorKind::BadInput, std::move(message)};
+}
+inline Error unsupported(std::string message) {
+    return {ErrorKind::Unsupported, std::move(message)};
+}
+inline Error renderFailure(std::string message) {
+    return {ErrorKind::RenderFailure, std::move(message)};
+}
 
 // A value or an Error (std::expected is C++23; this is the subset Penumbra needs).
 template <typename T> class [[nodiscard]] Result {
@@ -64,7 +70,7 @@ private:
 } // namespace penumbra
 
 // Propagates an error from an expression returning Result<...>; evaluates to nothing.
-#define PENUMBRA_TRY(expr)                                                                                            \
+#define PENUMBRA_TRY(expr)                                                                                             \
     do {                                                                                                               \
         if (auto&& penumbraTryResult_ = (expr); !penumbraTryResult_.ok()) return penumbraTryResult_.error();           \
     } while (0)

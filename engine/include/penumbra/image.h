@@ -22,7 +22,7 @@ template <typename T> struct ImageRgba {
     bool sameSize(const ImageRgba& o) const { return width == o.width && height == o.height; }
 };
 
-using ImageF = ImageRgba<float>;    // linear values (radiance in scene units, or variances)
-using Image8 = ImageRgba<uint8_t>;  // display-encoded values, 0..255
+using ImageF = ImageRgba<float>;   // linear values (radiance in scene units, or variances)
+using Image8 = ImageRgba<uint8_t>; // display-encoded values, 0..255
 
 } // namespace penumbra

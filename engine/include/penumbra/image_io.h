@@ -14,7 +14,7 @@
 
 namespace penumbra {
 
-constexpr uint32_t kMaxImageDimension = 16384;         // per side, for every image read
+constexpr uint32_t kMaxImageDimension = 16384;          // per side, for every image read
 constexpr uint64_t kMaxImagePixels = uint64_t(1) << 26; // 64 Mpixel: at most 1 GiB as float RGBA
 
 Result<void> writePng(const std::filesystem::path& path, const Image8& image);
@@ -33,13 +33,13 @@ Result<void> checkOutputPath(const std::filesystem::path& path, const char* cons
 struct ImageMetrics {
     double mse = 0;
     double rmse = 0;
-    double relMse = 0;        // mean of (t - r)^2 / (r^2 + epsilon)
+    double relMse = 0; // mean of (t - r)^2 / (r^2 + epsilon)
     double maxAbs = 0;
     double percentileAbs = 0; // the `percentile`-th percentile of |t - r|
 };
 struct MetricsOptions {
-    double epsilon = 1e-2;     // keeps relMSE finite where the reference is black
-    double percentile = 99.0;  // 0..100
+    double epsilon = 1e-2;    // keeps relMSE finite where the reference is black
+    double percentile = 99.0; // 0..100
 };
 Result<ImageMetrics> computeMetrics(const ImageF& test, const ImageF& reference, const MetricsOptions& options = {});
 

@@ -38,9 +38,9 @@ struct DeviceReport {
 };
 
 struct RenderOutput {
-    Image8 display;   // display-encoded per RenderSettings::encoding, alpha 255
-    ImageF mean;      // linear radiance, the per-pixel mean over all samples (before exposure)
-    ImageF variance;  // per-pixel sample variance of one sample (zero when spp == 1)
+    Image8 display;  // display-encoded per RenderSettings::encoding, alpha 255
+    ImageF mean;     // linear radiance, the per-pixel mean over all samples (before exposure)
+    ImageF variance; // per-pixel sample variance of one sample (zero when spp == 1)
     uint32_t spp = 0;
     FrameTimings timings;
 };

@@ -9,8 +9,8 @@ namespace penumbra {
 
 struct PassTiming {
     std::string name;
-    double gpuMs = 0.0;    // summed over all dispatches/draws of this pass in the frame
-    unsigned count = 0;    // how many times the pass ran (e.g. once per sample)
+    double gpuMs = 0.0; // summed over all dispatches/draws of this pass in the frame
+    unsigned count = 0; // how many times the pass ran (e.g. once per sample)
 };
 
 struct FrameTimings {

@@ -7,7 +7,11 @@
 
 namespace penumbra::log {
 
-inline void warn(std::string_view msg) { std::fprintf(stderr, "penumbra: warning: %.*s\n", int(msg.size()), msg.data()); }
-inline void info(std::string_view msg) { std::fprintf(stderr, "penumbra: %.*s\n", int(msg.size()), msg.data()); }
+inline void warn(std::string_view msg) {
+    std::fprintf(stderr, "penumbra: warning: %.*s\n", int(msg.size()), msg.data());
+}
+inline void info(std::string_view msg) {
+    std::fprintf(stderr, "penumbra: %.*s\n", int(msg.size()), msg.data());
+}
 
 } // namespace penumbra::log

@@ -14,6 +14,8 @@ inline uint64_t splitMix64(uint64_t x) {
 }
 
 // Uniform in [0, 1) with 24 bits, exactly representable as float.
-inline float uniformFloat(uint64_t bits) { return float(bits >> 40) * (1.0f / 16777216.0f); }
+inline float uniformFloat(uint64_t bits) {
+    return float(bits >> 40) * (1.0f / 16777216.0f);
+}
 
 } // namespace penumbra

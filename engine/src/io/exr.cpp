@@ -41,7 +41,8 @@ Result<void> writeExr(const fs::path& path, const ImageF& image, ExrPixelType ty
             Imf::Header header(int(image.width), int(image.height));
             header.compression() = Imf::ZIP_COMPRESSION;
             const char* names[] = {"R", "G", "B", "A"};
-            for (const char* n : names) header.channels().insert(n, Imf::Channel(pt));
+            for (const char* n : names)
+                header.channels().insert(n, Imf::Channel(pt));
             // Slices must match the file's channel type: convert to half here when asked.
             std::vector<half> halves;
             char* base = reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()));

@@ -47,7 +47,8 @@ Result<void> checkOutputPath(const fs::path& path, const char* const* extensions
     if (path.empty()) return badInput("output path is empty");
     bool known = false;
     std::string ext = path.extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    for (auto& c : ext)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
     std::string list;
     for (const char* const* e = extensions; *e; ++e) {
         known = known || ext == *e;

@@ -15,8 +15,10 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     std::vector<uint32_t> indices;
     for (const Mesh& m : scene.meshes) {
         const uint32_t base = uint32_t(vertices.size());
-        for (size_t i = 0; i < m.positions.size(); ++i) vertices.push_back({m.positions[i], m.normals[i], m.material});
-        for (uint32_t idx : m.indices) indices.push_back(base + idx);
+        for (size_t i = 0; i < m.positions.size(); ++i)
+            vertices.push_back({m.positions[i], m.normals[i], m.material});
+        for (uint32_t idx : m.indices)
+            indices.push_back(base + idx);
     }
     std::vector<gpu::MaterialGpu> materials;
     for (const Material& m : scene.materials)
@@ -41,9 +43,10 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.uniforms},
     };
     size_t total = 0;
-    for (const Part& p : parts) total += (p.bytes + 15) & ~size_t(15);
-    auto staging = vk::Buffer::create(ctx.device(), alloc, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                      vk::MemoryUsage::Upload);
+    for (const Part& p : parts)
+        total += (p.bytes + 15) & ~size_t(15);
+    auto staging =
+        vk::Buffer::create(ctx.device(), alloc, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
     PENUMBRA_TRY(staging);
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);

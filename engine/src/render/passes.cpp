@@ -50,9 +50,8 @@ Result<RasterPass> RasterPass::create(vk::Context& ctx) {
     return p;
 }
 
-void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene,
-                        const glm::vec3& background, const vk::Image& radiance, const vk::Image& depth,
-                        const gpu::RasterParams& params) const {
+void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const glm::vec3& background,
+                        const vk::Image& radiance, const vk::Image& depth, const gpu::RasterParams& params) const {
     VkClearValue clearColor{};
     clearColor.color = {{background.r, background.g, background.b, 1.0f}};
     VkClearValue clearDepth{};
@@ -85,8 +84,8 @@ Result<AccumulatePass> AccumulatePass::create(vk::Context& ctx) {
         {gpu::kBindAccumulateMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
         {gpu::kBindAccumulateM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}};
     AccumulatePass p;
-    auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_accumulate_comp), bindings,
-                                          sizeof(gpu::AccumulateParams));
+    auto pipeline =
+        vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_accumulate_comp), bindings, sizeof(gpu::AccumulateParams));
     PENUMBRA_TRY(pipeline);
     p.m_pipeline = std::move(*pipeline);
     return p;

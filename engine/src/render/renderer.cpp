@@ -34,8 +34,8 @@ std::string_view toString(OutputEncoding e) {
 }
 
 std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
-    for (OutputEncoding e : {OutputEncoding::SrgbFramebuffer, OutputEncoding::SrgbExact, OutputEncoding::Pow22,
-                             OutputEncoding::Linear})
+    for (OutputEncoding e :
+         {OutputEncoding::SrgbFramebuffer, OutputEncoding::SrgbExact, OutputEncoding::Pow22, OutputEncoding::Linear})
         if (s == toString(e)) return e;
     return std::nullopt;
 }
@@ -45,7 +45,8 @@ Result<void> validateScene(const Scene& scene) {
     for (const Mesh& m : scene.meshes) {
         const std::string where = "scene: mesh '" + m.name + "'";
         if (m.positions.empty() || m.indices.empty()) return badInput(where + " is empty");
-        if (m.normals.size() != m.positions.size()) return badInput(where + ": normal count differs from position count");
+        if (m.normals.size() != m.positions.size())
+            return badInput(where + ": normal count differs from position count");
         if (m.indices.size() % 3) return badInput(where + ": index count is not a multiple of 3");
         for (uint32_t i : m.indices)
             if (i >= m.positions.size()) return badInput(where + ": index " + std::to_string(i) + " out of range");
@@ -81,8 +82,8 @@ glm::mat4 clipFromWorld(const Camera& cam, float aspect) {
 Result<void> validateSettings(const RenderSettings& s) {
     if (s.width == 0 || s.height == 0 || s.width > RenderSettings::kMaxDimension ||
         s.height > RenderSettings::kMaxDimension)
-        return badInput("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-                        " is outside 1.." + std::to_string(RenderSettings::kMaxDimension));
+        return badInput("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " is outside 1.." +
+                        std::to_string(RenderSettings::kMaxDimension));
     if (s.spp == 0 || s.spp > RenderSettings::kMaxSpp)
         return badInput("spp " + std::to_string(s.spp) + " is outside 1.." + std::to_string(RenderSettings::kMaxSpp));
     if (!std::isfinite(s.exposure) || std::fabs(s.exposure) > 64.0f) return badInput("exposure must be within +-64 EV");
@@ -138,7 +139,8 @@ Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFor
     };
     const ImageSpec images[] = {
         {&t.sample, {w, h, render::kRadianceFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT}},
-        {&t.depth, {w, h, render::kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT}},
+        {&t.depth,
+         {w, h, render::kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT}},
         {&t.display, {w, h, displayFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}},
     };
     for (const auto& spec : images) {
@@ -284,7 +286,8 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     PENUMBRA_TRY(resolveTimer.drain(out.timings));
     PENUMBRA_TRY(resolve(s, **encode, *targets, resolveTimer));
     out.timings.renderMs = msSince(t0);
-    for (auto& timer : timers) PENUMBRA_TRY(timer.drain(out.timings)); // everything has finished
+    for (auto& timer : timers)
+        PENUMBRA_TRY(timer.drain(out.timings)); // everything has finished
 
     t0 = std::chrono::steady_clock::now();
     const FrameTargets& t = *targets;
@@ -295,7 +298,8 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     std::memcpy(out.mean.pixels.data(), t.meanReadback.mapped(), out.mean.pixels.size() * sizeof(float));
     const float* m2 = static_cast<const float*>(t.m2Readback.mapped());
     const float toVariance = s.spp > 1 ? 1.0f / float(s.spp - 1) : 0.0f; // unbiased sample variance
-    for (size_t i = 0; i < out.variance.pixels.size(); ++i) out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
+    for (size_t i = 0; i < out.variance.pixels.size(); ++i)
+        out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
     out.timings.readbackMs = msSince(t0);
     return out;
 }
@@ -339,7 +343,8 @@ Result<std::vector<DeviceReport>> Renderer::listDevices() {
     auto cs = vk::Context::listDevices();
     PENUMBRA_TRY(cs);
     std::vector<DeviceReport> out;
-    for (uint32_t i = 0; i < cs->size(); ++i) out.push_back(report(i, (*cs)[i]));
+    for (uint32_t i = 0; i < cs->size(); ++i)
+        out.push_back(report(i, (*cs)[i]));
     return out;
 }
 
@@ -347,9 +352,17 @@ Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& 
     return m_impl->render(scene, settings);
 }
 
-const DeviceReport& Renderer::device() const { return m_impl->device; }
-bool Renderer::validationEnabled() const { return m_impl->ctx->validationEnabled(); }
-size_t Renderer::validationMessageCount() const { return m_impl->ctx->validationLog().count(); }
-std::vector<std::string> Renderer::validationMessages() const { return m_impl->ctx->validationLog().messages(); }
+const DeviceReport& Renderer::device() const {
+    return m_impl->device;
+}
+bool Renderer::validationEnabled() const {
+    return m_impl->ctx->validationEnabled();
+}
+size_t Renderer::validationMessageCount() const {
+    return m_impl->ctx->validationLog().count();
+}
+std::vector<std::string> Renderer::validationMessages() const {
+    return m_impl->ctx->validationLog().messages();
+}
 
 } // namespace penumbra

@@ -5,7 +5,8 @@ namespace penumbra::vk {
 
 const char* resultName(VkResult r) {
     switch (r) {
-#define PENUMBRA_CASE(x) case x: return #x;
+#define PENUMBRA_CASE(x)                                                                                               \
+    case x: return #x;
         PENUMBRA_CASE(VK_SUCCESS)
         PENUMBRA_CASE(VK_NOT_READY)
         PENUMBRA_CASE(VK_TIMEOUT)

@@ -23,8 +23,8 @@ struct RequiredFormat {
     const char* what;
 };
 constexpr RequiredFormat kRequiredFormats[] = {
-    {VK_FORMAT_R32G32B32A32_SFLOAT,
-     VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT | VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT, "rgba32f storage+attachment"},
+    {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT | VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT,
+     "rgba32f storage+attachment"},
     {VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT, "rgba8 sRGB attachment"},
     {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT, "rgba8 UNORM attachment"},
     {VK_FORMAT_D32_SFLOAT, VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT, "d32f depth attachment"},
@@ -34,8 +34,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT 
                                          VkDebugUtilsMessageTypeFlagsEXT types,
                                          const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
     const bool isError = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    const bool counts = types & (VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                                 VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT);
+    const bool counts =
+        types & (VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT);
     std::string line = std::string(counts ? "validation " : "vulkan ") + (isError ? "error: " : "warning: ") +
                        (data->pMessage ? data->pMessage : "(no message)");
     std::fprintf(stderr, "penumbra: %s\n", line.c_str());
@@ -46,7 +46,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT 
 
 VkDebugUtilsMessengerCreateInfoEXT messengerInfo(ValidationLog* log) {
     VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    info.messageSeverity =
+        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                        VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
     info.pfnUserCallback = onMessage;
@@ -130,7 +131,8 @@ DeviceCandidate inspect(VkPhysicalDevice pd) {
     vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, exts.data());
     for (const char* want : kRequiredDeviceExtensions) {
         bool found = false;
-        for (const auto& e : exts) found = found || std::strcmp(e.extensionName, want) == 0;
+        for (const auto& e : exts)
+            found = found || std::strcmp(e.extensionName, want) == 0;
         if (!found) reject(std::string("no ") + want);
     }
     if (findQueueFamily(pd) == UINT32_MAX) reject("no queue family with graphics and compute");
@@ -172,7 +174,9 @@ void ValidationLog::clear() {
     m_count = 0;
 }
 
-size_t processValidationMessageCount() { return g_processMessages.load(); }
+size_t processValidationMessageCount() {
+    return g_processMessages.load();
+}
 
 bool validationRequestedByEnvironment() {
     const char* v = std::getenv("PENUMBRA_VALIDATION");
@@ -228,7 +232,8 @@ Result<void> Context::createDevice(const std::string& deviceOverride) {
     auto pds = physicalDevices(m_instance);
     PENUMBRA_TRY(pds);
     std::vector<DeviceCandidate> candidates;
-    for (VkPhysicalDevice pd : *pds) candidates.push_back(inspect(pd));
+    for (VkPhysicalDevice pd : *pds)
+        candidates.push_back(inspect(pd));
     auto chosen = chooseDevice(candidates, deviceOverride);
     PENUMBRA_TRY(chosen);
     m_physicalDevice = (*pds)[*chosen];
@@ -284,7 +289,8 @@ Result<std::vector<DeviceCandidate>> Context::listDevices() {
     auto pds = physicalDevices(ctx.m_instance);
     PENUMBRA_TRY(pds);
     std::vector<DeviceCandidate> out;
-    for (VkPhysicalDevice pd : *pds) out.push_back(inspect(pd));
+    for (VkPhysicalDevice pd : *pds)
+        out.push_back(inspect(pd));
     return out;
 }
 

@@ -20,7 +20,7 @@ namespace penumbra::vk {
 class ValidationLog {
 public:
     void add(std::string message, bool counts);
-    size_t count() const;                  // validation/performance warnings and errors
+    size_t count() const; // validation/performance warnings and errors
     std::vector<std::string> messages() const;
     void clear();
 

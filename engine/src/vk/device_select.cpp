@@ -28,7 +28,8 @@ std::string describe(const std::vector<DeviceCandidate>& cs) {
     std::string s;
     for (size_t i = 0; i < cs.size(); ++i) {
         s += (i ? "; " : "") + std::string("[") + std::to_string(i) + "] " + cs[i].name;
-        for (size_t j = 0; j < cs[i].rejections.size(); ++j) s += (j ? ", " : " (") + cs[i].rejections[j];
+        for (size_t j = 0; j < cs[i].rejections.size(); ++j)
+            s += (j ? ", " : " (") + cs[i].rejections[j];
         if (!cs[i].rejections.empty()) s += ")";
     }
     return s;
@@ -36,7 +37,8 @@ std::string describe(const std::vector<DeviceCandidate>& cs) {
 
 std::string joined(const std::vector<std::string>& v) {
     std::string s;
-    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+    for (size_t i = 0; i < v.size(); ++i)
+        s += (i ? ", " : "") + v[i];
     return s;
 }
 
@@ -55,7 +57,8 @@ Result<uint32_t> chooseDevice(const std::vector<DeviceCandidate>& cs, std::strin
                 if (lower(cs[i].name).find(lower(override)) != std::string::npos) matches.push_back(i);
         }
         if (matches.empty())
-            return badInput("device '" + std::string(override) + "' matches no Vulkan device; devices: " + describe(cs));
+            return badInput("device '" + std::string(override) +
+                            "' matches no Vulkan device; devices: " + describe(cs));
         for (uint32_t i : matches)
             if (cs[i].rejections.empty()) return i;
         const auto& c = cs[matches.front()];

@@ -19,7 +19,7 @@ std::string_view toString(DeviceKind k);
 struct DeviceCandidate {
     std::string name;
     DeviceKind kind = DeviceKind::Other;
-    std::string driver;                  // "<driverName> <driverInfo>", e.g. "llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"
+    std::string driver; // "<driverName> <driverInfo>", e.g. "llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"
     uint32_t apiVersion = 0;
     std::vector<std::string> rejections; // empty: usable
 };

@@ -96,7 +96,9 @@ Result<Allocation> MemoryAllocator::allocate(const VkMemoryRequirements& req, Me
     VkMemoryPropertyFlags required = 0, preferred = 0;
     switch (usage) {
     case MemoryUsage::GpuOnly: preferred = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT; break;
-    case MemoryUsage::Upload: required = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT; break;
+    case MemoryUsage::Upload:
+        required = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+        break;
     case MemoryUsage::Readback:
         required = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
         preferred = VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
@@ -139,7 +141,8 @@ void MemoryAllocator::free(const Allocation& a) {
 
 size_t MemoryAllocator::blockCount() const {
     size_t n = 0;
-    for (const auto& b : m_blocks) n += b.memory != VK_NULL_HANDLE;
+    for (const auto& b : m_blocks)
+        n += b.memory != VK_NULL_HANDLE;
     return n;
 }
 

@@ -65,8 +65,8 @@ public:
     Result<Allocation> allocate(const VkMemoryRequirements& req, MemoryUsage usage, ResourceKind kind);
     void free(const Allocation& a);
 
-    size_t blockCount() const;           // live VkDeviceMemory objects
-    VkDeviceSize bytesInUse() const;     // suballocated bytes
+    size_t blockCount() const;       // live VkDeviceMemory objects
+    VkDeviceSize bytesInUse() const; // suballocated bytes
 
 private:
     struct Block {

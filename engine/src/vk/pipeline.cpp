@@ -41,7 +41,8 @@ VkPipelineShaderStageCreateInfo stage(VkShaderStageFlagBits s, VkShaderModule m)
 Result<void> Pipeline::createLayout(std::span<const BindingDesc> bindings, uint32_t pushBytes,
                                     VkShaderStageFlags stages) {
     std::vector<VkDescriptorSetLayoutBinding> lb;
-    for (const auto& b : bindings) lb.push_back({b.binding, b.type, 1, b.stages, nullptr});
+    for (const auto& b : bindings)
+        lb.push_back({b.binding, b.type, 1, b.stages, nullptr});
     VkDescriptorSetLayoutCreateInfo set{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     set.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     set.bindingCount = uint32_t(lb.size());
@@ -102,7 +103,8 @@ Result<Pipeline> Pipeline::graphics(Context& ctx, const GraphicsDesc& d) {
     depth.depthWriteEnable = depth.depthTestEnable;
     depth.depthCompareOp = VK_COMPARE_OP_LESS;
     std::vector<VkPipelineColorBlendAttachmentState> blends(d.colorFormats.size());
-    for (auto& b : blends) b.colorWriteMask = 0xF;
+    for (auto& b : blends)
+        b.colorWriteMask = 0xF;
     VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blend.attachmentCount = uint32_t(blends.size());
     blend.pAttachments = blends.data();

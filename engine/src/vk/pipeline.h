@@ -21,7 +21,10 @@ struct SpirvCode {
     const uint32_t* words = nullptr;
     size_t bytes = 0;
 };
-#define PENUMBRA_SPIRV(array) ::penumbra::vk::SpirvCode{array, sizeof(array)}
+#define PENUMBRA_SPIRV(array)                                                                                          \
+    ::penumbra::vk::SpirvCode {                                                                                        \
+        array, sizeof(array)                                                                                           \
+    }
 
 struct BindingDesc {
     uint32_t binding;
@@ -86,8 +89,7 @@ private:
 };
 
 // Binds the pipeline and pushes `params` as its push constants.
-template <typename Params>
-void bindWithParams(VkCommandBuffer cmd, const Pipeline& p, const Params& params) {
+template <typename Params> void bindWithParams(VkCommandBuffer cmd, const Pipeline& p, const Params& params) {
     vkCmdBindPipeline(cmd, p.bindPoint(), p.handle());
     vkCmdPushConstants(cmd, p.layout(), p.pushStages(), 0, sizeof(Params), &params);
 }

@@ -26,8 +26,8 @@ public:
     TimestampQueries(const TimestampQueries&) = delete;
     TimestampQueries& operator=(const TimestampQueries&) = delete;
 
-    void reset(VkCommandBuffer cmd);                    // before the first begin() in a command buffer
-    void begin(VkCommandBuffer cmd, const char* pass);  // `pass` must outlive drain(); no-op when full
+    void reset(VkCommandBuffer cmd);                   // before the first begin() in a command buffer
+    void begin(VkCommandBuffer cmd, const char* pass); // `pass` must outlive drain(); no-op when full
     void end(VkCommandBuffer cmd);
     // After the command buffer finished: adds the per-pass times to `out` and empties the pool.
     Result<void> drain(FrameTimings& out);
