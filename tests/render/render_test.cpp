@@ -161,6 +161,12 @@ TEST_F(Render, BadSettingsAreErrorsNotCrashes) {
     auto r = test::renderer().render(makeDemoScene(), s);
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().kind, ErrorKind::BadInput);
+    // 16384^2 x 16 bytes = 4 GiB per accumulation buffer: beyond any device's binding range.
+    s = small(1);
+    s.width = s.height = 16384;
+    auto huge = test::renderer().render(makeDemoScene(), s);
+    ASSERT_FALSE(huge);
+    EXPECT_NE(huge.error().message.find("maxStorageBufferRange"), std::string::npos) << huge.error().message;
     Scene broken = makeDemoScene();
     broken.meshes[1].indices.push_back(1u << 30);
     broken.meshes[1].indices.push_back(0);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -121,6 +122,7 @@ struct Renderer::Impl {
     std::array<vk::TimestampQueries, 2> timers;
     DeviceReport device;
 
+    Result<void> checkDeviceLimits(const RenderSettings& s) const;
     Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat);
     Result<const render::EncodePass*> encoder(VkFormat format);
     Result<uint32_t> renderSamples(const Scene& scene, const render::GpuScene& gpuScene, const RenderSettings& s,
@@ -129,6 +131,24 @@ struct Renderer::Impl {
                          vk::TimestampQueries& timer);
     Result<RenderOutput> render(const Scene& scene, const RenderSettings& s);
 };
+
+// What this device can bind and render, checked before anything is allocated.
+Result<void> Renderer::Impl::checkDeviceLimits(const RenderSettings& s) const {
+    const VkPhysicalDeviceLimits& limits = ctx->properties().limits;
+    const uint32_t maxSide = std::min({limits.maxImageDimension2D, limits.maxFramebufferWidth,
+                                       limits.maxFramebufferHeight});
+    if (s.width > maxSide || s.height > maxSide)
+        return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " exceeds " +
+                           device.name + "'s limit of " + std::to_string(maxSide) + " pixels per side");
+    // Mean and M2 are one storage buffer each, 16 bytes per pixel, bound whole.
+    const uint64_t bytes = uint64_t(s.width) * s.height * 16;
+    if (bytes > limits.maxStorageBufferRange)
+        return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " needs " +
+                           std::to_string(bytes >> 20) + " MiB per accumulation buffer; " + device.name +
+                           " binds at most " + std::to_string(limits.maxStorageBufferRange >> 20) +
+                           " MiB (maxStorageBufferRange)");
+    return {};
+}
 
 Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFormat displayFormat) {
     FrameTargets t;
@@ -264,6 +284,7 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
 
 Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSettings& s) {
     PENUMBRA_TRY(validateSettings(s));
+    PENUMBRA_TRY(checkDeviceLimits(s));
     PENUMBRA_TRY(validateScene(scene));
     RenderOutput out;
     out.spp = s.spp;
