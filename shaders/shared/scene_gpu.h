@@ -15,6 +15,7 @@ struct VertexGpu {
 };
 PENUMBRA_GPU_SIZE(VertexGpu, 28);
 
+// Matches penumbra::Procedural.
 const uint kPatternPlain = 0;
 const uint kPatternChecker = 1;
 

@@ -69,7 +69,4 @@ private:
     std::unique_ptr<Impl> m_impl;
 };
 
-// Checks a scene before upload: indices in range, matching attribute counts, materials exist.
-Result<void> validateScene(const Scene& scene);
-
 } // namespace penumbra

@@ -28,6 +28,7 @@ struct RenderSettings {
     // per-pixel variance is also returned.
     uint32_t spp = 1;
     uint64_t seed = 0; // fixes every random choice: same seed, same driver, same bits
+    uint32_t camera = 0; // index into Scene::cameras
     OutputEncoding encoding = OutputEncoding::SrgbFramebuffer;
     float exposure = 0.0f; // EV: linear radiance is scaled by 2^exposure before encoding
 

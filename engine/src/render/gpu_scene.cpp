@@ -11,20 +11,36 @@ namespace penumbra::render {
 
 Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
                                   const Scene& scene) {
+    // Instances are flattened into world space: one vertex and one index buffer for all.
     std::vector<gpu::VertexGpu> vertices;
     std::vector<uint32_t> indices;
-    for (const Mesh& m : scene.meshes) {
+    for (const Instance& inst : scene.instances) {
+        const Mesh& m = scene.meshes[inst.mesh];
+        const glm::mat3 linear(inst.worldFromLocal);
+        const glm::mat3 normalFromLocal = glm::transpose(glm::inverse(linear));
+        const bool mirrored = glm::determinant(linear) < 0.0f; // a mirroring transform flips the winding
         const uint32_t base = uint32_t(vertices.size());
         for (size_t i = 0; i < m.positions.size(); ++i)
-            vertices.push_back({m.positions[i], m.normals[i], m.material});
-        for (uint32_t idx : m.indices)
-            indices.push_back(base + idx);
+            vertices.push_back({glm::vec3(inst.worldFromLocal * glm::vec4(m.positions[i], 1.0f)),
+                                glm::normalize(normalFromLocal * m.normals[i]), m.material});
+        for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+            indices.push_back(base + m.indices[t]);
+            indices.push_back(base + m.indices[mirrored ? t + 2 : t + 1]);
+            indices.push_back(base + m.indices[mirrored ? t + 1 : t + 2]);
+        }
     }
     std::vector<gpu::MaterialGpu> materials;
     for (const Material& m : scene.materials)
-        materials.push_back({m.baseColor, m.pattern, m.patternColor, m.patternScale});
-    const gpu::SceneUniforms uniforms{glm::normalize(scene.sun.direction), scene.sun.color * scene.sun.illuminance,
-                                      scene.ambient.sky, scene.ambient.ground, scene.background};
+        materials.push_back({glm::vec3(m.baseColorFactor), uint32_t(m.procedural), m.patternColor, m.patternScale});
+    // The raster pass shades one directional light so far: the scene's first.
+    gpu::SceneUniforms uniforms{glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f), scene.ambient.sky,
+                                scene.ambient.ground, scene.background};
+    for (const Light& l : scene.lights)
+        if (l.type == LightType::Directional) {
+            uniforms.sunDirection = glm::normalize(l.direction);
+            uniforms.sunIrradiance = l.color * l.intensity;
+            break;
+        }
 
     struct Part {
         const void* data;

@@ -3,12 +3,12 @@
 // copy mean, M2 and the display image to host-visible buffers.
 #include "penumbra/renderer.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <algorithm>
 #include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -39,21 +39,6 @@ std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
          {OutputEncoding::SrgbFramebuffer, OutputEncoding::SrgbExact, OutputEncoding::Pow22, OutputEncoding::Linear})
         if (s == toString(e)) return e;
     return std::nullopt;
-}
-
-Result<void> validateScene(const Scene& scene) {
-    if (scene.meshes.empty()) return badInput("scene: has no meshes");
-    for (const Mesh& m : scene.meshes) {
-        const std::string where = "scene: mesh '" + m.name + "'";
-        if (m.positions.empty() || m.indices.empty()) return badInput(where + " is empty");
-        if (m.normals.size() != m.positions.size())
-            return badInput(where + ": normal count differs from position count");
-        if (m.indices.size() % 3) return badInput(where + ": index count is not a multiple of 3");
-        for (uint32_t i : m.indices)
-            if (i >= m.positions.size()) return badInput(where + ": index " + std::to_string(i) + " out of range");
-        if (m.material >= scene.materials.size()) return badInput(where + ": material index out of range");
-    }
-    return {};
 }
 
 namespace {
@@ -135,8 +120,8 @@ struct Renderer::Impl {
 // What this device can bind and render, checked before anything is allocated.
 Result<void> Renderer::Impl::checkDeviceLimits(const RenderSettings& s) const {
     const VkPhysicalDeviceLimits& limits = ctx->properties().limits;
-    const uint32_t maxSide = std::min({limits.maxImageDimension2D, limits.maxFramebufferWidth,
-                                       limits.maxFramebufferHeight});
+    const uint32_t maxSide =
+        std::min({limits.maxImageDimension2D, limits.maxFramebufferWidth, limits.maxFramebufferHeight});
     if (s.width > maxSide || s.height > maxSide)
         return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " exceeds " +
                            device.name + "'s limit of " + std::to_string(maxSide) + " pixels per side");
@@ -203,7 +188,7 @@ Result<const render::EncodePass*> Renderer::Impl::encoder(VkFormat format) {
 Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render::GpuScene& gpuScene,
                                                const RenderSettings& s, FrameTargets& t, FrameTimings& timings) {
     gpu::RasterParams params{};
-    params.clipFromWorld = clipFromWorld(scene.camera, float(s.width) / float(s.height));
+    params.clipFromWorld = clipFromWorld(scene.cameras[s.camera], float(s.width) / float(s.height));
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     uint64_t previous = 0;
     uint32_t batch = 0;
@@ -286,6 +271,9 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     PENUMBRA_TRY(validateSettings(s));
     PENUMBRA_TRY(checkDeviceLimits(s));
     PENUMBRA_TRY(validateScene(scene));
+    if (s.camera >= scene.cameras.size())
+        return badInput("camera " + std::to_string(s.camera) + " does not exist: the scene has " +
+                        std::to_string(scene.cameras.size()) + " camera(s), numbered from 0");
     RenderOutput out;
     out.spp = s.spp;
 

@@ -50,24 +50,39 @@ Mesh makeGround(float halfSize, uint32_t material) {
 
 Scene makeDemoScene() {
     Scene s;
-    s.materials = {
-        {"ground", {0.75f, 0.75f, 0.72f}, 1, {0.25f, 0.26f, 0.28f}, 0.5f},
-        {"red", {0.80f, 0.12f, 0.10f}},
-        {"gold", {0.90f, 0.65f, 0.20f}},
-        {"blue", {0.15f, 0.30f, 0.80f}},
-        {"white", {0.90f, 0.90f, 0.90f}},
+    auto material = [](const char* name, glm::vec3 albedo) {
+        Material m;
+        m.name = name;
+        m.baseColorFactor = glm::vec4(albedo, 1.0f);
+        return m;
     };
+    Material ground = material("ground", {0.75f, 0.75f, 0.72f});
+    ground.procedural = Procedural::Checker;
+    ground.patternColor = {0.25f, 0.26f, 0.28f};
+    ground.patternScale = 0.5f;
+    s.materials = {ground, material("red", {0.80f, 0.12f, 0.10f}), material("gold", {0.90f, 0.65f, 0.20f}),
+                   material("blue", {0.15f, 0.30f, 0.80f}), material("white", {0.90f, 0.90f, 0.90f})};
     s.meshes.push_back(makeGround(20.0f, 0));
     s.meshes.push_back(makeSphere("red sphere", {0.0f, 1.0f, 0.0f}, 1.0f, 1));
     s.meshes.push_back(makeSphere("gold sphere", {-2.1f, 0.6f, 0.9f}, 0.6f, 2));
     s.meshes.push_back(makeSphere("blue sphere", {2.0f, 0.75f, -0.6f}, 0.75f, 3));
     s.meshes.push_back(makeSphere("white sphere", {1.0f, 0.35f, 1.6f}, 0.35f, 4));
-    s.sun.direction = glm::normalize(glm::vec3(-0.5f, -0.8f, -0.35f));
-    s.sun.color = {1.0f, 0.95f, 0.88f};
-    s.sun.illuminance = 2.6f;
-    s.camera.position = {0.4f, 2.4f, 7.0f};
-    s.camera.target = {0.0f, 0.6f, 0.0f};
-    s.camera.yFov = 0.65f;
+    for (uint32_t i = 0; i < s.meshes.size(); ++i)
+        s.instances.push_back({i, glm::mat4(1.0f)});
+    Light sun;
+    sun.name = "sun";
+    sun.direction = glm::normalize(glm::vec3(-0.5f, -0.8f, -0.35f));
+    sun.color = {1.0f, 0.95f, 0.88f};
+    sun.intensity = 2.6f;
+    s.lights.push_back(sun);
+    Camera camera;
+    camera.name = "demo";
+    camera.position = {0.4f, 2.4f, 7.0f};
+    camera.target = {0.0f, 0.6f, 0.0f};
+    camera.yFov = 0.65f;
+    camera.zFar = 200.0f;
+    camera.focusDistance = glm::length(camera.target - camera.position);
+    s.cameras.push_back(camera);
     return s;
 }
 
