@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include "gpu_test.h"
@@ -155,6 +156,38 @@ TEST_F(Render, TimingsCoverEverySampleAcrossBatches) {
     EXPECT_GT(sum, 0.0);
 }
 
+// A mirroring instance transform (negative determinant) flips the triangle winding. If the
+// renderer did not flip it back, faces would shade as back faces, with inverted normals.
+TEST_F(Render, MirroredSceneRendersAsTheMirrorImage) {
+    Scene scene = makeDemoScene();
+    scene.materials[0].procedural = Procedural::None; // the checker's cell parity is not mirror-symmetric
+    Scene mirrored = scene;
+    const glm::mat4 flipX = glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f));
+    for (Instance& inst : mirrored.instances)
+        inst.worldFromLocal = flipX * inst.worldFromLocal;
+    for (Camera& c : mirrored.cameras)
+        c.position.x = -c.position.x, c.target.x = -c.target.x;
+    for (Light& l : mirrored.lights)
+        l.direction.x = -l.direction.x;
+    auto a = test::renderer().render(scene, small(1));
+    auto b = test::renderer().render(mirrored, small(1));
+    ASSERT_TRUE(a && b);
+    size_t over = 0;
+    int worst = 0;
+    for (uint32_t y = 0; y < a->display.height; ++y)
+        for (uint32_t x = 0; x < a->display.width; ++x) {
+            int d = 0;
+            for (int c = 0; c < 3; ++c)
+                d = std::max(
+                    d, std::abs(int(a->display.at(x, y)[c]) - int(b->display.at(a->display.width - 1 - x, y)[c])));
+            worst = std::max(worst, d);
+            over += d > 5;
+        }
+    // Rasterization's tie-breaking rule is not mirror-symmetric: allow a few edge pixels.
+    std::printf("mirror image: %zu pixels over 5 levels, worst %d levels\n", over, worst);
+    EXPECT_LE(over, a->display.pixelCount() / 1000);
+}
+
 TEST_F(Render, BadSettingsAreErrorsNotCrashes) {
     RenderSettings s = small(1);
     s.width = 0;
@@ -174,4 +207,9 @@ TEST_F(Render, BadSettingsAreErrorsNotCrashes) {
     auto b = test::renderer().render(broken, small(1));
     ASSERT_FALSE(b);
     EXPECT_NE(b.error().message.find("out of range"), std::string::npos) << b.error().message;
+    RenderSettings noSuchCamera = small(1);
+    noSuchCamera.camera = 3;
+    auto c = test::renderer().render(makeDemoScene(), noSuchCamera);
+    ASSERT_FALSE(c);
+    EXPECT_NE(c.error().message.find("the scene has 1 camera(s)"), std::string::npos) << c.error().message;
 }
