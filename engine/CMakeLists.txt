@@ -16,7 +16,9 @@ add_library(penumbra STATIC
   src/scene/scene.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
-  src/render/renderer.cpp)
+  src/render/renderer.cpp
+  src/render/texture_prep.cpp
+  src/render/texture_set.cpp)
 target_include_directories(penumbra
   PUBLIC include
   PRIVATE src)

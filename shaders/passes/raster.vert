@@ -11,6 +11,8 @@ layout(scalar, push_constant) uniform Push { RasterParams params; };
 layout(location = 0) out vec3 outWorldPos;
 layout(location = 1) out vec3 outNormal;
 layout(location = 2) flat out uint outMaterial;
+layout(location = 3) out vec4 outUv; // uv0 in xy, uv1 in zw
+layout(location = 4) out vec4 outColor;
 
 void main() {
     VertexGpu v = vertices[gl_VertexIndex];
@@ -20,4 +22,6 @@ void main() {
     outWorldPos = v.position;
     outNormal = v.normal;
     outMaterial = v.material;
+    outUv = vec4(v.uv0, v.uv1);
+    outColor = v.color;
 }

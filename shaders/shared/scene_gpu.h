@@ -3,30 +3,56 @@
 #ifndef PENUMBRA_SHARED_SCENE_GPU_H
 #define PENUMBRA_SHARED_SCENE_GPU_H
 #include "shared/compat.h"
+#include "shared/textures.h"
 
 PENUMBRA_GPU_BEGIN
 
 // One vertex, pulled from a storage buffer by gl_VertexIndex (no vertex input state), so
-// the path tracer can later read the same buffer. 28 bytes.
+// the path tracer can later read the same buffer. 76 bytes.
 struct VertexGpu {
     vec3 position; // world space
     vec3 normal;   // world space, unit length
+    vec4 tangent;  // world space xyz, w = handedness; (1, 0, 0, 1) when the mesh has none
+    vec2 uv0;
+    vec2 uv1;
+    vec4 color;    // linear RGBA, multiplies the base colour; 1 when the mesh has none
     uint material; // index into the material buffer
 };
-PENUMBRA_GPU_SIZE(VertexGpu, 28);
+PENUMBRA_GPU_SIZE(VertexGpu, 76);
 
 // Matches penumbra::Procedural.
 const uint kPatternPlain = 0;
 const uint kPatternChecker = 1;
 
-// 32 bytes.
+// MaterialGpu::flags
+const uint kMaterialAlphaMask = 1;   // alphaMode MASK: cut out below alphaCutoff
+const uint kMaterialAlphaBlend = 2;  // alphaMode BLEND (shaded as opaque so far)
+const uint kMaterialDoubleSided = 4;
+
+// glTF metallic-roughness, factors and textures. 256 bytes.
 struct MaterialGpu {
-    vec3 baseColor;     // linear albedo
-    uint pattern;       // kPattern*
-    vec3 patternColor;  // second checker colour
-    float patternScale; // checker cell size, metres
+    vec4 baseColorFactor; // linear RGBA
+    vec3 emissive;        // emissiveFactor * emissiveStrength, linear
+    float metallic;
+    float roughness;
+    float normalScale;
+    float occlusionStrength;
+    float alphaCutoff;
+    vec3 specularColor;   // KHR_materials_specular colour factor
+    float specularFactor; // 0: pure Lambert
+    vec3 patternColor;    // Procedural::Checker: second colour
+    float patternScale;   // Procedural::Checker: cell size, metres
+    uint pattern;         // kPattern*
+    uint flags;           // kMaterial*
+    uint pad0;
+    uint pad1;
+    TextureSlotGpu baseColorTexture;
+    TextureSlotGpu metallicRoughnessTexture;
+    TextureSlotGpu normalTexture;
+    TextureSlotGpu occlusionTexture;
+    TextureSlotGpu emissiveTexture;
 };
-PENUMBRA_GPU_SIZE(MaterialGpu, 32);
+PENUMBRA_GPU_SIZE(MaterialGpu, 256);
 
 // Lighting for the frame. 60 bytes.
 struct SceneUniforms {

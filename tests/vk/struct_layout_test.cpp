@@ -17,6 +17,7 @@
 #include "shared/encode.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
+#include "shared/textures.h"
 
 namespace {
 
@@ -49,10 +50,33 @@ std::map<std::string, Layout> reflect(const uint32_t* words, size_t count) {
     { #m, offsetof(penumbra::gpu::S, m) }
 const std::map<std::string, Layout>& hostLayouts() {
     static const std::map<std::string, Layout> layouts = {
-        {"VertexGpu", {MEMBER(VertexGpu, position), MEMBER(VertexGpu, normal), MEMBER(VertexGpu, material)}},
+        {"VertexGpu",
+         {MEMBER(VertexGpu, position), MEMBER(VertexGpu, normal), MEMBER(VertexGpu, tangent), MEMBER(VertexGpu, uv0),
+          MEMBER(VertexGpu, uv1), MEMBER(VertexGpu, color), MEMBER(VertexGpu, material)}},
         {"MaterialGpu",
-         {MEMBER(MaterialGpu, baseColor), MEMBER(MaterialGpu, pattern), MEMBER(MaterialGpu, patternColor),
-          MEMBER(MaterialGpu, patternScale)}},
+         {MEMBER(MaterialGpu, baseColorFactor),
+          MEMBER(MaterialGpu, emissive),
+          MEMBER(MaterialGpu, metallic),
+          MEMBER(MaterialGpu, roughness),
+          MEMBER(MaterialGpu, normalScale),
+          MEMBER(MaterialGpu, occlusionStrength),
+          MEMBER(MaterialGpu, alphaCutoff),
+          MEMBER(MaterialGpu, specularColor),
+          MEMBER(MaterialGpu, specularFactor),
+          MEMBER(MaterialGpu, patternColor),
+          MEMBER(MaterialGpu, patternScale),
+          MEMBER(MaterialGpu, pattern),
+          MEMBER(MaterialGpu, flags),
+          MEMBER(MaterialGpu, pad0),
+          MEMBER(MaterialGpu, pad1),
+          MEMBER(MaterialGpu, baseColorTexture),
+          MEMBER(MaterialGpu, metallicRoughnessTexture),
+          MEMBER(MaterialGpu, normalTexture),
+          MEMBER(MaterialGpu, occlusionTexture),
+          MEMBER(MaterialGpu, emissiveTexture)}},
+        {"TextureSlotGpu",
+         {MEMBER(TextureSlotGpu, location), MEMBER(TextureSlotGpu, flags), MEMBER(TextureSlotGpu, transformRow0),
+          MEMBER(TextureSlotGpu, transformRow1)}},
         {"SceneUniforms",
          {MEMBER(SceneUniforms, sunDirection), MEMBER(SceneUniforms, sunIrradiance), MEMBER(SceneUniforms, ambientSky),
           MEMBER(SceneUniforms, ambientGround), MEMBER(SceneUniforms, background)}},

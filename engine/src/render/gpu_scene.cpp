@@ -9,20 +9,84 @@
 
 namespace penumbra::render {
 
+namespace {
+
+uint32_t wrapBits(WrapMode m) {
+    return m == WrapMode::ClampToEdge ? 1u : m == WrapMode::MirroredRepeat ? 2u : 0u;
+}
+
+gpu::TextureSlotGpu slotFor(const Scene& scene, const PreparedTextures& prepared, const TextureRef& t, bool srgb) {
+    gpu::TextureSlotGpu g{gpu::kNoTexture, 0, glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)};
+    if (!t.present()) return g;
+    const Sampler& s = scene.samplers[t.sampler];
+    g.location = prepared.location[size_t(t.image)];
+    g.flags = wrapBits(s.wrapU) << gpu::kTexWrapShiftU | wrapBits(s.wrapV) << gpu::kTexWrapShiftV;
+    if (s.magFilter == FilterMode::Nearest) g.flags |= gpu::kTexNearest;
+    if (t.texCoord == 1) g.flags |= gpu::kTexUv1;
+    if (srgb) g.flags |= gpu::kTexSrgb;
+    const glm::mat3 m = t.transform.matrix(); // column-major: rows are (m[0][r], m[1][r], m[2][r])
+    g.transformRow0 = glm::vec3(m[0][0], m[1][0], m[2][0]);
+    g.transformRow1 = glm::vec3(m[0][1], m[1][1], m[2][1]);
+    return g;
+}
+
+gpu::MaterialGpu materialFor(const Scene& scene, const PreparedTextures& prepared, const Material& m) {
+    gpu::MaterialGpu g{};
+    g.baseColorFactor = m.baseColorFactor;
+    g.emissive = m.emissiveFactor * m.emissiveStrength;
+    g.metallic = m.metallicFactor;
+    g.roughness = m.roughnessFactor;
+    g.normalScale = m.normalScale;
+    g.occlusionStrength = m.occlusionStrength;
+    g.alphaCutoff = m.alphaCutoff;
+    g.specularColor = m.specularColorFactor;
+    g.specularFactor = m.specularFactor;
+    g.patternColor = m.patternColor;
+    g.patternScale = m.patternScale;
+    g.pattern = uint32_t(m.procedural);
+    g.flags = (m.alphaMode == AlphaMode::Mask ? gpu::kMaterialAlphaMask : 0u) |
+              (m.alphaMode == AlphaMode::Blend ? gpu::kMaterialAlphaBlend : 0u) |
+              (m.doubleSided ? gpu::kMaterialDoubleSided : 0u);
+    g.baseColorTexture = slotFor(scene, prepared, m.baseColorTexture, true);
+    g.metallicRoughnessTexture = slotFor(scene, prepared, m.metallicRoughnessTexture, false);
+    g.normalTexture = slotFor(scene, prepared, m.normalTexture, false);
+    g.occlusionTexture = slotFor(scene, prepared, m.occlusionTexture, false);
+    g.emissiveTexture = slotFor(scene, prepared, m.emissiveTexture, true);
+    return g;
+}
+
+// One instance's vertices in world space; tangent handedness flips with a mirroring transform.
+void appendVertices(const Mesh& m, const glm::mat4& worldFromLocal, std::vector<gpu::VertexGpu>& out) {
+    const glm::mat3 linear(worldFromLocal);
+    const glm::mat3 normalFromLocal = glm::transpose(glm::inverse(linear));
+    const float handedness = glm::determinant(linear) < 0.0f ? -1.0f : 1.0f;
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        gpu::VertexGpu v{};
+        v.position = glm::vec3(worldFromLocal * glm::vec4(m.positions[i], 1.0f));
+        v.normal = glm::normalize(normalFromLocal * m.normals[i]);
+        const glm::vec4 t = m.tangents.empty() ? glm::vec4(1, 0, 0, 1) : m.tangents[i];
+        v.tangent = glm::vec4(glm::normalize(linear * glm::vec3(t)), t.w * handedness);
+        v.uv0 = m.uv0.empty() ? glm::vec2(0.0f) : m.uv0[i];
+        v.uv1 = m.uv1.empty() ? glm::vec2(0.0f) : m.uv1[i];
+        v.color = m.colors.empty() ? glm::vec4(1.0f) : m.colors[i];
+        v.material = m.material;
+        out.push_back(v);
+    }
+}
+
+} // namespace
+
 Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
-                                  const Scene& scene) {
+                                  const TextureSetLayout& textureLayout, const Scene& scene) {
+    const PreparedTextures prepared = prepareTextures(scene);
     // Instances are flattened into world space: one vertex and one index buffer for all.
     std::vector<gpu::VertexGpu> vertices;
     std::vector<uint32_t> indices;
     for (const Instance& inst : scene.instances) {
         const Mesh& m = scene.meshes[inst.mesh];
-        const glm::mat3 linear(inst.worldFromLocal);
-        const glm::mat3 normalFromLocal = glm::transpose(glm::inverse(linear));
-        const bool mirrored = glm::determinant(linear) < 0.0f; // a mirroring transform flips the winding
+        const bool mirrored = glm::determinant(glm::mat3(inst.worldFromLocal)) < 0.0f; // flips the winding
         const uint32_t base = uint32_t(vertices.size());
-        for (size_t i = 0; i < m.positions.size(); ++i)
-            vertices.push_back({glm::vec3(inst.worldFromLocal * glm::vec4(m.positions[i], 1.0f)),
-                                glm::normalize(normalFromLocal * m.normals[i]), m.material});
+        appendVertices(m, inst.worldFromLocal, vertices);
         for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
             indices.push_back(base + m.indices[t]);
             indices.push_back(base + m.indices[mirrored ? t + 2 : t + 1]);
@@ -31,10 +95,10 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     }
     std::vector<gpu::MaterialGpu> materials;
     for (const Material& m : scene.materials)
-        materials.push_back({glm::vec3(m.baseColorFactor), uint32_t(m.procedural), m.patternColor, m.patternScale});
+        materials.push_back(materialFor(scene, prepared, m));
     // The raster pass shades one directional light so far: the scene's first.
-    gpu::SceneUniforms uniforms{glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f), scene.ambient.sky,
-                                scene.ambient.ground, scene.background};
+    gpu::SceneUniforms uniforms{glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f), scene.ambient.sky, scene.ambient.ground,
+                                scene.background};
     for (const Light& l : scene.lights)
         if (l.type == LightType::Directional) {
             uniforms.sunDirection = glm::normalize(l.direction);
@@ -82,6 +146,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     auto value = submitter.submit(*cmd);
     PENUMBRA_TRY(value);
     PENUMBRA_TRY(submitter.wait(*value)); // the staging buffer dies with this scope
+    auto textures = TextureSet::upload(ctx, alloc, submitter, textureLayout, prepared);
+    PENUMBRA_TRY(textures);
+    g.textures = std::move(*textures);
     return g;
 }
 

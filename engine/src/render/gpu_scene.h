@@ -3,6 +3,7 @@
 #pragma once
 
 #include "penumbra/scene.h"
+#include "render/texture_set.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
 
@@ -17,10 +18,11 @@ struct GpuScene {
     vk::Buffer indices;   // uint32_t[]
     vk::Buffer materials; // gpu::MaterialGpu[]
     vk::Buffer uniforms;  // gpu::SceneUniforms
+    TextureSet textures;  // every image, as size-class arrays (set gpu::kTextureSet)
     uint32_t indexCount = 0;
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
-                                   const Scene& scene);
+                                   const TextureSetLayout& textureLayout, const Scene& scene);
 };
 
 } // namespace penumbra::render

@@ -31,7 +31,7 @@ VkRenderingAttachmentInfo attachment(const vk::Image& image, VkAttachmentLoadOp 
 
 } // namespace
 
-Result<RasterPass> RasterPass::create(vk::Context& ctx) {
+Result<RasterPass> RasterPass::create(vk::Context& ctx, VkDescriptorSetLayout textures) {
     vk::GraphicsDesc d;
     d.vertex = PENUMBRA_SPIRV(kSpirv_raster_vert);
     d.fragment = PENUMBRA_SPIRV(kSpirv_raster_frag);
@@ -41,6 +41,7 @@ Result<RasterPass> RasterPass::create(vk::Context& ctx) {
     d.bindings = {{gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
                   {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
                   {gpu::kBindRasterScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    d.extraSets = {textures};
     d.pushConstantBytes = sizeof(gpu::RasterParams);
     d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT;
     RasterPass p;
@@ -73,6 +74,9 @@ void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuSc
         .storageBuffer(gpu::kBindRasterMaterials, scene.materials.handle())
         .uniformBuffer(gpu::kBindRasterScene, scene.uniforms.handle())
         .push(ctx, cmd, m_pipeline);
+    const VkDescriptorSet textures = scene.textures.set();
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_pipeline.layout(), gpu::kTextureSet, 1, &textures,
+                            0, nullptr);
     vkCmdBindIndexBuffer(cmd, scene.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
     vkCmdEndRendering(cmd);

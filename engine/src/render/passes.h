@@ -7,6 +7,7 @@
 #include "shared/accumulate.h"
 #include "shared/encode.h"
 #include "shared/raster.h"
+#include "shared/textures.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
 
@@ -19,7 +20,7 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // background) and `depth` (cleared to 1). Both images in GENERAL layout.
 class RasterPass {
 public:
-    static Result<RasterPass> create(vk::Context& ctx);
+    static Result<RasterPass> create(vk::Context& ctx, VkDescriptorSetLayout textures);
     void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const glm::vec3& background,
                 const vk::Image& radiance, const vk::Image& depth, const gpu::RasterParams& params) const;
 

@@ -100,6 +100,7 @@ struct Renderer::Impl {
     std::unique_ptr<vk::Context> ctx;
     std::unique_ptr<vk::MemoryAllocator> alloc;
     vk::Submitter submitter;
+    render::TextureSetLayout textureLayout;
     render::RasterPass raster;
     render::AccumulatePass accumulate;
     std::map<VkFormat, render::EncodePass> encoders;
@@ -278,7 +279,7 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     out.spp = s.spp;
 
     auto t0 = std::chrono::steady_clock::now();
-    auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, scene);
+    auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, textureLayout, scene);
     PENUMBRA_TRY(gpuScene);
     out.timings.uploadMs = msSince(t0);
 
@@ -332,7 +333,10 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
     auto submitter = vk::Submitter::create(*impl->ctx);
     PENUMBRA_TRY(submitter);
     impl->submitter = std::move(*submitter);
-    auto raster = render::RasterPass::create(*impl->ctx);
+    auto textureLayout = render::TextureSetLayout::create(*impl->ctx);
+    PENUMBRA_TRY(textureLayout);
+    impl->textureLayout = std::move(*textureLayout);
+    auto raster = render::RasterPass::create(*impl->ctx, impl->textureLayout.handle());
     PENUMBRA_TRY(raster);
     impl->raster = std::move(*raster);
     auto accumulate = render::AccumulatePass::create(*impl->ctx);

@@ -39,7 +39,7 @@ VkPipelineShaderStageCreateInfo stage(VkShaderStageFlagBits s, VkShaderModule m)
 } // namespace
 
 Result<void> Pipeline::createLayout(std::span<const BindingDesc> bindings, uint32_t pushBytes,
-                                    VkShaderStageFlags stages) {
+                                    VkShaderStageFlags stages, std::span<const VkDescriptorSetLayout> extraSets) {
     std::vector<VkDescriptorSetLayoutBinding> lb;
     for (const auto& b : bindings)
         lb.push_back({b.binding, b.type, 1, b.stages, nullptr});
@@ -49,9 +49,11 @@ Result<void> Pipeline::createLayout(std::span<const BindingDesc> bindings, uint3
     set.pBindings = lb.data();
     PENUMBRA_VK_CHECK(vkCreateDescriptorSetLayout(m_device, &set, nullptr, &m_setLayout));
     VkPushConstantRange range{stages, 0, pushBytes};
+    std::vector<VkDescriptorSetLayout> sets{m_setLayout};
+    sets.insert(sets.end(), extraSets.begin(), extraSets.end());
     VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    info.setLayoutCount = 1;
-    info.pSetLayouts = &m_setLayout;
+    info.setLayoutCount = uint32_t(sets.size());
+    info.pSetLayouts = sets.data();
     info.pushConstantRangeCount = pushBytes ? 1 : 0;
     info.pPushConstantRanges = &range;
     PENUMBRA_VK_CHECK(vkCreatePipelineLayout(m_device, &info, nullptr, &m_layout));
@@ -78,7 +80,7 @@ Result<Pipeline> Pipeline::graphics(Context& ctx, const GraphicsDesc& d) {
     Pipeline p;
     p.m_device = ctx.device();
     p.m_bindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-    PENUMBRA_TRY(p.createLayout(d.bindings, d.pushConstantBytes, d.pushConstantStages));
+    PENUMBRA_TRY(p.createLayout(d.bindings, d.pushConstantBytes, d.pushConstantStages, d.extraSets));
     ShaderModule vs, fs;
     PENUMBRA_TRY(createModule(p.m_device, d.vertex, vs));
     PENUMBRA_TRY(createModule(p.m_device, d.fragment, fs));

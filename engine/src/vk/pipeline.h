@@ -38,7 +38,8 @@ struct GraphicsDesc {
     std::vector<VkFormat> colorFormats;
     VkFormat depthFormat = VK_FORMAT_UNDEFINED; // no depth attachment
     VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
-    std::vector<BindingDesc> bindings;
+    std::vector<BindingDesc> bindings;            // set 0, pushed per draw
+    std::vector<VkDescriptorSetLayout> extraSets; // sets 1, 2, ...: bound with vkCmdBindDescriptorSets
     uint32_t pushConstantBytes = 0;
     VkShaderStageFlags pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
 };
@@ -62,7 +63,8 @@ public:
     void reset();
 
 private:
-    Result<void> createLayout(std::span<const BindingDesc> bindings, uint32_t pushBytes, VkShaderStageFlags stages);
+    Result<void> createLayout(std::span<const BindingDesc> bindings, uint32_t pushBytes, VkShaderStageFlags stages,
+                              std::span<const VkDescriptorSetLayout> extraSets = {});
 
     VkDevice m_device = VK_NULL_HANDLE;
     VkDescriptorSetLayout m_setLayout = VK_NULL_HANDLE;

@@ -50,12 +50,20 @@ Result<Image> Image::create(VkDevice device, MemoryAllocator& alloc, const Image
     img.m_device = device;
     img.m_alloc = &alloc;
     img.m_desc = desc;
+    const VkFormat aliases[] = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB};
+    VkImageFormatListCreateInfo formatList{VK_STRUCTURE_TYPE_IMAGE_FORMAT_LIST_CREATE_INFO};
+    formatList.viewFormatCount = 2;
+    formatList.pViewFormats = aliases;
     VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    if (desc.srgbAlias) {
+        info.pNext = &formatList;
+        info.flags = VK_IMAGE_CREATE_MUTABLE_FORMAT_BIT;
+    }
     info.imageType = VK_IMAGE_TYPE_2D;
     info.format = desc.format;
     info.extent = {desc.width, desc.height, 1};
-    info.mipLevels = 1;
-    info.arrayLayers = 1;
+    info.mipLevels = desc.levels;
+    info.arrayLayers = desc.layers;
     info.samples = VK_SAMPLE_COUNT_1_BIT;
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
     info.usage = desc.usage;
@@ -69,13 +77,21 @@ Result<Image> Image::create(VkDevice device, MemoryAllocator& alloc, const Image
     img.m_allocation = *a;
     PENUMBRA_VK_CHECK(vkBindImageMemory(device, img.m_image, a->memory, a->offset));
 
-    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-    view.image = img.m_image;
-    view.viewType = VK_IMAGE_VIEW_TYPE_2D;
-    view.format = desc.format;
-    view.subresourceRange = {desc.aspect, 0, 1, 0, 1};
-    PENUMBRA_VK_CHECK(vkCreateImageView(device, &view, nullptr, &img.m_view));
+    auto view = img.createView(desc.format);
+    PENUMBRA_TRY(view);
+    img.m_view = *view;
     return img;
+}
+
+Result<VkImageView> Image::createView(VkFormat format) const {
+    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view.image = m_image;
+    view.viewType = (m_desc.arrayView || m_desc.layers > 1) ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+    view.format = format;
+    view.subresourceRange = {m_desc.aspect, 0, m_desc.levels, 0, m_desc.layers};
+    VkImageView handle = VK_NULL_HANDLE;
+    PENUMBRA_VK_CHECK(vkCreateImageView(m_device, &view, nullptr, &handle));
+    return handle;
 }
 
 Image& Image::operator=(Image&& o) noexcept {

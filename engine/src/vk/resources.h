@@ -46,6 +46,12 @@ struct ImageDesc {
     VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
     VkImageUsageFlags usage = 0;
     VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+    uint32_t layers = 1;
+    uint32_t levels = 1;
+    bool arrayView = false; // the image's view is a 2D array view (also for one layer)
+    // R8G8B8A8_UNORM created with a mutable format so that an _SRGB view of the same texels
+    // can be made with createView(); the default view stays UNORM.
+    bool srgbAlias = false;
 };
 
 class Image {
@@ -62,6 +68,8 @@ public:
     VkImageView view() const { return m_view; }
     const ImageDesc& desc() const { return m_desc; }
     VkExtent2D extent() const { return {m_desc.width, m_desc.height}; }
+    // A further view of all levels and layers in `format`; the caller destroys it.
+    Result<VkImageView> createView(VkFormat format) const;
     void reset();
 
 private:

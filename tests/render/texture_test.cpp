@@ -1,0 +1,104 @@
+// Material textures on the GPU: a quad that fills the view and only emits its texture, so
+// the rendered linear radiance is the texel value as the shader decoded it.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test.h"
+#include "penumbra/renderer.h"
+
+using namespace penumbra;
+
+namespace {
+
+// Camera at z = 1 looking down -z with a 90 degree field of view: the quad [-1, 1]^2 at
+// z = 0 fills a square image exactly. uv (0, 0) is the top-left corner, as in glTF.
+Scene screenQuad(const Image& image, const TextureTransform& transform = {}) {
+    Scene s;
+    Mesh quad;
+    quad.name = "quad";
+    quad.positions = {{-1, 1, 0}, {1, 1, 0}, {-1, -1, 0}, {1, -1, 0}};
+    quad.normals.assign(4, glm::vec3(0, 0, 1));
+    quad.uv0 = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+    quad.indices = {0, 2, 1, 1, 2, 3};
+    s.meshes = {quad};
+    s.instances = {{0, glm::mat4(1.0f)}};
+    Material m;
+    m.baseColorFactor = glm::vec4(0, 0, 0, 1);
+    m.emissiveFactor = glm::vec3(1.0f);
+    m.emissiveTexture.image = 0;
+    m.emissiveTexture.transform = transform;
+    s.materials = {m};
+    s.images = {image};
+    s.samplers = {Sampler{}};
+    Camera c;
+    c.position = {0, 0, 1};
+    c.target = {0, 0, 0};
+    c.yFov = 1.5707963f;
+    s.cameras = {c};
+    s.background = glm::vec3(0.0f);
+    s.ambient = {glm::vec3(0.0f), glm::vec3(0.0f)};
+    return s;
+}
+
+// Left half of the image `left`, right half `right` (sRGB bytes).
+Image halves(uint32_t side, uint8_t left, uint8_t right, uint8_t leftAlpha = 255) {
+    Image img{"halves", side, side, std::vector<uint8_t>(size_t(side) * side * 4)};
+    for (uint32_t y = 0; y < side; ++y)
+        for (uint32_t x = 0; x < side; ++x) {
+            uint8_t* p = &img.rgba8[(size_t(y) * side + x) * 4];
+            const bool l = x < side / 2;
+            p[0] = p[1] = p[2] = l ? left : right;
+            p[3] = l ? leftAlpha : 255;
+        }
+    return img;
+}
+
+double srgbDecode(int v) {
+    const double c = v / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+RenderOutput render(const Scene& s, uint32_t size = 64) {
+    RenderSettings settings;
+    settings.width = settings.height = size;
+    settings.encoding = OutputEncoding::Linear;
+    auto out = test::renderer().render(s, settings);
+    EXPECT_TRUE(out) << out.error().message;
+    return out ? std::move(*out) : RenderOutput{};
+}
+
+class Textures : public test::GpuTest {};
+
+} // namespace
+
+TEST_F(Textures, SrgbTexelIsDecodedExactlyOnce) {
+    const RenderOutput out = render(screenQuad(halves(128, 188, 188)));
+    const double expected = srgbDecode(188); // 0.50289
+    double worst = 0;
+    for (size_t p = 0; p < out.mean.pixelCount(); ++p)
+        worst = std::max(worst, std::fabs(out.mean.pixels[p * 4] - expected));
+    std::printf("sRGB 188 reads back as %.5f (expected %.5f), worst error %.2e\n", out.mean.pixels[0], expected, worst);
+    EXPECT_LT(worst, 2e-3) << "decoded twice would give 0.216, never decoded 0.737";
+}
+
+TEST_F(Textures, TransformOffsetAndRepeat) {
+    TextureTransform shift;
+    shift.offset = {0.5f, 0.0f}; // uv' = uv + (0.5, 0): the right half of the image appears on the left
+    const RenderOutput out = render(screenQuad(halves(128, 50, 200), shift));
+    const float left = out.mean.at(8, 32)[0], right = out.mean.at(56, 32)[0];
+    std::printf("left %.4f right %.4f\n", left, right);
+    EXPECT_NEAR(left, srgbDecode(200), 2e-3);
+    EXPECT_NEAR(right, srgbDecode(50), 2e-3) << "repeat wraps u past 1 back to the left half";
+}
+
+TEST_F(Textures, AlphaMaskCutsOut) {
+    Scene s = screenQuad(halves(128, 255, 255, 0));
+    s.materials[0].baseColorTexture.image = 0;
+    s.materials[0].baseColorFactor = glm::vec4(0, 0, 0, 1);
+    s.materials[0].alphaMode = AlphaMode::Mask;
+    s.background = glm::vec3(0.25f);
+    const RenderOutput out = render(s);
+    EXPECT_NEAR(out.mean.at(8, 32)[0], 0.25f, 1e-6f) << "alpha 0 < cutoff: the background shows";
+    EXPECT_NEAR(out.mean.at(56, 32)[0], 1.0f, 2e-3f) << "alpha 1: the emissive quad";
+}
