@@ -160,7 +160,7 @@ TEST_F(Render, TimingsCoverEverySampleAcrossBatches) {
 // renderer did not flip it back, faces would shade as back faces, with inverted normals.
 TEST_F(Render, MirroredSceneRendersAsTheMirrorImage) {
     Scene scene = makeDemoScene();
-    scene.materials[0].procedural = Procedural::None; // the checker's cell parity is not mirror-symmetric
+    for (Material& m : scene.materials) m.procedural = Procedural::None; // checker parity is not mirror-symmetric
     Scene mirrored = scene;
     const glm::mat4 flipX = glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f));
     for (Instance& inst : mirrored.instances)

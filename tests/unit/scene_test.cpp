@@ -27,9 +27,9 @@ TEST(Scene, DemoSceneIsValidAndBoundsFollowInstances) {
     const Bounds b = sceneBounds(s);
     EXPECT_FALSE(b.empty);
     EXPECT_NEAR(b.min.y, 0.0f, 1e-6f);
-    EXPECT_NEAR(b.max.y, 2.0f, 1e-5f) << "top of the red sphere";
-    s.instances[1].worldFromLocal = glm::translate(glm::mat4(1.0f), glm::vec3(0, 10, 0));
-    EXPECT_NEAR(sceneBounds(s).max.y, 12.0f, 1e-5f);
+    EXPECT_NEAR(b.max.y, 1.2f, 1e-5f) << "tops of the spheres: centre 0.6, radius 0.6";
+    s.instances[1].worldFromLocal = glm::translate(s.instances[1].worldFromLocal, glm::vec3(0, 10, 0));
+    EXPECT_NEAR(sceneBounds(s).max.y, 0.6f + 0.6f * 11.0f, 1e-4f) << "translation in the instance's scaled space";
 }
 
 TEST(Scene, FramingCameraSeesTheWholeScene) {
