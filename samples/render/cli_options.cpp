@@ -92,6 +92,10 @@ const std::vector<Option>& options() {
          [](CliOptions& o, std::string_view v) {
              return assign(o.settings.seed, parseInteger<uint64_t>("--seed", v, 0, UINT64_MAX));
          }},
+        {"--camera", true,
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.camera, parseInteger<uint32_t>("--camera", v, 0, 65535));
+         }},
         {"--exposure", true,
          [](CliOptions& o, std::string_view v) {
              return assign(o.settings.exposure, parseFloat("--exposure", v, -64.0f, 64.0f));
@@ -151,6 +155,7 @@ usage: penumbra-render [options]
   --width W, --height H  image size in pixels (1..16384; default 512x512)
   --spp N                samples per pixel (default 1: pixel centres; N > 1: jittered, averaged)
   --seed N               seed for every random choice (default 0)
+  --camera N             which of the scene's cameras to render from (default 0)
   --output-encoding E    srgb-framebuffer (default; the _SRGB attachment encodes), srgb-exact,
                          pow22 (rgb = L^(1/2.2)) or linear
   --exposure EV          scale radiance by 2^EV before encoding (default 0)

@@ -51,8 +51,9 @@ void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput&
     const FrameTimings& t = out.timings;
     std::printf("{\n  \"device\": %s,\n  \"driver\": %s,\n", jsonString(r.device().name).c_str(),
                 jsonString(r.device().driver).c_str());
-    std::printf("  \"width\": %u, \"height\": %u, \"spp\": %u, \"seed\": %llu,\n", o.settings.width, o.settings.height,
-                out.spp, static_cast<unsigned long long>(o.settings.seed));
+    std::printf("  \"width\": %u, \"height\": %u, \"spp\": %u, \"seed\": %llu, \"camera\": %u,\n",
+                o.settings.width, o.settings.height, out.spp, static_cast<unsigned long long>(o.settings.seed),
+                o.settings.camera);
     std::printf("  \"output_encoding\": %s,\n", jsonString(std::string(toString(o.settings.encoding))).c_str());
     std::printf("  \"passes\": [");
     for (size_t i = 0; i < t.passes.size(); ++i)

@@ -24,6 +24,8 @@ case $case in
     expect_one_line_error 2 ".jpg" "$dir/x.jpg" ;;
   bad-device) "$bin" --device no-such-device --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "no-such-device" "$dir/x.png" ;;
+  bad-camera) "$bin" --camera 3 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "camera 3 does not exist" "$dir/x.png" ;;
   help) "$bin" --help >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"; grep -q -- "--list-devices" "$out" || fail "usage lacks --list-devices"; echo ok ;;
   list-devices) "$bin" --list-devices >"$out" 2>"$err"; rc=$?
