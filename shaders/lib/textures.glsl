@@ -78,6 +78,7 @@ vec4 sampleSlot(TextureSlotGpu slot, vec2 uv0, vec2 uv1, UvGradients g, vec4 fal
     mat2 m = mat2(slot.transformRow0.x, slot.transformRow1.x, slot.transformRow0.y, slot.transformRow1.y);
     dx = m * dx;
     dy = m * dy;
+    if ((slot.flags & kTexNoMips) != 0u) dx = dy = vec2(0.0); // zero footprint: level 0
     uint c = slot.location >> 16;
     float halfTexel = 0.5 / float(128u << c);
     t.x = wrapCoordinate(t.x, (slot.flags >> kTexWrapShiftU) & 3u, halfTexel);

@@ -21,6 +21,7 @@ const uint kTexWrapShiftV = 2;
 const uint kTexNearest = 16;     // nearest filtering
 const uint kTexUv1 = 32;         // reads TEXCOORD_1
 const uint kTexSrgb = 64;        // sRGB-encoded: sampled through the _SRGB view
+const uint kTexNoMips = 128;     // glTF minFilter NEAREST or LINEAR: level 0 only
 
 // One material texture reference. 32 bytes.
 struct TextureSlotGpu {

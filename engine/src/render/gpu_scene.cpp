@@ -22,6 +22,7 @@ gpu::TextureSlotGpu slotFor(const Scene& scene, const PreparedTextures& prepared
     g.location = prepared.location[size_t(t.image)];
     g.flags = wrapBits(s.wrapU) << gpu::kTexWrapShiftU | wrapBits(s.wrapV) << gpu::kTexWrapShiftV;
     if (s.magFilter == FilterMode::Nearest) g.flags |= gpu::kTexNearest;
+    if (!s.mipmaps) g.flags |= gpu::kTexNoMips;
     if (t.texCoord == 1) g.flags |= gpu::kTexUv1;
     if (srgb) g.flags |= gpu::kTexSrgb;
     const glm::mat3 m = t.transform.matrix(); // column-major: rows are (m[0][r], m[1][r], m[2][r])
