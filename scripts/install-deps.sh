@@ -13,6 +13,8 @@ packages=(
   glslang-tools
   # libraries
   libglm-dev libopenexr-dev libstb-dev libgtest-dev
+  # glTF 2.0 parsing (brings nlohmann-json and stb)
+  libtinygltf-dev
 )
 
 if ! command -v dpkg-query >/dev/null 2>&1; then
