@@ -13,7 +13,14 @@ add_library(penumbra STATIC
   src/io/metrics.cpp
   src/io/png.cpp
   src/scene/demo_scene.cpp
+  src/scene/gltf_accessors.cpp
+  src/scene/gltf_files.cpp
+  src/scene/gltf_loader.cpp
+  src/scene/gltf_materials.cpp
+  src/scene/gltf_meshes.cpp
+  src/scene/gltf_nodes.cpp
   src/scene/scene.cpp
+  src/scene/tangents.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp)
@@ -22,7 +29,7 @@ target_include_directories(penumbra
   PRIVATE src)
 target_link_libraries(penumbra
   PUBLIC glm::glm
-  PRIVATE Vulkan::Vulkan penumbra_shaders penumbra_shared_headers PkgConfig::OPENEXR PkgConfig::STB)
+  PRIVATE Vulkan::Vulkan penumbra_shaders penumbra_shared_headers PkgConfig::OPENEXR PkgConfig::STB TinyGLTF::TinyGLTF)
 target_compile_options(penumbra PRIVATE ${PENUMBRA_WARNINGS})
 # Engine internals for white-box tests (vk, io, render) without widening the public API.
 add_library(penumbra_internal INTERFACE)

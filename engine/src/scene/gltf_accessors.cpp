@@ -1,0 +1,186 @@
+// Accessor validation and reads (glTF 2.0 sections 3.6 and 3.11). Every check happens
+// before anything is read or allocated: a file may declare any count, offset or stride,
+// so sizes are computed in 64 bits with overflow checks against the real buffer sizes.
+#include <algorithm>
+#include <cstring>
+
+#include "scene/gltf_internal.h"
+
+namespace penumbra::gltf {
+
+namespace {
+
+constexpr uint64_t kMaxZeroElements = uint64_t(1) << 24;
+
+std::string typeName(int type) {
+    switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
+    case TINYGLTF_TYPE_VEC2: return "VEC2";
+    case TINYGLTF_TYPE_VEC3: return "VEC3";
+    case TINYGLTF_TYPE_VEC4: return "VEC4";
+    case TINYGLTF_TYPE_MAT2: return "MAT2";
+    case TINYGLTF_TYPE_MAT3: return "MAT3";
+    case TINYGLTF_TYPE_MAT4: return "MAT4";
+    default: return "type " + std::to_string(type);
+    }
+}
+
+std::string componentName(int ct) {
+    switch (ct) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
+    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
+    default: return "component type " + std::to_string(ct);
+    }
+}
+
+size_t componentSize(int ct) {
+    switch (ct) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;
+    }
+}
+
+bool contains(const std::vector<int>& v, int x) {
+    return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+Result<void> checkKind(const Context& ctx, const std::string& where, const tinygltf::Accessor& a,
+                       const AccessorRule& rule) {
+    if (!contains(rule.types, a.type))
+        return ctx.fail(where + ": type " + typeName(a.type) + " is not allowed for " + rule.what);
+    const bool plain = contains(rule.floatOk, a.componentType) && !a.normalized;
+    const bool norm = contains(rule.normOnly, a.componentType) && a.normalized;
+    if (!plain && !norm)
+        return ctx.fail(where + ": " + std::string(a.normalized ? "normalized " : "") + componentName(a.componentType) +
+                        " is not allowed for " + rule.what);
+    return {};
+}
+
+} // namespace
+
+Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorRule& rule) {
+    const auto& m = ctx.model;
+    if (index < 0 || size_t(index) >= m.accessors.size())
+        return ctx.fail(std::string(rule.what) + ": accessor " + std::to_string(index) + " does not exist (" +
+                        std::to_string(m.accessors.size()) + " accessors)");
+    const tinygltf::Accessor& a = m.accessors[size_t(index)];
+    const std::string where = "accessor " + std::to_string(index) + " (" + rule.what + ")";
+    PENUMBRA_TRY(checkKind(ctx, where, a, rule));
+    if (a.sparse.isSparse) return ctx.fail(where + ": sparse accessors are not supported");
+    AccessorView v;
+    v.count = a.count;
+    v.componentType = a.componentType;
+    v.components = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+    v.normalized = a.normalized;
+    const uint64_t elementSize = componentSize(a.componentType) * uint64_t(v.components);
+    if (a.count == 0) return ctx.fail(where + ": count is 0");
+    // No buffer view: all zeros (glTF 3.6.2.3), data stays null. Only sparse accessors need
+    // that, and Penumbra refuses those, but bound the count: it becomes an allocation.
+    if (a.bufferView < 0) {
+        if (a.count > kMaxZeroElements)
+            return ctx.fail(where + ": count " + std::to_string(a.count) + " without a buffer view exceeds " +
+                            std::to_string(kMaxZeroElements));
+        return v;
+    }
+    if (size_t(a.bufferView) >= m.bufferViews.size())
+        return ctx.fail(where + ": buffer view " + std::to_string(a.bufferView) + " does not exist");
+    const tinygltf::BufferView& bv = m.bufferViews[size_t(a.bufferView)];
+    const std::string bvName = "buffer view " + std::to_string(a.bufferView);
+    if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
+        return ctx.fail(bvName + ": buffer " + std::to_string(bv.buffer) + " does not exist");
+    const uint64_t bufferSize = m.buffers[size_t(bv.buffer)].data.size();
+    if (uint64_t(bv.byteOffset) > bufferSize || uint64_t(bv.byteLength) > bufferSize - bv.byteOffset)
+        return ctx.fail(bvName + ": offset " + std::to_string(bv.byteOffset) + " + length " +
+                        std::to_string(bv.byteLength) + " exceeds buffer " + std::to_string(bv.buffer) + " (" +
+                        std::to_string(bufferSize) + " bytes)");
+    const uint64_t stride = bv.byteStride ? uint64_t(bv.byteStride) : elementSize;
+    if (stride < elementSize)
+        return ctx.fail(where + ": byteStride " + std::to_string(stride) + " of " + bvName +
+                        " is smaller than the element (" + std::to_string(elementSize) + " bytes)");
+    // byteOffset + stride * (count - 1) + elementSize <= byteLength, without overflow.
+    uint64_t span = 0;
+    if (__builtin_mul_overflow(stride, uint64_t(a.count - 1), &span) ||
+        __builtin_add_overflow(span, elementSize + uint64_t(a.byteOffset), &span) || span > bv.byteLength)
+        return ctx.fail(where + ": offset " + std::to_string(a.byteOffset) + " + count " + std::to_string(a.count) +
+                        " x stride " + std::to_string(stride) + " exceeds " + bvName + " (" +
+                        std::to_string(bv.byteLength) + " bytes)");
+    v.data = m.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + a.byteOffset;
+    v.stride = size_t(stride);
+    return v;
+}
+
+namespace {
+
+// One component as a float; normalized integers per glTF 3.11: unsigned c / max,
+// signed max(c / max, -1).
+float component(const AccessorView& v, const uint8_t* p) {
+    switch (v.componentType) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float f;
+        std::memcpy(&f, p, 4);
+        return f;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return v.normalized ? float(*p) / 255.0f : float(*p);
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const float c = float(int8_t(*p));
+        return v.normalized ? std::max(c / 127.0f, -1.0f) : c;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t s;
+        std::memcpy(&s, p, 2);
+        return v.normalized ? float(s) / 65535.0f : float(s);
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t s;
+        std::memcpy(&s, p, 2);
+        return v.normalized ? std::max(float(s) / 32767.0f, -1.0f) : float(s);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        uint32_t u;
+        std::memcpy(&u, p, 4);
+        return float(u);
+    }
+    default: return 0.0f;
+    }
+}
+
+} // namespace
+
+glm::vec4 readFloat4(const AccessorView& v, size_t i) {
+    glm::vec4 out(0.0f);
+    if (!v.data) return out;
+    const uint8_t* p = v.data + i * v.stride;
+    const size_t cs = componentSize(v.componentType);
+    for (int c = 0; c < std::min(v.components, 4); ++c)
+        out[c] = component(v, p + size_t(c) * cs);
+    return out;
+}
+
+uint32_t readIndex(const AccessorView& v, size_t i) {
+    if (!v.data) return 0;
+    const uint8_t* p = v.data + i * v.stride;
+    switch (v.componentType) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t s;
+        std::memcpy(&s, p, 2);
+        return s;
+    }
+    default: {
+        uint32_t u;
+        std::memcpy(&u, p, 4);
+        return u;
+    }
+    }
+}
+
+} // namespace penumbra::gltf

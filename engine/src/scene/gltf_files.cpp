@@ -1,0 +1,164 @@
+// File access for the glTF loader: bounded reads, URIs confined to the glTF file's folder,
+// and image decoding with bounded dimensions (stb_image). tinygltf calls the callbacks
+// here; they never throw and record the first refusal so the loader can report it.
+#include <algorithm>
+#include <climits>
+#include <fstream>
+#include <system_error>
+
+#include <stb/stb_image.h>
+
+#include "penumbra/image_io.h"
+#include "scene/gltf_internal.h"
+
+namespace penumbra::gltf {
+
+namespace fs = std::filesystem;
+
+Result<std::vector<uint8_t>> readFileLimited(const fs::path& path, const std::string& name) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) return badInput(name + ": file not found or not a regular file");
+    const uintmax_t size = fs::file_size(path, ec);
+    if (ec) return badInput(name + ": cannot read its size (" + ec.message() + ")");
+    if (size > kMaxFileBytes)
+        return badInput(name + ": " + std::to_string(size) + " bytes exceeds the limit of " +
+                        std::to_string(kMaxFileBytes) + " bytes");
+    std::ifstream in(path, std::ios::binary);
+    std::vector<uint8_t> bytes(static_cast<size_t>(size));
+    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
+        return badInput(name + ": cannot be read");
+    return bytes;
+}
+
+namespace {
+
+// The URI as written (after tinygltf's percent-decoding): it arrives joined to baseDir.
+// Refuses what could leave the folder: absolute paths, schemes, "..", and symbolic links
+// that resolve outside (glTF 2.0 section 2.8 only defines relative references).
+std::string refusal(const FileAccess& access, const std::string& joined, fs::path& resolved) {
+    const std::string prefix = access.baseDir.string() + "/";
+    if (joined.compare(0, prefix.size(), prefix) != 0) return "URI '" + joined + "' is outside the file's folder";
+    const std::string uri = joined.substr(prefix.size());
+    const std::string shown = "URI '" + uri + "'";
+    if (uri.empty()) return "an empty URI";
+    if (uri[0] == '/' || uri[0] == '\\' || (uri.size() > 1 && uri[1] == ':'))
+        return shown + " is absolute; only relative URIs are allowed";
+    if (uri.find("://") != std::string::npos) return shown + " names a scheme; only relative file URIs are allowed";
+    for (const fs::path& part : fs::path(uri))
+        if (part == "..") return shown + " contains '..'; URIs may not leave the file's folder";
+    if (uri.find("\\..") != std::string::npos || uri.find("..\\") != std::string::npos)
+        return shown + " contains '..'; URIs may not leave the file's folder";
+    std::error_code ec;
+    const fs::path base = fs::weakly_canonical(access.baseDir, ec);
+    resolved = fs::weakly_canonical(access.baseDir / uri, ec);
+    if (ec) return shown + ": " + ec.message();
+    const auto [b, r] = std::mismatch(base.begin(), base.end(), resolved.begin(), resolved.end());
+    if (b != base.end()) return shown + " resolves outside the file's folder";
+    return {};
+}
+
+bool fileExists(const std::string&, void*) {
+    return true; // ReadWholeFile decides, so that its error names the URI
+}
+
+std::string expandFilePath(const std::string& path, void*) {
+    return path; // no '~' or variable expansion: URIs are data, not shell words
+}
+
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& joined, void* user) {
+    auto& access = *static_cast<FileAccess*>(user);
+    try {
+        fs::path resolved;
+        std::string problem = refusal(access, joined, resolved);
+        if (problem.empty()) {
+            auto bytes = readFileLimited(resolved, "URI '" + joined.substr(access.baseDir.string().size() + 1) + "'");
+            if (bytes) {
+                *out = std::move(bytes.value());
+                return true;
+            }
+            problem = bytes.error().message;
+        }
+        if (access.firstError.empty()) access.firstError = problem;
+        if (err) *err += problem;
+    } catch (const std::exception& e) {
+        if (access.firstError.empty()) access.firstError = std::string("reading a URI failed: ") + e.what();
+    }
+    return false;
+}
+
+bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err += "writing is not supported";
+    return false;
+}
+
+} // namespace
+
+tinygltf::FsCallbacks fsCallbacks(FileAccess& access) {
+    return {fileExists, expandFilePath, readWholeFile, writeWholeFile, &access};
+}
+
+// Keeps the encoded bytes of URI images; buffer-view images are decoded later, once their
+// range has been checked (tinygltf 2.7 passes a pointer into the buffer without checking it).
+bool captureImage(tinygltf::Image* image, int index, std::string*, std::string*, int, int, const unsigned char* bytes,
+                  int size, void* user) {
+    auto& access = *static_cast<FileAccess*>(user);
+    if (image->bufferView >= 0 || index < 0 || size <= 0) return true;
+    if (access.encodedImages.size() <= size_t(index)) access.encodedImages.resize(size_t(index) + 1);
+    access.encodedImages[size_t(index)].assign(bytes, bytes + size);
+    return true;
+}
+
+Result<Image> decodeImage(const std::string& where, const uint8_t* bytes, size_t size) {
+    if (size == 0 || size > size_t(INT_MAX)) return badInput(where + ": image data size " + std::to_string(size));
+    int w = 0, h = 0, comp = 0;
+    const int len = int(size);
+    // Dimensions first, so a header declaring a huge image allocates nothing.
+    if (!stbi_info_from_memory(bytes, len, &w, &h, &comp))
+        return badInput(where + ": cannot decode (" + std::string(stbi_failure_reason()) + ")");
+    if (w <= 0 || h <= 0 || uint32_t(w) > kMaxImageDimension || uint32_t(h) > kMaxImageDimension ||
+        uint64_t(w) * uint64_t(h) > kMaxImagePixels)
+        return badInput(where + ": " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the limit of " +
+                        std::to_string(kMaxImageDimension) + " per side and " + std::to_string(kMaxImagePixels) +
+                        " pixels");
+    // 8-bit RGBA always; stb_image reduces 16-bit PNGs to 8 bits (keeping the high byte),
+    // which is all the 8-bit texture path stores.
+    stbi_uc* texels = stbi_load_from_memory(bytes, len, &w, &h, &comp, 4);
+    if (!texels) return badInput(where + ": cannot decode (" + std::string(stbi_failure_reason()) + ")");
+    Image img;
+    img.width = uint32_t(w);
+    img.height = uint32_t(h);
+    img.rgba8.assign(texels, texels + size_t(w) * size_t(h) * 4);
+    stbi_image_free(texels);
+    return img;
+}
+
+Result<std::vector<Image>> decodeImages(const Context& ctx, const std::vector<std::vector<uint8_t>>& encoded) {
+    std::vector<Image> images;
+    const auto& m = ctx.model;
+    for (size_t i = 0; i < m.images.size(); ++i) {
+        const tinygltf::Image& src = m.images[i];
+        const std::string where = ctx.file + ": image " + std::to_string(i);
+        Result<Image> img = badInput(where + ": no data (a URI that could not be read or decoded)");
+        if (src.bufferView >= 0) {
+            if (size_t(src.bufferView) >= m.bufferViews.size())
+                return badInput(where + ": buffer view " + std::to_string(src.bufferView) + " does not exist");
+            const tinygltf::BufferView& bv = m.bufferViews[size_t(src.bufferView)];
+            if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
+                return badInput(where + ": buffer " + std::to_string(bv.buffer) + " does not exist");
+            const auto& data = m.buffers[size_t(bv.buffer)].data;
+            if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
+                return badInput(where + ": buffer view " + std::to_string(src.bufferView) + " exceeds buffer " +
+                                std::to_string(bv.buffer) + " (" + std::to_string(data.size()) + " bytes)");
+            img = decodeImage(where, data.data() + bv.byteOffset, bv.byteLength);
+        } else if (i < encoded.size() && !encoded[i].empty()) {
+            img = decodeImage(where, encoded[i].data(), encoded[i].size());
+        }
+        if (!img) return img.error();
+        img->name =
+            src.name.empty() ? (src.uri.rfind("data:", 0) == 0 ? "image " + std::to_string(i) : src.uri) : src.name;
+        images.push_back(std::move(img.value()));
+    }
+    return images;
+}
+
+} // namespace penumbra::gltf
