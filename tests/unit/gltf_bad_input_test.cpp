@@ -1,0 +1,193 @@
+// glTF loader on damaged and hostile files: each must fail with one line that names the
+// file and the problem, without crashing, reading out of bounds or allocating gigabytes
+// (the asan preset runs these too), and quickly.
+#include <chrono>
+
+#include "gltf_test_util.h"
+
+using namespace gltftest;
+
+namespace {
+
+// Loads `content` as `name` and expects one error line naming the file and `problem`.
+void expectError(const std::string& name, const std::string& content, const std::string& problem) {
+    const auto start = std::chrono::steady_clock::now();
+    auto s = load(name, content);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_FALSE(s) << name << " loaded";
+    const std::string& msg = s.error().message;
+    EXPECT_EQ(s.error().kind, penumbra::ErrorKind::BadInput);
+    EXPECT_NE(msg.find(fs::path(name).filename().string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find(problem), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    EXPECT_LT(seconds, 5.0) << msg;
+}
+
+// A triangle whose POSITION accessor is described by `accessor` over a 36-byte view.
+std::string positionsDoc(const std::string& accessor, const std::string& view = "") {
+    Doc d;
+    d.view(triangle());
+    if (!view.empty()) d.views[0] = view;
+    d.accessors.push_back(accessor);
+    return d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode);
+}
+
+} // namespace
+
+TEST(GltfBadInput, TruncatedJson) {
+    const std::string doc = triangleDoc();
+    expectError("truncated.gltf", doc.substr(0, doc.size() / 2), "truncated.gltf: ");
+}
+
+TEST(GltfBadInput, EmptyFile) {
+    expectError("empty.gltf", "", "file is empty");
+}
+
+TEST(GltfBadInput, MissingMainFile) {
+    auto s = penumbra::loadGltf(scratch("does-not-exist.gltf"));
+    ASSERT_FALSE(s);
+    EXPECT_NE(s.error().message.find("does-not-exist.gltf: file not found"), std::string::npos);
+}
+
+TEST(GltfBadInput, GlbHeaderLiesAboutLength) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    std::string g =
+        glb(d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode, ""),
+            d.bin);
+    expectError("truncated.glb", g.substr(0, g.size() - 16), "truncated");
+    // A BIN chunk whose length runs past the declared total.
+    const uint32_t lie = 4096;
+    const size_t binHeader = g.size() - d.bin.size() - 8;
+    std::memcpy(&g[binHeader], &lie, 4);
+    expectError("bin_chunk.glb", g, "BIN chunk of 4096 bytes exceeds");
+    expectError("short.glb", "glTF\2\0\0\0", "shorter than its 20-byte header");
+}
+
+TEST(GltfBadInput, AccessorIndexOutOfRange) {
+    expectError("accessor_index.gltf",
+                triangleDoc().replace(triangleDoc().find("\"POSITION\":0"), 12, "\"POSITION\":99"),
+                "accessor 99 does not exist");
+}
+
+TEST(GltfBadInput, AccessorCountOverflow) {
+    expectError("count_overflow.gltf",
+                positionsDoc("{\"bufferView\":0,\"componentType\":5126,\"count\":4294967295,\"type\":\"VEC3\"}"),
+                "accessor 0 (POSITION): offset 0 + count 4294967295 x stride 12 exceeds buffer view 0 (36 bytes)");
+}
+
+TEST(GltfBadInput, HugeCountsDoNotAllocate) {
+    // 2^62 elements would overflow 64-bit arithmetic if multiplied unchecked.
+    expectError(
+        "huge_count.gltf",
+        positionsDoc("{\"bufferView\":0,\"componentType\":5126,\"count\":4611686018427387904,\"type\":\"VEC3\"}"),
+        "exceeds buffer view 0");
+    expectError("huge_zero_count.gltf", positionsDoc("{\"componentType\":5126,\"count\":4000000000,\"type\":\"VEC3\"}"),
+                "without a buffer view exceeds");
+    // A buffer declaring a terabyte but holding 36 bytes.
+    std::string doc = triangleDoc();
+    doc.replace(doc.find("\"byteLength\":36"), 15, "\"byteLength\":1000000000000");
+    expectError("huge_buffer.gltf", doc, "huge_buffer.gltf: ");
+}
+
+TEST(GltfBadInput, StrideSmallerThanElement) {
+    expectError("stride.gltf",
+                positionsDoc("{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}",
+                             "{\"buffer\":0,\"byteLength\":36,\"byteStride\":8}"),
+                "byteStride 8 of buffer view 0 is smaller than the element (12 bytes)");
+}
+
+TEST(GltfBadInput, AccessorExceedsBufferView) {
+    expectError(
+        "accessor_range.gltf",
+        positionsDoc("{\"bufferView\":0,\"byteOffset\":4,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}"),
+        "offset 4 + count 3 x stride 12 exceeds buffer view 0 (36 bytes)");
+    expectError("view_range.gltf",
+                positionsDoc("{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}",
+                             "{\"buffer\":0,\"byteOffset\":8,\"byteLength\":36}"),
+                "buffer view 0: offset 8 + length 36 exceeds buffer 0 (36 bytes)");
+}
+
+TEST(GltfBadInput, WrongAccessorType) {
+    expectError("wrong_type.gltf",
+                positionsDoc("{\"bufferView\":0,\"componentType\":5126,\"count\":4,\"type\":\"VEC2\"}"),
+                "type VEC2 is not allowed for POSITION");
+}
+
+TEST(GltfBadInput, IndexOutOfVertexRange) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    d.add(std::vector<uint16_t>{0, 1, 7}, kU16, "SCALAR", 1);
+    expectError("index_range.gltf",
+                d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}],") +
+                       kOneNode),
+                "index 7 at position 2 is out of range (3 vertices)");
+}
+
+TEST(GltfBadInput, MissingExternalFile) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    expectError("missing_bin.gltf",
+                d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode,
+                       "nothing-here.bin"),
+                "URI 'nothing-here.bin': file not found");
+    // An image that cannot be read is an error too, not a silently blank texture.
+    expectError("missing_png.gltf",
+                triangleDoc(",\"material\":0", ",\"materials\":[{\"pbrMetallicRoughness\":{\"baseColorTexture\":"
+                                               "{\"index\":0}}}],\"textures\":[{\"source\":0}],"
+                                               "\"images\":[{\"uri\":\"gone.png\"}]"),
+                "URI 'gone.png': file not found");
+}
+
+TEST(GltfBadInput, AbsoluteAndParentUrisRefused) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    writeFile("outside.bin", d.bin); // exists, one folder up from the files below
+    const std::string rest =
+        std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode;
+    expectError("sub/absolute.gltf", d.json(rest, scratch("outside.bin").c_str()), "is absolute");
+    expectError("sub/parent.gltf", d.json(rest, "../outside.bin"), "contains '..'");
+    expectError("sub/encoded_parent.gltf", d.json(rest, "%2e%2e/outside.bin"), "contains '..'");
+    expectError("sub/scheme.gltf", d.json(rest, "file:///etc/passwd"), "scheme");
+}
+
+TEST(GltfBadInput, NodeCycleAndDepth) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    const std::string mesh = "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],";
+    expectError(
+        "cycle.gltf",
+        d.json(mesh + "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"children\":[1]},{\"mesh\":0,\"children\":[0]}]"),
+        "the hierarchy has a cycle");
+    std::string nodes;
+    for (int i = 0; i < 300; ++i)
+        nodes += std::string(i ? "," : "") + "{\"children\":[" + std::to_string(i + 1) + "]}";
+    expectError("deep.gltf", d.json(mesh + "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[" + nodes + ",{\"mesh\":0}]"),
+                "hierarchy deeper than 256");
+}
+
+TEST(GltfBadInput, NonTriangleModeNamesTheMesh) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    expectError("lines.gltf",
+                d.json(std::string("\"meshes\":[{\"name\":\"wire\",\"primitives\":[{\"attributes\":{\"POSITION\":0},"
+                                   "\"mode\":1}]}],") +
+                       kOneNode),
+                "mesh 0 'wire' primitive 0: LINES is not supported");
+}
+
+TEST(GltfBadInput, ImageBufferViewOutOfRange) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    d.views.push_back("{\"buffer\":0,\"byteOffset\":1000000,\"byteLength\":64}");
+    expectError("image_view.gltf",
+                d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode +
+                       ",\"images\":[{\"bufferView\":1,\"mimeType\":\"image/png\"}]"),
+                "image 0: buffer view 1 exceeds buffer 0");
+}
+
+TEST(GltfBadInput, GarbageImage) {
+    expectError("garbage_image.gltf",
+                triangleDoc("", ",\"images\":[{\"uri\":\"data:image/png;base64," + base64("not a png at all") + "\"}]"),
+                "image 0: cannot decode");
+}
