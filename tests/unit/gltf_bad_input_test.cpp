@@ -82,6 +82,11 @@ TEST(GltfBadInput, HugeCountsDoNotAllocate) {
         "huge_count.gltf",
         positionsDoc("{\"bufferView\":0,\"componentType\":5126,\"count\":4611686018427387904,\"type\":\"VEC3\"}"),
         "exceeds buffer view 0");
+    // An offset near 2^64 must not wrap around when added to the span.
+    expectError("huge_offset.gltf",
+                positionsDoc("{\"bufferView\":0,\"byteOffset\":18446744073709551600,\"componentType\":5126,"
+                             "\"count\":3,\"type\":\"VEC3\"}"),
+                "exceeds buffer view 0");
     expectError("huge_zero_count.gltf", positionsDoc("{\"componentType\":5126,\"count\":4000000000,\"type\":\"VEC3\"}"),
                 "without a buffer view exceeds");
     // A buffer declaring a terabyte but holding 36 bytes.
@@ -183,7 +188,15 @@ TEST(GltfBadInput, ImageBufferViewOutOfRange) {
     expectError("image_view.gltf",
                 d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode +
                        ",\"images\":[{\"bufferView\":1,\"mimeType\":\"image/png\"}]"),
-                "image 0: buffer view 1 exceeds buffer 0");
+                "buffer view 1: offset 1000000 + length 64 exceeds buffer 0 (36 bytes)");
+}
+
+TEST(GltfBadInput, SparseAccessorRefused) {
+    expectError("sparse.gltf",
+                positionsDoc("{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"sparse\":"
+                             "{\"count\":1,\"indices\":{\"bufferView\":0,\"componentType\":5125},"
+                             "\"values\":{\"bufferView\":0}}}"),
+                "sparse accessors are not supported");
 }
 
 TEST(GltfBadInput, GarbageImage) {

@@ -67,6 +67,22 @@ Result<void> checkKind(const Context& ctx, const std::string& where, const tinyg
 
 } // namespace
 
+Result<const tinygltf::BufferView*> checkedBufferView(const Context& ctx, int index) {
+    const auto& m = ctx.model;
+    if (index < 0 || size_t(index) >= m.bufferViews.size())
+        return ctx.fail("buffer view " + std::to_string(index) + " does not exist");
+    const tinygltf::BufferView& bv = m.bufferViews[size_t(index)];
+    const std::string name = "buffer view " + std::to_string(index);
+    if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
+        return ctx.fail(name + ": buffer " + std::to_string(bv.buffer) + " does not exist");
+    const uint64_t bufferSize = m.buffers[size_t(bv.buffer)].data.size();
+    if (uint64_t(bv.byteOffset) > bufferSize || uint64_t(bv.byteLength) > bufferSize - bv.byteOffset)
+        return ctx.fail(name + ": offset " + std::to_string(bv.byteOffset) + " + length " +
+                        std::to_string(bv.byteLength) + " exceeds buffer " + std::to_string(bv.buffer) + " (" +
+                        std::to_string(bufferSize) + " bytes)");
+    return &bv;
+}
+
 Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorRule& rule) {
     const auto& m = ctx.model;
     if (index < 0 || size_t(index) >= m.accessors.size())
@@ -91,24 +107,17 @@ Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorR
                             std::to_string(kMaxZeroElements));
         return v;
     }
-    if (size_t(a.bufferView) >= m.bufferViews.size())
-        return ctx.fail(where + ": buffer view " + std::to_string(a.bufferView) + " does not exist");
-    const tinygltf::BufferView& bv = m.bufferViews[size_t(a.bufferView)];
+    auto view = checkedBufferView(ctx, a.bufferView);
+    if (!view) return view.error();
+    const tinygltf::BufferView& bv = *view.value();
     const std::string bvName = "buffer view " + std::to_string(a.bufferView);
-    if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
-        return ctx.fail(bvName + ": buffer " + std::to_string(bv.buffer) + " does not exist");
-    const uint64_t bufferSize = m.buffers[size_t(bv.buffer)].data.size();
-    if (uint64_t(bv.byteOffset) > bufferSize || uint64_t(bv.byteLength) > bufferSize - bv.byteOffset)
-        return ctx.fail(bvName + ": offset " + std::to_string(bv.byteOffset) + " + length " +
-                        std::to_string(bv.byteLength) + " exceeds buffer " + std::to_string(bv.buffer) + " (" +
-                        std::to_string(bufferSize) + " bytes)");
     const uint64_t stride = bv.byteStride ? uint64_t(bv.byteStride) : elementSize;
     if (stride < elementSize)
         return ctx.fail(where + ": byteStride " + std::to_string(stride) + " of " + bvName +
                         " is smaller than the element (" + std::to_string(elementSize) + " bytes)");
     // byteOffset + stride * (count - 1) + elementSize <= byteLength, without overflow.
     uint64_t span = 0;
-    if (__builtin_mul_overflow(stride, uint64_t(a.count - 1), &span) ||
+    if (uint64_t(a.byteOffset) > bv.byteLength || __builtin_mul_overflow(stride, uint64_t(a.count - 1), &span) ||
         __builtin_add_overflow(span, elementSize + uint64_t(a.byteOffset), &span) || span > bv.byteLength)
         return ctx.fail(where + ": offset " + std::to_string(a.byteOffset) + " + count " + std::to_string(a.count) +
                         " x stride " + std::to_string(stride) + " exceeds " + bvName + " (" +

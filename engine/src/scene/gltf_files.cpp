@@ -140,16 +140,10 @@ Result<std::vector<Image>> decodeImages(const Context& ctx, const std::vector<st
         const std::string where = ctx.file + ": image " + std::to_string(i);
         Result<Image> img = badInput(where + ": no data (a URI that could not be read or decoded)");
         if (src.bufferView >= 0) {
-            if (size_t(src.bufferView) >= m.bufferViews.size())
-                return badInput(where + ": buffer view " + std::to_string(src.bufferView) + " does not exist");
-            const tinygltf::BufferView& bv = m.bufferViews[size_t(src.bufferView)];
-            if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size())
-                return badInput(where + ": buffer " + std::to_string(bv.buffer) + " does not exist");
-            const auto& data = m.buffers[size_t(bv.buffer)].data;
-            if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
-                return badInput(where + ": buffer view " + std::to_string(src.bufferView) + " exceeds buffer " +
-                                std::to_string(bv.buffer) + " (" + std::to_string(data.size()) + " bytes)");
-            img = decodeImage(where, data.data() + bv.byteOffset, bv.byteLength);
+            auto bv = checkedBufferView(ctx, src.bufferView);
+            if (!bv) return bv.error();
+            const auto& data = m.buffers[size_t(bv.value()->buffer)].data;
+            img = decodeImage(where, data.data() + bv.value()->byteOffset, bv.value()->byteLength);
         } else if (i < encoded.size() && !encoded[i].empty()) {
             img = decodeImage(where, encoded[i].data(), encoded[i].size());
         }

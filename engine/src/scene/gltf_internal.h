@@ -39,6 +39,8 @@ struct AccessorRule {
     std::vector<int> normOnly; // allowed component types only when normalized
 };
 
+// A buffer view whose range lies inside its buffer.
+Result<const tinygltf::BufferView*> checkedBufferView(const Context& ctx, int index);
 Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorRule& rule);
 // Element i as floats (normalized integers mapped per glTF 3.11); missing components 0.
 glm::vec4 readFloat4(const AccessorView& v, size_t i);

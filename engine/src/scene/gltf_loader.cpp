@@ -48,7 +48,9 @@ Result<void> checkGlb(const std::string& file, const std::vector<uint8_t>& b) {
     if (jsonLength == 0 || 20 + jsonLength > length)
         return fail("GLB JSON chunk of " + std::to_string(jsonLength) + " bytes exceeds the declared length " +
                     std::to_string(length));
-    const uint64_t bin = 20 + ((jsonLength + 3) & ~uint64_t(3));
+    // Chunks end on 4-byte boundaries; tinygltf would look for BIN at an unpadded offset.
+    if (jsonLength % 4) return fail("GLB JSON chunk length " + std::to_string(jsonLength) + " is not a multiple of 4");
+    const uint64_t bin = 20 + jsonLength;
     if (bin + 8 <= length) {
         const uint64_t binLength = le32(&b[bin]);
         if (bin + 8 + binLength > length)
@@ -93,6 +95,17 @@ Result<void> parse(FileAccess& access, const std::vector<uint8_t>& bytes, tinygl
     return {};
 }
 
+// glTF cameras carry no focus distance: focus on the scene's centre, which matters only
+// when an aperture is set.
+void focusCameras(Scene& scene) {
+    const Bounds b = sceneBounds(scene);
+    const glm::vec3 centre = 0.5f * (b.min + b.max);
+    for (Camera& c : scene.cameras) {
+        const float d = glm::dot(centre - c.position, glm::normalize(c.target - c.position));
+        if (d > c.zNear) c.focusDistance = d;
+    }
+}
+
 Result<Scene> convert(const Context& ctx, const FileAccess& access) {
     PENUMBRA_TRY(checkExtensions(ctx));
     Scene scene;
@@ -105,6 +118,7 @@ Result<Scene> convert(const Context& ctx, const FileAccess& access) {
     PENUMBRA_TRY(loadMeshes(ctx, scene, firstMesh));
     PENUMBRA_TRY(loadNodes(ctx, scene, firstMesh));
     if (scene.instances.empty()) return ctx.fail("the scene has no meshes to render");
+    focusCameras(scene);
     if (scene.cameras.empty()) scene.cameras.push_back(framingCamera(scene));
     auto valid = validateScene(scene);
     if (!valid) return ctx.fail(valid.error().message);
