@@ -41,8 +41,8 @@ penumbra_test(penumbra_unit_tests SOURCES
 penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp)
 
-foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera help list-devices stats
-             exr)
+foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
+             corrupt-scene help list-devices stats exr)
   add_test(NAME cli.${case}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:penumbra-render> ${case}
             ${PENUMBRA_TEST_OUTPUT_DIR}/cli)

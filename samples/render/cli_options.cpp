@@ -71,6 +71,12 @@ const std::vector<Option>& options() {
              o.device = v;
              return Result<void>();
          }},
+        {"--scene", true,
+         [](CliOptions& o, std::string_view v) {
+             if (v.empty()) return Result<void>(badInput("--scene: expected a .gltf or .glb file"));
+             o.scene = v;
+             return Result<void>();
+         }},
         {"--out", true,
          [](CliOptions& o, std::string_view v) {
              o.out = v;
@@ -150,6 +156,7 @@ const char* usage() {
 
 usage: penumbra-render [options]
 
+  --scene FILE           a glTF 2.0 scene (.gltf or .glb); default: the built-in demo scene
   --out FILE             output image: .png (display-encoded, 8-bit) or .exr (linear radiance,
                          float); default render.png
   --width W, --height H  image size in pixels (1..16384; default 512x512)

@@ -11,6 +11,7 @@ namespace penumbra::cli {
 
 struct CliOptions {
     RenderSettings settings;
+    std::string scene;              // --scene: .gltf or .glb; empty: the built-in demo scene
     std::string device;             // --device: index or name substring
     std::string out = "render.png"; // --out: .png (display-encoded) or .exr (linear radiance)
     bool help = false;

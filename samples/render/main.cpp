@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_options.h"
+#include "penumbra/gltf.h"
 #include "penumbra/image_io.h"
 #include "penumbra/renderer.h"
 
@@ -51,9 +52,8 @@ void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput&
     const FrameTimings& t = out.timings;
     std::printf("{\n  \"device\": %s,\n  \"driver\": %s,\n", jsonString(r.device().name).c_str(),
                 jsonString(r.device().driver).c_str());
-    std::printf("  \"width\": %u, \"height\": %u, \"spp\": %u, \"seed\": %llu, \"camera\": %u,\n",
-                o.settings.width, o.settings.height, out.spp, static_cast<unsigned long long>(o.settings.seed),
-                o.settings.camera);
+    std::printf("  \"width\": %u, \"height\": %u, \"spp\": %u, \"seed\": %llu, \"camera\": %u,\n", o.settings.width,
+                o.settings.height, out.spp, static_cast<unsigned long long>(o.settings.seed), o.settings.camera);
     std::printf("  \"output_encoding\": %s,\n", jsonString(std::string(toString(o.settings.encoding))).c_str());
     std::printf("  \"passes\": [");
     for (size_t i = 0; i < t.passes.size(); ++i)
@@ -80,9 +80,12 @@ int main(int argc, char** argv) {
     static const char* const kOutputs[] = {".png", ".exr", nullptr};
     if (auto ok = checkOutputPath(o.out, kOutputs); !ok) return fail(ok.error());
 
+    // The scene is read before the device is created: a bad file costs no Vulkan start-up.
+    auto scene = o.scene.empty() ? Result<Scene>(makeDemoScene()) : loadGltf(o.scene);
+    if (!scene) return fail(scene.error());
     auto renderer = Renderer::create({o.validation, o.device});
     if (!renderer) return fail(renderer.error());
-    auto out = renderer->render(makeDemoScene(), o.settings);
+    auto out = renderer->render(*scene, o.settings);
     if (!out) return fail(out.error());
     if (renderer->validationEnabled() && renderer->validationMessageCount() > 0)
         return fail(renderFailure(std::to_string(renderer->validationMessageCount()) +

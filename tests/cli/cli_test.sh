@@ -26,6 +26,14 @@ case $case in
     expect_one_line_error 2 "no-such-device" "$dir/x.png" ;;
   bad-camera) "$bin" --camera 3 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "camera 3 does not exist" "$dir/x.png" ;;
+  scene) "$bin" --scene "$(dirname "$0")/../data/gltf/emissive_quad.gltf" --width 32 --height 32 --out "$dir/x.png" \
+      >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; [ -s "$dir/x.png" ] || fail "no image"; echo ok ;;
+  missing-scene) "$bin" --scene "$dir/none.gltf" --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "none.gltf" "$dir/x.png" ;;
+  corrupt-scene) printf '{"asset": {"version": "2.0"}, "meshes": [' > "$dir/bad.gltf"
+    "$bin" --scene "$dir/bad.gltf" --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "bad.gltf" "$dir/x.png" ;;
   help) "$bin" --help >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"; grep -q -- "--list-devices" "$out" || fail "usage lacks --list-devices"; echo ok ;;
   list-devices) "$bin" --list-devices >"$out" 2>"$err"; rc=$?

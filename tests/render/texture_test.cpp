@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "gpu_test.h"
+#include "penumbra/gltf.h"
 #include "penumbra/renderer.h"
 
 using namespace penumbra;
@@ -101,4 +102,28 @@ TEST_F(Textures, AlphaMaskCutsOut) {
     const RenderOutput out = render(s);
     EXPECT_NEAR(out.mean.at(8, 32)[0], 0.25f, 1e-6f) << "alpha 0 < cutoff: the background shows";
     EXPECT_NEAR(out.mean.at(56, 32)[0], 1.0f, 2e-3f) << "alpha 1: the emissive quad";
+}
+
+// The same path through the glTF loader: file -> Scene -> textures -> shader -> radiance.
+TEST_F(Textures, GltfEmissiveQuadThroughTheLoader) {
+    auto scene = loadGltf(PENUMBRA_TEST_DATA_DIR "/gltf/emissive_quad.gltf");
+    ASSERT_TRUE(scene) << scene.error().message;
+    ASSERT_EQ(scene->cameras.size(), 1u);
+    ASSERT_EQ(scene->lights.size(), 1u);
+    EXPECT_NEAR(scene->lights[0].direction.y, -0.7071068f, 1e-5f) << "tilted 45 degrees down";
+    scene->background = glm::vec3(0.0f);
+    scene->ambient = {glm::vec3(0.0f), glm::vec3(0.0f)};
+    const RenderOutput out = render(*scene);
+    struct Probe {
+        uint32_t x, y;
+        glm::vec3 expected;
+    };
+    const Probe probes[] = {{16, 16, glm::vec3(float(srgbDecode(188)))},
+                            {48, 16, {1.0f, 0.0f, 0.0f}},
+                            {16, 48, {0.0f, float(srgbDecode(128)), 0.0f}},
+                            {48, 48, {0.0f, 0.0f, float(srgbDecode(64))}}};
+    for (const Probe& p : probes)
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(out.mean.at(p.x, p.y)[c], p.expected[c], 2e-3f)
+                << "pixel " << p.x << "," << p.y << " channel " << c;
 }

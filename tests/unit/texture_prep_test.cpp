@@ -65,3 +65,16 @@ TEST(TexturePrep, ResampleKeepsUniformValuesAndPreparesEveryLevel) {
     EXPECT_EQ(p.arrays[0].layers[0].size(), bytes128) << "all 8 levels";
     EXPECT_EQ(srgbUsage(s), (std::vector<bool>{true, false, false}));
 }
+
+TEST(TexturePrep, NearestSampledImagesAreEnlargedByReplication) {
+    Image two{"2x2", 2, 2, {10, 10, 10, 255, 200, 200, 200, 255, 50, 50, 50, 255, 90, 90, 90, 255}};
+    const auto up = resampleRgba8(two, 128, true, true);
+    auto at = [&](uint32_t x, uint32_t y) { return up[(size_t(y) * 128 + x) * 4]; };
+    EXPECT_EQ(at(0, 0), 10);
+    EXPECT_EQ(at(63, 63), 10) << "a whole quadrant keeps the texel";
+    EXPECT_EQ(at(64, 0), 200);
+    EXPECT_EQ(at(0, 127), 50);
+    EXPECT_EQ(at(127, 127), 90);
+    const auto smooth = resampleRgba8(two, 128, true, false);
+    EXPECT_GT(smooth[(size_t(63) * 128 + 63) * 4], 10) << "bilinear enlargement blends across the centre";
+}

@@ -42,11 +42,11 @@ std::vector<uint8_t> toBytes(const std::vector<float>& f, bool srgb) {
     return b;
 }
 
-// Resamples one axis: n source texels to m, linear interpolation when magnifying, a box
-// over each destination texel's footprint when minifying. `stride` steps along the axis,
-// `lines`/`lineStride` iterate over the other axis.
+// Resamples one axis: n source texels to m. Magnifying: replication (`nearest`) or linear
+// interpolation between texel centres; minifying: a box over each destination texel's footprint. `stride` steps along
+// the axis, `lines`/`lineStride` iterate over the other axis.
 std::vector<float> resampleAxis(const std::vector<float>& src, uint32_t n, uint32_t m, uint32_t lines, size_t stride,
-                                size_t lineStride, size_t dstStride, size_t dstLineStride) {
+                                size_t lineStride, size_t dstStride, size_t dstLineStride, bool nearest) {
     std::vector<float> dst(size_t(m) * lines * 4);
     const double scale = double(n) / double(m);
     for (uint32_t l = 0; l < lines; ++l)
@@ -59,7 +59,9 @@ std::vector<float> resampleAxis(const std::vector<float>& src, uint32_t n, uint3
                     acc[c] += float(w) * src[at * 4 + c];
                 weight += w;
             };
-            if (scale <= 1.0) { // magnify: linear between the two nearest texel centres
+            if (scale <= 1.0 && nearest) { // magnify by replication: the texel under the centre
+                add(int64_t(std::floor((j + 0.5) * scale)), 1.0);
+            } else if (scale <= 1.0) { // magnify: linear between the two nearest texel centres
                 const double x = (j + 0.5) * scale - 0.5;
                 const int64_t i0 = int64_t(std::floor(x));
                 add(i0, 1.0 - (x - double(i0)));
@@ -94,12 +96,13 @@ uint32_t textureClass(uint32_t width, uint32_t height) {
            kTextureMinSideLog2;
 }
 
-std::vector<uint8_t> resampleRgba8(const Image& image, uint32_t side, bool srgb) {
+std::vector<uint8_t> resampleRgba8(const Image& image, uint32_t side, bool srgb, bool nearest) {
     if (image.width == side && image.height == side) return image.rgba8;
     const std::vector<float> src = toFloat(image.rgba8.data(), size_t(image.width) * image.height, srgb);
     // Rows first (width -> side), then columns (height -> side).
-    const std::vector<float> rows = resampleAxis(src, image.width, side, image.height, 1, image.width, 1, side);
-    const std::vector<float> both = resampleAxis(rows, image.height, side, side, side, 1, side, 1);
+    const std::vector<float> rows =
+        resampleAxis(src, image.width, side, image.height, 1, image.width, 1, side, nearest);
+    const std::vector<float> both = resampleAxis(rows, image.height, side, side, side, 1, side, 1, nearest);
     return toBytes(both, srgb);
 }
 
@@ -128,18 +131,30 @@ std::vector<bool> srgbUsage(const Scene& scene) {
     return srgb;
 }
 
+std::vector<bool> nearestUsage(const Scene& scene) {
+    std::vector<bool> nearest(scene.images.size(), false);
+    for (const Material& m : scene.materials)
+        for (const TextureRef* t :
+             {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.occlusionTexture,
+              &m.emissiveTexture, &m.specularTexture, &m.specularColorTexture})
+            if (t->present() && size_t(t->image) < nearest.size() && t->sampler < scene.samplers.size() &&
+                scene.samplers[t->sampler].magFilter == FilterMode::Nearest)
+                nearest[size_t(t->image)] = true;
+    return nearest;
+}
+
 PreparedTextures prepareTextures(const Scene& scene) {
     PreparedTextures p;
     for (uint32_t c = 0; c < kTextureClassCount; ++c) {
         p.arrays[c].side = classSide(c);
         p.arrays[c].levels = classLevels(c);
     }
-    const std::vector<bool> srgb = srgbUsage(scene);
+    const std::vector<bool> srgb = srgbUsage(scene), nearest = nearestUsage(scene);
     for (size_t i = 0; i < scene.images.size(); ++i) {
         const Image& img = scene.images[i];
         const uint32_t c = textureClass(img.width, img.height);
         TextureArrayData& a = p.arrays[c];
-        std::vector<uint8_t> level = resampleRgba8(img, a.side, srgb[i]);
+        std::vector<uint8_t> level = resampleRgba8(img, a.side, srgb[i], nearest[i]);
         std::vector<uint8_t> all = level;
         for (uint32_t side = a.side; side > 1; side /= 2) {
             level = halveRgba8(level, side, srgb[i]);

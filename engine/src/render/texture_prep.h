@@ -31,6 +31,9 @@ constexpr uint32_t classLevels(uint32_t c) {
 
 // Which images a material reads as sRGB (baseColor, emissive, specularColor).
 std::vector<bool> srgbUsage(const Scene& scene);
+// Which images some material samples with nearest magnification: they are enlarged to their
+// class by replicating texels (exact for nearest sampling), others bilinearly.
+std::vector<bool> nearestUsage(const Scene& scene);
 
 // One array: `layers` images of side x side, each with `levels` mips, all mips of a layer
 // stored one after another (level 0 first), RGBA8.
@@ -48,7 +51,7 @@ struct PreparedTextures {
 PreparedTextures prepareTextures(const Scene& scene);
 
 // Resampling and mips, exposed for tests. `srgb` selects linear-light filtering.
-std::vector<uint8_t> resampleRgba8(const Image& image, uint32_t side, bool srgb);
+std::vector<uint8_t> resampleRgba8(const Image& image, uint32_t side, bool srgb, bool nearest = false);
 std::vector<uint8_t> halveRgba8(const std::vector<uint8_t>& level, uint32_t side, bool srgb); // side -> side/2
 float srgbToLinear(uint8_t v);
 uint8_t linearToSrgb(float v);
