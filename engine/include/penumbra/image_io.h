@@ -22,8 +22,20 @@ Result<Image8> readPng(const std::filesystem::path& path);
 
 enum class ExrPixelType { Half, Float };
 Result<void> writeExr(const std::filesystem::path& path, const ImageF& image, ExrPixelType type = ExrPixelType::Float);
+
+// Size limits for readExr, checked against the header before pixel memory is allocated.
+// Larger values than kMaxImageDimension per side are capped there (the library's own limit).
+struct ExrReadLimits {
+    uint32_t maxDimension = kMaxImageDimension; // per side
+    uint64_t maxPixels = kMaxImagePixels;       // width * height
+};
 // RGBA from R, G, B, A channels; a luminance-only (Y) file becomes grey; missing alpha is 1.
-Result<ImageF> readExr(const std::filesystem::path& path);
+// Scanline or tiled; mip-mapped and rip-mapped files are read at level 0; the first part of
+// a multi-part file. Half, float and uint channels all become float. In order, before any
+// pixel is decoded: the header is parsed on its own (OpenEXR's core library) and checked
+// against `limits`, then OpenEXR's file check (checkOpenEXRFile, reduced memory and time)
+// reads the file once, so a damaged file is refused quickly, as one line naming it.
+Result<ImageF> readExr(const std::filesystem::path& path, const ExrReadLimits& limits = {});
 
 // Checks that `path` can be written before work starts: a known extension, an existing
 // folder, not a folder itself. Returns the same errors a failed write would.
