@@ -26,18 +26,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kMaxTileDimension = 4096;          // per side of one tile
+constexpr int kMaxTileDimension = 4096; // per side of one tile
+constexpr int kCoreImageGuard = 4 * int(kMaxImageDimension);
 constexpr int32_t kMaxChunks = int32_t(1) << 22; // 32 MiB of chunk offsets
 
 // A header may ask for any size; these make both OpenEXR layers refuse absurd ones while
-// parsing it, before they allocate for it (the C++ layer's Header limits and, for the core
-// layer that parses headers and runs checks, its default maximum image and tile size).
+// parsing it, before they allocate for it: the C++ layer's Header limits (InputFile and the
+// file check) and the core layer's default maximum image and tile size (the header-only
+// preflight). The core's image limit is looser (kCoreImageGuard) so that sizes between it and
+// the caller's limits reach checkSize, whose message names both sides and the limit.
 void setExrLimits() {
     static std::once_flag once;
     std::call_once(once, [] {
         Imf::Header::setMaxImageSize(int(kMaxImageDimension), int(kMaxImageDimension));
         Imf::Header::setMaxTileSize(kMaxTileDimension, kMaxTileDimension);
-        exr_set_default_maximum_image_size(int(kMaxImageDimension), int(kMaxImageDimension));
+        exr_set_default_maximum_image_size(kCoreImageGuard, kCoreImageGuard);
         exr_set_default_maximum_tile_size(kMaxTileDimension, kMaxTileDimension);
     });
 }
