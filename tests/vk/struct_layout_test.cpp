@@ -10,6 +10,7 @@
 
 #include "accumulate.comp.spv.h"
 #include "encode.frag.spv.h"
+#include "environment_check.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "raster.frag.spv.h"
 #include "raster.vert.spv.h"
@@ -17,6 +18,7 @@
 #include "shared/encode.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
+#include "shared/sky.h"
 
 namespace {
 
@@ -61,6 +63,10 @@ const std::map<std::string, Layout>& hostLayouts() {
          {MEMBER(AccumulateParams, size), MEMBER(AccumulateParams, sampleIndex), MEMBER(AccumulateParams, pad0)}},
         {"EncodeParams",
          {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width)}},
+        {"SkyGpu",
+         {MEMBER(SkyGpu, zenith), MEMBER(SkyGpu, sunChord2Inner), MEMBER(SkyGpu, horizon),
+          MEMBER(SkyGpu, sunChord2Outer), MEMBER(SkyGpu, ground), MEMBER(SkyGpu, horizonBlend), MEMBER(SkyGpu, toSun),
+          MEMBER(SkyGpu, pad0), MEMBER(SkyGpu, sunRadiance), MEMBER(SkyGpu, pad1)}},
     };
     return layouts;
 }
@@ -73,8 +79,9 @@ struct Module {
     const uint32_t* words;
     size_t count;
 };
-const Module kModules[] = {SPIRV(kSpirv_raster_vert), SPIRV(kSpirv_raster_frag), SPIRV(kSpirv_accumulate_comp),
-                           SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag)};
+const Module kModules[] = {SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),
+                           SPIRV(kSpirv_accumulate_comp), SPIRV(kSpirv_fullscreen_vert),
+                           SPIRV(kSpirv_encode_frag),     SPIRV(kSpirv_environment_check_comp)};
 #undef SPIRV
 
 } // namespace
