@@ -13,6 +13,7 @@ add_library(penumbra STATIC
   src/io/metrics.cpp
   src/io/png.cpp
   src/scene/demo_scene.cpp
+  src/scene/environment.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp)

@@ -36,7 +36,10 @@ endfunction()
 
 penumbra_test(penumbra_unit_tests SOURCES
   unit/range_allocator_test.cpp unit/device_select_test.cpp unit/metrics_test.cpp
-  unit/image_io_test.cpp unit/cli_options_test.cpp unit/ztest_test.cpp)
+  unit/image_io_test.cpp unit/cli_options_test.cpp unit/ztest_test.cpp unit/environment_test.cpp
+  unit/environment_orientation_test.cpp)
+# The unit tests write EXR files of every layout with OpenEXR itself.
+target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
 penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp)
 # Shaders that exist for tests only: the shared headers compiled as GLSL, for reflection.
 penumbra_add_shaders(penumbra_test_shaders shaders/environment_check.comp)
