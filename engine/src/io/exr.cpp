@@ -128,13 +128,18 @@ Result<ImageF> decodeLevel0(const fs::path& path, const ExrSize& size) {
     const intptr_t origin = reinterpret_cast<intptr_t>(img.pixels.data()) - intptr_t(dw.min.x) * intptr_t(xs) -
                             intptr_t(dw.min.y) * intptr_t(ys);
     auto at = [&](size_t channel) { return reinterpret_cast<char*>(origin + intptr_t(channel * sizeof(float))); };
+    // One slice per channel name (FrameBuffer::insert replaces a name already there): Y goes
+    // to R and is copied to G and B afterwards.
     Imf::FrameBuffer fb;
     const char* names[] = {"R", "G", "B"};
-    for (size_t c = 0; c < 3; ++c)
+    for (size_t c = 0; c < (rgb ? 3u : 1u); ++c)
         fb.insert(rgb ? names[c] : "Y", Imf::Slice(Imf::FLOAT, at(c), xs, ys, 1, 1, 0.0));
     fb.insert("A", Imf::Slice(Imf::FLOAT, at(3), xs, ys, 1, 1, 1.0)); // 1 where absent
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
+    if (luminance)
+        for (size_t i = 0; i < img.pixels.size(); i += 4)
+            img.pixels[i + 1] = img.pixels[i + 2] = img.pixels[i];
     return img;
 }
 
