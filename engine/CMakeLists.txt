@@ -13,6 +13,7 @@ add_library(penumbra STATIC
   src/io/metrics.cpp
   src/io/png.cpp
   src/scene/demo_scene.cpp
+  src/scene/environment.cpp
   src/scene/gltf_accessors.cpp
   src/scene/gltf_files.cpp
   src/scene/gltf_loader.cpp
