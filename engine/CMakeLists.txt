@@ -22,6 +22,7 @@ add_library(penumbra STATIC
   src/scene/gltf_nodes.cpp
   src/scene/scene.cpp
   src/scene/tangents.cpp
+  src/render/environment_map.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp

@@ -4,7 +4,9 @@ penumbra_add_shaders(penumbra_shaders
   passes/raster.frag
   passes/accumulate.comp
   passes/fullscreen.vert
-  passes/encode.frag)
+  passes/encode.frag
+  passes/background.vert
+  passes/background.frag)
 # The shared headers are also C++ headers.
 add_library(penumbra_shared_headers INTERFACE)
 target_include_directories(penumbra_shared_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -45,7 +45,8 @@ penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_lay
 # Shaders that exist for tests only: the shared headers compiled as GLSL, for reflection.
 penumbra_add_shaders(penumbra_test_shaders shaders/environment_check.comp)
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
-penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp)
+penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp
+              render/environment_render_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene help list-devices stats exr)

@@ -54,15 +54,14 @@ struct MaterialGpu {
 };
 PENUMBRA_GPU_SIZE(MaterialGpu, 256);
 
-// Lighting for the frame. 60 bytes.
+// Lighting for the frame. 48 bytes.
 struct SceneUniforms {
     vec3 sunDirection;  // direction the light travels, unit length
     vec3 sunIrradiance; // linear RGB irradiance on a surface facing the sun
     vec3 ambientSky;    // radiance of the upper hemisphere
     vec3 ambientGround; // radiance of the lower hemisphere
-    vec3 background;    // radiance where no geometry is hit
 };
-PENUMBRA_GPU_SIZE(SceneUniforms, 60);
+PENUMBRA_GPU_SIZE(SceneUniforms, 48);
 
 PENUMBRA_GPU_END
 #endif

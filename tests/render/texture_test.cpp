@@ -37,7 +37,6 @@ Scene screenQuad(const Image& image, const TextureTransform& transform = {}) {
     c.target = {0, 0, 0};
     c.yFov = 1.5707963f;
     s.cameras = {c};
-    s.background = glm::vec3(0.0f);
     s.ambient = {glm::vec3(0.0f), glm::vec3(0.0f)};
     return s;
 }
@@ -98,7 +97,8 @@ TEST_F(Textures, AlphaMaskCutsOut) {
     s.materials[0].baseColorTexture.image = 0;
     s.materials[0].baseColorFactor = glm::vec4(0, 0, 0, 1);
     s.materials[0].alphaMode = AlphaMode::Mask;
-    s.background = glm::vec3(0.25f);
+    s.environment.kind = EnvironmentKind::Uniform;
+    s.environment.color = glm::vec3(0.25f);
     const RenderOutput out = render(s);
     EXPECT_NEAR(out.mean.at(8, 32)[0], 0.25f, 1e-6f) << "alpha 0 < cutoff: the background shows";
     EXPECT_NEAR(out.mean.at(56, 32)[0], 1.0f, 2e-3f) << "alpha 1: the emissive quad";
@@ -111,7 +111,7 @@ TEST_F(Textures, GltfEmissiveQuadThroughTheLoader) {
     ASSERT_EQ(scene->cameras.size(), 1u);
     ASSERT_EQ(scene->lights.size(), 1u);
     EXPECT_NEAR(scene->lights[0].direction.y, -0.7071068f, 1e-5f) << "tilted 45 degrees down";
-    scene->background = glm::vec3(0.0f);
+    scene->environment = Environment{};
     scene->ambient = {glm::vec3(0.0f), glm::vec3(0.0f)};
     const RenderOutput out = render(*scene);
     struct Probe {

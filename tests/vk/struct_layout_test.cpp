@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "accumulate.comp.spv.h"
+#include "background.frag.spv.h"
 #include "encode.frag.spv.h"
 #include "environment_check.comp.spv.h"
 #include "fullscreen.vert.spv.h"
@@ -16,6 +17,7 @@
 #include "raster.vert.spv.h"
 #include "shared/accumulate.h"
 #include "shared/encode.h"
+#include "shared/environment_gpu.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
 #include "shared/sky.h"
@@ -81,8 +83,15 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(TextureSlotGpu, transformRow1)}},
         {"SceneUniforms",
          {MEMBER(SceneUniforms, sunDirection), MEMBER(SceneUniforms, sunIrradiance), MEMBER(SceneUniforms, ambientSky),
-          MEMBER(SceneUniforms, ambientGround), MEMBER(SceneUniforms, background)}},
+          MEMBER(SceneUniforms, ambientGround)}},
         {"RasterParams", {MEMBER(RasterParams, clipFromWorld), MEMBER(RasterParams, jitterNdc)}},
+        {"EnvironmentGpu",
+         {MEMBER(EnvironmentGpu, color), MEMBER(EnvironmentGpu, kind), MEMBER(EnvironmentGpu, intensity),
+          MEMBER(EnvironmentGpu, cosRotation), MEMBER(EnvironmentGpu, sinRotation), MEMBER(EnvironmentGpu, pad0),
+          MEMBER(EnvironmentGpu, sky)}},
+        {"BackgroundParams",
+         {MEMBER(BackgroundParams, worldFromClip), MEMBER(BackgroundParams, jitterNdc),
+          MEMBER(BackgroundParams, invSize)}},
         {"AccumulateParams",
          {MEMBER(AccumulateParams, size), MEMBER(AccumulateParams, sampleIndex), MEMBER(AccumulateParams, pad0)}},
         {"EncodeParams",
@@ -105,7 +114,8 @@ struct Module {
 };
 const Module kModules[] = {SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),
                            SPIRV(kSpirv_accumulate_comp), SPIRV(kSpirv_fullscreen_vert),
-                           SPIRV(kSpirv_encode_frag),     SPIRV(kSpirv_environment_check_comp)};
+                           SPIRV(kSpirv_encode_frag),     SPIRV(kSpirv_environment_check_comp),
+                           SPIRV(kSpirv_background_frag)};
 #undef SPIRV
 
 } // namespace

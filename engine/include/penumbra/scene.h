@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "penumbra/environment.h"
 #include "penumbra/error.h"
 
 namespace penumbra {
@@ -149,7 +150,7 @@ struct Scene {
     std::vector<Camera> cameras; // at least one once loaded (a framing camera when the file has none)
     std::vector<Light> lights;
     Ambient ambient;
-    glm::vec3 background{0.55f, 0.65f, 0.80f}; // radiance where no geometry is hit
+    Environment environment; // radiance from infinitely far away: what rays that hit nothing see
 };
 
 // The built-in scene: a checkered ground plane and four spheres under a sun.

@@ -98,8 +98,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     for (const Material& m : scene.materials)
         materials.push_back(materialFor(scene, prepared, m));
     // The raster pass shades one directional light so far: the scene's first.
-    gpu::SceneUniforms uniforms{glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f), scene.ambient.sky, scene.ambient.ground,
-                                scene.background};
+    gpu::SceneUniforms uniforms{glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f), scene.ambient.sky, scene.ambient.ground};
+    const gpu::EnvironmentGpu environment = environmentUniforms(scene.environment);
     for (const Light& l : scene.lights)
         if (l.type == LightType::Directional) {
             uniforms.sunDirection = glm::normalize(l.direction);
@@ -122,6 +122,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {materials.data(), materials.size() * sizeof(gpu::MaterialGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
          &g.materials},
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.uniforms},
+        {&environment, sizeof(environment), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environment},
     };
     size_t total = 0;
     for (const Part& p : parts)
@@ -150,6 +151,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     auto textures = TextureSet::upload(ctx, alloc, submitter, textureLayout, prepared);
     PENUMBRA_TRY(textures);
     g.textures = std::move(*textures);
+    auto environmentMap = EnvironmentMap::upload(ctx, alloc, submitter, scene.environment);
+    PENUMBRA_TRY(environmentMap);
+    g.environmentMap = std::move(*environmentMap);
     return g;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "penumbra/scene.h"
+#include "render/environment_map.h"
 #include "render/texture_set.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
@@ -14,11 +15,13 @@ class Context;
 namespace penumbra::render {
 
 struct GpuScene {
-    vk::Buffer vertices;  // gpu::VertexGpu[]
-    vk::Buffer indices;   // uint32_t[]
-    vk::Buffer materials; // gpu::MaterialGpu[]
-    vk::Buffer uniforms;  // gpu::SceneUniforms
-    TextureSet textures;  // every image, as size-class arrays (set gpu::kTextureSet)
+    vk::Buffer vertices;    // gpu::VertexGpu[]
+    vk::Buffer indices;     // uint32_t[]
+    vk::Buffer materials;   // gpu::MaterialGpu[]
+    vk::Buffer uniforms;    // gpu::SceneUniforms
+    TextureSet textures;    // every image, as size-class arrays (set gpu::kTextureSet)
+    vk::Buffer environment; // gpu::EnvironmentGpu
+    EnvironmentMap environmentMap;
     uint32_t indexCount = 0;
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,

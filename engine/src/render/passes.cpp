@@ -2,6 +2,8 @@
 #include "render/passes.h"
 
 #include "accumulate.comp.spv.h"
+#include "background.frag.spv.h"
+#include "background.vert.spv.h"
 #include "encode.frag.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "raster.frag.spv.h"
@@ -48,13 +50,29 @@ Result<RasterPass> RasterPass::create(vk::Context& ctx, VkDescriptorSetLayout te
     auto pipeline = vk::Pipeline::graphics(ctx, d);
     PENUMBRA_TRY(pipeline);
     p.m_pipeline = std::move(*pipeline);
+    // The background: depth 1 with LESS_OR_EQUAL and no depth write lands only where the
+    // cleared depth survived, i.e. where no geometry was drawn.
+    vk::GraphicsDesc b;
+    b.vertex = PENUMBRA_SPIRV(kSpirv_background_vert);
+    b.fragment = PENUMBRA_SPIRV(kSpirv_background_frag);
+    b.colorFormats = {kRadianceFormat};
+    b.depthFormat = kDepthFormat;
+    b.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
+    b.depthWrite = false;
+    b.bindings = {{gpu::kBindEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+                  {gpu::kBindEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    b.pushConstantBytes = sizeof(gpu::BackgroundParams);
+    b.pushConstantStages = VK_SHADER_STAGE_FRAGMENT_BIT;
+    auto background = vk::Pipeline::graphics(ctx, b);
+    PENUMBRA_TRY(background);
+    p.m_background = std::move(*background);
     return p;
 }
 
-void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const glm::vec3& background,
-                        const vk::Image& radiance, const vk::Image& depth, const gpu::RasterParams& params) const {
-    VkClearValue clearColor{};
-    clearColor.color = {{background.r, background.g, background.b, 1.0f}};
+void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const vk::Image& radiance,
+                        const vk::Image& depth, const gpu::RasterParams& params,
+                        const gpu::BackgroundParams& background) const {
+    VkClearValue clearColor{}; // every pixel is written: by geometry or by the background
     VkClearValue clearDepth{};
     clearDepth.depthStencil = {1.0f, 0};
     VkRenderingAttachmentInfo color = attachment(radiance, VK_ATTACHMENT_LOAD_OP_CLEAR, clearColor);
@@ -79,6 +97,12 @@ void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuSc
                             0, nullptr);
     vkCmdBindIndexBuffer(cmd, scene.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
+    vk::bindWithParams(cmd, m_background, background);
+    vk::PushDescriptors()
+        .uniformBuffer(gpu::kBindEnvironment, scene.environment.handle())
+        .sampledImage(gpu::kBindEnvironmentMap, scene.environmentMap.view(), scene.environmentMap.sampler())
+        .push(ctx, cmd, m_background);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
 }
 

@@ -6,6 +6,7 @@
 #include "render/gpu_scene.h"
 #include "shared/accumulate.h"
 #include "shared/encode.h"
+#include "shared/environment_gpu.h"
 #include "shared/raster.h"
 #include "shared/textures.h"
 #include "vk/pipeline.h"
@@ -21,11 +22,12 @@ constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 class RasterPass {
 public:
     static Result<RasterPass> create(vk::Context& ctx, VkDescriptorSetLayout textures);
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const glm::vec3& background,
-                const vk::Image& radiance, const vk::Image& depth, const gpu::RasterParams& params) const;
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const vk::Image& radiance,
+                const vk::Image& depth, const gpu::RasterParams& params, const gpu::BackgroundParams& background) const;
 
 private:
     vk::Pipeline m_pipeline;
+    vk::Pipeline m_background; // the environment where no geometry was drawn
 };
 
 // Reads `sample` (storage image, GENERAL); reads and writes `mean` and `m2` (storage

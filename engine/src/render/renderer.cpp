@@ -189,7 +189,12 @@ Result<const render::EncodePass*> Renderer::Impl::encoder(VkFormat format) {
 Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render::GpuScene& gpuScene,
                                                const RenderSettings& s, FrameTargets& t, FrameTimings& timings) {
     gpu::RasterParams params{};
-    params.clipFromWorld = clipFromWorld(scene.cameras[s.camera], float(s.width) / float(s.height));
+    const Camera& camera = scene.cameras[s.camera];
+    params.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
+    // The background needs directions only: the inverse without the camera's translation.
+    gpu::BackgroundParams background{};
+    background.worldFromClip = glm::inverse(params.clipFromWorld * glm::translate(glm::mat4(1.0f), camera.position));
+    background.invSize = 1.0f / glm::vec2(float(s.width), float(s.height));
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     uint64_t previous = 0;
     uint32_t batch = 0;
@@ -207,6 +212,7 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render:
         }
         for (uint32_t i = first; i < std::min(s.spp, first + kSamplesPerSubmit); ++i) {
             params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
+            background.jitterNdc = params.jitterNdc;
             // The previous accumulate read `sample` (write after read); depth is cleared again.
             vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
                               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
@@ -215,7 +221,7 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render:
                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
                                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
             timestamps.begin(*cmd, "raster");
-            raster.record(*ctx, *cmd, gpuScene, scene.background, t.sample, t.depth, params);
+            raster.record(*ctx, *cmd, gpuScene, t.sample, t.depth, params, background);
             timestamps.end(*cmd);
             // The sample is read, and mean/M2 are read and written, by this accumulate and the next.
             vk::memoryBarrier(*cmd,

@@ -131,7 +131,7 @@ Scene makeDemoScene() {
     Scene s;
     s.samplers = {Sampler{}};
     s.images = {tileNormalMap()};
-    s.meshes = {makeSphere("sphere", 0), makeCube(0), makeGround(12.0f, 0, 12.0f)};
+    s.meshes = {makeSphere("sphere", 0), makeCube(0), makeGround(400.0f, 0, 400.0f)};
 
     // Two rows of metal spheres: polished in front, rough behind.
     const float roughness[] = {0.15f, 0.55f};
@@ -181,13 +181,22 @@ Scene makeDemoScene() {
     sun.color = {1.0f, 0.95f, 0.88f};
     sun.intensity = 2.6f;
     s.lights.push_back(sun);
+    // The procedural sky, its sun disc where the directional light comes from. The disc is
+    // what camera rays see; the light does the direct lighting (a path tracer that also
+    // samples the sky's sun must not count it twice).
+    s.environment.kind = EnvironmentKind::Sky;
+    s.environment.sky.toSun = -sun.direction;
+    s.environment.sky.sunColor = sun.color;
+    s.environment.sky.sunIrradiance = sun.intensity;
+    s.ambient.sky = 0.5f * (s.environment.sky.zenith + s.environment.sky.horizon);
+    s.ambient.ground = s.environment.sky.ground;
 
     Camera camera;
     camera.name = "demo";
-    camera.position = {0.0f, 3.4f, 11.0f};
-    camera.target = {0.0f, 0.5f, 0.0f};
+    camera.position = {0.0f, 1.9f, 11.0f};
+    camera.target = {0.0f, 0.8f, 0.0f};
     camera.yFov = 0.5f;
-    camera.zFar = 200.0f;
+    camera.zFar = 1000.0f;
     camera.focusDistance = glm::length(glm::vec3(0.0f, 0.6f, 0.9f) - camera.position); // the polished row
     camera.apertureRadius = 0.06f;
     s.cameras.push_back(camera);

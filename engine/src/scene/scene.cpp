@@ -100,6 +100,7 @@ Result<void> validateScene(const Scene& scene) {
         if (img.rgba8.size() != size_t(img.width) * img.height * 4)
             return badInput("scene: image '" + img.name + "' has the wrong number of texels");
     if (scene.cameras.empty()) return badInput("scene: has no camera");
+    PENUMBRA_TRY(validateEnvironment(scene.environment));
     return {};
 }
 

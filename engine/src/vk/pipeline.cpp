@@ -102,8 +102,8 @@ Result<Pipeline> Pipeline::graphics(Context& ctx, const GraphicsDesc& d) {
     multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
     VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED;
-    depth.depthWriteEnable = depth.depthTestEnable;
-    depth.depthCompareOp = VK_COMPARE_OP_LESS;
+    depth.depthWriteEnable = depth.depthTestEnable && d.depthWrite;
+    depth.depthCompareOp = d.depthCompare;
     std::vector<VkPipelineColorBlendAttachmentState> blends(d.colorFormats.size());
     for (auto& b : blends)
         b.colorWriteMask = 0xF;
@@ -184,6 +184,13 @@ PushDescriptors& PushDescriptors::uniformBuffer(uint32_t binding, VkBuffer buffe
 PushDescriptors& PushDescriptors::storageImage(uint32_t binding, VkImageView view) {
     m_images[m_count] = {VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
     next(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &m_images[m_count];
+    ++m_count;
+    return *this;
+}
+
+PushDescriptors& PushDescriptors::sampledImage(uint32_t binding, VkImageView view, VkSampler sampler) {
+    m_images[m_count] = {sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    next(binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER).pImageInfo = &m_images[m_count];
     ++m_count;
     return *this;
 }

@@ -38,6 +38,8 @@ struct GraphicsDesc {
     std::vector<VkFormat> colorFormats;
     VkFormat depthFormat = VK_FORMAT_UNDEFINED; // no depth attachment
     VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
+    VkCompareOp depthCompare = VK_COMPARE_OP_LESS;
+    bool depthWrite = true;
     std::vector<BindingDesc> bindings;            // set 0, pushed per draw
     std::vector<VkDescriptorSetLayout> extraSets; // sets 1, 2, ...: bound with vkCmdBindDescriptorSets
     uint32_t pushConstantBytes = 0;
@@ -78,7 +80,8 @@ class PushDescriptors {
 public:
     PushDescriptors& storageBuffer(uint32_t binding, VkBuffer buffer);
     PushDescriptors& uniformBuffer(uint32_t binding, VkBuffer buffer);
-    PushDescriptors& storageImage(uint32_t binding, VkImageView view); // layout GENERAL
+    PushDescriptors& storageImage(uint32_t binding, VkImageView view);                    // layout GENERAL
+    PushDescriptors& sampledImage(uint32_t binding, VkImageView view, VkSampler sampler); // SHADER_READ_ONLY
     void push(const Context& ctx, VkCommandBuffer cmd, const Pipeline& pipeline) const;
 
 private:

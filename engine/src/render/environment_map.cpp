@@ -1,0 +1,99 @@
+// Environment uniforms and the lat-long texture upload.
+#include "render/environment_map.h"
+
+#include <cmath>
+#include <utility>
+
+#include "scene/environment.h"
+#include "vk/check.h"
+#include "vk/context.h"
+
+namespace penumbra::render {
+
+gpu::EnvironmentGpu environmentUniforms(const Environment& env) {
+    gpu::EnvironmentGpu g{};
+    g.kind = uint32_t(env.kind);
+    g.color = env.color;
+    g.intensity = env.intensity;
+    const float a = glm::radians(env.rotationDegrees);
+    g.cosRotation = std::cos(a);
+    g.sinRotation = std::sin(a);
+    if (env.kind == EnvironmentKind::Sky) g.sky = makeSkyGpu(env.sky);
+    if (env.kind == EnvironmentKind::LatLong && !env.map) g.kind = gpu::kEnvironmentNone;
+    return g;
+}
+
+Result<EnvironmentMap> EnvironmentMap::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
+                                              const Environment& env) {
+    EnvironmentMap m;
+    m.m_device = ctx.device();
+    const bool hasMap = env.kind == EnvironmentKind::LatLong && env.map && env.map->pixelCount() > 0;
+    static const ImageF kPlaceholder = [] {
+        ImageF p(1, 1);
+        p.pixels = {0, 0, 0, 1};
+        return p;
+    }();
+    const ImageF& image = hasMap ? *env.map : kPlaceholder;
+    vk::ImageDesc desc{image.width, image.height, VK_FORMAT_R32G32B32A32_SFLOAT,
+                       VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT};
+    auto img = vk::Image::create(ctx.device(), alloc, desc);
+    PENUMBRA_TRY(img);
+    m.m_image = std::move(*img);
+    const VkDeviceSize bytes = image.pixels.size() * sizeof(float);
+    auto staging =
+        vk::Buffer::create(ctx.device(), alloc, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
+    PENUMBRA_TRY(staging);
+    staging->upload(image.pixels.data(), bytes);
+    auto cmd = submitter.begin();
+    PENUMBRA_TRY(cmd);
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    b.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = m.m_image.handle();
+    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = 1;
+    dep.pImageMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(*cmd, &dep);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {image.width, image.height, 1};
+    vkCmdCopyBufferToImage(*cmd, staging->handle(), m.m_image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                           &region);
+    b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    b.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    vkCmdPipelineBarrier2(*cmd, &dep);
+    auto value = submitter.submit(*cmd);
+    PENUMBRA_TRY(value);
+    PENUMBRA_TRY(submitter.wait(*value)); // the staging buffer dies with this scope
+
+    VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    s.magFilter = s.minFilter = VK_FILTER_LINEAR;
+    s.addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT;        // azimuth wraps across the seam
+    s.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE; // the poles clamp
+    s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    PENUMBRA_VK_CHECK(vkCreateSampler(ctx.device(), &s, nullptr, &m.m_sampler));
+    return m;
+}
+
+EnvironmentMap& EnvironmentMap::operator=(EnvironmentMap&& o) noexcept {
+    if (this != &o) {
+        std::swap(m_device, o.m_device);
+        std::swap(m_image, o.m_image);
+        std::swap(m_sampler, o.m_sampler);
+    }
+    return *this;
+}
+
+EnvironmentMap::~EnvironmentMap() {
+    if (m_sampler) vkDestroySampler(m_device, m_sampler, nullptr);
+}
+
+} // namespace penumbra::render

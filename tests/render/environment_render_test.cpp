@@ -1,0 +1,118 @@
+// The background pass looks up the environment along each pixel's view direction: a
+// lat-long map whose texels store their own direction (0.5 + 0.5 d) makes every rendered
+// pixel report the direction it looked up, compared with the camera ray on the CPU.
+#include <cmath>
+#include <memory>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "gpu_test.h"
+#include "penumbra/renderer.h"
+#include "shared/latlong.h"
+
+using namespace penumbra;
+
+namespace {
+
+std::shared_ptr<const ImageF> directionMap(uint32_t w, uint32_t h) {
+    auto img = std::make_shared<ImageF>(w, h); // texel centres: (x + 0.5) / w
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) {
+            const glm::vec3 d =
+                gpu::latLongDirectionFromImage({(float(x) + 0.5f) / float(w), (float(y) + 0.5f) / float(h)});
+            float* p = img->at(x, y);
+            p[0] = 0.5f + 0.5f * d.x, p[1] = 0.5f + 0.5f * d.y, p[2] = 0.5f + 0.5f * d.z, p[3] = 1.0f;
+        }
+    return img;
+}
+
+// A scene whose only geometry is a small triangle behind the camera.
+Scene emptyView(const Camera& camera, std::shared_ptr<const ImageF> map, float rotationDegrees) {
+    Scene s;
+    Mesh m;
+    m.name = "behind";
+    m.positions = {camera.position + glm::vec3(0, 0, 50), camera.position + glm::vec3(1, 0, 50),
+                   camera.position + glm::vec3(0, 1, 50)};
+    m.normals.assign(3, glm::vec3(0, 0, 1));
+    m.indices = {0, 1, 2};
+    s.meshes = {m};
+    s.instances = {{0, glm::mat4(1.0f)}};
+    s.materials = {Material{}};
+    s.cameras = {camera};
+    s.environment.kind = EnvironmentKind::LatLong;
+    s.environment.map = std::move(map);
+    s.environment.source = "direction map";
+    s.environment.rotationDegrees = rotationDegrees;
+    return s;
+}
+
+// The world-space direction through the centre of pixel (x, y), image row 0 at the top.
+glm::vec3 cameraRay(const Camera& c, uint32_t x, uint32_t y, uint32_t w, uint32_t h) {
+    const glm::vec3 forward = glm::normalize(c.target - c.position);
+    const glm::vec3 right = glm::normalize(glm::cross(forward, c.up));
+    const glm::vec3 up = glm::cross(right, forward);
+    const float t = std::tan(0.5f * c.yFov), aspect = float(w) / float(h);
+    const float sx = (2.0f * (float(x) + 0.5f) / float(w) - 1.0f) * t * aspect;
+    const float sy = (1.0f - 2.0f * (float(y) + 0.5f) / float(h)) * t;
+    return glm::normalize(forward + sx * right + sy * up);
+}
+
+class EnvironmentRender : public test::GpuTest {};
+
+} // namespace
+
+TEST_F(EnvironmentRender, BackgroundLooksAlongEachPixelsViewDirection) {
+    Camera c;
+    c.position = {0.3f, 1.0f, 2.0f};
+    c.target = {1.3f, 1.4f, -1.0f};
+    c.yFov = 1.0f;
+    for (float rotation : {0.0f, 90.0f}) {
+        RenderSettings s;
+        s.width = 48;
+        s.height = 32;
+        s.encoding = OutputEncoding::Linear;
+        auto out = test::renderer().render(emptyView(c, directionMap(512, 256), rotation), s);
+        ASSERT_TRUE(out) << out.error().message;
+        const float a = glm::radians(rotation);
+        double worst = 0;
+        for (uint32_t y = 0; y < s.height; ++y)
+            for (uint32_t x = 0; x < s.width; ++x) {
+                // The map's content turned by +rotation: a world direction sees the content at -rotation.
+                const glm::vec3 expected =
+                    gpu::rotateAboutY(cameraRay(c, x, y, s.width, s.height), std::cos(a), -std::sin(a));
+                const float* p = out->mean.at(x, y);
+                const glm::vec3 seen = glm::vec3(p[0], p[1], p[2]) * 2.0f - 1.0f;
+                worst = std::max(worst, double(glm::length(seen - expected)));
+            }
+        std::printf("rotation %.0f: worst |seen - expected direction| %.4f\n", rotation, worst);
+        EXPECT_LT(worst, 0.02) << "bilinear lookup of a 512x256 map is accurate to about a texel";
+    }
+}
+
+TEST_F(EnvironmentRender, SkyMatchesTheCpuReference) {
+    Camera c;
+    c.position = {0.0f, 1.0f, 0.0f};
+    c.target = {0.0f, 1.2f, -1.0f}; // looking a little up: sky, horizon and ground in view
+    c.yFov = 1.4f;
+    Scene scene = emptyView(c, nullptr, 30.0f);
+    scene.environment.kind = EnvironmentKind::Sky;
+    scene.environment.sky.toSun = glm::normalize(glm::vec3(0.2f, 0.3f, -1.0f));
+    scene.environment.sky.sunRadiusDegrees = 3.0f;
+    scene.environment.intensity = 1.5f;
+    RenderSettings s;
+    s.width = s.height = 48;
+    s.encoding = OutputEncoding::Linear;
+    auto out = test::renderer().render(scene, s);
+    ASSERT_TRUE(out) << out.error().message;
+    double worst = 0, peak = 0;
+    for (uint32_t y = 0; y < s.height; ++y)
+        for (uint32_t x = 0; x < s.width; ++x) {
+            const glm::vec3 expected = environmentRadiance(scene.environment, cameraRay(c, x, y, s.width, s.height));
+            const float* p = out->mean.at(x, y);
+            worst = std::max(worst, double(glm::length(glm::vec3(p[0], p[1], p[2]) - expected)));
+            peak = std::max(peak, double(glm::length(expected)));
+        }
+    std::printf("sky: worst |GPU - CPU| %.3g, brightest expected %.3g\n", worst, peak);
+    EXPECT_LT(worst, 1e-3 * std::max(1.0, peak));
+}
