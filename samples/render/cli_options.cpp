@@ -30,6 +30,23 @@ Result<float> parseFloat(std::string_view opt, std::string_view v, float lo, flo
     return x;
 }
 
+Result<glm::vec3> parseColor(std::string_view opt, std::string_view v) {
+    glm::vec3 c(0.0f);
+    size_t start = 0;
+    for (int i = 0; i < 3; ++i) {
+        const size_t comma = v.find(',', start);
+        const std::string_view part = v.substr(start, (i < 2 ? comma : v.size()) - start);
+        auto x = (i < 2 && comma == std::string_view::npos) ? Result<float>(badInput(""))
+                                                            : parseFloat(opt, part, 0.0f, 1e6f);
+        if (!x)
+            return badInput(std::string(opt) + ": expected three numbers R,G,B in 0..1e6, got '" + std::string(v) +
+                            "'");
+        c[i] = *x;
+        start = comma + 1;
+    }
+    return c;
+}
+
 struct Option {
     const char* name;
     bool takesValue;
@@ -75,6 +92,43 @@ const std::vector<Option>& options() {
          [](CliOptions& o, std::string_view v) {
              if (v.empty()) return Result<void>(badInput("--scene: expected a .gltf or .glb file"));
              o.scene = v;
+             return Result<void>();
+         }},
+        {"--env", true,
+         [](CliOptions& o, std::string_view v) {
+             if (v.empty()) return Result<void>(badInput("--env: expected a lat-long .exr file"));
+             o.envFile = v;
+             return Result<void>();
+         }},
+        {"--env-color", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto c = parseColor("--env-color", v);
+             PENUMBRA_TRY(c);
+             o.envColor = *c;
+             return Result<void>();
+         }},
+        {"--env-sky", false,
+         [](CliOptions& o, std::string_view) {
+             o.envSky = true;
+             return Result<void>();
+         }},
+        {"--no-env", false,
+         [](CliOptions& o, std::string_view) {
+             o.noEnv = true;
+             return Result<void>();
+         }},
+        {"--env-intensity", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto x = parseFloat("--env-intensity", v, 0.0f, 1e6f);
+             PENUMBRA_TRY(x);
+             o.envIntensity = *x;
+             return Result<void>();
+         }},
+        {"--env-rotation", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto x = parseFloat("--env-rotation", v, -3600.0f, 3600.0f);
+             PENUMBRA_TRY(x);
+             o.envRotation = *x;
              return Result<void>();
          }},
         {"--out", true,
@@ -148,6 +202,8 @@ Result<CliOptions> parse(int argc, const char* const* argv) {
         }
         PENUMBRA_TRY(opt->apply(o, value));
     }
+    if (int(!o.envFile.empty()) + int(o.envColor.has_value()) + int(o.envSky) + int(o.noEnv) > 1)
+        return badInput("--env, --env-color, --env-sky and --no-env each choose the environment: give at most one");
     return o;
 }
 
@@ -157,6 +213,12 @@ const char* usage() {
 usage: penumbra-render [options]
 
   --scene FILE           a glTF 2.0 scene (.gltf or .glb); default: the built-in demo scene
+  --env FILE.exr         environment: a lat-long HDR map (README: "Environment maps")
+  --env-color R,G,B      environment: uniform radiance
+  --env-sky              environment: the procedural sky with a sun
+  --no-env               environment: none (black)
+  --env-intensity X      scale the environment's radiance (default 1)
+  --env-rotation DEG     turn the environment about +y, counter-clockwise seen from above
   --out FILE             output image: .png (display-encoded, 8-bit) or .exr (linear radiance,
                          float); default render.png
   --width W, --height H  image size in pixels (1..16384; default 512x512)

@@ -2,7 +2,10 @@
 // anything wrong (the caller prints it and exits with code 2).
 #pragma once
 
+#include <optional>
 #include <string>
+
+#include <glm/glm.hpp>
 
 #include "penumbra/error.h"
 #include "penumbra/settings.h"
@@ -11,9 +14,16 @@ namespace penumbra::cli {
 
 struct CliOptions {
     RenderSettings settings;
-    std::string scene;              // --scene: .gltf or .glb; empty: the built-in demo scene
-    std::string device;             // --device: index or name substring
-    std::string out = "render.png"; // --out: .png (display-encoded) or .exr (linear radiance)
+    std::string scene; // --scene: .gltf or .glb; empty: the built-in demo scene
+    // Environment overrides; at most one of the four sources.
+    std::string envFile;               // --env FILE.exr: a lat-long map
+    std::optional<glm::vec3> envColor; // --env-color R,G,B
+    bool envSky = false;               // --env-sky: the procedural sky
+    bool noEnv = false;                // --no-env: black
+    std::optional<float> envIntensity; // --env-intensity X
+    std::optional<float> envRotation;  // --env-rotation DEG
+    std::string device;                // --device: index or name substring
+    std::string out = "render.png";    // --out: .png (display-encoded) or .exr (linear radiance)
     bool help = false;
     bool listDevices = false;
     bool stats = false;

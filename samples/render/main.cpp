@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_options.h"
+#include "penumbra/environment.h"
 #include "penumbra/gltf.h"
 #include "penumbra/image_io.h"
 #include "penumbra/renderer.h"
@@ -32,6 +33,30 @@ std::string jsonString(const std::string& s) {
             r += c;
     }
     return r + "\"";
+}
+
+// The command line's environment choices replace the scene's.
+Result<void> applyEnvironmentOptions(const cli::CliOptions& o, Environment& env) {
+    if (!o.envFile.empty()) {
+        auto map = loadLatLongMap(o.envFile);
+        PENUMBRA_TRY(map);
+        if (!map->note().empty()) std::fprintf(stderr, "penumbra-render: %s\n", map->note().c_str());
+        env = map->environment;
+    } else if (o.envColor) {
+        env = Environment{};
+        env.kind = EnvironmentKind::Uniform;
+        env.color = *o.envColor;
+    } else if (o.envSky) {
+        const SkyDescription sky = env.kind == EnvironmentKind::Sky ? env.sky : SkyDescription{};
+        env = Environment{};
+        env.kind = EnvironmentKind::Sky;
+        env.sky = sky; // a scene's own sky (the demo's matches its sun) is kept
+    } else if (o.noEnv) {
+        env = Environment{};
+    }
+    if (o.envIntensity) env.intensity = *o.envIntensity;
+    if (o.envRotation) env.rotationDegrees = *o.envRotation;
+    return validateEnvironment(env);
 }
 
 int listDevices() {
@@ -83,6 +108,7 @@ int main(int argc, char** argv) {
     // The scene is read before the device is created: a bad file costs no Vulkan start-up.
     auto scene = o.scene.empty() ? Result<Scene>(makeDemoScene()) : loadGltf(o.scene);
     if (!scene) return fail(scene.error());
+    if (auto env = applyEnvironmentOptions(o, scene->environment); !env) return fail(env.error());
     auto renderer = Renderer::create({o.validation, o.device});
     if (!renderer) return fail(renderer.error());
     auto out = renderer->render(*scene, o.settings);

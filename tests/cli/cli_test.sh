@@ -34,6 +34,15 @@ case $case in
   corrupt-scene) printf '{"asset": {"version": "2.0"}, "meshes": [' > "$dir/bad.gltf"
     "$bin" --scene "$dir/bad.gltf" --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "bad.gltf" "$dir/x.png" ;;
+  env-map) "$bin" --env "$(dirname "$0")/../data/env/OrientationLatLong.exr" --env-rotation 90 --env-intensity 2 \
+      --width 32 --height 32 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; [ -s "$dir/x.png" ] || fail "no image"; echo ok ;;
+  env-damaged) "$bin" --env "$(dirname "$0")/../data/damaged-exr/oom_exr" --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "oom_exr" "$dir/x.png" ;;
+  env-conflict) "$bin" --env-sky --no-env --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "at most one" "$dir/x.png" ;;
+  env-bad-color) "$bin" --env-color 1,nan,2 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--env-color" "$dir/x.png" ;;
   help) "$bin" --help >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"; grep -q -- "--list-devices" "$out" || fail "usage lacks --list-devices"; echo ok ;;
   list-devices) "$bin" --list-devices >"$out" 2>"$err"; rc=$?

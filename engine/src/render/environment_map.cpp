@@ -34,6 +34,11 @@ Result<EnvironmentMap> EnvironmentMap::upload(vk::Context& ctx, vk::MemoryAlloca
         return p;
     }();
     const ImageF& image = hasMap ? *env.map : kPlaceholder;
+    const uint32_t maxSide = ctx.properties().limits.maxImageDimension2D;
+    if (image.width > maxSide || image.height > maxSide)
+        return unsupported(env.source + ": environment map " + std::to_string(image.width) + "x" +
+                           std::to_string(image.height) + " exceeds the device's maxImageDimension2D of " +
+                           std::to_string(maxSide));
     vk::ImageDesc desc{image.width, image.height, VK_FORMAT_R32G32B32A32_SFLOAT,
                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT};
     auto img = vk::Image::create(ctx.device(), alloc, desc);
