@@ -8,6 +8,7 @@ add_library(penumbra STATIC
   src/vk/pipeline.cpp
   src/vk/resources.cpp
   src/vk/timestamps.cpp
+  src/vk/upload.cpp
   src/io/exr.cpp
   src/io/file_util.cpp
   src/io/metrics.cpp

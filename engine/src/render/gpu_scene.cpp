@@ -4,8 +4,7 @@
 #include <vector>
 
 #include "shared/scene_gpu.h"
-#include "vk/context.h"
-#include "vk/sync.h"
+#include "vk/upload.h"
 
 namespace penumbra::render {
 
@@ -26,15 +25,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     const gpu::SceneUniforms uniforms{glm::normalize(scene.sun.direction), scene.sun.color * scene.sun.illuminance,
                                       scene.ambient.sky, scene.ambient.ground, scene.background};
 
-    struct Part {
-        const void* data;
-        size_t bytes;
-        VkBufferUsageFlags usage;
-        vk::Buffer* target;
-    };
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
-    const Part parts[] = {
+    const vk::BufferUpload parts[] = {
         {vertices.data(), vertices.size() * sizeof(gpu::VertexGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.vertices},
         {indices.data(), indices.size() * sizeof(uint32_t),
          VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.indices},
@@ -42,30 +35,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
          &g.materials},
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.uniforms},
     };
-    size_t total = 0;
-    for (const Part& p : parts)
-        total += (p.bytes + 15) & ~size_t(15);
-    auto staging =
-        vk::Buffer::create(ctx.device(), alloc, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
-    PENUMBRA_TRY(staging);
-    auto cmd = submitter.begin();
-    PENUMBRA_TRY(cmd);
-    size_t offset = 0;
-    for (const Part& p : parts) {
-        auto b = vk::Buffer::create(ctx.device(), alloc, p.bytes, p.usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                    vk::MemoryUsage::GpuOnly);
-        PENUMBRA_TRY(b);
-        *p.target = std::move(*b);
-        staging->upload(p.data, p.bytes, offset);
-        VkBufferCopy region{offset, 0, p.bytes};
-        vkCmdCopyBuffer(*cmd, staging->handle(), p.target->handle(), 1, &region);
-        offset += (p.bytes + 15) & ~size_t(15);
-    }
-    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
-    auto value = submitter.submit(*cmd);
-    PENUMBRA_TRY(value);
-    PENUMBRA_TRY(submitter.wait(*value)); // the staging buffer dies with this scope
+    PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
     return g;
 }
 
