@@ -1,5 +1,7 @@
 # libpenumbra: the engine. Public headers in include/penumbra; everything else private.
 add_library(penumbra STATIC
+  src/accel/bvh.cpp
+  src/accel/bvh_flatten.cpp
   src/vk/check.cpp
   src/vk/commands.cpp
   src/vk/context.cpp
@@ -14,6 +16,7 @@ add_library(penumbra STATIC
   src/io/metrics.cpp
   src/io/png.cpp
   src/scene/demo_scene.cpp
+  src/scene/procedural_meshes.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp)
@@ -22,9 +25,9 @@ target_include_directories(penumbra
   PRIVATE src)
 target_link_libraries(penumbra
   PUBLIC glm::glm
-  PRIVATE Vulkan::Vulkan penumbra_shaders penumbra_shared_headers PkgConfig::OPENEXR PkgConfig::STB)
+  PRIVATE Vulkan::Vulkan penumbra_shaders penumbra_shared_headers PkgConfig::OPENEXR PkgConfig::STB Threads::Threads)
 target_compile_options(penumbra PRIVATE ${PENUMBRA_WARNINGS})
-# Engine internals for white-box tests (vk, io, render) without widening the public API.
+# Engine internals for white-box tests (vk, io, accel, render) without widening the public API.
 add_library(penumbra_internal INTERFACE)
 target_include_directories(penumbra_internal INTERFACE src)
 target_link_libraries(penumbra_internal INTERFACE penumbra Vulkan::Vulkan penumbra_shaders penumbra_shared_headers)

@@ -1,0 +1,45 @@
+// The BVH in the layout the GPU walks (shaders/shared/bvh.h): inner nodes only, each with
+// both children's boxes and links (56 bytes), then the triangles in leaf order as three
+// vertex planes (12 bytes each) and their original numbers (4 bytes): 40 bytes per
+// triangle, one storage buffer per array so each stays under maxStorageBufferRange.
+#pragma once
+
+#include <string_view>
+
+#include "accel/bvh.h"
+
+namespace penumbra::accel {
+
+struct FlatBvh {
+    std::vector<gpu::BvhNodeGpu> nodes; // nodes[0] is the root; never empty
+    std::vector<glm::vec3> vertex0, vertex1, vertex2;
+    std::vector<uint32_t> triangleIds;
+};
+
+// Bytes of each GPU buffer, so a device's limits can be checked before anything is built.
+struct FlatBvhBytes {
+    uint64_t nodes = 0;
+    uint64_t vertexPlane = 0; // each of the three
+    uint64_t triangleIds = 0;
+    uint64_t total() const { return nodes + 3 * vertexPlane + triangleIds; }
+};
+FlatBvhBytes flatBytes(const Bvh& bvh);
+FlatBvhBytes flatBytes(const FlatBvh& flat);
+
+// Child boxes grow by kBoxPadding times their largest extent (and one ulp) on every side:
+// the watertight test's rounding error scales with the vertices' distance from the ray
+// origin, and the traversal's box test must never reject a ray that test would hit. For
+// distant origins the traversal also widens each box's far distance (lib/bvh.glsl).
+inline constexpr float kBoxPadding = 1.0f / 1048576.0f; // 2^-20
+
+// `positions` and `indices` must be those the tree was built from. A tree without triangles
+// becomes one root with two empty children; a single leaf becomes a root with the leaf and
+// an empty child.
+Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions, std::span<const uint32_t> indices);
+
+// Unsupported when a buffer would exceed the largest storage-buffer range the device binds:
+// "BVH node buffer needs 130 MiB for 2437000 nodes; llvmpipe (...) binds at most 128 MiB
+// (maxStorageBufferRange)".
+Result<void> checkBindingLimits(const FlatBvhBytes& bytes, uint64_t maxStorageBufferRange, std::string_view device);
+
+} // namespace penumbra::accel

@@ -1,0 +1,68 @@
+// The BVH as the GPU walks it (built by engine/src/accel, walked by shaders/lib/bvh.glsl).
+// Only inner nodes are stored: each holds both children's boxes and links, so a visit is
+// one node read. Triangles are stored in traversal order, leaf by leaf, as three planes of
+// vertex positions (what the watertight test reads) plus a plane of original triangle ids.
+#ifndef PENUMBRA_SHARED_BVH_H
+#define PENUMBRA_SHARED_BVH_H
+#include "shared/compat.h"
+
+PENUMBRA_GPU_BEGIN
+
+// The builder never makes a leaf deeper than kBvhMaxDepth edges below the root. The
+// traversal pushes at most one entry per inner level below the root, so its stack
+// (kBvhStackSize entries) cannot overflow; it still checks and reports kBvhFlagStackOverflow.
+const uint kBvhMaxDepth = 48;
+const uint kBvhStackSize = kBvhMaxDepth;
+
+// A child link: an inner node's index, or (kBvhLeafBit set) a leaf: `count` (3 bits,
+// 0 = an empty child) triangles from `first` (28 bits) in the triangle planes.
+const uint kBvhLeafBit = 0x80000000u;
+const uint kBvhCountShift = 28;
+const uint kBvhFirstMask = 0x0FFFFFFFu;
+const uint kBvhMaxLeafSize = 7;
+const uint kBvhMaxTriangles = 0x10000000u; // 2^28: `first` must fit its 28 bits
+const uint kBvhEmptyChild = kBvhLeafBit;   // a leaf of no triangles
+
+const uint kBvhNoHit = 0xFFFFFFFFu;    // BvhHitGpu::triangle of a miss
+const uint kBvhFlagStackOverflow = 1u; // BvhHitGpu::flags: a push found the stack full
+
+// Storage-buffer bindings of the BVH, relative to the first one the including shader picks
+// (PENUMBRA_BVH_BINDING in lib/bvh.glsl): set 0, these offsets, all read-only.
+const uint kBvhBindNodes = 0;       // BvhNodeGpu[]
+const uint kBvhBindVertex0 = 1;     // vec3[]: first vertex of each triangle, traversal order
+const uint kBvhBindVertex1 = 2;     // vec3[]: second vertex
+const uint kBvhBindVertex2 = 3;     // vec3[]: third vertex
+const uint kBvhBindTriangleIds = 4; // uint[]: original triangle number (index-list position / 3)
+const uint kBvhBindingCount = 5;
+
+// An inner node: both children's boxes (world space) and links. 56 bytes.
+struct BvhNodeGpu {
+    vec3 lo0;
+    vec3 hi0;
+    vec3 lo1;
+    vec3 hi1;
+    uint child0;
+    uint child1;
+};
+PENUMBRA_GPU_SIZE(BvhNodeGpu, 56);
+
+// A ray: points origin + t * direction for tMin < t < tMax. 32 bytes.
+struct BvhRayGpu {
+    vec3 origin; // world space
+    float tMin;
+    vec3 direction; // any length but zero; t is in units of its length
+    float tMax;
+};
+PENUMBRA_GPU_SIZE(BvhRayGpu, 32);
+
+// What a trace returns. 20 bytes.
+struct BvhHitGpu {
+    uint triangle;     // original triangle number, or kBvhNoHit
+    float t;           // hit distance along the ray, in direction lengths
+    vec2 barycentrics; // weights of the triangle's second and third vertex
+    uint flags;        // kBvhFlag* bits
+};
+PENUMBRA_GPU_SIZE(BvhHitGpu, 20);
+
+PENUMBRA_GPU_END
+#endif
