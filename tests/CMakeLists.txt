@@ -36,7 +36,7 @@ endfunction()
 
 penumbra_test(penumbra_unit_tests SOURCES
   unit/range_allocator_test.cpp unit/device_select_test.cpp unit/metrics_test.cpp
-  unit/image_io_test.cpp unit/cli_options_test.cpp unit/ztest_test.cpp unit/bvh_test.cpp)
+  unit/image_io_test.cpp unit/cli_options_test.cpp unit/ztest_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp)
 penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp)
 

@@ -3,7 +3,10 @@
 // and aligns to 4, exactly like glm::vec3. C++ side: everything lives in penumbra::gpu.
 // Rules for shared structs: no bool, size_t or pointers; explicit padding; a
 // PENUMBRA_GPU_SIZE check beside each struct (tests also compare member offsets with
-// the SPIR-V reflection of the compiled shaders).
+// the SPIR-V reflection of the compiled shaders). Shared functions (pure arithmetic in
+// the GLSL/GLM common subset) start with PENUMBRA_FN. PENUMBRA_PRECISE marks values that
+// must be computed exactly as written (GLSL `precise`: no fused multiply-add); a function
+// body that relies on it starts with PENUMBRA_NO_CONTRACT for the C++ compilers that fuse.
 #ifndef PENUMBRA_SHARED_COMPAT_H
 #define PENUMBRA_SHARED_COMPAT_H
 
@@ -17,6 +20,14 @@
     using namespace glm;                                                                                               \
     using uint = std::uint32_t;
 #define PENUMBRA_GPU_END }
+#define PENUMBRA_FN inline
+#define PENUMBRA_PRECISE
+// GCC in ISO mode (-std=c++20, as here) never contracts a * b + c into an FMA; clang must be told.
+#if defined(__clang__)
+#define PENUMBRA_NO_CONTRACT _Pragma("clang fp contract(off)")
+#else
+#define PENUMBRA_NO_CONTRACT
+#endif
 #define PENUMBRA_GPU_SIZE(T, bytes)                                                                                    \
     static_assert(sizeof(T) == (bytes), #T " must be " #bytes " bytes, as in GLSL scalar layout");                     \
     static_assert(std::is_standard_layout_v<T> && std::is_trivially_copyable_v<T>, #T " must be plain data")
@@ -25,6 +36,9 @@
 #define PENUMBRA_GPU_BEGIN
 #define PENUMBRA_GPU_END
 #define PENUMBRA_GPU_SIZE(T, bytes)
+#define PENUMBRA_FN
+#define PENUMBRA_PRECISE precise
+#define PENUMBRA_NO_CONTRACT
 #endif
 
 #endif
