@@ -17,6 +17,8 @@ add_library(penumbra STATIC
   src/io/png.cpp
   src/scene/demo_scene.cpp
   src/scene/procedural_meshes.cpp
+  src/render/bvh_trace_kernel.cpp
+  src/render/gpu_bvh.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp)

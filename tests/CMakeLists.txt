@@ -37,7 +37,11 @@ endfunction()
 penumbra_test(penumbra_unit_tests SOURCES
   unit/range_allocator_test.cpp unit/device_select_test.cpp unit/metrics_test.cpp
   unit/image_io_test.cpp unit/cli_options_test.cpp unit/ztest_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp)
-penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp)
+# Test kernels: the ray-buffer BVH trace (also timed by penumbra-bench) and its small-stack twin.
+penumbra_add_shaders(penumbra_test_shaders shaders/bvh_trace.comp shaders/bvh_trace_stack4.comp)
+penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp
+  vk/bvh_trace_test.cpp)
+target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device help list-devices stats exr)

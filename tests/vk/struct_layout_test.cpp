@@ -9,11 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "accumulate.comp.spv.h"
+#include "bvh_trace.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "raster.frag.spv.h"
 #include "raster.vert.spv.h"
 #include "shared/accumulate.h"
+#include "shared/bvh_trace.h"
 #include "shared/encode.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
@@ -61,6 +63,16 @@ const std::map<std::string, Layout>& hostLayouts() {
          {MEMBER(AccumulateParams, size), MEMBER(AccumulateParams, sampleIndex), MEMBER(AccumulateParams, pad0)}},
         {"EncodeParams",
          {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width)}},
+        {"BvhNodeGpu",
+         {MEMBER(BvhNodeGpu, lo0), MEMBER(BvhNodeGpu, hi0), MEMBER(BvhNodeGpu, lo1), MEMBER(BvhNodeGpu, hi1),
+          MEMBER(BvhNodeGpu, child0), MEMBER(BvhNodeGpu, child1)}},
+        {"BvhRayGpu",
+         {MEMBER(BvhRayGpu, origin), MEMBER(BvhRayGpu, tMin), MEMBER(BvhRayGpu, direction), MEMBER(BvhRayGpu, tMax)}},
+        {"BvhHitGpu",
+         {MEMBER(BvhHitGpu, triangle), MEMBER(BvhHitGpu, t), MEMBER(BvhHitGpu, barycentrics),
+          MEMBER(BvhHitGpu, flags)}},
+        {"BvhTraceParams", {MEMBER(BvhTraceParams, rayCount), MEMBER(BvhTraceParams, anyHit)}},
+        {"BvhTraceCounters", {MEMBER(BvhTraceCounters, stackOverflows)}},
     };
     return layouts;
 }
@@ -73,8 +85,8 @@ struct Module {
     const uint32_t* words;
     size_t count;
 };
-const Module kModules[] = {SPIRV(kSpirv_raster_vert), SPIRV(kSpirv_raster_frag), SPIRV(kSpirv_accumulate_comp),
-                           SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag)};
+const Module kModules[] = {SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag), SPIRV(kSpirv_accumulate_comp),
+                           SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag), SPIRV(kSpirv_bvh_trace_comp)};
 #undef SPIRV
 
 } // namespace

@@ -1,0 +1,32 @@
+// The flattened BVH in GPU storage buffers, as lib/bvh.glsl reads them (shared/bvh.h).
+// The device's storage-buffer binding limit is checked before anything is allocated.
+#pragma once
+
+#include <vector>
+
+#include "accel/bvh_flatten.h"
+#include "vk/commands.h"
+#include "vk/pipeline.h"
+#include "vk/resources.h"
+
+namespace penumbra::render {
+
+struct GpuBvh {
+    vk::Buffer nodes;       // gpu::BvhNodeGpu[]
+    vk::Buffer vertex[3];   // vec3[] each: triangle corners in traversal order
+    vk::Buffer triangleIds; // uint32_t[]
+
+    // Unsupported (naming buffer, size and limit) when a buffer exceeds maxStorageBufferRange.
+    static Result<GpuBvh> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
+                                 const accel::FlatBvh& flat);
+
+    // The kBvhBindingCount bindings starting at `first`, for a pipeline's layout.
+    static void addBindings(std::vector<vk::BindingDesc>& out, uint32_t first, VkShaderStageFlags stages);
+    // Pushes the buffers at `first` + kBvhBind*.
+    void push(vk::PushDescriptors& d, uint32_t first) const;
+};
+
+// The same check upload() makes, for callers that want to know before flattening.
+Result<void> checkBvhFits(const vk::Context& ctx, const accel::FlatBvhBytes& bytes);
+
+} // namespace penumbra::render

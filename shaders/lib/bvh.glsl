@@ -1,0 +1,153 @@
+// BVH traversal: closest hit (bvhClosestHit) and any hit for shadow rays (bvhAnyHit) over
+// the layout in shared/bvh.h. Before including, define PENUMBRA_BVH_BINDING: the first of
+// kBvhBindingCount consecutive storage-buffer bindings in set 0, which this file declares:
+//   + kBvhBindNodes        BvhNodes      { BvhNodeGpu bvhNodes[]; }
+//   + kBvhBindVertex0/1/2  BvhVertex0..2 { vec3 bvhVertex0[]; } (and 1, 2): traversal order
+//   + kBvhBindTriangleIds  BvhTriangleIds { uint bvhTriangleIds[]; }
+// One node read per visit, near child first, leaves tested in place (never pushed).
+// PENUMBRA_BVH_STACK_SIZE (default kBvhStackSize) exists so a test can shrink the stack
+// and see overflows reported; with the default the builder's depth bound rules them out.
+#ifndef PENUMBRA_LIB_BVH_GLSL
+#define PENUMBRA_LIB_BVH_GLSL
+
+#include "shared/bvh.h"
+#include "shared/ray_triangle.h"
+
+#ifndef PENUMBRA_BVH_BINDING
+#error "define PENUMBRA_BVH_BINDING (first of kBvhBindingCount storage-buffer bindings) before lib/bvh.glsl"
+#endif
+#ifndef PENUMBRA_BVH_STACK_SIZE
+#define PENUMBRA_BVH_STACK_SIZE kBvhStackSize
+#endif
+
+layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindNodes) readonly buffer BvhNodes {
+    BvhNodeGpu bvhNodes[];
+};
+layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindVertex0) readonly buffer BvhVertex0 {
+    vec3 bvhVertex0[];
+};
+layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindVertex1) readonly buffer BvhVertex1 {
+    vec3 bvhVertex1[];
+};
+layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindVertex2) readonly buffer BvhVertex2 {
+    vec3 bvhVertex2[];
+};
+layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindTriangleIds) readonly buffer BvhTriangleIds {
+    uint bvhTriangleIds[];
+};
+
+const float kBvhInfinity = 3.4e38;
+// Direction components smaller than this are replaced by it (with their sign) for the box
+// test, so 1 / d stays finite and (lo - o) * (1 / d) is never 0 * inf = NaN.
+const float kBvhTinyDirection = 1e-30;
+// A box's far distance is stretched by 2^-18 of itself: more than the 1 + 2 gamma(3) that
+// bounds the slab test's own rounding (Ize 2013, "Robust BVH Ray Traversal"), and enough
+// to cover the watertight test's error for distant vertices (see accel/bvh_flatten.h).
+const float kBvhFarSlack = 1.0 + 1.0 / 262144.0;
+
+// Entry distance of the ray into [lo, hi] within [tMin, tMax], or kBvhInfinity for a miss.
+float bvhBoxEntry(vec3 lo, vec3 hi, vec3 origin, vec3 invDir, float tMin, float tMax) {
+    vec3 t0 = (lo - origin) * invDir;
+    vec3 t1 = (hi - origin) * invDir;
+    vec3 tNear3 = min(t0, t1), tFar3 = max(t0, t1);
+    float tNear = max(max(tNear3.x, tNear3.y), max(tNear3.z, tMin));
+    float tFar = min(min(tFar3.x, tFar3.y), tFar3.z);
+    tFar = min(tFar * (tFar >= 0.0 ? kBvhFarSlack : 1.0 / kBvhFarSlack), tMax);
+    return tNear <= tFar ? tNear : kBvhInfinity;
+}
+
+bool bvhIsLeaf(uint link) {
+    return (link & kBvhLeafBit) != 0u;
+}
+
+// The state of one trace. `index` is the hit's position in traversal order.
+struct BvhTraceState {
+    vec3 origin;
+    RayShear shear;
+    float tMin;
+    float tBest;
+    uint index;
+    vec2 barycentrics;
+};
+
+// Tests a leaf's triangles; true when one of them is hit (and shortens tBest).
+bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
+    uint first = link & kBvhFirstMask;
+    uint end = first + ((link >> kBvhCountShift) & 7u);
+    bool found = false;
+    for (uint i = first; i < end; ++i) {
+        TriangleHit h = intersectTriangle(s.origin, s.shear, bvhVertex0[i], bvhVertex1[i], bvhVertex2[i], s.tMin,
+                                          s.tBest);
+        if (h.hit != 0u) {
+            s.tBest = h.t;
+            s.index = i;
+            s.barycentrics = h.barycentrics;
+            found = true;
+        }
+    }
+    return found;
+}
+
+// Closest hit, or (anyHit) the first hit found. Call with a constant anyHit: the
+// compiler then removes the other variant's code.
+BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
+    BvhTraceState s = BvhTraceState(ray.origin, rayShear(ray.direction), ray.tMin, ray.tMax, kBvhNoHit, vec2(0.0));
+    vec3 d = ray.direction;
+    vec3 safe = mix(d, mix(vec3(kBvhTinyDirection), vec3(-kBvhTinyDirection), lessThan(d, vec3(0.0))),
+                    lessThan(abs(d), vec3(kBvhTinyDirection)));
+    vec3 invDir = 1.0 / safe;
+    uint flags = 0u;
+    uint stack[PENUMBRA_BVH_STACK_SIZE];
+    uint sp = 0u;
+    uint node = 0u;
+    for (;;) {
+        BvhNodeGpu n = bvhNodes[node];
+        float t0 = bvhBoxEntry(n.lo0, n.hi0, s.origin, invDir, s.tMin, s.tBest);
+        float t1 = bvhBoxEntry(n.lo1, n.hi1, s.origin, invDir, s.tMin, s.tBest);
+        uint nearChild = n.child0, farChild = n.child1;
+        if (t1 < t0) { // near first; a miss (kBvhInfinity) sorts last
+            nearChild = n.child1;
+            farChild = n.child0;
+            float swap = t0;
+            t0 = t1;
+            t1 = swap;
+        }
+        uint next = kBvhNoHit;
+        if (t0 < kBvhInfinity) {
+            if (!bvhIsLeaf(nearChild)) next = nearChild;
+            else if (bvhIntersectLeaf(nearChild, s) && anyHit) break;
+        }
+        // Re-tested against tBest: a hit in the near leaf may have ruled the far box out.
+        if (t1 <= s.tBest && t1 < kBvhInfinity) {
+            if (bvhIsLeaf(farChild)) {
+                if (bvhIntersectLeaf(farChild, s) && anyHit) break;
+            } else if (next == kBvhNoHit) {
+                next = farChild;
+            } else if (sp < PENUMBRA_BVH_STACK_SIZE) {
+                stack[sp++] = farChild;
+            } else {
+                flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
+            }
+        }
+        if (next == kBvhNoHit) {
+            if (sp == 0u) break;
+            next = stack[--sp];
+        }
+        node = next;
+    }
+    uint triangle = s.index == kBvhNoHit ? kBvhNoHit : bvhTriangleIds[s.index];
+    return BvhHitGpu(triangle, s.index == kBvhNoHit ? ray.tMax : s.tBest, s.barycentrics, flags);
+}
+
+// The nearest hit in (tMin, tMax); triangle is kBvhNoHit for a miss.
+BvhHitGpu bvhClosestHit(BvhRayGpu ray) {
+    return bvhTrace(ray, false);
+}
+
+// Whether anything is hit in (tMin, tMax): shadow rays. Stops at the first hit found, so
+// the returned triangle and t are some hit, not the nearest.
+BvhHitGpu bvhAnyHit(BvhRayGpu ray) {
+    return bvhTrace(ray, true);
+}
+
+#endif
