@@ -13,6 +13,8 @@ packages=(
   glslang-tools
   # libraries
   libglm-dev libopenexr-dev libstb-dev libgtest-dev
+  # bench only: penumbra-bench bvh compares against Embree 3 (skipped when it is missing)
+  libembree-dev
 )
 
 if ! command -v dpkg-query >/dev/null 2>&1; then

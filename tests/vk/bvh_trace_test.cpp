@@ -4,9 +4,7 @@
 // triangle or an equal-t tie, t within 1e-5 relative) and any hit, on a sphere, a soup and
 // two grids, with rays through edges and vertices, from surfaces, missing, cut by tMax and
 // axis-aligned. Also: overflow reporting, the empty tree, and the binding-size check.
-#include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -21,7 +19,6 @@
 #include "scene/procedural_meshes.h"
 #include "shared/ray_triangle.h"
 #include "vk/context.h"
-#include "vk/sync.h"
 
 using namespace penumbra;
 using glm::vec3;
@@ -49,43 +46,11 @@ struct Device {
     }
 };
 
-struct Trace {
-    std::vector<gpu::BvhHitGpu> hits;
-    uint32_t overflows = 0;
-    double ms = 0.0;
-};
+using Trace = render::BvhTraceResult;
 
-// One dispatch over `rays`, read back. Rays live in upload memory, hits in readback memory.
 Result<Trace> trace(Device& d, const render::BvhTraceKernel& kernel, const render::GpuBvh& bvh,
                     const std::vector<gpu::BvhRayGpu>& rays, bool anyHit) {
-    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    auto rayBuffer = vk::Buffer::create(d.ctx->device(), *d.alloc, rays.size() * sizeof(gpu::BvhRayGpu), storage,
-                                        vk::MemoryUsage::Upload);
-    PENUMBRA_TRY(rayBuffer);
-    auto hits = vk::Buffer::create(d.ctx->device(), *d.alloc, rays.size() * sizeof(gpu::BvhHitGpu), storage,
-                                   vk::MemoryUsage::Readback);
-    PENUMBRA_TRY(hits);
-    auto counters = vk::Buffer::create(d.ctx->device(), *d.alloc, sizeof(gpu::BvhTraceCounters), storage,
-                                       vk::MemoryUsage::Readback);
-    PENUMBRA_TRY(counters);
-    rayBuffer->upload(rays.data(), rays.size() * sizeof(gpu::BvhRayGpu));
-    const gpu::BvhTraceCounters zero{0};
-    counters->upload(&zero, sizeof(zero));
-    auto cmd = d.submitter.begin();
-    PENUMBRA_TRY(cmd);
-    kernel.record(*d.ctx, *cmd, bvh, *rayBuffer, *hits, *counters, uint32_t(rays.size()), anyHit);
-    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto value = d.submitter.submit(*cmd);
-    PENUMBRA_TRY(value);
-    PENUMBRA_TRY(d.submitter.wait(*value));
-    Trace t;
-    t.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    t.hits.resize(rays.size());
-    std::memcpy(t.hits.data(), hits->mapped(), rays.size() * sizeof(gpu::BvhHitGpu));
-    std::memcpy(&t.overflows, counters->mapped(), sizeof(uint32_t));
-    return t;
+    return kernel.run(*d.ctx, *d.alloc, d.submitter, bvh, rays, anyHit);
 }
 
 struct Rng {
@@ -285,7 +250,7 @@ TEST(BvhTrace, MatchesBruteForceOnLavapipe) {
             const uint32_t earlier = closest.mismatches + any.mismatches;
             compareClosest(mesh, rays, *c, closest);
             compareAny(mesh, rays, *a, any);
-            overflows += c->overflows + a->overflows;
+            overflows += c->stackOverflows + a->stackOverflows;
             closestMs += c->ms;
             anyMs += a->ms;
             std::printf("%-13s %5u triangles, depth %2u: %zu rays, %u mismatches\n", name, mesh.triangleCount(),
@@ -328,10 +293,10 @@ TEST(BvhTrace, StackOverflowIsCountedNotHidden) {
         for (const gpu::BvhHitGpu& h : s->hits)
             flagged += (h.flags & gpu::kBvhFlagStackOverflow) != 0;
         std::printf("4-entry stack: %u of %zu rays overflowed (counter %u); full stack: %u\n", flagged, rays.size(),
-                    s->overflows, f->overflows);
-        EXPECT_GT(s->overflows, 0u);
-        EXPECT_EQ(s->overflows, flagged);
-        EXPECT_EQ(f->overflows, 0u);
+                    s->stackOverflows, f->stackOverflows);
+        EXPECT_GT(s->stackOverflows, 0u);
+        EXPECT_EQ(s->stackOverflows, flagged);
+        EXPECT_EQ(f->stackOverflows, 0u);
     }
     EXPECT_TRUE(test::noValidationMessagesSince(d->ctx->validationLog(), before));
 }

@@ -1,7 +1,12 @@
 // Pipeline and dispatch of the ray-buffer trace kernel (see bvh_trace_kernel.h).
 #include "render/bvh_trace_kernel.h"
 
+#include <chrono>
+#include <cstring>
 #include <vector>
+
+#include "vk/context.h"
+#include "vk/sync.h"
 
 namespace penumbra::render {
 
@@ -28,6 +33,38 @@ void BvhTraceKernel::record(const vk::Context& ctx, VkCommandBuffer cmd, const G
     bvh.push(d, gpu::kBindBvhTraceBvh);
     d.push(ctx, cmd, m_pipeline);
     vkCmdDispatch(cmd, (rayCount + gpu::kBvhTraceGroupSize - 1) / gpu::kBvhTraceGroupSize, 1, 1);
+}
+
+Result<BvhTraceResult> BvhTraceKernel::run(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
+                                           const GpuBvh& bvh, std::span<const gpu::BvhRayGpu> rays, bool anyHit) const {
+    BvhTraceResult out;
+    if (rays.empty()) return out;
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    auto rayBuffer = vk::Buffer::create(ctx.device(), alloc, rays.size_bytes(), storage, vk::MemoryUsage::Upload);
+    PENUMBRA_TRY(rayBuffer);
+    auto hits = vk::Buffer::create(ctx.device(), alloc, rays.size() * sizeof(gpu::BvhHitGpu), storage,
+                                   vk::MemoryUsage::Readback);
+    PENUMBRA_TRY(hits);
+    auto counters =
+        vk::Buffer::create(ctx.device(), alloc, sizeof(gpu::BvhTraceCounters), storage, vk::MemoryUsage::Readback);
+    PENUMBRA_TRY(counters);
+    rayBuffer->upload(rays.data(), rays.size_bytes());
+    const gpu::BvhTraceCounters zero{0};
+    counters->upload(&zero, sizeof(zero));
+    auto cmd = submitter.begin();
+    PENUMBRA_TRY(cmd);
+    record(ctx, *cmd, bvh, *rayBuffer, *hits, *counters, uint32_t(rays.size()), anyHit);
+    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto value = submitter.submit(*cmd);
+    PENUMBRA_TRY(value);
+    PENUMBRA_TRY(submitter.wait(*value));
+    out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.hits.resize(rays.size());
+    std::memcpy(out.hits.data(), hits->mapped(), rays.size() * sizeof(gpu::BvhHitGpu));
+    std::memcpy(&out.stackOverflows, counters->mapped(), sizeof(uint32_t));
+    return out;
 }
 
 } // namespace penumbra::render

@@ -1,0 +1,16 @@
+# penumbra-bench: benchmarks, not tests. `penumbra-bench bvh` measures the BVH (build, SAH
+# cost, size, traversal on the Vulkan device) against Embree 3 on the CPU. Embree is a
+# bench-only dependency (libembree-dev): without it the bench is skipped, nothing else is.
+find_package(embree 3 QUIET)
+if(NOT embree_FOUND)
+  message(STATUS "penumbra-bench skipped: Embree 3 not found (install libembree-dev; only the bench needs it)")
+  return()
+endif()
+message(STATUS "penumbra-bench: Embree ${EMBREE_VERSION}")
+
+# The bench times the same ray-buffer kernel the BVH tests check.
+penumbra_add_shaders(penumbra_bench_shaders ${PROJECT_SOURCE_DIR}/tests/shaders/bvh_trace.comp)
+add_executable(penumbra-bench main.cpp bvh_bench.cpp bench_scene.cpp embree_reference.cpp)
+target_link_libraries(penumbra-bench PRIVATE penumbra_internal penumbra_bench_shaders embree Threads::Threads
+                                             penumbra_executable_defaults)
+target_compile_options(penumbra-bench PRIVATE ${PENUMBRA_WARNINGS})

@@ -1,0 +1,85 @@
+// penumbra-bench: benchmarks, not tests. Subcommands:
+//   bvh [--sizes 10k,100k,1m,4m] [--rays WxH] [--repeat N] [--threads N] [--device NAME|INDEX]
+// Exit codes as penumbra-render: 0 ok, 1 failure, 2 usage.
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <string_view>
+
+#include "bvh_bench.h"
+
+namespace {
+
+void usage() {
+    std::fprintf(stderr, "usage: penumbra-bench bvh [--sizes 10k,100k,1m,4m] [--rays 512x512] [--repeat 3] "
+                         "[--threads N] [--device NAME|INDEX]\n");
+}
+
+// "10k" -> 10000, "4m" -> 4000000; 0 for anything else.
+uint32_t parseCount(std::string_view s) {
+    uint64_t scale = 1;
+    if (!s.empty() && (s.back() == 'k' || s.back() == 'm')) {
+        scale = s.back() == 'k' ? 1000 : 1000000;
+        s.remove_suffix(1);
+    }
+    uint64_t v = 0;
+    for (char c : s) {
+        if (c < '0' || c > '9' || v > 100000000) return 0;
+        v = v * 10 + uint64_t(c - '0');
+    }
+    return v * scale > 0x10000000u ? 0 : uint32_t(v * scale);
+}
+
+bool parseOptions(int argc, char** argv, penumbra::bench::BvhBenchOptions& o) {
+    for (int i = 2; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        const char* value = i + 1 < argc ? argv[i + 1] : nullptr;
+        if (!value) return false;
+        ++i;
+        if (a == "--sizes") {
+            o.sizes.clear();
+            for (std::string_view rest = value; !rest.empty();) {
+                const size_t comma = rest.find(',');
+                const uint32_t n = parseCount(rest.substr(0, comma));
+                if (n == 0) return false;
+                o.sizes.push_back(n);
+                rest = comma == std::string_view::npos ? "" : rest.substr(comma + 1);
+            }
+        } else if (a == "--rays") {
+            if (std::sscanf(value, "%ux%u", &o.width, &o.height) != 2 || o.width == 0 || o.height == 0 ||
+                uint64_t(o.width) * o.height > 4000000)
+                return false;
+        } else if (a == "--repeat") {
+            o.repeat = parseCount(value);
+            if (o.repeat == 0 || o.repeat > 100) return false;
+        } else if (a == "--threads") {
+            o.threads = parseCount(value);
+            if (o.threads == 0 || o.threads > 256) return false;
+        } else if (a == "--device") {
+            o.device = value;
+        } else {
+            return false;
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2 || std::strcmp(argv[1], "bvh") != 0) {
+        usage();
+        return 2;
+    }
+    penumbra::bench::BvhBenchOptions options;
+    if (!parseOptions(argc, argv, options)) {
+        usage();
+        return 2;
+    }
+    auto r = penumbra::bench::runBvhBench(options);
+    if (!r) {
+        std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
+        return r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1;
+    }
+    return 0;
+}
