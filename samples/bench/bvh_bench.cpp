@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <thread>
 
+#include <sys/resource.h>
+
 #include "accel/bvh_flatten.h"
 #include "bench_scene.h"
 #include "bvh_trace.comp.spv.h"
@@ -25,7 +27,8 @@ struct Row {
     double flattenMs = 0.0, bytesPerTriangle = 0.0, commitMs = 0.0;
     std::string skipped;                               // why there is no device traversal
     size_t rays[2] = {0, 0};                           // coherent, incoherent
-    double deviceMs[2] = {0, 0}, embreeMs[2] = {0, 0}; // fastest run
+    double deviceMs[2] = {0, 0}, embreeMs[2] = {0, 0}; // fastest run, wall clock
+    double deviceCpuMs[2] = {0, 0}, embreeCpuMs[2] = {0, 0}; // least CPU time (all threads) of a run
     double agreement[2] = {0, 0};                      // fraction of rays with the same hit as Embree
 };
 
@@ -50,6 +53,9 @@ Result<std::unique_ptr<Device>> createDevice(const std::string& override) {
     d->kernel = std::move(*k);
     return d;
 }
+
+double processCpuMs();
+void keepLeast(double& best, double value, uint32_t run);
 
 // Same hit or miss as Embree, at the same distance (1e-4 relative: the two triangle tests differ).
 double agreement(const std::vector<gpu::BvhHitGpu>& a, const std::vector<gpu::BvhHitGpu>& b) {
@@ -84,13 +90,16 @@ Result<std::vector<gpu::BvhHitGpu>> traceBoth(Device& d, const render::GpuBvh& g
     std::vector<gpu::BvhHitGpu> deviceHits, embreeHits(rays.size());
     row.rays[kind] = rays.size();
     for (uint32_t r = 0; r < repeat; ++r) {
+        double cpu0 = processCpuMs();
         auto t = d.kernel.run(*d.ctx, *d.alloc, d.submitter, gpuBvh, rays, false);
         PENUMBRA_TRY(t);
+        keepLeast(row.deviceCpuMs[kind], processCpuMs() - cpu0, r);
         if (t->stackOverflows) return renderFailure("BVH trace reported a stack overflow");
-        if (r == 0 || t->ms < row.deviceMs[kind]) row.deviceMs[kind] = t->ms;
+        keepLeast(row.deviceMs[kind], t->ms, r);
         deviceHits = std::move(t->hits);
-        const double ms = scene.intersect(rays, embreeHits, threads);
-        if (r == 0 || ms < row.embreeMs[kind]) row.embreeMs[kind] = ms;
+        cpu0 = processCpuMs();
+        keepLeast(row.embreeMs[kind], scene.intersect(rays, embreeHits, threads), r);
+        keepLeast(row.embreeCpuMs[kind], processCpuMs() - cpu0, r);
     }
     row.agreement[kind] = agreement(deviceHits, embreeHits);
     return deviceHits;
@@ -125,6 +134,18 @@ Result<Row> benchSize(uint32_t triangles, const BvhBenchOptions& o, Device& d, c
     return row;
 }
 
+// CPU time of all this process's threads (lavapipe's workers included), milliseconds.
+double processCpuMs() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return (double(u.ru_utime.tv_sec) + double(u.ru_stime.tv_sec)) * 1e3 +
+           (double(u.ru_utime.tv_usec) + double(u.ru_stime.tv_usec)) * 1e-3;
+}
+
+void keepLeast(double& best, double value, uint32_t run) {
+    if (run == 0 || value < best) best = value;
+}
+
 double mrays(size_t rays, double ms) {
     return ms > 0.0 ? double(rays) / ms / 1e3 : 0.0;
 }
@@ -155,6 +176,15 @@ void printTables(const std::vector<Row>& rows, const std::string& device, uint32
         std::printf("%10u | %8zu %8zu | %9.2f %9.2f | %9.2f %9.2f | %7.3f %7.3f | %6.2f%% %6.2f%%\n", r.triangles,
                     r.rays[0], r.rays[1], dc, di, ec, ei, dc / ec, di / ei, 100.0 * r.agreement[0],
                     100.0 * r.agreement[1]);
+    }
+    std::printf("\nThe same per CPU-second (all threads: robust when other work shares the cores)\n");
+    std::printf("%10s | %9s %9s | %9s %9s | %7s %7s\n", "triangles", "dev coh", "dev inc", "Embree coh", "Embree inc",
+                "coh x", "inc x");
+    for (const Row& r : rows) {
+        if (!r.skipped.empty()) continue;
+        const double dc = mrays(r.rays[0], r.deviceCpuMs[0]), di = mrays(r.rays[1], r.deviceCpuMs[1]);
+        const double ec = mrays(r.rays[0], r.embreeCpuMs[0]), ei = mrays(r.rays[1], r.embreeCpuMs[1]);
+        std::printf("%10u | %9.2f %9.2f | %9.2f %9.2f | %7.3f %7.3f\n", r.triangles, dc, di, ec, ei, dc / ec, di / ei);
     }
     std::printf("\nTargets: build x <= 1.5, SAH x <= 1.05, traversal x >= 0.3 (device rate / Embree rate)\n");
 }

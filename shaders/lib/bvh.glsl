@@ -4,7 +4,8 @@
 //   + kBvhBindNodes        BvhNodes      { BvhNodeGpu bvhNodes[]; }
 //   + kBvhBindVertex0/1/2  BvhVertex0..2 { vec3 bvhVertex0[]; } (and 1, 2): traversal order
 //   + kBvhBindTriangleIds  BvhTriangleIds { uint bvhTriangleIds[]; }
-// One node read per visit, near child first, leaves tested in place (never pushed).
+// One node read per visit, near child first; the far child (inner node or leaf) is pushed
+// with its entry distance, and skipped on pop once a closer hit is known.
 // PENUMBRA_BVH_STACK_SIZE (default kBvhStackSize) exists so a test can shrink the stack
 // and see overflows reported; with the default the builder's depth bound rules them out.
 #ifndef PENUMBRA_LIB_BVH_GLSL
@@ -88,8 +89,19 @@ bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
     return found;
 }
 
+// Pops the nearest-pushed entry whose box starts no later than tBest, or kBvhNoHit. A macro
+// so the stack arrays are not copied in and out of a function.
+#define PENUMBRA_BVH_POP(link)                                                                                         \
+    link = kBvhNoHit;                                                                                                  \
+    while (link == kBvhNoHit && sp > 0u) {                                                                             \
+        --sp;                                                                                                          \
+        if (stackT[sp] <= s.tBest) link = stack[sp];                                                                   \
+    }
+
 // Closest hit, or (anyHit) the first hit found. Call with a constant anyHit: the
-// compiler then removes the other variant's code.
+// compiler then removes the other variant's code. "While-while" (Aila, Laine 2009): the
+// inner loop walks inner nodes until this ray reaches a leaf, so the 8 SIMD lanes of
+// lavapipe test their leaves together instead of each lane's leaf stalling the others.
 BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     BvhTraceState s = BvhTraceState(ray.origin, rayShear(ray.direction), ray.tMin, ray.tMax, kBvhNoHit, vec2(0.0));
     vec3 d = ray.direction;
@@ -97,43 +109,39 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
                     lessThan(abs(d), vec3(kBvhTinyDirection)));
     vec3 invDir = 1.0 / safe;
     uint flags = 0u;
+    // Far children waiting, with their entry distances. Each visit pushes at most one, and a
+    // node at depth k is visited with at most k entries below it: never more than kBvhMaxDepth.
     uint stack[PENUMBRA_BVH_STACK_SIZE];
+    float stackT[PENUMBRA_BVH_STACK_SIZE];
     uint sp = 0u;
-    uint node = 0u;
-    for (;;) {
-        BvhNodeGpu n = bvhNodes[node];
-        float t0 = bvhBoxEntry(n.lo0, n.hi0, s.origin, invDir, s.tMin, s.tBest);
-        float t1 = bvhBoxEntry(n.lo1, n.hi1, s.origin, invDir, s.tMin, s.tBest);
-        uint nearChild = n.child0, farChild = n.child1;
-        if (t1 < t0) { // near first; a miss (kBvhInfinity) sorts last
-            nearChild = n.child1;
-            farChild = n.child0;
-            float swap = t0;
-            t0 = t1;
-            t1 = swap;
-        }
-        uint next = kBvhNoHit;
-        if (t0 < kBvhInfinity) {
-            if (!bvhIsLeaf(nearChild)) next = nearChild;
-            else if (bvhIntersectLeaf(nearChild, s) && anyHit) break;
-        }
-        // Re-tested against tBest: a hit in the near leaf may have ruled the far box out.
-        if (t1 <= s.tBest && t1 < kBvhInfinity) {
-            if (bvhIsLeaf(farChild)) {
-                if (bvhIntersectLeaf(farChild, s) && anyHit) break;
-            } else if (next == kBvhNoHit) {
-                next = farChild;
-            } else if (sp < PENUMBRA_BVH_STACK_SIZE) {
-                stack[sp++] = farChild;
-            } else {
-                flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
+    uint link = 0u; // the root: an inner node
+    while (link != kBvhNoHit) {
+        while (link != kBvhNoHit && !bvhIsLeaf(link)) {
+            BvhNodeGpu n = bvhNodes[link];
+            float t0 = bvhBoxEntry(n.lo0, n.hi0, s.origin, invDir, s.tMin, s.tBest);
+            float t1 = bvhBoxEntry(n.lo1, n.hi1, s.origin, invDir, s.tMin, s.tBest);
+            uint nearChild = n.child0, farChild = n.child1;
+            if (t1 < t0) { // near first; a miss (kBvhInfinity) sorts last
+                nearChild = n.child1;
+                farChild = n.child0;
+                float swap = t0;
+                t0 = t1;
+                t1 = swap;
             }
+            link = t0 < kBvhInfinity ? nearChild : kBvhNoHit;
+            if (t1 < kBvhInfinity) {
+                if (sp < PENUMBRA_BVH_STACK_SIZE) {
+                    stackT[sp] = t1;
+                    stack[sp++] = farChild;
+                } else {
+                    flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
+                }
+            }
+            if (link == kBvhNoHit) PENUMBRA_BVH_POP(link)
         }
-        if (next == kBvhNoHit) {
-            if (sp == 0u) break;
-            next = stack[--sp];
-        }
-        node = next;
+        if (link == kBvhNoHit) break;
+        if (bvhIntersectLeaf(link, s) && anyHit) break;
+        PENUMBRA_BVH_POP(link)
     }
     uint triangle = s.index == kBvhNoHit ? kBvhNoHit : bvhTriangleIds[s.index];
     return BvhHitGpu(triangle, s.index == kBvhNoHit ? ray.tMax : s.tBest, s.barycentrics, flags);

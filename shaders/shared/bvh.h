@@ -9,8 +9,9 @@
 PENUMBRA_GPU_BEGIN
 
 // The builder never makes a leaf deeper than kBvhMaxDepth edges below the root. The
-// traversal pushes at most one entry per inner level below the root, so its stack
-// (kBvhStackSize entries) cannot overflow; it still checks and reports kBvhFlagStackOverflow.
+// traversal pushes at most one entry per node visited, and holds at most k entries while at
+// depth k, so its stack (kBvhStackSize entries) cannot overflow; it still checks, and
+// reports kBvhFlagStackOverflow instead of dropping work silently.
 const uint kBvhMaxDepth = 48;
 const uint kBvhStackSize = kBvhMaxDepth;
 
