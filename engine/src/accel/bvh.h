@@ -55,8 +55,8 @@ struct BvhBuildOptions {
     // about as much work as one watertight triangle test (9 floats and ~40 flops): 1:1.
     float traversalCost = 1.0f;
     float intersectionCost = 1.0f;
-    uint32_t binCount = 32;                // SAH candidate planes per axis = binCount - 1 (2..64)
-    uint32_t maxLeafSize = 4;              // 1..gpu::kBvhMaxLeafSize triangles per leaf
+    uint32_t binCount = 32;   // bins per axis (2..64) for big nodes; min(binCount, 4 + n / 16) for n triangles
+    uint32_t maxLeafSize = 4; // 1..gpu::kBvhMaxLeafSize triangles per leaf
     uint32_t maxDepth = gpu::kBvhMaxDepth; // edges from the root to the deepest leaf
     uint32_t threads = 0;                  // 0: std::thread::hardware_concurrency()
 };
@@ -66,7 +66,7 @@ struct BvhStats {
     uint32_t nodeCount = 0; // inner nodes + leaves
     uint32_t leafCount = 0;
     uint32_t maxDepth = 0; // edges from the root to the deepest leaf
-    double buildMs = 0.0;  // wall clock, triangles in to tree out
+    double buildMs = 0.0;  // wall clock, triangles in to tree out (sahCost is computed after)
 };
 
 struct Bvh {
