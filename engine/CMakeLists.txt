@@ -1,5 +1,7 @@
 # libpenumbra: the engine. Public headers in include/penumbra; everything else private.
 add_library(penumbra STATIC
+  src/accel/bvh.cpp
+  src/accel/bvh_flatten.cpp
   src/vk/check.cpp
   src/vk/commands.cpp
   src/vk/context.cpp
@@ -8,6 +10,7 @@ add_library(penumbra STATIC
   src/vk/pipeline.cpp
   src/vk/resources.cpp
   src/vk/timestamps.cpp
+  src/vk/upload.cpp
   src/io/exr.cpp
   src/io/file_util.cpp
   src/io/metrics.cpp
@@ -23,6 +26,9 @@ add_library(penumbra STATIC
   src/scene/scene.cpp
   src/scene/tangents.cpp
   src/render/environment_map.cpp
+  src/scene/procedural_meshes.cpp
+  src/render/bvh_trace_kernel.cpp
+  src/render/gpu_bvh.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp
@@ -33,9 +39,10 @@ target_include_directories(penumbra
   PRIVATE src)
 target_link_libraries(penumbra
   PUBLIC glm::glm
-  PRIVATE Vulkan::Vulkan penumbra_shaders penumbra_shared_headers PkgConfig::OPENEXR PkgConfig::STB TinyGLTF::TinyGLTF)
+  PRIVATE Vulkan::Vulkan penumbra_shaders penumbra_shared_headers PkgConfig::OPENEXR PkgConfig::STB TinyGLTF::TinyGLTF
+          Threads::Threads)
 target_compile_options(penumbra PRIVATE ${PENUMBRA_WARNINGS})
-# Engine internals for white-box tests (vk, io, render) without widening the public API.
+# Engine internals for white-box tests (vk, io, accel, render) without widening the public API.
 add_library(penumbra_internal INTERFACE)
 target_include_directories(penumbra_internal INTERFACE src)
 target_link_libraries(penumbra_internal INTERFACE penumbra Vulkan::Vulkan penumbra_shaders penumbra_shared_headers)

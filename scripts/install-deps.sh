@@ -15,6 +15,8 @@ packages=(
   libglm-dev libopenexr-dev libstb-dev libgtest-dev
   # glTF 2.0 parsing (brings nlohmann-json and stb)
   libtinygltf-dev
+  # bench only: penumbra-bench bvh compares against Embree 3 (skipped when it is missing)
+  libembree-dev
 )
 
 if ! command -v dpkg-query >/dev/null 2>&1; then

@@ -7,6 +7,9 @@
 // Shared functions: mark them PENUMBRA_FN (inline in C++, nothing in GLSL), write float
 // literals with an f suffix (GLM has no float-double mixed operators), and keep to
 // functions both languages have with the same meaning (atan(y, x), acos, clamp, mix, ...).
+// PENUMBRA_PRECISE marks values that
+// must be computed exactly as written (GLSL `precise`: no fused multiply-add); a function
+// body that relies on it starts with PENUMBRA_NO_CONTRACT for the C++ compilers that fuse.
 #ifndef PENUMBRA_SHARED_COMPAT_H
 #define PENUMBRA_SHARED_COMPAT_H
 
@@ -21,6 +24,13 @@
     using uint = std::uint32_t;
 #define PENUMBRA_GPU_END }
 #define PENUMBRA_FN inline
+#define PENUMBRA_PRECISE
+// GCC in ISO mode (-std=c++20, as here) never contracts a * b + c into an FMA; clang must be told.
+#if defined(__clang__)
+#define PENUMBRA_NO_CONTRACT _Pragma("clang fp contract(off)")
+#else
+#define PENUMBRA_NO_CONTRACT
+#endif
 #define PENUMBRA_GPU_SIZE(T, bytes)                                                                                    \
     static_assert(sizeof(T) == (bytes), #T " must be " #bytes " bytes, as in GLSL scalar layout");                     \
     static_assert(std::is_standard_layout_v<T> && std::is_trivially_copyable_v<T>, #T " must be plain data")
@@ -30,6 +40,8 @@
 #define PENUMBRA_GPU_END
 #define PENUMBRA_GPU_SIZE(T, bytes)
 #define PENUMBRA_FN
+#define PENUMBRA_PRECISE precise
+#define PENUMBRA_NO_CONTRACT
 #endif
 
 #endif

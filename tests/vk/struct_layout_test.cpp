@@ -10,12 +10,14 @@
 
 #include "accumulate.comp.spv.h"
 #include "background.frag.spv.h"
+#include "bvh_trace.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "environment_check.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "raster.frag.spv.h"
 #include "raster.vert.spv.h"
 #include "shared/accumulate.h"
+#include "shared/bvh_trace.h"
 #include "shared/encode.h"
 #include "shared/environment_gpu.h"
 #include "shared/raster.h"
@@ -100,6 +102,16 @@ const std::map<std::string, Layout>& hostLayouts() {
          {MEMBER(SkyGpu, zenith), MEMBER(SkyGpu, sunChord2Inner), MEMBER(SkyGpu, horizon),
           MEMBER(SkyGpu, sunChord2Outer), MEMBER(SkyGpu, ground), MEMBER(SkyGpu, horizonBlend), MEMBER(SkyGpu, toSun),
           MEMBER(SkyGpu, pad0), MEMBER(SkyGpu, sunRadiance), MEMBER(SkyGpu, pad1)}},
+        {"BvhNodeGpu",
+         {MEMBER(BvhNodeGpu, lo0), MEMBER(BvhNodeGpu, hi0), MEMBER(BvhNodeGpu, lo1), MEMBER(BvhNodeGpu, hi1),
+          MEMBER(BvhNodeGpu, child0), MEMBER(BvhNodeGpu, child1)}},
+        {"BvhRayGpu",
+         {MEMBER(BvhRayGpu, origin), MEMBER(BvhRayGpu, tMin), MEMBER(BvhRayGpu, direction), MEMBER(BvhRayGpu, tMax)}},
+        {"BvhHitGpu",
+         {MEMBER(BvhHitGpu, triangle), MEMBER(BvhHitGpu, t), MEMBER(BvhHitGpu, barycentrics),
+          MEMBER(BvhHitGpu, flags)}},
+        {"BvhTraceParams", {MEMBER(BvhTraceParams, rayCount), MEMBER(BvhTraceParams, anyHit)}},
+        {"BvhTraceCounters", {MEMBER(BvhTraceCounters, stackOverflows)}},
     };
     return layouts;
 }
@@ -115,7 +127,7 @@ struct Module {
 const Module kModules[] = {SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),
                            SPIRV(kSpirv_accumulate_comp), SPIRV(kSpirv_fullscreen_vert),
                            SPIRV(kSpirv_encode_frag),     SPIRV(kSpirv_environment_check_comp),
-                           SPIRV(kSpirv_background_frag)};
+                           SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp)};
 #undef SPIRV
 
 } // namespace
