@@ -25,6 +25,7 @@ add_library(penumbra STATIC
   src/scene/gltf_nodes.cpp
   src/scene/scene.cpp
   src/scene/tangents.cpp
+  src/scene/world_triangles.cpp
   src/render/environment_map.cpp
   src/scene/procedural_meshes.cpp
   src/render/bvh_trace_kernel.cpp

@@ -25,11 +25,11 @@ struct Row {
     uint32_t triangles = 0;
     accel::BvhStats ours, embree;
     double flattenMs = 0.0, bytesPerTriangle = 0.0, commitMs = 0.0;
-    std::string skipped;                               // why there is no device traversal
-    size_t rays[2] = {0, 0};                           // coherent, incoherent
-    double deviceMs[2] = {0, 0}, embreeMs[2] = {0, 0}; // fastest run, wall clock
+    std::string skipped;                                     // why there is no device traversal
+    size_t rays[2] = {0, 0};                                 // coherent, incoherent
+    double deviceMs[2] = {0, 0}, embreeMs[2] = {0, 0};       // fastest run, wall clock
     double deviceCpuMs[2] = {0, 0}, embreeCpuMs[2] = {0, 0}; // least CPU time (all threads) of a run
-    double agreement[2] = {0, 0};                      // fraction of rays with the same hit as Embree
+    double agreement[2] = {0, 0};                            // fraction of rays with the same hit as Embree
 };
 
 struct Device {

@@ -1,5 +1,6 @@
 // penumbra-bench: benchmarks, not tests. Subcommands:
 //   bvh [--sizes 10k,100k,1m,4m] [--rays WxH] [--repeat N] [--threads N] [--device NAME|INDEX]
+//   load FILE.gltf|.glb   load, world triangles, BVH build and GPU layout: times and peak memory
 // Exit codes as penumbra-render: 0 ok, 1 failure, 2 usage.
 #include <cstdio>
 #include <cstring>
@@ -7,12 +8,14 @@
 #include <string_view>
 
 #include "bvh_bench.h"
+#include "load_bench.h"
 
 namespace {
 
 void usage() {
     std::fprintf(stderr, "usage: penumbra-bench bvh [--sizes 10k,100k,1m,4m] [--rays 512x512] [--repeat 3] "
-                         "[--threads N] [--device NAME|INDEX]\n");
+                         "[--threads N] [--device NAME|INDEX]\n"
+                         "       penumbra-bench load FILE.gltf|.glb\n");
 }
 
 // "10k" -> 10000, "4m" -> 4000000; 0 for anything else.
@@ -67,6 +70,11 @@ bool parseOptions(int argc, char** argv, penumbra::bench::BvhBenchOptions& o) {
 } // namespace
 
 int main(int argc, char** argv) {
+    if (argc == 3 && std::strcmp(argv[1], "load") == 0) {
+        auto r = penumbra::bench::runLoadBench(argv[2]);
+        if (!r) std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
+        return r ? 0 : (r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1);
+    }
     if (argc < 2 || std::strcmp(argv[1], "bvh") != 0) {
         usage();
         return 2;
