@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "penumbra/scene.h"
+#include "scene/world_triangles.h"
 
 using namespace penumbra;
 
@@ -66,4 +67,27 @@ TEST(Scene, ValidationNamesTheProblem) {
         ASSERT_FALSE(r) << c.expected;
         EXPECT_NE(r.error().message.find(c.expected), std::string::npos) << r.error().message;
     }
+}
+
+TEST(Scene, WorldTrianglesFollowInstancesAndKeepFacesUnderMirroring) {
+    Scene s;
+    Mesh tri;
+    tri.name = "tri";
+    tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}; // counter-clockwise seen from +z: normal +z
+    tri.normals.assign(3, glm::vec3(0, 0, 1));
+    tri.indices = {0, 1, 2};
+    s.meshes = {tri};
+    s.instances = {{0, glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 5))},
+                   {0, glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1))}};
+    const WorldTriangles w = flattenTriangles(s);
+    ASSERT_EQ(w.positions.size(), 6u);
+    ASSERT_EQ(w.indices.size(), 6u);
+    EXPECT_EQ(w.positions[0], glm::vec3(0, 0, 5));
+    auto normal = [&](size_t t) {
+        const glm::vec3 a = w.positions[w.indices[3 * t]], b = w.positions[w.indices[3 * t + 1]],
+                        c = w.positions[w.indices[3 * t + 2]];
+        return glm::normalize(glm::cross(b - a, c - a));
+    };
+    EXPECT_EQ(normal(0), glm::vec3(0, 0, 1));
+    EXPECT_EQ(normal(1), glm::vec3(0, 0, 1)) << "mirrored in x: winding reversed so the face still points +z";
 }
