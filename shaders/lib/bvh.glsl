@@ -4,8 +4,9 @@
 //   + kBvhBindNodes        BvhNodes      { BvhNodeGpu bvhNodes[]; }
 //   + kBvhBindVertex0/1/2  BvhVertex0..2 { vec3 bvhVertex0[]; } (and 1, 2): traversal order
 //   + kBvhBindTriangleIds  BvhTriangleIds { uint bvhTriangleIds[]; }
-// One node read per visit, near child first; the far child (inner node or leaf) is pushed
-// with its entry distance, and skipped on pop once a closer hit is known.
+// One 4-wide node read per visit, nearest child first; the others (inner nodes or leaves)
+// are pushed farthest first with their entry distances, and skipped on pop once a closer
+// hit is known.
 // PENUMBRA_BVH_STACK_SIZE (default kBvhStackSize) exists so a test can shrink the stack
 // and see overflows reported; with the default the builder's depth bound rules them out.
 #ifndef PENUMBRA_LIB_BVH_GLSL
@@ -109,8 +110,8 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
                     lessThan(abs(d), vec3(kBvhTinyDirection)));
     vec3 invDir = 1.0 / safe;
     uint flags = 0u;
-    // Far children waiting, with their entry distances. Each visit pushes at most one, and a
-    // node at depth k is visited with at most k entries below it: never more than kBvhMaxDepth.
+    // Children waiting, with their entry distances. Each visit pushes at most three, and a
+    // node at level k is visited with at most 3k entries below it: never more than kBvhStackSize.
     uint stack[PENUMBRA_BVH_STACK_SIZE];
     float stackT[PENUMBRA_BVH_STACK_SIZE];
     uint sp = 0u;
@@ -118,25 +119,45 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     while (link != kBvhNoHit) {
         while (link != kBvhNoHit && !bvhIsLeaf(link)) {
             BvhNodeGpu n = bvhNodes[link];
-            float t0 = bvhBoxEntry(n.lo0, n.hi0, s.origin, invDir, s.tMin, s.tBest);
-            float t1 = bvhBoxEntry(n.lo1, n.hi1, s.origin, invDir, s.tMin, s.tBest);
-            uint nearChild = n.child0, farChild = n.child1;
-            if (t1 < t0) { // near first; a miss (kBvhInfinity) sorts last
-                nearChild = n.child1;
-                farChild = n.child0;
-                float swap = t0;
-                t0 = t1;
-                t1 = swap;
-            }
-            link = t0 < kBvhInfinity ? nearChild : kBvhNoHit;
-            if (t1 < kBvhInfinity) {
-                if (sp < PENUMBRA_BVH_STACK_SIZE) {
-                    stackT[sp] = t1;
-                    stack[sp++] = farChild;
-                } else {
-                    flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
+            // The four slab tests side by side (component k: child k).
+            vec4 tx0 = (n.loX - s.origin.x) * invDir.x, tx1 = (n.hiX - s.origin.x) * invDir.x;
+            vec4 ty0 = (n.loY - s.origin.y) * invDir.y, ty1 = (n.hiY - s.origin.y) * invDir.y;
+            vec4 tz0 = (n.loZ - s.origin.z) * invDir.z, tz1 = (n.hiZ - s.origin.z) * invDir.z;
+            vec4 tNear = max(max(min(tx0, tx1), min(ty0, ty1)), max(min(tz0, tz1), vec4(s.tMin)));
+            vec4 tFar = min(min(max(tx0, tx1), max(ty0, ty1)), max(tz0, tz1));
+            tFar = min(tFar * mix(vec4(1.0 / kBvhFarSlack), vec4(kBvhFarSlack), greaterThanEqual(tFar, vec4(0.0))),
+                       vec4(s.tBest));
+            bvec4 enter = bvec4(uvec4(lessThanEqual(tNear, tFar)) & uvec4(notEqual(n.child, uvec4(kBvhEmptyChild))));
+            vec4 t = mix(vec4(kBvhInfinity), tNear, enter);
+            uvec4 c = n.child;
+            // Sort the four by entry distance (a miss, kBvhInfinity, sorts last): 5 exchanges.
+#define PENUMBRA_BVH_SORT(i, j)                                                                                        \
+    if (t[j] < t[i]) {                                                                                                 \
+        float tt = t[i];                                                                                               \
+        t[i] = t[j];                                                                                                   \
+        t[j] = tt;                                                                                                     \
+        uint cc = c[i];                                                                                                \
+        c[i] = c[j];                                                                                                   \
+        c[j] = cc;                                                                                                     \
+    }
+            PENUMBRA_BVH_SORT(0, 1)
+            PENUMBRA_BVH_SORT(2, 3)
+            PENUMBRA_BVH_SORT(0, 2)
+            PENUMBRA_BVH_SORT(1, 3)
+            PENUMBRA_BVH_SORT(1, 2)
+#undef PENUMBRA_BVH_SORT
+            // Farthest first, so the nearest waiting child is popped first.
+            for (int k = 3; k >= 1; --k) {
+                if (t[k] < kBvhInfinity) {
+                    if (sp < PENUMBRA_BVH_STACK_SIZE) {
+                        stackT[sp] = t[k];
+                        stack[sp++] = c[k];
+                    } else {
+                        flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
+                    }
                 }
             }
+            link = t[0] < kBvhInfinity ? c[0] : kBvhNoHit;
             if (link == kBvhNoHit) PENUMBRA_BVH_POP(link)
         }
         if (link == kBvhNoHit) break;

@@ -1,6 +1,7 @@
 // The BVH as the GPU walks it (built by engine/src/accel, walked by shaders/lib/bvh.glsl).
-// Only inner nodes are stored: each holds both children's boxes and links, so a visit is
-// one node read. Triangles are stored in traversal order, leaf by leaf, as three planes of
+// Only inner nodes are stored, 4-wide: each holds up to four children's boxes and links
+// (the binary SAH tree with every second level folded into its parent), so a visit is one
+// node read and a ray visits about half as many nodes as in the binary tree. Triangles are stored in traversal order, leaf by leaf, as three planes of
 // vertex positions (what the watertight test reads) plus a plane of original triangle ids.
 #ifndef PENUMBRA_SHARED_BVH_H
 #define PENUMBRA_SHARED_BVH_H
@@ -8,12 +9,15 @@
 
 PENUMBRA_GPU_BEGIN
 
-// The builder never makes a leaf deeper than kBvhMaxDepth edges below the root. The
-// traversal pushes at most one entry per node visited, and holds at most k entries while at
-// depth k, so its stack (kBvhStackSize entries) cannot overflow; it still checks, and
-// reports kBvhFlagStackOverflow instead of dropping work silently.
+// The builder never makes a leaf deeper than kBvhMaxDepth edges below the binary root, so
+// the 4-wide node at level k stands for a binary node at depth 2k and inner 4-wide nodes
+// lie at levels 0..kBvhMaxDepth/2 - 1. The traversal pushes at most three entries per node
+// visited and holds at most 3k entries while at level k, so its stack (kBvhStackSize
+// entries) cannot overflow; it still checks, and reports kBvhFlagStackOverflow instead of
+// dropping work silently.
 const uint kBvhMaxDepth = 48;
-const uint kBvhStackSize = kBvhMaxDepth;
+const uint kBvhWidth = 4;
+const uint kBvhStackSize = (kBvhWidth - 1u) * (kBvhMaxDepth / 2u); // 72
 
 // A child link: an inner node's index, or (kBvhLeafBit set) a leaf: `count` (3 bits,
 // 0 = an empty child) triangles from `first` (28 bits) in the triangle planes.
@@ -36,16 +40,19 @@ const uint kBvhBindVertex2 = 3;     // vec3[]: third vertex
 const uint kBvhBindTriangleIds = 4; // uint[]: original triangle number (index-list position / 3)
 const uint kBvhBindingCount = 5;
 
-// An inner node: both children's boxes (world space) and links. 56 bytes.
+// An inner node: up to four children's boxes (world space, one vec4 per plane, component
+// k for child k) and links. An unused slot has link kBvhEmptyChild (the traversal never
+// enters it) and an empty box (lo = +3.4e38, hi = -3.4e38). 112 bytes.
 struct BvhNodeGpu {
-    vec3 lo0;
-    vec3 hi0;
-    vec3 lo1;
-    vec3 hi1;
-    uint child0;
-    uint child1;
+    vec4 loX;
+    vec4 hiX;
+    vec4 loY;
+    vec4 hiY;
+    vec4 loZ;
+    vec4 hiZ;
+    uvec4 child;
 };
-PENUMBRA_GPU_SIZE(BvhNodeGpu, 56);
+PENUMBRA_GPU_SIZE(BvhNodeGpu, 112);
 
 // A ray: points origin + t * direction for tMin < t < tMax. 32 bytes.
 struct BvhRayGpu {

@@ -251,8 +251,8 @@ TEST(Bvh, EmptyInputIsAnEmptyTree) {
     auto flat = accel::flattenBvh(*bvh, {}, {});
     ASSERT_TRUE(flat);
     ASSERT_EQ(flat->nodes.size(), 1u) << "the GPU always finds a root";
-    EXPECT_EQ(flat->nodes[0].child0, gpu::kBvhEmptyChild);
-    EXPECT_EQ(flat->nodes[0].child1, gpu::kBvhEmptyChild);
+    for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(flat->nodes[0].child[k], gpu::kBvhEmptyChild);
 }
 
 TEST(Bvh, HostileInputIsAClearError) {
@@ -302,31 +302,53 @@ TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
     ASSERT_TRUE(bvh);
     auto flat = accel::flattenBvh(*bvh, m.positions, m.indices);
     ASSERT_TRUE(flat) << flat.error().message;
-    EXPECT_EQ(flat->nodes.size(), bvh->stats.nodeCount - bvh->stats.leafCount);
-    // Walk both trees together: every GPU link names the CPU child, padded boxes contain it.
+    // Walk both trees together: each 4-wide node holds its binary node's children, with an
+    // inner child replaced by that child's two children; every GPU link names the CPU node,
+    // padded boxes contain it, unused slots are empty, and every GPU node is reached once.
     std::vector<std::pair<uint32_t, uint32_t>> stack{{0, 0}}; // CPU node, GPU node
-    uint32_t leafTriangles = 0;
+    std::vector<uint32_t> reached(flat->nodes.size(), 0);
+    uint32_t leafTriangles = 0, usedSlots = 0;
     while (!stack.empty()) {
         const auto [cpu, g] = stack.back();
         stack.pop_back();
+        ASSERT_LT(g, flat->nodes.size());
+        ++reached[g];
         const gpu::BvhNodeGpu& node = flat->nodes[g];
-        const uint32_t children[2] = {cpu + 1, bvh->nodes[cpu].index};
-        const uint32_t links[2] = {node.child0, node.child1};
-        const accel::Aabb boxes[2] = {{node.lo0, node.hi0}, {node.lo1, node.hi1}};
-        for (int k = 0; k < 2; ++k) {
+        std::vector<uint32_t> children;
+        for (uint32_t c : {cpu + 1, bvh->nodes[cpu].index}) {
+            if (bvh->nodes[c].leaf()) {
+                children.push_back(c);
+            } else {
+                children.push_back(c + 1);
+                children.push_back(bvh->nodes[c].index);
+            }
+        }
+        for (uint32_t k = 0; k < 4; ++k) {
+            const accel::Aabb box{{node.loX[k], node.loY[k], node.loZ[k]}, {node.hiX[k], node.hiY[k], node.hiZ[k]}};
+            if (k >= children.size()) {
+                EXPECT_EQ(node.child[k], gpu::kBvhEmptyChild);
+                EXPECT_TRUE(box.empty());
+                continue;
+            }
+            ++usedSlots;
             const accel::BvhNode& c = bvh->nodes[children[k]];
-            EXPECT_TRUE(boxes[k].contains(c.box));
-            EXPECT_TRUE(glm::all(glm::lessThan(boxes[k].lo, c.box.lo))) << "padding moves every face outward";
+            EXPECT_TRUE(box.contains(c.box));
+            EXPECT_TRUE(glm::all(glm::lessThan(box.lo, c.box.lo))) << "padding moves every face outward";
             if (c.leaf()) {
-                EXPECT_EQ(links[k], gpu::kBvhLeafBit | (c.count << gpu::kBvhCountShift) | c.index);
+                EXPECT_EQ(node.child[k], gpu::kBvhLeafBit | (c.count << gpu::kBvhCountShift) | c.index);
                 leafTriangles += c.count;
             } else {
-                ASSERT_EQ(links[k] & gpu::kBvhLeafBit, 0u);
-                stack.push_back({children[k], links[k]});
+                ASSERT_EQ(node.child[k] & gpu::kBvhLeafBit, 0u);
+                stack.push_back({children[k], node.child[k]});
             }
         }
     }
     EXPECT_EQ(leafTriangles, m.triangleCount());
+    for (uint32_t r : reached)
+        EXPECT_EQ(r, 1u);
+    std::printf("%u binary nodes -> %zu 4-wide nodes, %.2f children each\n", bvh->stats.nodeCount,
+                flat->nodes.size(), double(usedSlots) / double(flat->nodes.size()));
+    EXPECT_LT(flat->nodes.size(), bvh->stats.nodeCount - bvh->stats.leafCount);
     for (size_t i = 0; i < bvh->triangles.size(); ++i) {
         const uint32_t t = bvh->triangles[i];
         EXPECT_EQ(flat->triangleIds[i], t);
@@ -334,7 +356,7 @@ TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
     }
     const accel::FlatBvhBytes bytes = accel::flatBytes(*flat);
     EXPECT_EQ(bytes.total(), accel::flatBytes(*bvh).total()) << "sizes are known before flattening";
-    EXPECT_EQ(bytes.total(), flat->nodes.size() * 56 + m.triangleCount() * 40ull);
+    EXPECT_EQ(bytes.total(), flat->nodes.size() * 112 + m.triangleCount() * 40ull);
 }
 
 TEST(BvhFlatten, SingleLeafTreeGetsARoot) {
@@ -344,8 +366,9 @@ TEST(BvhFlatten, SingleLeafTreeGetsARoot) {
     auto flat = accel::flattenBvh(*bvh, m.positions, m.indices);
     ASSERT_TRUE(flat);
     ASSERT_EQ(flat->nodes.size(), 1u);
-    EXPECT_EQ(flat->nodes[0].child0, gpu::kBvhLeafBit | (1u << gpu::kBvhCountShift));
-    EXPECT_EQ(flat->nodes[0].child1, gpu::kBvhEmptyChild);
+    EXPECT_EQ(flat->nodes[0].child[0], gpu::kBvhLeafBit | (1u << gpu::kBvhCountShift));
+    for (int k = 1; k < 4; ++k)
+        EXPECT_EQ(flat->nodes[0].child[k], gpu::kBvhEmptyChild);
     auto mismatched = accel::flattenBvh(*bvh, m.positions, std::vector<uint32_t>{});
     EXPECT_FALSE(mismatched) << "a tree flattened with another mesh's indices";
 }
@@ -354,11 +377,11 @@ TEST(BvhFlatten, BindingLimitIsCheckedPerBuffer) {
     constexpr uint64_t kLimit = 128ull << 20;
     accel::FlatBvhBytes bytes{kLimit, kLimit, kLimit / 3};
     EXPECT_TRUE(accel::checkBindingLimits(bytes, kLimit, "test device")) << "exactly the limit fits";
-    bytes.nodes = kLimit + 56;
+    bytes.nodes = kLimit + 112;
     auto nodes = accel::checkBindingLimits(bytes, kLimit, "test device");
     ASSERT_FALSE(nodes);
     EXPECT_EQ(nodes.error().kind, ErrorKind::Unsupported);
-    EXPECT_EQ(nodes.error().message, "BVH node buffer needs 129 MiB for 2396746 nodes; test device binds at most 128 "
+    EXPECT_EQ(nodes.error().message, "BVH node buffer needs 129 MiB for 1198373 nodes; test device binds at most 128 "
                                      "MiB (maxStorageBufferRange)");
     bytes.nodes = 1024;
     bytes.vertexPlane = 12ull * 12000000; // 12 M triangles

@@ -28,12 +28,46 @@ uint64_t ceilMiB(uint64_t bytes) {
     return (bytes + (1u << 20) - 1) >> 20;
 }
 
+gpu::BvhNodeGpu emptyNode() {
+    const glm::vec4 lo(3.4e38f), hi(-3.4e38f);
+    return {lo, hi, lo, hi, lo, hi, glm::uvec4(gpu::kBvhEmptyChild)};
+}
+
+void setChild(gpu::BvhNodeGpu& node, uint32_t k, const Aabb& box, uint32_t link) {
+    glm::vec3 lo, hi;
+    childBox(box, lo, hi);
+    node.loX[k] = lo.x;
+    node.loY[k] = lo.y;
+    node.loZ[k] = lo.z;
+    node.hiX[k] = hi.x;
+    node.hiY[k] = hi.y;
+    node.hiZ[k] = hi.z;
+    node.child[k] = link;
+}
+
+// The binary nodes that become 4-wide nodes: the root and every inner node at an even
+// depth (its parent's children are folded into the 4-wide node above).
+std::vector<uint8_t> wideNodes(const Bvh& bvh) {
+    std::vector<uint8_t> depth(bvh.nodes.size(), 0), wide(bvh.nodes.size(), 0);
+    for (size_t i = 0; i < bvh.nodes.size(); ++i) {
+        if (bvh.nodes[i].leaf()) continue;
+        wide[i] = (depth[i] & 1u) == 0;
+        const uint8_t d = uint8_t(depth[i] + 1);
+        depth[i + 1] = d;
+        depth[bvh.nodes[i].index] = d;
+    }
+    return wide;
+}
+
 } // namespace
 
 FlatBvhBytes flatBytes(const Bvh& bvh) {
-    const uint64_t inner = bvh.stats.nodeCount - bvh.stats.leafCount;
+    uint64_t wide = 0;
+    if (!bvh.nodes.empty() && !bvh.nodes[0].leaf())
+        for (uint8_t w : wideNodes(bvh))
+            wide += w;
     const uint64_t triangles = bvh.triangles.size();
-    return {std::max<uint64_t>(inner, 1) * sizeof(gpu::BvhNodeGpu), triangles * sizeof(glm::vec3),
+    return {std::max<uint64_t>(wide, 1) * sizeof(gpu::BvhNodeGpu), triangles * sizeof(glm::vec3),
             triangles * sizeof(uint32_t)};
 }
 
@@ -60,30 +94,49 @@ Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions,
         f.vertex1[i] = positions[indices[3 * t + 1]];
         f.vertex2[i] = positions[indices[3 * t + 2]];
     }
-    const gpu::BvhNodeGpu emptyRoot{{}, {}, {}, {}, gpu::kBvhEmptyChild, gpu::kBvhEmptyChild};
     if (bvh.nodes.empty() || bvh.nodes[0].leaf()) {
-        f.nodes.push_back(emptyRoot);
-        if (!bvh.nodes.empty()) {
-            childBox(bvh.nodes[0].box, f.nodes[0].lo0, f.nodes[0].hi0);
-            f.nodes[0].child0 = leafLink(bvh.nodes[0].index, bvh.nodes[0].count);
-        }
+        f.nodes.push_back(emptyNode());
+        if (!bvh.nodes.empty()) setChild(f.nodes[0], 0, bvh.nodes[0].box, leafLink(bvh.nodes[0].index, bvh.nodes[0].count));
         return f;
     }
-    // Inner nodes keep their depth-first order; gpuIndex maps a CPU node to its GPU node.
+    // 4-wide nodes in depth-first pre-order over the 4-wide tree, so a node's first inner
+    // child usually follows it. Each takes its binary node's children, and the children of
+    // those that are inner nodes (2 to 4 slots).
+    std::vector<uint32_t> order;    // binary node of each 4-wide node
+    std::vector<uint32_t> pending{0};
     std::vector<uint32_t> gpuIndex(bvh.nodes.size(), UINT32_MAX);
-    uint32_t inner = 0;
-    for (size_t i = 0; i < bvh.nodes.size(); ++i)
-        if (!bvh.nodes[i].leaf()) gpuIndex[i] = inner++;
-    f.nodes.resize(inner);
-    for (size_t i = 0; i < bvh.nodes.size(); ++i) {
-        if (bvh.nodes[i].leaf()) continue;
-        gpu::BvhNodeGpu& g = f.nodes[gpuIndex[i]];
-        const BvhNode& left = bvh.nodes[i + 1];
-        const BvhNode& right = bvh.nodes[bvh.nodes[i].index];
-        childBox(left.box, g.lo0, g.hi0);
-        childBox(right.box, g.lo1, g.hi1);
-        g.child0 = left.leaf() ? leafLink(left.index, left.count) : gpuIndex[i + 1];
-        g.child1 = right.leaf() ? leafLink(right.index, right.count) : gpuIndex[bvh.nodes[i].index];
+    auto slots = [&](uint32_t i, uint32_t out[4]) {
+        uint32_t k = 0;
+        for (uint32_t c : {i + 1, bvh.nodes[i].index}) {
+            if (bvh.nodes[c].leaf()) {
+                out[k++] = c;
+            } else {
+                out[k++] = c + 1;
+                out[k++] = bvh.nodes[c].index;
+            }
+        }
+        return k;
+    };
+    while (!pending.empty()) {
+        const uint32_t i = pending.back();
+        pending.pop_back();
+        gpuIndex[i] = uint32_t(order.size());
+        order.push_back(i);
+        uint32_t s[4];
+        const uint32_t k = slots(i, s);
+        for (uint32_t j = k; j-- > 0;)
+            if (!bvh.nodes[s[j]].leaf()) pending.push_back(s[j]);
+    }
+    f.nodes.resize(order.size());
+    for (size_t g = 0; g < order.size(); ++g) {
+        gpu::BvhNodeGpu& node = f.nodes[g];
+        node = emptyNode();
+        uint32_t s[4];
+        const uint32_t k = slots(order[g], s);
+        for (uint32_t j = 0; j < k; ++j) {
+            const BvhNode& c = bvh.nodes[s[j]];
+            setChild(node, j, c.box, c.leaf() ? leafLink(c.index, c.count) : gpuIndex[s[j]]);
+        }
     }
     return f;
 }

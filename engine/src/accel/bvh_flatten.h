@@ -1,5 +1,6 @@
-// The BVH in the layout the GPU walks (shaders/shared/bvh.h): inner nodes only, each with
-// both children's boxes and links (56 bytes), then the triangles in leaf order as three
+// The BVH in the layout the GPU walks (shaders/shared/bvh.h): 4-wide inner nodes only, the
+// binary tree with every odd level folded into its parent, each with up to four children's
+// boxes and links (112 bytes), then the triangles in leaf order as three
 // vertex planes (12 bytes each) and their original numbers (4 bytes): 40 bytes per
 // triangle, one storage buffer per array so each stays under maxStorageBufferRange.
 #pragma once
@@ -33,12 +34,12 @@ FlatBvhBytes flatBytes(const FlatBvh& flat);
 inline constexpr float kBoxPadding = 1.0f / 1048576.0f; // 2^-20
 
 // `positions` and `indices` must be those the tree was built from. A tree without triangles
-// becomes one root with two empty children; a single leaf becomes a root with the leaf and
-// an empty child.
+// becomes one root with four empty children; a single leaf becomes a root with the leaf in
+// slot 0 and three empty slots.
 Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions, std::span<const uint32_t> indices);
 
 // Unsupported when a buffer would exceed the largest storage-buffer range the device binds:
-// "BVH node buffer needs 130 MiB for 2437000 nodes; llvmpipe (...) binds at most 128 MiB
+// "BVH node buffer needs 130 MiB for 1218500 nodes; llvmpipe (...) binds at most 128 MiB
 // (maxStorageBufferRange)".
 Result<void> checkBindingLimits(const FlatBvhBytes& bytes, uint64_t maxStorageBufferRange, std::string_view device);
 
