@@ -51,9 +51,10 @@ struct BvhNode {
 
 struct BvhBuildOptions {
     // SAH cost model: a node visit costs traversalCost, one ray/triangle test intersectionCost.
-    // On lavapipe one visit loads a whole 2-wide node (14 floats/uints) and tests two boxes,
-    // about as much work as one watertight triangle test (9 floats and ~40 flops): 1:1.
-    // Measured with penumbra-bench at 100k triangles: 1.5:1, 2:1 and 3:1 trace no faster.
+    // On lavapipe one binary-node visit loaded a 2-wide node (14 floats/uints) and tested two
+    // boxes, about as much work as one watertight triangle test (9 floats and ~40 flops): 1:1.
+    // Measured with penumbra-bench at 100k triangles: 1.5:1, 2:1 and 3:1 trace no faster; with
+    // the 4-wide GPU nodes (bvh_flatten.h), 0.5:1 traces no faster at 100k and 1M either.
     float traversalCost = 1.0f;
     float intersectionCost = 1.0f;
     uint32_t binCount = 32;   // bins per axis (2..64) for big nodes; min(binCount, 4 + n / 16) for n triangles
