@@ -7,6 +7,7 @@
 #include "scene/environment.h"
 #include "vk/check.h"
 #include "vk/context.h"
+#include "vk/sync.h"
 
 namespace penumbra::render {
 
@@ -51,30 +52,13 @@ Result<EnvironmentMap> EnvironmentMap::upload(vk::Context& ctx, vk::MemoryAlloca
     staging->upload(image.pixels.data(), bytes);
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
-    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-    b.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    b.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = m.m_image.handle();
-    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.imageMemoryBarrierCount = 1;
-    dep.pImageMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(*cmd, &dep);
+    vk::transition(*cmd, m.m_image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, vk::kCopyDestination);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {image.width, image.height, 1};
     vkCmdCopyBufferToImage(*cmd, staging->handle(), m.m_image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
                            &region);
-    b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    b.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    b.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    vkCmdPipelineBarrier2(*cmd, &dep);
+    vk::transition(*cmd, m.m_image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kCopyDestination, vk::kSampledByShaders);
     auto value = submitter.submit(*cmd);
     PENUMBRA_TRY(value);
     PENUMBRA_TRY(submitter.wait(*value)); // the staging buffer dies with this scope

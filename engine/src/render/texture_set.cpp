@@ -47,18 +47,8 @@ void recordUpload(VkCommandBuffer cmd, const vk::Buffer& staging, VkDeviceSize o
                   const TextureArrayData& a) {
     const uint32_t layers = std::max<uint32_t>(uint32_t(a.layers.size()), 1);
     const VkImageAspectFlags color = VK_IMAGE_ASPECT_COLOR_BIT;
-    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-    b.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    b.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = image.handle();
-    b.subresourceRange = {color, 0, image.desc().levels, 0, layers};
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.imageMemoryBarrierCount = 1;
-    dep.pImageMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    const uint32_t levels = image.desc().levels;
+    vk::transition(cmd, image.handle(), color, vk::kFreshImage, vk::kCopyDestination, levels, layers);
     std::vector<VkBufferImageCopy> regions;
     for (uint32_t layer = 0; layer < a.layers.size(); ++layer)
         for (uint32_t level = 0, side = a.side; level < a.levels; ++level, side = std::max(side / 2, 1u)) {
@@ -72,13 +62,9 @@ void recordUpload(VkCommandBuffer cmd, const vk::Buffer& staging, VkDeviceSize o
     if (!regions.empty())
         vkCmdCopyBufferToImage(cmd, staging.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                uint32_t(regions.size()), regions.data());
-    b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    b.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    b.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-    b.oldLayout = regions.empty() ? VK_IMAGE_LAYOUT_UNDEFINED : VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    // An empty class's placeholder is never written: it goes to the sampled layout as it is.
+    vk::transition(cmd, image.handle(), color, regions.empty() ? vk::kFreshImage : vk::kCopyDestination,
+                   vk::kSampledByShaders, levels, layers);
 }
 
 } // namespace

@@ -25,8 +25,10 @@ struct ImageState {
     VkAccessFlags2 access;
 };
 
-// A layout transition with its execution and memory dependency.
-inline void transition(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, ImageState from, ImageState to) {
+// A layout transition with its execution and memory dependency, over `levels` mips and
+// `layers` array layers from the first.
+inline void transition(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, ImageState from, ImageState to,
+                       uint32_t levels = 1, uint32_t layers = 1) {
     VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
     b.srcStageMask = from.stage;
     b.srcAccessMask = from.access;
@@ -37,12 +39,20 @@ inline void transition(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags as
     b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.image = image;
-    b.subresourceRange = {aspect, 0, 1, 0, 1};
+    b.subresourceRange = {aspect, 0, levels, 0, layers};
     VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     dep.imageMemoryBarrierCount = 1;
     dep.pImageMemoryBarriers = &b;
     vkCmdPipelineBarrier2(cmd, &dep);
 }
+
+// Before a copy into a fresh image (contents discarded), and after it, for sampling.
+constexpr ImageState kFreshImage{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, 0};
+constexpr ImageState kCopyDestination{VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                      VK_ACCESS_2_TRANSFER_WRITE_BIT};
+constexpr ImageState kSampledByShaders{VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT};
 
 // UNDEFINED -> GENERAL for freshly created images (contents discarded).
 inline void toGeneral(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect) {
