@@ -57,9 +57,7 @@ Result<BvhTraceResult> BvhTraceKernel::run(vk::Context& ctx, vk::MemoryAllocator
     vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
     const auto t0 = std::chrono::steady_clock::now();
-    auto value = submitter.submit(*cmd);
-    PENUMBRA_TRY(value);
-    PENUMBRA_TRY(submitter.wait(*value));
+    PENUMBRA_TRY(submitter.submitAndWait(*cmd));
     out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     out.hits.resize(rays.size());
     std::memcpy(out.hits.data(), hits->mapped(), rays.size() * sizeof(gpu::BvhHitGpu));

@@ -59,9 +59,7 @@ Result<EnvironmentMap> EnvironmentMap::upload(vk::Context& ctx, vk::MemoryAlloca
     vkCmdCopyBufferToImage(*cmd, staging->handle(), m.m_image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
                            &region);
     vk::transition(*cmd, m.m_image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kCopyDestination, vk::kSampledByShaders);
-    auto value = submitter.submit(*cmd);
-    PENUMBRA_TRY(value);
-    PENUMBRA_TRY(submitter.wait(*value)); // the staging buffer dies with this scope
+    PENUMBRA_TRY(submitter.submitAndWait(*cmd)); // the staging buffer dies with this scope
 
     VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     s.magFilter = s.minFilter = VK_FILTER_LINEAR;

@@ -269,9 +269,7 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                            1, &region);
     vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                       VK_ACCESS_2_HOST_READ_BIT);
-    auto value = submitter.submit(*cmd);
-    PENUMBRA_TRY(value);
-    return submitter.wait(*value);
+    return submitter.submitAndWait(*cmd);
 }
 
 Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSettings& s) {

@@ -102,9 +102,7 @@ Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& all
             offset += layer.size();
         }
     }
-    auto value = submitter.submit(*cmd);
-    PENUMBRA_TRY(value);
-    PENUMBRA_TRY(submitter.wait(*value)); // the staging buffer dies with this scope
+    PENUMBRA_TRY(submitter.submitAndWait(*cmd)); // the staging buffer dies with this scope
     PENUMBRA_TRY(t.createViewsAndSamplers(ctx));
     VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 2 * kTextureClassCount},
                                     {VK_DESCRIPTOR_TYPE_SAMPLER, 2}};

@@ -94,6 +94,12 @@ Result<uint64_t> Submitter::submit(VkCommandBuffer cmd) {
     return value;
 }
 
+Result<void> Submitter::submitAndWait(VkCommandBuffer cmd) {
+    auto value = submit(cmd);
+    PENUMBRA_TRY(value);
+    return wait(*value);
+}
+
 Result<void> Submitter::wait(uint64_t value, uint64_t timeoutNs) {
     if (value == 0) return {};
     VkSemaphoreWaitInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};

@@ -31,6 +31,8 @@ public:
     // Ends and submits `cmd`; returns the timeline value its completion signals.
     Result<uint64_t> submit(VkCommandBuffer cmd);
     Result<void> wait(uint64_t value, uint64_t timeoutNs = kDefaultTimeoutNs);
+    // submit(cmd), then wait for it: for uploads whose staging memory dies with the caller.
+    Result<void> submitAndWait(VkCommandBuffer cmd);
     Result<void> waitIdle() { return wait(m_lastSubmitted); }
     uint64_t completedValue() const;
 

@@ -39,9 +39,7 @@ Result<void> uploadBuffers(Context& ctx, MemoryAllocator& alloc, Submitter& subm
     }
     memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
-    auto value = submitter.submit(*cmd);
-    PENUMBRA_TRY(value);
-    return submitter.wait(*value);
+    return submitter.submitAndWait(*cmd);
 }
 
 } // namespace penumbra::vk
