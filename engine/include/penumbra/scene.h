@@ -3,6 +3,7 @@
 // Loaders (glTF) and the built-in demo scene fill the same structure.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -86,6 +87,12 @@ struct Material {
     Procedural procedural = Procedural::None;
     glm::vec3 patternColor{0.2f};
     float patternScale = 1.0f;
+
+    // Every texture slot, for code that treats them alike (validation, usage scans).
+    std::array<const TextureRef*, 7> textureRefs() const {
+        return {&baseColorTexture, &metallicRoughnessTexture, &normalTexture,       &occlusionTexture,
+                &emissiveTexture,  &specularTexture,          &specularColorTexture};
+    }
 };
 
 // A triangle list in the mesh's own space. Optional attributes are empty when absent,

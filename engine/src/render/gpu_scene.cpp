@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "scene/world_triangles.h"
 #include "shared/scene_gpu.h"
 #include "vk/upload.h"
 
@@ -59,7 +60,7 @@ gpu::MaterialGpu materialFor(const Scene& scene, const PreparedTextures& prepare
 void appendVertices(const Mesh& m, const glm::mat4& worldFromLocal, std::vector<gpu::VertexGpu>& out) {
     const glm::mat3 linear(worldFromLocal);
     const glm::mat3 normalFromLocal = glm::transpose(glm::inverse(linear));
-    const float handedness = glm::determinant(linear) < 0.0f ? -1.0f : 1.0f;
+    const float handedness = mirrors(worldFromLocal) ? -1.0f : 1.0f;
     for (size_t i = 0; i < m.positions.size(); ++i) {
         gpu::VertexGpu v{};
         v.position = glm::vec3(worldFromLocal * glm::vec4(m.positions[i], 1.0f));
@@ -84,14 +85,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     std::vector<uint32_t> indices;
     for (const Instance& inst : scene.instances) {
         const Mesh& m = scene.meshes[inst.mesh];
-        const bool mirrored = glm::determinant(glm::mat3(inst.worldFromLocal)) < 0.0f; // flips the winding
         const uint32_t base = uint32_t(vertices.size());
         appendVertices(m, inst.worldFromLocal, vertices);
-        for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-            indices.push_back(base + m.indices[t]);
-            indices.push_back(base + m.indices[mirrored ? t + 2 : t + 1]);
-            indices.push_back(base + m.indices[mirrored ? t + 1 : t + 2]);
-        }
+        appendInstanceIndices(m, mirrors(inst.worldFromLocal), base, indices);
     }
     std::vector<gpu::MaterialGpu> materials;
     for (const Material& m : scene.materials)

@@ -134,9 +134,7 @@ std::vector<bool> srgbUsage(const Scene& scene) {
 std::vector<bool> nearestUsage(const Scene& scene) {
     std::vector<bool> nearest(scene.images.size(), false);
     for (const Material& m : scene.materials)
-        for (const TextureRef* t :
-             {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.occlusionTexture,
-              &m.emissiveTexture, &m.specularTexture, &m.specularColorTexture})
+        for (const TextureRef* t : m.textureRefs())
             if (t->present() && size_t(t->image) < nearest.size() && t->sampler < scene.samplers.size() &&
                 scene.samplers[t->sampler].magFilter == FilterMode::Nearest)
                 nearest[size_t(t->image)] = true;

@@ -91,9 +91,7 @@ Result<void> validateScene(const Scene& scene) {
         if (inst.mesh >= scene.meshes.size()) return badInput("scene: an instance refers to a missing mesh");
     for (const Material& m : scene.materials) {
         const std::string where = "scene: material '" + m.name + "'";
-        for (const TextureRef* t :
-             {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.occlusionTexture,
-              &m.emissiveTexture, &m.specularTexture, &m.specularColorTexture})
+        for (const TextureRef* t : m.textureRefs())
             PENUMBRA_TRY(checkTexture(scene, *t, where));
     }
     for (const Image& img : scene.images)

@@ -14,17 +14,24 @@ WorldTriangles flattenTriangles(const Scene& scene) {
     w.indices.reserve(indices);
     for (const Instance& inst : scene.instances) {
         const Mesh& m = scene.meshes[inst.mesh];
-        const bool mirrored = glm::determinant(glm::mat3(inst.worldFromLocal)) < 0.0f;
         const uint32_t base = uint32_t(w.positions.size());
         for (const glm::vec3& p : m.positions)
             w.positions.push_back(glm::vec3(inst.worldFromLocal * glm::vec4(p, 1.0f)));
-        for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-            w.indices.push_back(base + m.indices[t]);
-            w.indices.push_back(base + m.indices[mirrored ? t + 2 : t + 1]);
-            w.indices.push_back(base + m.indices[mirrored ? t + 1 : t + 2]);
-        }
+        appendInstanceIndices(m, mirrors(inst.worldFromLocal), base, w.indices);
     }
     return w;
+}
+
+bool mirrors(const glm::mat4& worldFromLocal) {
+    return glm::determinant(glm::mat3(worldFromLocal)) < 0.0f;
+}
+
+void appendInstanceIndices(const Mesh& mesh, bool mirrored, uint32_t base, std::vector<uint32_t>& out) {
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        out.push_back(base + mesh.indices[t]);
+        out.push_back(base + mesh.indices[mirrored ? t + 2 : t + 1]);
+        out.push_back(base + mesh.indices[mirrored ? t + 1 : t + 2]);
+    }
 }
 
 } // namespace penumbra

@@ -19,4 +19,9 @@ struct WorldTriangles {
 
 WorldTriangles flattenTriangles(const Scene& scene);
 
+// A transform with negative determinant mirrors: its triangles need the winding reversed.
+bool mirrors(const glm::mat4& worldFromLocal);
+// Appends `mesh`'s triangles with indices offset by `base`, reversed when `mirrored`.
+void appendInstanceIndices(const Mesh& mesh, bool mirrored, uint32_t base, std::vector<uint32_t>& out);
+
 } // namespace penumbra
