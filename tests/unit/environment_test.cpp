@@ -19,6 +19,7 @@
 #include "scene/environment.h"
 #include "shared/latlong.h"
 #include "shared/sky.h"
+#include "test_util.h"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -26,9 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    fs::path d = fs::path(PENUMBRA_TEST_OUTPUT_DIR) / "environment";
-    fs::create_directories(d);
-    return d / name;
+    return penumbra::test::scratchPath("environment", name);
 }
 
 // The lecture's formula, in double: the reference the float code is held to.

@@ -13,15 +13,14 @@
 #include <gtest/gtest.h>
 
 #include "penumbra/gltf.h"
+#include "test_util.h"
 
 namespace gltftest {
 
 namespace fs = std::filesystem;
 
 inline fs::path scratch(const std::string& name) {
-    const fs::path d = fs::path(PENUMBRA_TEST_OUTPUT_DIR) / "gltf";
-    fs::create_directories(d);
-    return d / name;
+    return penumbra::test::scratchPath("gltf", name);
 }
 
 inline fs::path writeFile(const std::string& name, const std::string& bytes) {

@@ -18,15 +18,14 @@
 #include <half.h>
 
 #include "penumbra/image_io.h"
+#include "test_util.h"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
 
 namespace {
 fs::path scratch(const std::string& name) {
-    fs::path d = fs::path(PENUMBRA_TEST_OUTPUT_DIR) / "image_io";
-    fs::create_directories(d);
-    return d / name;
+    return penumbra::test::scratchPath("image_io", name);
 }
 } // namespace
 

@@ -8,6 +8,7 @@
 #include "core/random.h"
 #include "scene/procedural_meshes.h"
 #include "shared/ray_triangle.h"
+#include "test_util.h"
 
 using namespace penumbra;
 using glm::dvec3;
@@ -15,17 +16,7 @@ using glm::vec3;
 
 namespace {
 
-struct Rng {
-    uint64_t state;
-    float uniform() { return uniformFloat(state = splitMix64(state)); }
-    vec3 inCube() { return vec3(uniform(), uniform(), uniform()) * 2.0f - 1.0f; }
-    vec3 direction() {
-        for (;;) {
-            const vec3 v = inCube();
-            if (glm::dot(v, v) > 1e-4f && glm::dot(v, v) <= 1.0f) return glm::normalize(v);
-        }
-    }
-};
+using Rng = test::TestRng;
 
 gpu::TriangleHit intersect(vec3 o, vec3 d, vec3 a, vec3 b, vec3 c, float tMin = 0.0f, float tMax = 1e30f) {
     return gpu::intersectTriangle(o, gpu::rayShear(d), a, b, c, tMin, tMax);

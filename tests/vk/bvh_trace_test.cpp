@@ -18,6 +18,7 @@
 #include "render/bvh_trace_kernel.h"
 #include "scene/procedural_meshes.h"
 #include "shared/ray_triangle.h"
+#include "test_util.h"
 #include "vk/context.h"
 
 using namespace penumbra;
@@ -53,18 +54,7 @@ Result<Trace> trace(Device& d, const render::BvhTraceKernel& kernel, const rende
     return kernel.run(*d.ctx, *d.alloc, d.submitter, bvh, rays, anyHit);
 }
 
-struct Rng {
-    uint64_t state;
-    float uniform() { return uniformFloat(state = splitMix64(state)); }
-    vec3 inCube() { return vec3(uniform(), uniform(), uniform()) * 2.0f - 1.0f; }
-    vec3 direction() {
-        for (;;) {
-            const vec3 v = inCube();
-            if (glm::dot(v, v) > 1e-4f && glm::dot(v, v) <= 1.0f) return glm::normalize(v);
-        }
-    }
-    uint32_t below(uint32_t n) { return std::min(uint32_t(uniform() * float(n)), n - 1); }
-};
+using Rng = test::TestRng;
 
 vec3 corner(const TriangleMesh& m, uint32_t triangle, uint32_t k) {
     return m.positions[m.indices[3 * triangle + k]];
