@@ -56,7 +56,7 @@ constexpr ImageState kSampledByShaders{VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
 
 // UNDEFINED -> GENERAL for freshly created images (contents discarded).
 inline void toGeneral(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect) {
-    transition(cmd, image, aspect, {VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, 0},
+    transition(cmd, image, aspect, kFreshImage,
                {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                 VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT});
 }
