@@ -1,9 +1,9 @@
 // BVH traversal: closest hit (bvhClosestHit) and any hit for shadow rays (bvhAnyHit) over
 // the layout in shared/bvh.h. Before including, define PENUMBRA_BVH_BINDING: the first of
-// kBvhBindingCount consecutive storage-buffer bindings in set 0, which this file declares:
-//   + kBvhBindNodes        BvhNodes      { BvhNodeGpu bvhNodes[]; }
-//   + kBvhBindVertex0/1/2  BvhVertex0..2 { vec3 bvhVertex0[]; } (and 1, 2): traversal order
-//   + kBvhBindTriangleIds  BvhTriangleIds { uint bvhTriangleIds[]; }
+// kBvhBindingCount consecutive uniform-texel-buffer bindings in set 0 (R32G32B32A32_UINT
+// views), which this file declares:
+//   + kBvhBindNodes      bvhNodeTexels:     BvhNodeGpu, kBvhNodeTexels texels each
+//   + kBvhBindTriangles  bvhTriangleTexels: BvhTriangleGpu, kBvhTriangleTexels texels each
 // One 4-wide node read per visit, nearest child first; the others (inner nodes or leaves)
 // are pushed farthest first with their entry distances, and skipped on pop once a closer
 // hit is known.
@@ -22,21 +22,23 @@
 #define PENUMBRA_BVH_STACK_SIZE kBvhStackSize
 #endif
 
-layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindNodes) readonly buffer BvhNodes {
-    BvhNodeGpu bvhNodes[];
-};
-layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindVertex0) readonly buffer BvhVertex0 {
-    vec3 bvhVertex0[];
-};
-layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindVertex1) readonly buffer BvhVertex1 {
-    vec3 bvhVertex1[];
-};
-layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindVertex2) readonly buffer BvhVertex2 {
-    vec3 bvhVertex2[];
-};
-layout(scalar, set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindTriangleIds) readonly buffer BvhTriangleIds {
-    uint bvhTriangleIds[];
-};
+layout(set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindNodes) uniform usamplerBuffer bvhNodeTexels;
+layout(set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindTriangles) uniform usamplerBuffer bvhTriangleTexels;
+
+BvhNodeGpu bvhLoadNode(uint index) {
+    int base = int(index * kBvhNodeTexels);
+    return BvhNodeGpu(uintBitsToFloat(texelFetch(bvhNodeTexels, base)),
+                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 1)),
+                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 2)),
+                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 3)),
+                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 4)),
+                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 5)), texelFetch(bvhNodeTexels, base + 6));
+}
+
+// Texel `k` (0, 1, 2) of triangle `index`: corner k in xyz; texel 0's w is the triangle id.
+uvec4 bvhTriangleTexel(uint index, uint k) {
+    return texelFetch(bvhTriangleTexels, int(index * kBvhTriangleTexels + k));
+}
 
 const float kBvhInfinity = 3.4e38;
 // Direction components smaller than this are replaced by it (with their sign) for the box
@@ -78,8 +80,10 @@ bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
     uint end = first + ((link >> kBvhCountShift) & 7u);
     bool found = false;
     for (uint i = first; i < end; ++i) {
-        TriangleHit h = intersectTriangle(s.origin, s.shear, bvhVertex0[i], bvhVertex1[i], bvhVertex2[i], s.tMin,
-                                          s.tBest);
+        vec3 v0 = uintBitsToFloat(bvhTriangleTexel(i, 0u).xyz);
+        vec3 v1 = uintBitsToFloat(bvhTriangleTexel(i, 1u).xyz);
+        vec3 v2 = uintBitsToFloat(bvhTriangleTexel(i, 2u).xyz);
+        TriangleHit h = intersectTriangle(s.origin, s.shear, v0, v1, v2, s.tMin, s.tBest);
         if (h.hit != 0u) {
             s.tBest = h.t;
             s.index = i;
@@ -118,7 +122,7 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     uint link = 0u; // the root: an inner node
     while (link != kBvhNoHit) {
         while (link != kBvhNoHit && !bvhIsLeaf(link)) {
-            BvhNodeGpu n = bvhNodes[link];
+            BvhNodeGpu n = bvhLoadNode(link);
             // The four slab tests side by side (component k: child k).
             vec4 tx0 = (n.loX - s.origin.x) * invDir.x, tx1 = (n.hiX - s.origin.x) * invDir.x;
             vec4 ty0 = (n.loY - s.origin.y) * invDir.y, ty1 = (n.hiY - s.origin.y) * invDir.y;
@@ -164,7 +168,7 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
         if (bvhIntersectLeaf(link, s) && anyHit) break;
         PENUMBRA_BVH_POP(link)
     }
-    uint triangle = s.index == kBvhNoHit ? kBvhNoHit : bvhTriangleIds[s.index];
+    uint triangle = s.index == kBvhNoHit ? kBvhNoHit : bvhTriangleTexel(s.index, 0u).w;
     return BvhHitGpu(triangle, s.index == kBvhNoHit ? ray.tMax : s.tBest, s.barycentrics, flags);
 }
 

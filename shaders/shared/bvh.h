@@ -1,8 +1,15 @@
 // The BVH as the GPU walks it (built by engine/src/accel, walked by shaders/lib/bvh.glsl).
 // Only inner nodes are stored, 4-wide: each holds up to four children's boxes and links
 // (the binary SAH tree with every second level folded into its parent), so a visit is one
-// node read and a ray visits about half as many nodes as in the binary tree. Triangles are stored in traversal order, leaf by leaf, as three planes of
-// vertex positions (what the watertight test reads) plus a plane of original triangle ids.
+// node read and a ray visits about half as many nodes as in the binary tree. Triangles are
+// stored in traversal order, leaf by leaf: three vertex positions (what the watertight test
+// reads) and the original triangle number, 48 bytes.
+// Both arrays are read through uniform texel buffers of R32G32B32A32_UINT texels (a node is
+// kBvhNodeTexels texels, a triangle kBvhTriangleTexels), not as storage buffers: lavapipe
+// (Mesa 22.3) loads a storage buffer one lane and one 32-bit component at a time, each with
+// its own bounds check and branch, while a texel fetch is one 16-byte load per lane. The
+// bench measured 1.5x the rays per second for the same tree; any Vulkan device supports
+// these texel buffers (the format's uniform-texel-buffer support is required).
 #ifndef PENUMBRA_SHARED_BVH_H
 #define PENUMBRA_SHARED_BVH_H
 #include "shared/compat.h"
@@ -31,14 +38,14 @@ const uint kBvhEmptyChild = kBvhLeafBit;   // a leaf of no triangles
 const uint kBvhNoHit = 0xFFFFFFFFu;    // BvhHitGpu::triangle of a miss
 const uint kBvhFlagStackOverflow = 1u; // BvhHitGpu::flags: a push found the stack full
 
-// Storage-buffer bindings of the BVH, relative to the first one the including shader picks
-// (PENUMBRA_BVH_BINDING in lib/bvh.glsl): set 0, these offsets, all read-only.
-const uint kBvhBindNodes = 0;       // BvhNodeGpu[]
-const uint kBvhBindVertex0 = 1;     // vec3[]: first vertex of each triangle, traversal order
-const uint kBvhBindVertex1 = 2;     // vec3[]: second vertex
-const uint kBvhBindVertex2 = 3;     // vec3[]: third vertex
-const uint kBvhBindTriangleIds = 4; // uint[]: original triangle number (index-list position / 3)
-const uint kBvhBindingCount = 5;
+// Uniform-texel-buffer bindings of the BVH, relative to the first one the including shader
+// picks (PENUMBRA_BVH_BINDING in lib/bvh.glsl): set 0, these offsets.
+const uint kBvhBindNodes = 0;     // BvhNodeGpu[] as kBvhNodeTexels texels each
+const uint kBvhBindTriangles = 1; // BvhTriangleGpu[] as kBvhTriangleTexels texels each, traversal order
+const uint kBvhBindingCount = 2;
+const uint kBvhTexelBytes = 16; // R32G32B32A32_UINT
+const uint kBvhNodeTexels = 7;
+const uint kBvhTriangleTexels = 3;
 
 // An inner node: up to four children's boxes (world space, one vec4 per plane, component
 // k for child k) and links. An unused slot has link kBvhEmptyChild (the traversal never
@@ -53,6 +60,29 @@ struct BvhNodeGpu {
     uvec4 child;
 };
 PENUMBRA_GPU_SIZE(BvhNodeGpu, 112);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, loX, 0); // texel k of a node is bytes 16k..16k+15
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, hiX, 16);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, loY, 32);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, hiY, 48);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, loZ, 64);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, hiZ, 80);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, child, 96);
+
+// A triangle in traversal order: its corners and its original number (index-list position
+// / 3). 48 bytes: texel 0 is (v0, id), texels 1 and 2 are (v1, 0) and (v2, 0).
+struct BvhTriangleGpu {
+    vec3 v0;
+    uint id;
+    vec3 v1;
+    uint pad1;
+    vec3 v2;
+    uint pad2;
+};
+PENUMBRA_GPU_SIZE(BvhTriangleGpu, 48);
+PENUMBRA_GPU_OFFSET(BvhTriangleGpu, v0, 0);
+PENUMBRA_GPU_OFFSET(BvhTriangleGpu, id, 12);
+PENUMBRA_GPU_OFFSET(BvhTriangleGpu, v1, 16);
+PENUMBRA_GPU_OFFSET(BvhTriangleGpu, v2, 32);
 
 // A ray: points origin + t * direction for tMin < t < tMax. 32 bytes.
 struct BvhRayGpu {

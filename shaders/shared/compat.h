@@ -34,11 +34,16 @@
 #define PENUMBRA_GPU_SIZE(T, bytes)                                                                                    \
     static_assert(sizeof(T) == (bytes), #T " must be " #bytes " bytes, as in GLSL scalar layout");                     \
     static_assert(std::is_standard_layout_v<T> && std::is_trivially_copyable_v<T>, #T " must be plain data")
+// For structs a shader assembles from texels (no block layout to reflect): the byte offset
+// the shader's texel and component index stand for.
+#define PENUMBRA_GPU_OFFSET(T, member, bytes)                                                                          \
+    static_assert(offsetof(T, member) == (bytes), #T "::" #member " must be at byte " #bytes)
 #else
 #extension GL_EXT_scalar_block_layout : require
 #define PENUMBRA_GPU_BEGIN
 #define PENUMBRA_GPU_END
 #define PENUMBRA_GPU_SIZE(T, bytes)
+#define PENUMBRA_GPU_OFFSET(T, member, bytes)
 #define PENUMBRA_FN
 #define PENUMBRA_PRECISE precise
 #define PENUMBRA_NO_CONTRACT

@@ -346,17 +346,19 @@ TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
     EXPECT_EQ(leafTriangles, m.triangleCount());
     for (uint32_t r : reached)
         EXPECT_EQ(r, 1u);
-    std::printf("%u binary nodes -> %zu 4-wide nodes, %.2f children each\n", bvh->stats.nodeCount,
-                flat->nodes.size(), double(usedSlots) / double(flat->nodes.size()));
+    std::printf("%u binary nodes -> %zu 4-wide nodes, %.2f children each\n", bvh->stats.nodeCount, flat->nodes.size(),
+                double(usedSlots) / double(flat->nodes.size()));
     EXPECT_LT(flat->nodes.size(), bvh->stats.nodeCount - bvh->stats.leafCount);
     for (size_t i = 0; i < bvh->triangles.size(); ++i) {
         const uint32_t t = bvh->triangles[i];
-        EXPECT_EQ(flat->triangleIds[i], t);
-        EXPECT_EQ(flat->vertex1[i], m.positions[m.indices[3 * t + 1]]);
+        EXPECT_EQ(flat->triangles[i].id, t);
+        EXPECT_EQ(flat->triangles[i].v0, m.positions[m.indices[3 * t]]);
+        EXPECT_EQ(flat->triangles[i].v1, m.positions[m.indices[3 * t + 1]]);
+        EXPECT_EQ(flat->triangles[i].v2, m.positions[m.indices[3 * t + 2]]);
     }
     const accel::FlatBvhBytes bytes = accel::flatBytes(*flat);
     EXPECT_EQ(bytes.total(), accel::flatBytes(*bvh).total()) << "sizes are known before flattening";
-    EXPECT_EQ(bytes.total(), flat->nodes.size() * 112 + m.triangleCount() * 40ull);
+    EXPECT_EQ(bytes.total(), flat->nodes.size() * 112 + m.triangleCount() * 48ull);
 }
 
 TEST(BvhFlatten, SingleLeafTreeGetsARoot) {
@@ -374,19 +376,21 @@ TEST(BvhFlatten, SingleLeafTreeGetsARoot) {
 }
 
 TEST(BvhFlatten, BindingLimitIsCheckedPerBuffer) {
-    constexpr uint64_t kLimit = 128ull << 20;
-    accel::FlatBvhBytes bytes{kLimit, kLimit, kLimit / 3};
+    constexpr uint64_t kLimit = 1ull << 27; // texels: lavapipe's maxTexelBufferElements
+    accel::FlatBvhBytes bytes{kLimit * 16, kLimit * 16};
     EXPECT_TRUE(accel::checkBindingLimits(bytes, kLimit, "test device")) << "exactly the limit fits";
-    bytes.nodes = kLimit + 112;
+    bytes.nodes = kLimit * 16 + 112;
     auto nodes = accel::checkBindingLimits(bytes, kLimit, "test device");
     ASSERT_FALSE(nodes);
     EXPECT_EQ(nodes.error().kind, ErrorKind::Unsupported);
-    EXPECT_EQ(nodes.error().message, "BVH node buffer needs 129 MiB for 1198373 nodes; test device binds at most 128 "
-                                     "MiB (maxStorageBufferRange)");
+    EXPECT_EQ(nodes.error().message, "BVH node buffer needs 2049 MiB (134217735 texels) for 19173962 nodes; test "
+                                     "device binds at most 134217728 texels of 16 bytes (maxTexelBufferElements)");
     bytes.nodes = 1024;
-    bytes.vertexPlane = 12ull * 12000000; // 12 M triangles
-    auto vertices = accel::checkBindingLimits(bytes, kLimit, "test device");
-    ASSERT_FALSE(vertices);
-    EXPECT_NE(vertices.error().message.find("vertex buffer needs 138 MiB for 12000000 triangles"), std::string::npos)
-        << vertices.error().message;
+    bytes.triangles = 48ull * 50000000; // 50 M triangles
+    auto triangles = accel::checkBindingLimits(bytes, kLimit, "test device");
+    ASSERT_FALSE(triangles);
+    EXPECT_NE(
+        triangles.error().message.find("triangle buffer needs 2289 MiB (150000000 texels) for 50000000 triangles"),
+        std::string::npos)
+        << triangles.error().message;
 }

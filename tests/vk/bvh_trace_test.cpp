@@ -315,15 +315,18 @@ TEST(BvhTrace, EmptyTreeMissesEverything) {
 TEST(BvhTrace, OversizedBufferFailsBeforeAllocating) {
     auto d = Device::create();
     ASSERT_TRUE(d);
-    const uint64_t limit = d->ctx->properties().limits.maxStorageBufferRange;
-    accel::FlatBvh flat;
-    flat.nodes.resize(limit / sizeof(gpu::BvhNodeGpu) + 1); // one node past the limit (128 MiB on lavapipe)
-    auto up = render::GpuBvh::upload(*d->ctx, *d->alloc, d->submitter, flat);
-    ASSERT_FALSE(up);
-    EXPECT_EQ(up.error().kind, ErrorKind::Unsupported);
-    EXPECT_NE(up.error().message.find("BVH node buffer needs"), std::string::npos) << up.error().message;
-    EXPECT_NE(up.error().message.find(d->ctx->deviceInfo().name), std::string::npos) << up.error().message;
-    EXPECT_NE(up.error().message.find("(maxStorageBufferRange)"), std::string::npos) << up.error().message;
-    EXPECT_EQ(d->alloc->blockCount(), 0u) << "nothing may be allocated before the check";
-    std::printf("%s\n", up.error().message.c_str());
+    // One triangle past the device's texel-buffer limit (2 GiB on lavapipe): the check the
+    // upload makes, on the sizes alone, since such a tree would not fit this machine's memory.
+    const uint64_t limit = d->ctx->properties().limits.maxTexelBufferElements;
+    accel::FlatBvhBytes bytes{sizeof(gpu::BvhNodeGpu),
+                              (limit / gpu::kBvhTriangleTexels + 1) * sizeof(gpu::BvhTriangleGpu)};
+    auto fits = render::checkBvhFits(*d->ctx, bytes);
+    ASSERT_FALSE(fits);
+    EXPECT_EQ(fits.error().kind, ErrorKind::Unsupported);
+    EXPECT_NE(fits.error().message.find("BVH triangle buffer needs"), std::string::npos) << fits.error().message;
+    EXPECT_NE(fits.error().message.find(d->ctx->deviceInfo().name), std::string::npos) << fits.error().message;
+    EXPECT_NE(fits.error().message.find("(maxTexelBufferElements)"), std::string::npos) << fits.error().message;
+    bytes.triangles -= sizeof(gpu::BvhTriangleGpu);
+    EXPECT_TRUE(render::checkBvhFits(*d->ctx, bytes)) << "one triangle fewer fits";
+    std::printf("%s\n", fits.error().message.c_str());
 }

@@ -67,13 +67,11 @@ FlatBvhBytes flatBytes(const Bvh& bvh) {
         for (uint8_t w : wideNodes(bvh))
             wide += w;
     const uint64_t triangles = bvh.triangles.size();
-    return {std::max<uint64_t>(wide, 1) * sizeof(gpu::BvhNodeGpu), triangles * sizeof(glm::vec3),
-            triangles * sizeof(uint32_t)};
+    return {std::max<uint64_t>(wide, 1) * sizeof(gpu::BvhNodeGpu), triangles * sizeof(gpu::BvhTriangleGpu)};
 }
 
 FlatBvhBytes flatBytes(const FlatBvh& flat) {
-    return {flat.nodes.size() * sizeof(gpu::BvhNodeGpu), flat.vertex0.size() * sizeof(glm::vec3),
-            flat.triangleIds.size() * sizeof(uint32_t)};
+    return {flat.nodes.size() * sizeof(gpu::BvhNodeGpu), flat.triangles.size() * sizeof(gpu::BvhTriangleGpu)};
 }
 
 Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions, std::span<const uint32_t> indices) {
@@ -82,27 +80,24 @@ Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions,
                         " triangles, the index list " + std::to_string(indices.size() / 3));
     FlatBvh f;
     const size_t n = bvh.triangles.size();
-    f.vertex0.resize(n);
-    f.vertex1.resize(n);
-    f.vertex2.resize(n);
-    f.triangleIds = bvh.triangles;
+    f.triangles.resize(n);
     for (size_t i = 0; i < n; ++i) {
         const uint32_t t = bvh.triangles[i];
         if (t >= n || std::max({indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]}) >= positions.size())
             return badInput("bvh flatten: triangle " + std::to_string(t) + " is not in the mesh");
-        f.vertex0[i] = positions[indices[3 * t]];
-        f.vertex1[i] = positions[indices[3 * t + 1]];
-        f.vertex2[i] = positions[indices[3 * t + 2]];
+        f.triangles[i] = {positions[indices[3 * t]],     t, positions[indices[3 * t + 1]], 0,
+                          positions[indices[3 * t + 2]], 0};
     }
     if (bvh.nodes.empty() || bvh.nodes[0].leaf()) {
         f.nodes.push_back(emptyNode());
-        if (!bvh.nodes.empty()) setChild(f.nodes[0], 0, bvh.nodes[0].box, leafLink(bvh.nodes[0].index, bvh.nodes[0].count));
+        if (!bvh.nodes.empty())
+            setChild(f.nodes[0], 0, bvh.nodes[0].box, leafLink(bvh.nodes[0].index, bvh.nodes[0].count));
         return f;
     }
     // 4-wide nodes in depth-first pre-order over the 4-wide tree, so a node's first inner
     // child usually follows it. Each takes its binary node's children, and the children of
     // those that are inner nodes (2 to 4 slots).
-    std::vector<uint32_t> order;    // binary node of each 4-wide node
+    std::vector<uint32_t> order; // binary node of each 4-wide node
     std::vector<uint32_t> pending{0};
     std::vector<uint32_t> gpuIndex(bvh.nodes.size(), UINT32_MAX);
     auto slots = [&](uint32_t i, uint32_t out[4]) {
@@ -141,7 +136,7 @@ Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions,
     return f;
 }
 
-Result<void> checkBindingLimits(const FlatBvhBytes& bytes, uint64_t maxStorageBufferRange, std::string_view device) {
+Result<void> checkBindingLimits(const FlatBvhBytes& bytes, uint64_t maxTexelBufferElements, std::string_view device) {
     struct Buffer {
         const char* name;
         uint64_t bytes;
@@ -150,15 +145,17 @@ Result<void> checkBindingLimits(const FlatBvhBytes& bytes, uint64_t maxStorageBu
     };
     const Buffer buffers[] = {
         {"node", bytes.nodes, sizeof(gpu::BvhNodeGpu), "nodes"},
-        {"vertex", bytes.vertexPlane, sizeof(glm::vec3), "triangles"},
-        {"triangle id", bytes.triangleIds, sizeof(uint32_t), "triangles"},
+        {"triangle", bytes.triangles, sizeof(gpu::BvhTriangleGpu), "triangles"},
     };
-    for (const Buffer& b : buffers)
-        if (b.bytes > maxStorageBufferRange)
+    for (const Buffer& b : buffers) {
+        const uint64_t texels = b.bytes / gpu::kBvhTexelBytes;
+        if (texels > maxTexelBufferElements)
             return unsupported("BVH " + std::string(b.name) + " buffer needs " + std::to_string(ceilMiB(b.bytes)) +
-                               " MiB for " + std::to_string(b.bytes / b.elementSize) + " " + b.element + "; " +
-                               std::string(device) + " binds at most " + std::to_string(maxStorageBufferRange >> 20) +
-                               " MiB (maxStorageBufferRange)");
+                               " MiB (" + std::to_string(texels) + " texels) for " +
+                               std::to_string(b.bytes / b.elementSize) + " " + b.element + "; " + std::string(device) +
+                               " binds at most " + std::to_string(maxTexelBufferElements) + " texels of " +
+                               std::to_string(gpu::kBvhTexelBytes) + " bytes (maxTexelBufferElements)");
+    }
     return {};
 }
 

@@ -1,8 +1,8 @@
 // The BVH in the layout the GPU walks (shaders/shared/bvh.h): 4-wide inner nodes only, the
 // binary tree with every odd level folded into its parent, each with up to four children's
-// boxes and links (112 bytes), then the triangles in leaf order as three
-// vertex planes (12 bytes each) and their original numbers (4 bytes): 40 bytes per
-// triangle, one storage buffer per array so each stays under maxStorageBufferRange.
+// boxes and links (112 bytes), then the triangles in leaf order, each its three corners
+// and original number (48 bytes). One buffer per array, each read through a texel-buffer
+// view of at most maxTexelBufferElements 16-byte texels.
 #pragma once
 
 #include <string_view>
@@ -12,17 +12,15 @@
 namespace penumbra::accel {
 
 struct FlatBvh {
-    std::vector<gpu::BvhNodeGpu> nodes; // nodes[0] is the root; never empty
-    std::vector<glm::vec3> vertex0, vertex1, vertex2;
-    std::vector<uint32_t> triangleIds;
+    std::vector<gpu::BvhNodeGpu> nodes;         // nodes[0] is the root; never empty
+    std::vector<gpu::BvhTriangleGpu> triangles; // leaf order
 };
 
 // Bytes of each GPU buffer, so a device's limits can be checked before anything is built.
 struct FlatBvhBytes {
     uint64_t nodes = 0;
-    uint64_t vertexPlane = 0; // each of the three
-    uint64_t triangleIds = 0;
-    uint64_t total() const { return nodes + 3 * vertexPlane + triangleIds; }
+    uint64_t triangles = 0;
+    uint64_t total() const { return nodes + triangles; }
 };
 FlatBvhBytes flatBytes(const Bvh& bvh);
 FlatBvhBytes flatBytes(const FlatBvh& flat);
@@ -38,9 +36,9 @@ inline constexpr float kBoxPadding = 1.0f / 1048576.0f; // 2^-20
 // slot 0 and three empty slots.
 Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions, std::span<const uint32_t> indices);
 
-// Unsupported when a buffer would exceed the largest storage-buffer range the device binds:
-// "BVH node buffer needs 130 MiB for 1218500 nodes; llvmpipe (...) binds at most 128 MiB
-// (maxStorageBufferRange)".
-Result<void> checkBindingLimits(const FlatBvhBytes& bytes, uint64_t maxStorageBufferRange, std::string_view device);
+// Unsupported when a buffer would exceed the largest texel buffer the device binds:
+// "BVH triangle buffer needs 2304 MiB (150994944 texels) for 50331648 triangles; llvmpipe
+// (...) binds at most 134217728 texels of 16 bytes (maxTexelBufferElements)".
+Result<void> checkBindingLimits(const FlatBvhBytes& bytes, uint64_t maxTexelBufferElements, std::string_view device);
 
 } // namespace penumbra::accel

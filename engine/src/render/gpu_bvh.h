@@ -1,5 +1,6 @@
-// The flattened BVH in GPU storage buffers, as lib/bvh.glsl reads them (shared/bvh.h).
-// The device's storage-buffer binding limit is checked before anything is allocated.
+// The flattened BVH in GPU buffers, with the texel-buffer views lib/bvh.glsl reads them
+// through (shared/bvh.h). The device's texel-buffer limit is checked before anything is
+// allocated.
 #pragma once
 
 #include <vector>
@@ -12,17 +13,17 @@
 namespace penumbra::render {
 
 struct GpuBvh {
-    vk::Buffer nodes;       // gpu::BvhNodeGpu[]
-    vk::Buffer vertex[3];   // vec3[] each: triangle corners in traversal order
-    vk::Buffer triangleIds; // uint32_t[]
+    vk::Buffer nodes;                          // gpu::BvhNodeGpu[]
+    vk::Buffer triangles;                      // gpu::BvhTriangleGpu[], traversal order
+    vk::BufferView nodeTexels, triangleTexels; // R32G32B32A32_UINT views of the two
 
-    // Unsupported (naming buffer, size and limit) when a buffer exceeds maxStorageBufferRange.
+    // Unsupported (naming buffer, size and limit) when a buffer exceeds maxTexelBufferElements.
     static Result<GpuBvh> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
                                  const accel::FlatBvh& flat);
 
     // The kBvhBindingCount bindings starting at `first`, for a pipeline's layout.
     static void addBindings(std::vector<vk::BindingDesc>& out, uint32_t first, VkShaderStageFlags stages);
-    // Pushes the buffers at `first` + kBvhBind*.
+    // Pushes the views at `first` + kBvhBind*.
     void push(vk::PushDescriptors& d, uint32_t first) const;
 };
 

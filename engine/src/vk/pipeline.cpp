@@ -181,6 +181,13 @@ PushDescriptors& PushDescriptors::uniformBuffer(uint32_t binding, VkBuffer buffe
     return *this;
 }
 
+PushDescriptors& PushDescriptors::uniformTexelBuffer(uint32_t binding, VkBufferView view) {
+    m_texelViews[m_count] = view;
+    next(binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER).pTexelBufferView = &m_texelViews[m_count];
+    ++m_count;
+    return *this;
+}
+
 PushDescriptors& PushDescriptors::storageImage(uint32_t binding, VkImageView view) {
     m_images[m_count] = {VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
     next(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &m_images[m_count];

@@ -80,6 +80,7 @@ class PushDescriptors {
 public:
     PushDescriptors& storageBuffer(uint32_t binding, VkBuffer buffer);
     PushDescriptors& uniformBuffer(uint32_t binding, VkBuffer buffer);
+    PushDescriptors& uniformTexelBuffer(uint32_t binding, VkBufferView view);
     PushDescriptors& storageImage(uint32_t binding, VkImageView view);                    // layout GENERAL
     PushDescriptors& sampledImage(uint32_t binding, VkImageView view, VkSampler sampler); // SHADER_READ_ONLY
     void push(const Context& ctx, VkCommandBuffer cmd, const Pipeline& pipeline) const;
@@ -90,6 +91,7 @@ private:
     std::array<VkWriteDescriptorSet, kMax> m_writes{};
     std::array<VkDescriptorBufferInfo, kMax> m_buffers{};
     std::array<VkDescriptorImageInfo, kMax> m_images{};
+    std::array<VkBufferView, kMax> m_texelViews{};
     size_t m_count = 0;
 };
 

@@ -25,6 +25,24 @@ Result<Buffer> Buffer::create(VkDevice device, MemoryAllocator& alloc, VkDeviceS
     return b;
 }
 
+Result<BufferView> BufferView::create(VkDevice device, const Buffer& buffer, VkFormat format, VkDeviceSize offset,
+                                      VkDeviceSize range) {
+    BufferView v;
+    v.m_device = device;
+    VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    info.buffer = buffer.handle();
+    info.format = format;
+    info.offset = offset;
+    info.range = range;
+    PENUMBRA_VK_CHECK(vkCreateBufferView(device, &info, nullptr, &v.m_view));
+    return v;
+}
+
+void BufferView::reset() {
+    if (m_view != VK_NULL_HANDLE) vkDestroyBufferView(m_device, m_view, nullptr);
+    m_view = VK_NULL_HANDLE;
+}
+
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
     if (this != &o) {
         reset();

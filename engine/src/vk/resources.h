@@ -40,6 +40,33 @@ private:
     Allocation m_allocation;
 };
 
+// A typed view of a buffer (or a range of it) for texel-buffer descriptors.
+class BufferView {
+public:
+    BufferView() = default;
+    static Result<BufferView> create(VkDevice device, const Buffer& buffer, VkFormat format, VkDeviceSize offset = 0,
+                                     VkDeviceSize range = VK_WHOLE_SIZE);
+    ~BufferView() { reset(); }
+    BufferView(BufferView&& o) noexcept { *this = std::move(o); }
+    BufferView& operator=(BufferView&& o) noexcept {
+        if (this != &o) {
+            reset();
+            std::swap(m_device, o.m_device);
+            std::swap(m_view, o.m_view);
+        }
+        return *this;
+    }
+    BufferView(const BufferView&) = delete;
+    BufferView& operator=(const BufferView&) = delete;
+
+    VkBufferView handle() const { return m_view; }
+    void reset();
+
+private:
+    VkDevice m_device = VK_NULL_HANDLE;
+    VkBufferView m_view = VK_NULL_HANDLE;
+};
+
 struct ImageDesc {
     uint32_t width = 1;
     uint32_t height = 1;
