@@ -116,8 +116,8 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     uint flags = 0u;
     // Children waiting, with their entry distances. Each visit pushes at most three, and a
     // node at level k is visited with at most 3k entries below it: never more than kBvhStackSize.
-    uint stack[PENUMBRA_BVH_STACK_SIZE];
-    float stackT[PENUMBRA_BVH_STACK_SIZE];
+    uint stack[PENUMBRA_BVH_STACK_SIZE + 2];
+    float stackT[PENUMBRA_BVH_STACK_SIZE + 2];
     uint sp = 0u;
     uint link = 0u; // the root: an inner node
     while (link != kBvhNoHit) {
@@ -150,17 +150,21 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
             PENUMBRA_BVH_SORT(1, 3)
             PENUMBRA_BVH_SORT(1, 2)
 #undef PENUMBRA_BVH_SORT
-            // Farthest first, so the nearest waiting child is popped first.
-            for (int k = 3; k >= 1; --k) {
-                if (t[k] < kBvhInfinity) {
-                    if (sp < PENUMBRA_BVH_STACK_SIZE) {
-                        stackT[sp] = t[k];
-                        stack[sp++] = c[k];
-                    } else {
-                        flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
-                    }
-                }
+            // Children 1..3 that are entered wait on the stack, farthest deepest, so the nearest
+            // is popped first. All three slots are written without branching (lavapipe stores
+            // per lane either way); sp then moves past the entered ones only.
+            uint waiting = uint(t[1] < kBvhInfinity) + uint(t[2] < kBvhInfinity) + uint(t[3] < kBvhInfinity);
+            if (sp + waiting > PENUMBRA_BVH_STACK_SIZE) {
+                flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
+                waiting = PENUMBRA_BVH_STACK_SIZE - sp;
             }
+            stackT[sp] = waiting == 3u ? t[3] : (waiting == 2u ? t[2] : t[1]);
+            stack[sp] = waiting == 3u ? c[3] : (waiting == 2u ? c[2] : c[1]);
+            stackT[sp + 1u] = waiting == 3u ? t[2] : t[1];
+            stack[sp + 1u] = waiting == 3u ? c[2] : c[1];
+            stackT[sp + 2u] = t[1];
+            stack[sp + 2u] = c[1];
+            sp += waiting;
             link = t[0] < kBvhInfinity ? c[0] : kBvhNoHit;
             if (link == kBvhNoHit) PENUMBRA_BVH_POP(link)
         }
