@@ -27,12 +27,9 @@ layout(set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindTriangles) uniform usam
 
 BvhNodeGpu bvhLoadNode(uint index) {
     int base = int(index * kBvhNodeTexels);
-    return BvhNodeGpu(uintBitsToFloat(texelFetch(bvhNodeTexels, base)),
-                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 1)),
-                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 2)),
-                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 3)),
-                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 4)),
-                      uintBitsToFloat(texelFetch(bvhNodeTexels, base + 5)), texelFetch(bvhNodeTexels, base + 6));
+    uvec4 t0 = texelFetch(bvhNodeTexels, base);
+    return BvhNodeGpu(uintBitsToFloat(t0.xyz), t0.w, texelFetch(bvhNodeTexels, base + 1),
+                      texelFetch(bvhNodeTexels, base + 2), texelFetch(bvhNodeTexels, base + 3));
 }
 
 // Texel `k` (0, 1, 2) of triangle `index`: corner k in xyz; texel 0's w is the triangle id.
@@ -49,15 +46,15 @@ const float kBvhTinyDirection = 1e-30;
 // to cover the watertight test's error for distant vertices (see accel/bvh_flatten.h).
 const float kBvhFarSlack = 1.0 + 1.0 / 262144.0;
 
-// Entry distance of the ray into [lo, hi] within [tMin, tMax], or kBvhInfinity for a miss.
-float bvhBoxEntry(vec3 lo, vec3 hi, vec3 origin, vec3 invDir, float tMin, float tMax) {
-    vec3 t0 = (lo - origin) * invDir;
-    vec3 t1 = (hi - origin) * invDir;
-    vec3 tNear3 = min(t0, t1), tFar3 = max(t0, t1);
-    float tNear = max(max(tNear3.x, tNear3.y), max(tNear3.z, tMin));
-    float tFar = min(min(tFar3.x, tFar3.y), tFar3.z);
-    tFar = min(tFar * (tFar >= 0.0 ? kBvhFarSlack : 1.0 / kBvhFarSlack), tMax);
-    return tNear <= tFar ? tNear : kBvhInfinity;
+// min and max that are one instruction each on x86. GLSL's min and max must return the
+// operand that is not NaN, which lavapipe spells as compare, min and masked move; the slab
+// test's values are never NaN (invDir is finite, see kBvhTinyDirection), so a plain
+// comparison gives the same results.
+vec4 bvhMin(vec4 a, vec4 b) {
+    return mix(b, a, lessThan(a, b));
+}
+vec4 bvhMax(vec4 a, vec4 b) {
+    return mix(b, a, greaterThan(a, b));
 }
 
 bool bvhIsLeaf(uint link) {
@@ -123,14 +120,15 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     while (link != kBvhNoHit) {
         while (link != kBvhNoHit && !bvhIsLeaf(link)) {
             BvhNodeGpu n = bvhLoadNode(link);
+            BvhChildBoxes b = bvhChildBoxes(n);
             // The four slab tests side by side (component k: child k).
-            vec4 tx0 = (n.loX - s.origin.x) * invDir.x, tx1 = (n.hiX - s.origin.x) * invDir.x;
-            vec4 ty0 = (n.loY - s.origin.y) * invDir.y, ty1 = (n.hiY - s.origin.y) * invDir.y;
-            vec4 tz0 = (n.loZ - s.origin.z) * invDir.z, tz1 = (n.hiZ - s.origin.z) * invDir.z;
-            vec4 tNear = max(max(min(tx0, tx1), min(ty0, ty1)), max(min(tz0, tz1), vec4(s.tMin)));
-            vec4 tFar = min(min(max(tx0, tx1), max(ty0, ty1)), max(tz0, tz1));
-            tFar = min(tFar * mix(vec4(1.0 / kBvhFarSlack), vec4(kBvhFarSlack), greaterThanEqual(tFar, vec4(0.0))),
-                       vec4(s.tBest));
+            vec4 tx0 = (b.loX - s.origin.x) * invDir.x, tx1 = (b.hiX - s.origin.x) * invDir.x;
+            vec4 ty0 = (b.loY - s.origin.y) * invDir.y, ty1 = (b.hiY - s.origin.y) * invDir.y;
+            vec4 tz0 = (b.loZ - s.origin.z) * invDir.z, tz1 = (b.hiZ - s.origin.z) * invDir.z;
+            vec4 tNear = bvhMax(bvhMax(bvhMin(tx0, tx1), bvhMin(ty0, ty1)), bvhMax(bvhMin(tz0, tz1), vec4(s.tMin)));
+            vec4 tFar = bvhMin(bvhMin(bvhMax(tx0, tx1), bvhMax(ty0, ty1)), bvhMax(tz0, tz1));
+            tFar = bvhMin(tFar * mix(vec4(1.0 / kBvhFarSlack), vec4(kBvhFarSlack), greaterThanEqual(tFar, vec4(0.0))),
+                          vec4(s.tBest));
             bvec4 enter = bvec4(uvec4(lessThanEqual(tNear, tFar)) & uvec4(notEqual(n.child, uvec4(kBvhEmptyChild))));
             vec4 t = mix(vec4(kBvhInfinity), tNear, enter);
             uvec4 c = n.child;

@@ -1,7 +1,7 @@
 // The BVH as the GPU walks it (built by engine/src/accel, walked by shaders/lib/bvh.glsl).
-// Only inner nodes are stored, 4-wide: each holds up to four children's boxes and links
-// (the binary SAH tree with every second level folded into its parent), so a visit is one
-// node read and a ray visits about half as many nodes as in the binary tree. Triangles are
+// Only inner nodes are stored, 4-wide: each holds up to four children's boxes (quantised)
+// and links (the binary SAH tree with every second level folded into its parent), so a
+// visit is one node read and a ray visits about half as many nodes as in the binary tree. Triangles are
 // stored in traversal order, leaf by leaf: three vertex positions (what the watertight test
 // reads) and the original triangle number, 48 bytes.
 // Both arrays are read through uniform texel buffers of R32G32B32A32_UINT texels (a node is
@@ -44,29 +44,64 @@ const uint kBvhBindNodes = 0;     // BvhNodeGpu[] as kBvhNodeTexels texels each
 const uint kBvhBindTriangles = 1; // BvhTriangleGpu[] as kBvhTriangleTexels texels each, traversal order
 const uint kBvhBindingCount = 2;
 const uint kBvhTexelBytes = 16; // R32G32B32A32_UINT
-const uint kBvhNodeTexels = 7;
+const uint kBvhNodeTexels = 4;
 const uint kBvhTriangleTexels = 3;
 
-// An inner node: up to four children's boxes (world space, one vec4 per plane, component
-// k for child k) and links. An unused slot has link kBvhEmptyChild (the traversal never
-// enters it) and an empty box (lo = +3.4e38, hi = -3.4e38). 112 bytes.
+// An inner node: up to four children's boxes and links in 64 bytes (4 texels, one cache
+// line). The boxes are quantised to 8 bits per plane on a grid over the node (as in Ylitie,
+// Karras, Laine 2017, "Efficient incoherent ray traversal on GPUs through compressed wide
+// BVHs"): on axis a, plane value q stands for origin[a] + q * 2^(e_a - 127), computed in
+// float. The product is exact (8 bits times a power of two), so the sum is rounded once and
+// alike on every device and on the CPU, and the builder checks that each dequantised box
+// contains its child's box: the traversal stays conservative. Traversal is bound by node
+// fetches (cache misses); 64 bytes instead of 112 measured 1.2-1.4x the rays per second on
+// lavapipe at 1M triangles. An unused slot has link kBvhEmptyChild and an inverted box.
 struct BvhNodeGpu {
+    vec3 origin;    // grid origin: the lower corner of the union of the child boxes
+    uint exponents; // byte a (axis x, y, z): biased exponent e_a of the grid's cell size
+    uvec4 planesA;  // byte k of x, y, z, w: child k's quantised loX, loY, loZ, hiX
+    uvec4 planesB;  // byte k of x, y: child k's quantised hiY, hiZ; z and w are 0
+    uvec4 child;    // child k's link
+};
+PENUMBRA_GPU_SIZE(BvhNodeGpu, 64);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, origin, 0); // texel k of a node is bytes 16k..16k+15
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, exponents, 12);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, planesA, 16);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, planesB, 32);
+PENUMBRA_GPU_OFFSET(BvhNodeGpu, child, 48);
+
+// A node's four child boxes, one vec4 per plane (component k: child k).
+struct BvhChildBoxes {
     vec4 loX;
     vec4 hiX;
     vec4 loY;
     vec4 hiY;
     vec4 loZ;
     vec4 hiZ;
-    uvec4 child;
 };
-PENUMBRA_GPU_SIZE(BvhNodeGpu, 112);
-PENUMBRA_GPU_OFFSET(BvhNodeGpu, loX, 0); // texel k of a node is bytes 16k..16k+15
-PENUMBRA_GPU_OFFSET(BvhNodeGpu, hiX, 16);
-PENUMBRA_GPU_OFFSET(BvhNodeGpu, loY, 32);
-PENUMBRA_GPU_OFFSET(BvhNodeGpu, hiY, 48);
-PENUMBRA_GPU_OFFSET(BvhNodeGpu, loZ, 64);
-PENUMBRA_GPU_OFFSET(BvhNodeGpu, hiZ, 80);
-PENUMBRA_GPU_OFFSET(BvhNodeGpu, child, 96);
+
+// The grid's cell size on `axis`: 2^(e - 127), e in 1..254.
+PENUMBRA_FN float bvhCellSize(uint exponents, uint axis) {
+    return uintBitsToFloat(((exponents >> (8u * axis)) & 255u) << 23u);
+}
+
+// The four plane values packed in `bytes` (byte k: child k) on a grid axis.
+PENUMBRA_FN vec4 bvhDequantize(uint bytes, float origin, float cell) {
+    uvec4 q = (uvec4(bytes) >> uvec4(0u, 8u, 16u, 24u)) & uvec4(255u);
+    return vec4(origin) + vec4(q) * cell;
+}
+
+PENUMBRA_FN BvhChildBoxes bvhChildBoxes(BvhNodeGpu n) {
+    float cx = bvhCellSize(n.exponents, 0u), cy = bvhCellSize(n.exponents, 1u), cz = bvhCellSize(n.exponents, 2u);
+    BvhChildBoxes b;
+    b.loX = bvhDequantize(n.planesA.x, n.origin.x, cx);
+    b.hiX = bvhDequantize(n.planesA.w, n.origin.x, cx);
+    b.loY = bvhDequantize(n.planesA.y, n.origin.y, cy);
+    b.hiY = bvhDequantize(n.planesB.x, n.origin.y, cy);
+    b.loZ = bvhDequantize(n.planesA.z, n.origin.z, cz);
+    b.hiZ = bvhDequantize(n.planesB.y, n.origin.z, cz);
+    return b;
+}
 
 // A triangle in traversal order: its corners and its original number (index-list position
 // / 3). 48 bytes: texel 0 is (v0, id), texels 1 and 2 are (v1, 0) and (v2, 0).

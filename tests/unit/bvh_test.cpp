@@ -296,8 +296,8 @@ TEST(Bvh, DepthBoundHoldsWhereSahWouldGoDeeper) {
     EXPECT_FALSE(accel::buildBvh(m.positions, m.indices, o)) << "deeper than the GPU stack allows";
 }
 
-TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
-    const TriangleMesh m = mixedMesh();
+// Walks the CPU and GPU trees of `m` together (see the test below).
+void expectGpuLayoutMirrors(const TriangleMesh& m) {
     auto bvh = accel::buildBvh(m.positions, m.indices);
     ASSERT_TRUE(bvh);
     auto flat = accel::flattenBvh(*bvh, m.positions, m.indices);
@@ -314,6 +314,7 @@ TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
         ASSERT_LT(g, flat->nodes.size());
         ++reached[g];
         const gpu::BvhNodeGpu& node = flat->nodes[g];
+        const gpu::BvhChildBoxes boxes = gpu::bvhChildBoxes(node);
         std::vector<uint32_t> children;
         for (uint32_t c : {cpu + 1, bvh->nodes[cpu].index}) {
             if (bvh->nodes[c].leaf()) {
@@ -324,7 +325,8 @@ TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
             }
         }
         for (uint32_t k = 0; k < 4; ++k) {
-            const accel::Aabb box{{node.loX[k], node.loY[k], node.loZ[k]}, {node.hiX[k], node.hiY[k], node.hiZ[k]}};
+            const accel::Aabb box{{boxes.loX[k], boxes.loY[k], boxes.loZ[k]},
+                                  {boxes.hiX[k], boxes.hiY[k], boxes.hiZ[k]}};
             if (k >= children.size()) {
                 EXPECT_EQ(node.child[k], gpu::kBvhEmptyChild);
                 EXPECT_TRUE(box.empty());
@@ -334,6 +336,16 @@ TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
             const accel::BvhNode& c = bvh->nodes[children[k]];
             EXPECT_TRUE(box.contains(c.box));
             EXPECT_TRUE(glm::all(glm::lessThan(box.lo, c.box.lo))) << "padding moves every face outward";
+            for (uint32_t a = 0; a < 3; ++a) {
+                // Quantisation widens each face by at most one grid cell, or one rounding
+                // step of the coordinate where cells are finer than that (plus the padding).
+                const float cell = gpu::bvhCellSize(node.exponents, a);
+                const float pad = 2.0f * accel::kBoxPadding * glm::length(c.box.hi - c.box.lo) + 1e-30f;
+                const float ulpLo = 2.0f * std::abs(c.box.lo[a]) * 0x1p-23f;
+                const float ulpHi = 2.0f * std::abs(c.box.hi[a]) * 0x1p-23f;
+                EXPECT_LE(c.box.lo[a] - box.lo[a], std::max(cell, ulpLo) + pad) << "axis " << a;
+                EXPECT_LE(box.hi[a] - c.box.hi[a], std::max(cell, ulpHi) + pad) << "axis " << a;
+            }
             if (c.leaf()) {
                 EXPECT_EQ(node.child[k], gpu::kBvhLeafBit | (c.count << gpu::kBvhCountShift) | c.index);
                 leafTriangles += c.count;
@@ -358,7 +370,34 @@ TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
     }
     const accel::FlatBvhBytes bytes = accel::flatBytes(*flat);
     EXPECT_EQ(bytes.total(), accel::flatBytes(*bvh).total()) << "sizes are known before flattening";
-    EXPECT_EQ(bytes.total(), flat->nodes.size() * 112 + m.triangleCount() * 48ull);
+    EXPECT_EQ(bytes.total(), flat->nodes.size() * 64 + m.triangleCount() * 48ull);
+}
+
+TEST(BvhFlatten, GpuLayoutMirrorsTheTree) {
+    expectGpuLayoutMirrors(mixedMesh());
+}
+
+TEST(BvhFlatten, QuantisedBoxesHoldAtEveryScaleAndOffset) {
+    // Tiny triangles far from the origin are the hard case for an 8-bit grid over a float
+    // origin: the grid cells shrink to a few ulps of the coordinates.
+    for (float size : {1e-6f, 1e-2f, 1.0f, 1e4f})
+        for (float offset : {0.0f, 1e3f, -3e6f}) {
+            SCOPED_TRACE("size " + std::to_string(size) + ", offset " + std::to_string(offset));
+            const glm::vec3 lo(offset), hi = lo + glm::vec3(size * 20.0f, size * 3.0f, size * 20.0f);
+            expectGpuLayoutMirrors(scene::makeTriangleSoup(400, 3, lo, hi, size));
+        }
+}
+
+TEST(BvhFlatten, SpanBeyondTheGridFailsClearly) {
+    TriangleMesh m{{{-3e38f, 0, 0}, {-3e38f, 1, 0}, {-3e38f, 0, 1}, {3e38f, 0, 0}, {3e38f, 1, 0}, {3e38f, 0, 1}},
+                   {0, 1, 2, 3, 4, 5}};
+    auto bvh = accel::buildBvh(m.positions, m.indices);
+    ASSERT_TRUE(bvh) << bvh.error().message;
+    auto flat = accel::flattenBvh(*bvh, m.positions, m.indices);
+    ASSERT_FALSE(flat);
+    EXPECT_EQ(flat.error().kind, ErrorKind::Unsupported);
+    EXPECT_NE(flat.error().message.find("beyond what its 8-bit grid can cover"), std::string::npos)
+        << flat.error().message;
 }
 
 TEST(BvhFlatten, SingleLeafTreeGetsARoot) {
@@ -379,11 +418,11 @@ TEST(BvhFlatten, BindingLimitIsCheckedPerBuffer) {
     constexpr uint64_t kLimit = 1ull << 27; // texels: lavapipe's maxTexelBufferElements
     accel::FlatBvhBytes bytes{kLimit * 16, kLimit * 16};
     EXPECT_TRUE(accel::checkBindingLimits(bytes, kLimit, "test device")) << "exactly the limit fits";
-    bytes.nodes = kLimit * 16 + 112;
+    bytes.nodes = kLimit * 16 + 64;
     auto nodes = accel::checkBindingLimits(bytes, kLimit, "test device");
     ASSERT_FALSE(nodes);
     EXPECT_EQ(nodes.error().kind, ErrorKind::Unsupported);
-    EXPECT_EQ(nodes.error().message, "BVH node buffer needs 2049 MiB (134217735 texels) for 19173962 nodes; test "
+    EXPECT_EQ(nodes.error().message, "BVH node buffer needs 2049 MiB (134217732 texels) for 33554433 nodes; test "
                                      "device binds at most 134217728 texels of 16 bytes (maxTexelBufferElements)");
     bytes.nodes = 1024;
     bytes.triangles = 48ull * 50000000; // 50 M triangles

@@ -225,6 +225,8 @@ TEST(BvhTrace, MatchesBruteForceOnLavapipe) {
             {"triangle soup", scene::makeTriangleSoup(2000, 3, glm::vec3(-1.0f), glm::vec3(1.0f), 0.2f)},
             {"flat grid", scene::makeGrid({-1.0f, 0.0f, -1.0f}, {2.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 2.0f}, 32, 32)},
             {"wavy grid", scene::makeGrid({-1.0f, 0.0f, -1.0f}, {2.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 2.0f}, 32, 32, 0.15f)},
+            // 2 mm triangles 1 km out: quantised node grids down to a few ulps of the coordinates.
+            {"far tiny soup", scene::makeTriangleSoup(2000, 7, glm::vec3(1000.0f), glm::vec3(1000.05f), 0.002f)},
         };
         Comparison closest, any;
         uint32_t overflows = 0;

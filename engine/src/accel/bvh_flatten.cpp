@@ -28,21 +28,61 @@ uint64_t ceilMiB(uint64_t bytes) {
     return (bytes + (1u << 20) - 1) >> 20;
 }
 
-gpu::BvhNodeGpu emptyNode() {
-    const glm::vec4 lo(3.4e38f), hi(-3.4e38f);
-    return {lo, hi, lo, hi, lo, hi, glm::uvec4(gpu::kBvhEmptyChild)};
+struct Slot {
+    Aabb box; // the child's own box, unpadded
+    uint32_t link;
+};
+
+// Plane value q on a grid axis, exactly as the traversal computes it (shared/bvh.h).
+float dequantize(float origin, float cell, uint32_t q) {
+    return gpu::bvhDequantize(q * 0x01010101u, origin, cell).x;
 }
 
-void setChild(gpu::BvhNodeGpu& node, uint32_t k, const Aabb& box, uint32_t link) {
-    glm::vec3 lo, hi;
-    childBox(box, lo, hi);
-    node.loX[k] = lo.x;
-    node.loY[k] = lo.y;
-    node.loZ[k] = lo.z;
-    node.hiX[k] = hi.x;
-    node.hiY[k] = hi.y;
-    node.hiZ[k] = hi.z;
-    node.child[k] = link;
+// A 4-wide node over `count` children (the rest are empty slots): each child's padded box
+// quantised outward on the node's grid, so the box the traversal tests contains it.
+Result<gpu::BvhNodeGpu> makeNode(const Slot* slots, uint32_t count) {
+    gpu::BvhNodeGpu node{};
+    glm::vec3 lo[4], hi[4];
+    Aabb all;
+    for (uint32_t k = 0; k < count; ++k) {
+        childBox(slots[k].box, lo[k], hi[k]);
+        all.grow({lo[k], hi[k]});
+    }
+    uint32_t q[6] = {}; // loX, loY, loZ, hiX, hiY, hiZ: byte k for child k
+    for (int a = 0; a < 3; ++a) {
+        const float origin = count > 0 ? all.lo[a] : 0.0f;
+        const float top = count > 0 ? all.hi[a] : 0.0f;
+        // The least cell 2^(e - 127) whose 255 steps from the origin reach the top.
+        int exp2 = 0;
+        std::frexp((top - origin) / 255.0f, &exp2); // x = m 2^exp2, m in [0.5, 1): 2^exp2 > x
+        int e = std::clamp(exp2 + 126, 1, 254);
+        while (e < 254 && dequantize(origin, std::ldexp(1.0f, e - 127), 255) < top)
+            ++e;
+        const float cell = std::ldexp(1.0f, e - 127);
+        if (!(dequantize(origin, cell, 255) >= top))
+            return unsupported("bvh flatten: a node spans " + std::to_string(top - origin) +
+                               " units, beyond what its 8-bit grid can cover");
+        node.origin[a] = origin;
+        node.exponents |= uint32_t(e) << (8 * a);
+        for (uint32_t k = 0; k < 4; ++k) {
+            uint32_t ql = 255, qh = 0; // an empty slot: inverted box
+            if (k < count) {
+                ql = uint32_t(std::clamp(std::floor((lo[k][a] - origin) / cell), 0.0f, 255.0f));
+                while (ql > 0 && dequantize(origin, cell, ql) > lo[k][a])
+                    --ql;
+                qh = uint32_t(std::clamp(std::ceil((hi[k][a] - origin) / cell), 0.0f, 255.0f));
+                while (qh < 255 && dequantize(origin, cell, qh) < hi[k][a])
+                    ++qh;
+            }
+            q[a] |= ql << (8 * k);
+            q[3 + a] |= qh << (8 * k);
+        }
+    }
+    node.planesA = {q[0], q[1], q[2], q[3]};
+    node.planesB = {q[4], q[5], 0u, 0u};
+    for (uint32_t k = 0; k < 4; ++k)
+        node.child[k] = k < count ? slots[k].link : gpu::kBvhEmptyChild;
+    return node;
 }
 
 // The binary nodes that become 4-wide nodes: the root and every inner node at an even
@@ -89,9 +129,11 @@ Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions,
                           positions[indices[3 * t + 2]], 0};
     }
     if (bvh.nodes.empty() || bvh.nodes[0].leaf()) {
-        f.nodes.push_back(emptyNode());
-        if (!bvh.nodes.empty())
-            setChild(f.nodes[0], 0, bvh.nodes[0].box, leafLink(bvh.nodes[0].index, bvh.nodes[0].count));
+        Slot root;
+        if (!bvh.nodes.empty()) root = {bvh.nodes[0].box, leafLink(bvh.nodes[0].index, bvh.nodes[0].count)};
+        auto node = makeNode(&root, bvh.nodes.empty() ? 0u : 1u);
+        PENUMBRA_TRY(node);
+        f.nodes.push_back(*node);
         return f;
     }
     // 4-wide nodes in depth-first pre-order over the 4-wide tree, so a node's first inner
@@ -124,14 +166,16 @@ Result<FlatBvh> flattenBvh(const Bvh& bvh, std::span<const glm::vec3> positions,
     }
     f.nodes.resize(order.size());
     for (size_t g = 0; g < order.size(); ++g) {
-        gpu::BvhNodeGpu& node = f.nodes[g];
-        node = emptyNode();
         uint32_t s[4];
         const uint32_t k = slots(order[g], s);
+        Slot children[4];
         for (uint32_t j = 0; j < k; ++j) {
             const BvhNode& c = bvh.nodes[s[j]];
-            setChild(node, j, c.box, c.leaf() ? leafLink(c.index, c.count) : gpuIndex[s[j]]);
+            children[j] = {c.box, c.leaf() ? leafLink(c.index, c.count) : gpuIndex[s[j]]};
         }
+        auto node = makeNode(children, k);
+        PENUMBRA_TRY(node);
+        f.nodes[g] = *node;
     }
     return f;
 }
