@@ -191,12 +191,42 @@ TEST(GltfBadInput, ImageBufferViewOutOfRange) {
                 "buffer view 1: offset 1000000 + length 64 exceeds buffer 0 (36 bytes)");
 }
 
-TEST(GltfBadInput, SparseAccessorRefused) {
-    expectError("sparse.gltf",
-                positionsDoc("{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"sparse\":"
-                             "{\"count\":1,\"indices\":{\"bufferView\":0,\"componentType\":5125},"
-                             "\"values\":{\"bufferView\":0}}}"),
-                "sparse accessors are not supported");
+// A triangle whose POSITION accessor is sparse: `sparse` is the sparse object's members.
+std::string sparseDoc(const std::string& sparse) {
+    Doc d;
+    d.view(triangle());                           // view 0: the base
+    d.view(std::vector<uint32_t>{0, 2});          // view 1: two indices
+    d.view(std::vector<float>{5, 5, 5, 7, 7, 7}); // view 2: two values
+    d.view(std::vector<uint32_t>{2, 1});          // view 3: decreasing indices
+    d.view(std::vector<uint32_t>{0, 3});          // view 4: an index past the count
+    d.accessor(0, kF32, 3, "VEC3", ",\"sparse\":{" + sparse + "}");
+    return d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode);
+}
+
+TEST(GltfBadInput, BrokenSparseAccessors) {
+    const std::string values = ",\"values\":{\"bufferView\":2}";
+    expectError("sparse_count.gltf",
+                sparseDoc("\"count\":4,\"indices\":{\"bufferView\":1,\"componentType\":5125}" + values),
+                "accessor 0 (POSITION): sparse count 4 is not in 1..3");
+    expectError("sparse_zero.gltf",
+                sparseDoc("\"count\":0,\"indices\":{\"bufferView\":1,\"componentType\":5125}" + values),
+                "sparse count 0 is not in 1..3");
+    expectError("sparse_order.gltf",
+                sparseDoc("\"count\":2,\"indices\":{\"bufferView\":3,\"componentType\":5125}" + values),
+                "sparse indices do not increase strictly (2 then 1)");
+    expectError("sparse_range.gltf",
+                sparseDoc("\"count\":2,\"indices\":{\"bufferView\":4,\"componentType\":5125}" + values),
+                "sparse index 3 is not below the count 3");
+    expectError("sparse_type.gltf",
+                sparseDoc("\"count\":2,\"indices\":{\"bufferView\":1,\"componentType\":5126}" + values),
+                "sparse indices are FLOAT, not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    expectError("sparse_values.gltf",
+                sparseDoc("\"count\":2,\"indices\":{\"bufferView\":1,\"componentType\":5125},"
+                          "\"values\":{\"bufferView\":2,\"byteOffset\":12}"),
+                "sparse values: offset 12 + 24 bytes exceeds buffer view 2 (24 bytes)");
+    expectError("sparse_view.gltf",
+                sparseDoc("\"count\":2,\"indices\":{\"bufferView\":9,\"componentType\":5125}" + values),
+                "buffer view 9 does not exist");
 }
 
 TEST(GltfBadInput, GarbageImage) {

@@ -121,6 +121,39 @@ TEST(Gltf, GeneratedTangentsAreMinusOneWhereUvsAreMirrored) {
     }
 }
 
+TEST(Gltf, SparseAccessorsReplaceElementsOfTheBaseOrOfZeros) {
+    Doc d;
+    const int base = d.view(triangle());
+    const int indices = d.view(std::vector<uint16_t>{0, 2});
+    const int values = d.view(std::vector<float>{5, 5, 5, 7, 7, 7});
+    const int zeroIndex = d.view(std::vector<uint8_t>{1});
+    const int zeroValue = d.view(std::vector<float>{3, 4, 5});
+    // Accessor 0: the triangle with corners 0 and 2 replaced. Accessor 1: no buffer view, so
+    // zeros with corner 1 replaced.
+    d.accessor(base, kF32, 3, "VEC3",
+               ",\"sparse\":{\"count\":2,\"indices\":{\"bufferView\":" + std::to_string(indices) +
+                   ",\"componentType\":5123},\"values\":{\"bufferView\":" + std::to_string(values) + "}}");
+    d.accessors.push_back("{\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"sparse\":{\"count\":1,"
+                          "\"indices\":{\"bufferView\":" +
+                          std::to_string(zeroIndex) +
+                          ",\"componentType\":5121},\"values\":{\"bufferView\":" + std::to_string(zeroValue) + "}}}");
+    auto s = load("sparse.gltf", d.json("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}},"
+                                        "{\"attributes\":{\"POSITION\":1}}]}]," +
+                                        std::string(kOneNode)));
+    ASSERT_TRUE(s) << s.error().message;
+    ASSERT_EQ(s->meshes.size(), 2u);
+    const auto& a = s->meshes[0].positions;
+    const auto& b = s->meshes[1].positions;
+    ASSERT_EQ(a.size(), 3u);
+    ASSERT_EQ(b.size(), 3u);
+    expectVec(a[0], {5, 5, 5});
+    expectVec(a[1], {1, 0, 0});
+    expectVec(a[2], {7, 7, 7});
+    expectVec(b[0], {0, 0, 0});
+    expectVec(b[1], {3, 4, 5});
+    expectVec(b[2], {0, 0, 0});
+}
+
 TEST(Gltf, StripAndFanBecomeTriangleLists) {
     Doc d;
     d.add(std::vector<float>{0, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 2, 0, 0}, kF32, "VEC3", 3);

@@ -65,6 +65,60 @@ Result<void> checkKind(const Context& ctx, const std::string& where, const tinyg
     return {};
 }
 
+// The bytes [offset, offset + bytes) of a buffer view, or an error naming `what`.
+Result<const uint8_t*> viewRange(const Context& ctx, const std::string& what, int view, int offset, uint64_t bytes) {
+    auto bv = checkedBufferView(ctx, view);
+    if (!bv) return bv.error();
+    const tinygltf::BufferView& b = *bv.value();
+    if (offset < 0 || uint64_t(offset) > b.byteLength || bytes > b.byteLength - uint64_t(offset))
+        return ctx.fail(what + ": offset " + std::to_string(offset) + " + " + std::to_string(bytes) +
+                        " bytes exceeds buffer view " + std::to_string(view) + " (" + std::to_string(b.byteLength) +
+                        " bytes)");
+    return ctx.model.buffers[size_t(b.buffer)].data.data() + b.byteOffset + offset;
+}
+
+// glTF 3.6.2.3: the dense elements (base view or zeros) with `sparse.count` of them
+// replaced; the indices must increase strictly and stay below the accessor's count.
+Result<void> applySparse(const Context& ctx, const std::string& where, const tinygltf::Accessor& a, AccessorView& v) {
+    const auto& sp = a.sparse;
+    const size_t elementSize = componentSize(a.componentType) * size_t(v.components);
+    if (sp.count < 1 || size_t(sp.count) > v.count)
+        return ctx.fail(where + ": sparse count " + std::to_string(sp.count) + " is not in 1.." +
+                        std::to_string(v.count));
+    const size_t indexSize = sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                             : sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                             : sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                                                  : 0;
+    if (indexSize == 0)
+        return ctx.fail(where + ": sparse indices are " + componentName(sp.indices.componentType) +
+                        ", not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    auto indices = viewRange(ctx, where + " sparse indices", sp.indices.bufferView, sp.indices.byteOffset,
+                             uint64_t(sp.count) * indexSize);
+    PENUMBRA_TRY(indices);
+    auto values = viewRange(ctx, where + " sparse values", sp.values.bufferView, sp.values.byteOffset,
+                            uint64_t(sp.count) * elementSize);
+    PENUMBRA_TRY(values);
+    auto dense = std::make_shared<std::vector<uint8_t>>(v.count * elementSize, uint8_t(0));
+    if (v.data)
+        for (size_t i = 0; i < v.count; ++i)
+            std::memcpy(dense->data() + i * elementSize, v.data + i * v.stride, elementSize);
+    const AccessorView indexView{*indices, nullptr, size_t(sp.count), indexSize, sp.indices.componentType, 1, false};
+    for (size_t j = 0; j < size_t(sp.count); ++j) {
+        const uint32_t i = readIndex(indexView, j);
+        if (i >= v.count)
+            return ctx.fail(where + ": sparse index " + std::to_string(i) + " is not below the count " +
+                            std::to_string(v.count));
+        if (j > 0 && i <= readIndex(indexView, j - 1))
+            return ctx.fail(where + ": sparse indices do not increase strictly (" +
+                            std::to_string(readIndex(indexView, j - 1)) + " then " + std::to_string(i) + ")");
+        std::memcpy(dense->data() + size_t(i) * elementSize, *values + j * elementSize, elementSize);
+    }
+    v.data = dense->data();
+    v.stride = elementSize;
+    v.owned = std::move(dense);
+    return {};
+}
+
 } // namespace
 
 Result<const tinygltf::BufferView*> checkedBufferView(const Context& ctx, int index) {
@@ -91,7 +145,6 @@ Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorR
     const tinygltf::Accessor& a = m.accessors[size_t(index)];
     const std::string where = "accessor " + std::to_string(index) + " (" + rule.what + ")";
     PENUMBRA_TRY(checkKind(ctx, where, a, rule));
-    if (a.sparse.isSparse) return ctx.fail(where + ": sparse accessors are not supported");
     AccessorView v;
     v.count = a.count;
     v.componentType = a.componentType;
@@ -99,12 +152,13 @@ Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorR
     v.normalized = a.normalized;
     const uint64_t elementSize = componentSize(a.componentType) * uint64_t(v.components);
     if (a.count == 0) return ctx.fail(where + ": count is 0");
-    // No buffer view: all zeros (glTF 3.6.2.3), data stays null. Only sparse accessors need
-    // that, and Penumbra refuses those, but bound the count: it becomes an allocation.
+    // No buffer view: all zeros (glTF 3.6.2.3), data stays null. Bound the count: it
+    // becomes an allocation (a sparse accessor's dense copy, or the caller's arrays).
     if (a.bufferView < 0) {
         if (a.count > kMaxZeroElements)
             return ctx.fail(where + ": count " + std::to_string(a.count) + " without a buffer view exceeds " +
                             std::to_string(kMaxZeroElements));
+        if (a.sparse.isSparse) PENUMBRA_TRY(applySparse(ctx, where, a, v));
         return v;
     }
     auto view = checkedBufferView(ctx, a.bufferView);
@@ -124,6 +178,7 @@ Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorR
                         std::to_string(bv.byteLength) + " bytes)");
     v.data = m.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + a.byteOffset;
     v.stride = size_t(stride);
+    if (a.sparse.isSparse) PENUMBRA_TRY(applySparse(ctx, where, a, v));
     return v;
 }
 

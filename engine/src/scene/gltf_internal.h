@@ -3,6 +3,8 @@
 // Not public: tinygltf types stay inside engine/src/scene.
 #pragma once
 
+#include <memory>
+
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -21,9 +23,11 @@ struct Context {
     void warn(const std::string& problem) const;
 };
 
-// A validated view of one accessor: every element lies inside its buffer.
+// A validated view of one accessor: every element lies inside its buffer. A sparse
+// accessor is resolved once into a dense copy that the view owns.
 struct AccessorView {
-    const uint8_t* data = nullptr; // null: no bufferView, every element is zero (glTF 3.6.2.3)
+    const uint8_t* data = nullptr;                     // null: no bufferView, every element is zero (glTF 3.6.2.3)
+    std::shared_ptr<const std::vector<uint8_t>> owned; // a sparse accessor's dense elements
     size_t count = 0;
     size_t stride = 0;
     int componentType = 0;
