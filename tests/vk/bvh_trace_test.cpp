@@ -13,6 +13,7 @@
 #include "accel/bvh_flatten.h"
 #include "bvh_trace.comp.spv.h"
 #include "bvh_trace_stack4.comp.spv.h"
+#include "compute_device.h"
 #include "core/random.h"
 #include "gpu_test.h"
 #include "render/bvh_trace_kernel.h"
@@ -29,23 +30,7 @@ namespace {
 
 constexpr double kRelT = 1e-5; // t tolerance, relative
 
-struct Device {
-    std::unique_ptr<vk::Context> ctx;
-    std::unique_ptr<vk::MemoryAllocator> alloc;
-    vk::Submitter submitter;
-
-    static std::unique_ptr<Device> create() {
-        auto d = std::make_unique<Device>();
-        auto ctx = vk::Context::create(test::contextOptions());
-        if (!ctx) return nullptr;
-        d->ctx = std::move(*ctx);
-        d->alloc = std::make_unique<vk::MemoryAllocator>(d->ctx->physicalDevice(), d->ctx->device());
-        auto s = vk::Submitter::create(*d->ctx);
-        if (!s) return nullptr;
-        d->submitter = std::move(*s);
-        return d;
-    }
-};
+using Device = test::ComputeDevice;
 
 using Trace = render::BvhTraceResult;
 

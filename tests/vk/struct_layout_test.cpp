@@ -1,6 +1,8 @@
 // Host and shader must agree on every shared struct byte for byte: member offsets from
 // the SPIR-V that renders (OpMemberDecorate Offset) against offsetof in C++, and the
-// member lists must match exactly, so a new member cannot be forgotten here.
+// member lists must match exactly, so a new member cannot be forgotten here. (BvhNodeGpu
+// and BvhTriangleGpu are read as texels, not through a block: their byte offsets are
+// fixed by PENUMBRA_GPU_OFFSET static_asserts in shared/bvh.h instead.)
 #include <cstring>
 #include <map>
 #include <string>
@@ -8,8 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include "../shaders/brdf_check.h"
 #include "accumulate.comp.spv.h"
 #include "background.frag.spv.h"
+#include "brdf_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "environment_check.comp.spv.h"
@@ -109,6 +113,12 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(BvhHitGpu, flags)}},
         {"BvhTraceParams", {MEMBER(BvhTraceParams, rayCount), MEMBER(BvhTraceParams, anyHit)}},
         {"BvhTraceCounters", {MEMBER(BvhTraceCounters, stackOverflows)}},
+        {"BrdfSurface",
+         {MEMBER(BrdfSurface, baseColor), MEMBER(BrdfSurface, metallic), MEMBER(BrdfSurface, specularColor),
+          MEMBER(BrdfSurface, roughness), MEMBER(BrdfSurface, specularWeight), MEMBER(BrdfSurface, model)}},
+        {"BrdfCheckCase",
+         {MEMBER(BrdfCheckCase, surface), MEMBER(BrdfCheckCase, n), MEMBER(BrdfCheckCase, v), MEMBER(BrdfCheckCase, l),
+          MEMBER(BrdfCheckCase, f)}},
     };
     return layouts;
 }
@@ -121,10 +131,10 @@ struct Module {
     const uint32_t* words;
     size_t count;
 };
-const Module kModules[] = {SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),
-                           SPIRV(kSpirv_accumulate_comp), SPIRV(kSpirv_fullscreen_vert),
-                           SPIRV(kSpirv_encode_frag),     SPIRV(kSpirv_environment_check_comp),
-                           SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp)};
+const Module kModules[] = {
+    SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),    SPIRV(kSpirv_accumulate_comp),
+    SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag),    SPIRV(kSpirv_environment_check_comp),
+    SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp), SPIRV(kSpirv_brdf_check_comp)};
 #undef SPIRV
 
 } // namespace

@@ -1,0 +1,133 @@
+// Microfacet BRDFs, f = F G D / (4 (N.L)(N.V)) (SEED-NOTES section 5), in the two models
+// `--brdf` selects, and glTF's metallic-roughness material built on them (glTF 2.0
+// Appendix B, with KHR_materials_specular). Shared by the raster shading, the path tracer
+// and the CPU tests that check both against the formulas.
+//   kBrdfGgx:        GGX (Trowbridge-Reitz) D with alpha = roughness^2, the separable
+//                    Smith G for GGX (the form glTF's Appendix B writes), Schlick F.
+//   kBrdfBlinnPhong: the lecture's Blinn-Phong D, (e + 2) / (2 pi) (N.H)^e, with the
+//                    exponent matched to the same roughness, e = 2 / alpha^2 - 2 (Walter
+//                    et al. 2007), the Cook-Torrance G, Schlick F.
+// All cosines are clamped from below, so grazing and back-facing arguments give 0 or a
+// finite value, never NaN or infinity.
+#ifndef PENUMBRA_SHARED_BRDF_H
+#define PENUMBRA_SHARED_BRDF_H
+#include "shared/compat.h"
+
+// (No `const` on locals: in GLSL that means a compile-time constant.)
+PENUMBRA_GPU_BEGIN
+
+const uint kBrdfGgx = 0u;
+const uint kBrdfBlinnPhong = 1u;
+
+const float kBrdfPi = 3.14159265358979f;
+// The smallest alpha (roughness^2) the models evaluate: at 0 the distribution is a delta
+// that no point light or texel can resolve. 1e-3 keeps D below 1 / (pi 1e-6) = 3.2e5.
+const float kBrdfMinAlpha = 1e-3f;
+// Cosines below this count as this: a light exactly at the horizon contributes nothing
+// (N.L is a factor of the rendering equation) without a division by zero in the BRDF.
+const float kBrdfMinCosine = 1e-6f;
+
+PENUMBRA_FN float brdfAlpha(float roughness) {
+    float r = clamp(roughness, 0.0f, 1.0f);
+    return max(r * r, kBrdfMinAlpha);
+}
+
+// GGX normal distribution: alpha^2 / (pi ((N.H)^2 (alpha^2 - 1) + 1)^2), written as
+// alpha^2 / (pi ((N.H)^2 alpha^2 + sin^2)^2) with sin^2 = |N x H|^2 from the caller: near
+// the peak of a smooth lobe 1 - (N.H)^2 would cancel to a few ulps of rounding noise.
+PENUMBRA_FN float ggxD(float nh, float sin2, float alpha) {
+    float a2 = alpha * alpha;
+    float c = clamp(nh, 0.0f, 1.0f);
+    float d = c * c * a2 + max(sin2, 0.0f);
+    return nh > 0.0f ? a2 / (kBrdfPi * d * d) : 0.0f;
+}
+
+// Smith masking for GGX along one direction with cosine nx to the normal:
+// 2 nx / (nx + sqrt(alpha^2 + (1 - alpha^2) nx^2)).
+PENUMBRA_FN float ggxSmithG1(float nx, float alpha) {
+    float a2 = alpha * alpha;
+    float c = max(nx, kBrdfMinCosine);
+    return 2.0f * c / (c + sqrt(a2 + (1.0f - a2) * c * c));
+}
+
+// The Blinn-Phong exponent whose distribution matches GGX's width at this alpha.
+PENUMBRA_FN float blinnPhongExponent(float alpha) {
+    return max(2.0f / (alpha * alpha) - 2.0f, 0.0f);
+}
+
+// The lecture's Blinn-Phong distribution: (e + 2) / (2 pi) (N.H)^e; normalised so that
+// D (N.H) integrates to 1 over the hemisphere of half vectors. (N.H)^e is evaluated as
+// exp(e ln cos) with ln cos = log(1 - sin^2) / 2 from sin^2 = |N x H|^2 (its series where
+// sin^2 is small): e reaches 2e6 for the smoothest surfaces, where pow(N.H, e) would
+// multiply N.H's rounding error by e.
+PENUMBRA_FN float blinnPhongD(float nh, float sin2, float e) {
+    if (nh <= 0.0f) return 0.0f;
+    float x = clamp(sin2, 0.0f, 1.0f);
+    float lnCos = x < 1e-3f ? -0.5f * x - 0.25f * x * x : 0.5f * log(max(1.0f - x, 1e-30f));
+    return (e + 2.0f) / (2.0f * kBrdfPi) * exp(e * lnCos);
+}
+
+// The Cook-Torrance geometry term: min(1, 2 (N.H)(N.V) / (V.H), 2 (N.H)(N.L) / (V.H)).
+PENUMBRA_FN float cookTorranceG(float nh, float nv, float nl, float vh) {
+    float k = 2.0f * max(nh, 0.0f) / max(vh, kBrdfMinCosine);
+    return min(1.0f, min(k * max(nv, 0.0f), k * max(nl, 0.0f)));
+}
+
+// Schlick's Fresnel: f0 + (1 - f0) (1 - cos)^5, per channel.
+PENUMBRA_FN vec3 schlickF(vec3 f0, float cosTheta) {
+    float m = 1.0f - clamp(cosTheta, 0.0f, 1.0f);
+    float m2 = m * m;
+    return f0 + (vec3(1.0f) - f0) * (m2 * m2 * m);
+}
+
+// The specular lobe without its Fresnel factor: D G / (4 (N.L)(N.V)). 0 when L or V is
+// below the surface. sin2 is |N x H|^2.
+PENUMBRA_FN float microfacetLobe(uint model, float alpha, float nh, float sin2, float nv, float nl, float vh) {
+    if (nl <= 0.0f || nv <= 0.0f) return 0.0f;
+    float d, g;
+    if (model == kBrdfBlinnPhong) {
+        d = blinnPhongD(nh, sin2, blinnPhongExponent(alpha));
+        g = cookTorranceG(nh, nv, nl, vh);
+    } else {
+        d = ggxD(nh, sin2, alpha);
+        g = ggxSmithG1(nv, alpha) * ggxSmithG1(nl, alpha);
+    }
+    return d * g / (4.0f * max(nl, kBrdfMinCosine) * max(nv, kBrdfMinCosine));
+}
+
+// A surface as the BRDF sees it, after textures. 40 bytes.
+struct BrdfSurface {
+    vec3 baseColor; // linear
+    float metallic;
+    vec3 specularColor; // KHR_materials_specular colour (linear)
+    float roughness;
+    float specularWeight; // KHR_materials_specular factor: 0 leaves Lambert alone
+    uint model;           // kBrdf*
+};
+PENUMBRA_GPU_SIZE(BrdfSurface, 40);
+
+// glTF's metallic-roughness BRDF (Appendix B.3, dielectric IOR 1.5 so f0 = 0.04):
+//   dielectric = (1 - w max(F_d)) baseColor / pi + w F_d lobe,  F_d = Schlick(min(0.04 specularColor, 1))
+//   metal      = Schlick(baseColor) lobe
+//   f          = mix(dielectric, metal, metallic)
+// n, v, l unit length; v and l point away from the surface.
+PENUMBRA_FN vec3 materialBrdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
+    float nl = dot(n, l);
+    float nv = dot(n, v);
+    if (nl <= 0.0f || nv <= 0.0f) return vec3(0.0f);
+    vec3 hs = v + l;
+    float hl = length(hs);
+    vec3 h = hl > 0.0f ? hs / hl : n; // v = -l cannot happen with both above the surface
+    float nh = dot(n, h);
+    vec3 nxh = cross(n, h);
+    float vh = dot(v, h);
+    float lobe = microfacetLobe(s.model, brdfAlpha(s.roughness), nh, dot(nxh, nxh), nv, nl, vh);
+    vec3 fd = schlickF(min(vec3(0.04f) * s.specularColor, vec3(1.0f)), vh) * s.specularWeight;
+    float fdMax = max(fd.x, max(fd.y, fd.z));
+    vec3 dielectric = (1.0f - fdMax) * s.baseColor / kBrdfPi + fd * lobe;
+    vec3 metal = schlickF(s.baseColor, vh) * lobe;
+    return mix(dielectric, metal, clamp(s.metallic, 0.0f, 1.0f));
+}
+
+PENUMBRA_GPU_END
+#endif

@@ -1,0 +1,90 @@
+// shared/brdf.h compiled as GLSL (tests/shaders/brdf_check.comp) against the same header
+// compiled as C++: materialBrdf over a grid of view and light angles, roughnesses, both
+// models, metals and dielectrics, within 1e-4 relative (and 1e-6 absolute near zero).
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../shaders/brdf_check.h"
+#include "brdf_check.comp.spv.h"
+#include "compute_device.h"
+#include "vk/pipeline.h"
+#include "vk/resources.h"
+#include "vk/sync.h"
+
+using namespace penumbra;
+using glm::vec3;
+
+namespace {
+
+std::vector<gpu::BrdfCheckCase> gridCases() {
+    std::vector<gpu::BrdfCheckCase> cases;
+    const vec3 n(0, 0, 1);
+    const vec3 colors[] = {{0.95f, 0.64f, 0.54f}, {0.56f, 0.57f, 0.58f}, {0.8f, 0.2f, 0.1f}};
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+        for (float roughness : {0.0f, 0.05f, 0.15f, 0.3f, 0.55f, 0.8f, 1.0f})
+            for (float metallic : {0.0f, 1.0f})
+                for (int tv = 0; tv < 8; ++tv)
+                    for (int tl = 0; tl < 8; ++tl)
+                        for (int p = 0; p < 4; ++p) {
+                            const float thetaV = 1.55f * float(tv) / 7.0f, thetaL = 1.55f * float(tl) / 7.0f;
+                            const float phi = 3.14159f * float(p) / 4.0f;
+                            gpu::BrdfCheckCase c{};
+                            c.surface = {colors[(tv + tl + p) % 3], metallic, vec3(1.0f), roughness, 1.0f, model};
+                            c.n = n;
+                            c.v = {std::sin(thetaV), 0.0f, std::cos(thetaV)};
+                            c.l = {std::sin(thetaL) * std::cos(phi), std::sin(thetaL) * std::sin(phi),
+                                   std::cos(thetaL)};
+                            cases.push_back(c);
+                        }
+    return cases;
+}
+
+} // namespace
+
+TEST(BrdfGpu, GlslAgreesWithCpp) {
+    auto d = test::ComputeDevice::create();
+    ASSERT_TRUE(d);
+    const size_t before = d->ctx->validationLog().count();
+    std::vector<gpu::BrdfCheckCase> cases = gridCases();
+    {
+        const VkShaderStageFlags stage = VK_SHADER_STAGE_COMPUTE_BIT;
+        const vk::BindingDesc bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage}};
+        auto pipeline = vk::Pipeline::compute(*d->ctx, PENUMBRA_SPIRV(kSpirv_brdf_check_comp), bindings, 4);
+        ASSERT_TRUE(pipeline) << pipeline.error().message;
+        const size_t bytes = cases.size() * sizeof(gpu::BrdfCheckCase);
+        auto buffer = vk::Buffer::create(d->ctx->device(), *d->alloc, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                         vk::MemoryUsage::Readback);
+        ASSERT_TRUE(buffer) << buffer.error().message;
+        buffer->upload(cases.data(), bytes);
+        auto cmd = d->submitter.begin();
+        ASSERT_TRUE(cmd);
+        const uint32_t count = uint32_t(cases.size());
+        vk::bindWithParams(*cmd, *pipeline, count);
+        vk::PushDescriptors().storageBuffer(0, buffer->handle()).push(*d->ctx, *cmd, *pipeline);
+        vkCmdDispatch(*cmd, (count + 63) / 64, 1, 1);
+        vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        ASSERT_TRUE(d->submitter.submitAndWait(*cmd));
+        std::memcpy(cases.data(), buffer->mapped(), bytes);
+    }
+    double worst = 0.0;
+    size_t nonZero = 0;
+    for (const gpu::BrdfCheckCase& c : cases) {
+        const vec3 cpu = gpu::materialBrdf(c.surface, c.n, c.v, c.l);
+        for (int k = 0; k < 3; ++k) {
+            const double diff = std::abs(double(c.f[k]) - double(cpu[k]));
+            const double rel = diff / std::max(std::abs(double(cpu[k])), 1e-2);
+            worst = std::max(worst, rel);
+            nonZero += cpu[k] > 0.0f;
+            ASSERT_TRUE(diff <= 1e-6 || rel <= 1e-4) << "model " << c.surface.model << " roughness "
+                                                     << c.surface.roughness << ": GPU " << c.f[k] << ", CPU " << cpu[k];
+        }
+    }
+    std::printf("%zu cases (%zu non-zero channels): worst relative difference %.2e\n", cases.size(), nonZero, worst);
+    EXPECT_GT(nonZero, cases.size()) << "the grid must exercise the lobes, not only zeros";
+    EXPECT_TRUE(test::noValidationMessagesSince(d->ctx->validationLog(), before));
+}
