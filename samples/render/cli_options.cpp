@@ -170,6 +170,13 @@ const std::vector<Option>& options() {
              o.settings.encoding = *e;
              return Result<void>();
          }},
+        {"--brdf", true,
+         [](CliOptions& o, std::string_view v) {
+             auto m = parseBrdfModel(v);
+             if (!m) return Result<void>(badInput("--brdf: expected ggx or blinn-phong, got '" + std::string(v) + "'"));
+             o.settings.brdf = *m;
+             return Result<void>();
+         }},
     };
     return table;
 }
@@ -228,6 +235,8 @@ usage: penumbra-render [options]
   --output-encoding E    srgb-framebuffer (default; the _SRGB attachment encodes), srgb-exact,
                          pow22 (rgb = L^(1/2.2)) or linear
   --exposure EV          scale radiance by 2^EV before encoding (default 0)
+  --brdf MODEL           ggx (default: GGX D, Smith G, Schlick F, as glTF) or blinn-phong (the
+                         lecture's Blinn-Phong D, Cook-Torrance G, Schlick F)
   --device NAME|INDEX    Vulkan device by index or name substring (also PENUMBRA_DEVICE)
   --list-devices         print every Vulkan device and why Penumbra would reject it
   --validation           enable the Khronos validation layer (also PENUMBRA_VALIDATION=1);

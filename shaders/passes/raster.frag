@@ -1,6 +1,6 @@
-// Raster pass, fragment stage: Lambert shading of the base colour (factor x vertex colour x
-// texture) under a directional sun plus a hemispherical ambient term, alpha-mask cut-outs,
-// and emission. Writes linear radiance.
+// Raster pass, fragment stage: the glTF metallic-roughness BRDF (shared/brdf.h, model from
+// the push constants) under the scene's punctual lights and its hemispherical ambient term
+// (lib/shading.glsl), alpha-mask cut-outs, and emission. Writes linear radiance.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/raster.h"
@@ -9,6 +9,9 @@
 
 layout(scalar, set = 0, binding = kBindRasterMaterials) readonly buffer Materials { MaterialGpu materials[]; };
 layout(scalar, set = 0, binding = kBindRasterScene) uniform Scene { SceneUniforms scene; };
+layout(scalar, set = 0, binding = kBindRasterLights) readonly buffer Lights { LightGpu lights[]; };
+layout(scalar, push_constant) uniform Push { RasterParams params; };
+#include "lib/shading.glsl"
 
 layout(location = 0) in vec3 inWorldPos;
 layout(location = 1) in vec3 inNormal;
@@ -16,8 +19,6 @@ layout(location = 2) flat in uint inMaterial;
 layout(location = 3) in vec4 inUv;
 layout(location = 4) in vec4 inColor;
 layout(location = 0) out vec4 outRadiance;
-
-const float kPi = 3.14159265358979;
 
 vec4 baseColorAt(MaterialGpu m, vec3 p, UvGradients g) {
     vec4 base = m.baseColorFactor * inColor;
@@ -36,11 +37,10 @@ void main() {
     if ((m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) discard;
     vec3 n = normalize(inNormal);
     if (!gl_FrontFacing) n = -n;
-    vec3 albedo = base.rgb;
-    // Irradiance: the sun's cosine term, and for a sky and a ground of uniform radiance split
-    // by the horizon E = pi (Ls (1 + n.y) / 2 + Lg (1 - n.y) / 2).
-    vec3 irradiance = scene.sunIrradiance * max(dot(n, -scene.sunDirection), 0.0);
-    irradiance += kPi * mix(scene.ambientGround, scene.ambientSky, 0.5 + 0.5 * n.y);
+    vec4 mr = sampleSlot(m.metallicRoughnessTexture, inUv.xy, inUv.zw, g, vec4(1.0));
+    BrdfSurface surface = BrdfSurface(base.rgb, m.metallic * mr.b, m.specularColor, m.roughness * mr.g,
+                                      m.specularFactor, params.brdf);
+    vec3 v = normalize(params.eye - inWorldPos);
     vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0)).rgb;
-    outRadiance = vec4(albedo / kPi * irradiance + emitted, 1.0);
+    outRadiance = vec4(shadePunctual(surface, inWorldPos, n, v) + shadeAmbient(surface, n, v) + emitted, 1.0);
 }

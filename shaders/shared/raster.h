@@ -8,13 +8,16 @@ PENUMBRA_GPU_BEGIN
 const uint kBindRasterVertices = 0;  // storage buffer, VertexGpu[]
 const uint kBindRasterMaterials = 1; // storage buffer, MaterialGpu[]
 const uint kBindRasterScene = 2;     // uniform buffer, SceneUniforms
+const uint kBindRasterLights = 3;    // storage buffer, LightGpu[SceneUniforms::lightCount]
 
-// 72 bytes (within the 128 bytes every Vulkan device offers).
+// 88 bytes (within the 128 bytes every Vulkan device offers).
 struct RasterParams {
     mat4 clipFromWorld;
     vec2 jitterNdc; // sub-pixel offset of this sample, in normalized device coordinates
+    vec3 eye;       // the camera's position (world), where view vectors point
+    uint brdf;      // kBrdf* (shared/brdf.h)
 };
-PENUMBRA_GPU_SIZE(RasterParams, 72);
+PENUMBRA_GPU_SIZE(RasterParams, 88);
 
 PENUMBRA_GPU_END
 #endif

@@ -25,8 +25,8 @@ const uint kPatternPlain = 0;
 const uint kPatternChecker = 1;
 
 // MaterialGpu::flags
-const uint kMaterialAlphaMask = 1;   // alphaMode MASK: cut out below alphaCutoff
-const uint kMaterialAlphaBlend = 2;  // alphaMode BLEND (shaded as opaque so far)
+const uint kMaterialAlphaMask = 1;  // alphaMode MASK: cut out below alphaCutoff
+const uint kMaterialAlphaBlend = 2; // alphaMode BLEND (shaded as opaque so far)
 const uint kMaterialDoubleSided = 4;
 
 // glTF metallic-roughness, factors and textures. 256 bytes.
@@ -54,14 +54,33 @@ struct MaterialGpu {
 };
 PENUMBRA_GPU_SIZE(MaterialGpu, 256);
 
-// Lighting for the frame. 48 bytes.
-struct SceneUniforms {
-    vec3 sunDirection;  // direction the light travels, unit length
-    vec3 sunIrradiance; // linear RGB irradiance on a surface facing the sun
-    vec3 ambientSky;    // radiance of the upper hemisphere
-    vec3 ambientGround; // radiance of the lower hemisphere
+const uint kLightDirectional = 0u;
+const uint kLightPoint = 1u;
+const uint kLightSpot = 2u;
+
+// A KHR_lights_punctual light in world space. 64 bytes.
+struct LightGpu {
+    vec3 position;    // point, spot
+    uint type;        // kLight*
+    vec3 direction;   // the direction the light travels (directional, spot), unit length
+    float range;      // point, spot: 0 is infinite
+    vec3 intensity;   // colour x intensity: candela (point, spot) or lux (directional)
+    float spotScale;  // spot: 1 / (cos inner - cos outer), glTF's smooth cone falloff
+    float spotOffset; // spot: -cos outer x spotScale
+    uint pad0;
+    uint pad1;
+    uint pad2;
 };
-PENUMBRA_GPU_SIZE(SceneUniforms, 48);
+PENUMBRA_GPU_SIZE(LightGpu, 64);
+
+// Lighting for the frame. 32 bytes.
+struct SceneUniforms {
+    vec3 ambientSky;    // radiance of the upper hemisphere
+    uint lightCount;    // LightGpu entries
+    vec3 ambientGround; // radiance of the lower hemisphere
+    uint pad0;
+};
+PENUMBRA_GPU_SIZE(SceneUniforms, 32);
 
 PENUMBRA_GPU_END
 #endif

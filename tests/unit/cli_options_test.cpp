@@ -12,9 +12,21 @@ template <size_t N> auto run(const char* const (&args)[N]) {
 } // namespace
 
 TEST(CliOptions, ParsesValuesInBothForms) {
-    const char* const args[] = {
-        "penumbra-render", "--width",           "64",    "--height=32",    "--spp", "8", "--seed=7", "--out", "x.exr",
-        "--stats",         "--output-encoding", "pow22", "--exposure=-1.5"};
+    const char* const args[] = {"penumbra-render",
+                                "--width",
+                                "64",
+                                "--height=32",
+                                "--spp",
+                                "8",
+                                "--seed=7",
+                                "--out",
+                                "x.exr",
+                                "--stats",
+                                "--output-encoding",
+                                "pow22",
+                                "--exposure=-1.5",
+                                "--brdf",
+                                "blinn-phong"};
     auto o = run(args);
     ASSERT_TRUE(o) << o.error().message;
     EXPECT_EQ(o->settings.width, 64u);
@@ -25,6 +37,7 @@ TEST(CliOptions, ParsesValuesInBothForms) {
     EXPECT_TRUE(o->stats);
     EXPECT_EQ(o->settings.encoding, penumbra::OutputEncoding::Pow22);
     EXPECT_FLOAT_EQ(o->settings.exposure, -1.5f);
+    EXPECT_EQ(o->settings.brdf, penumbra::BrdfModel::BlinnPhong);
 }
 
 TEST(CliOptions, BadValuesGiveOneClearLine) {
@@ -44,6 +57,7 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
          "--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
          "linear, got 'srgb'"},
         {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
+        {{"r", "--brdf", "phong"}, "--brdf: expected ggx or blinn-phong, got 'phong'"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},
     };
     for (const Case& c : cases) {

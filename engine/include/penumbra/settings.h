@@ -20,6 +20,15 @@ enum class OutputEncoding {
 std::string_view toString(OutputEncoding e);
 std::optional<OutputEncoding> parseOutputEncoding(std::string_view s);
 
+// The microfacet model every material's specular lobe uses (shared/brdf.h).
+enum class BrdfModel {
+    Ggx,        // GGX D, Smith G, Schlick F: glTF's model (alpha = roughness^2)
+    BlinnPhong, // the lecture's Blinn-Phong D, Cook-Torrance G, Schlick F, width matched to GGX
+};
+
+std::string_view toString(BrdfModel m);
+std::optional<BrdfModel> parseBrdfModel(std::string_view s);
+
 struct RenderSettings {
     uint32_t width = 512;
     uint32_t height = 512;
@@ -27,10 +36,11 @@ struct RenderSettings {
     // uniformly jittered positions in the pixel: an unbiased box-filtered estimate whose
     // per-pixel variance is also returned.
     uint32_t spp = 1;
-    uint64_t seed = 0; // fixes every random choice: same seed, same driver, same bits
+    uint64_t seed = 0;   // fixes every random choice: same seed, same driver, same bits
     uint32_t camera = 0; // index into Scene::cameras
     OutputEncoding encoding = OutputEncoding::SrgbFramebuffer;
     float exposure = 0.0f; // EV: linear radiance is scaled by 2^exposure before encoding
+    BrdfModel brdf = BrdfModel::Ggx;
 
     static constexpr uint32_t kMaxDimension = 16384;
     static constexpr uint32_t kMaxSpp = 1u << 20;

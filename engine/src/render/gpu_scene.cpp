@@ -11,6 +11,27 @@ namespace penumbra::render {
 
 namespace {
 
+// The scene's lights as the shaders read them (shared/scene_gpu.h).
+std::vector<gpu::LightGpu> lightsFor(const Scene& scene) {
+    std::vector<gpu::LightGpu> out;
+    for (const Light& l : scene.lights) {
+        gpu::LightGpu g{};
+        g.type = l.type == LightType::Point  ? gpu::kLightPoint
+                 : l.type == LightType::Spot ? gpu::kLightSpot
+                                             : gpu::kLightDirectional;
+        g.position = l.position;
+        g.direction = glm::normalize(l.direction);
+        g.range = l.range;
+        g.intensity = l.color * l.intensity;
+        // glTF's cone falloff: smooth from the outer cone (0) to the inner one (1).
+        const float cosOuter = std::cos(l.outerConeAngle), cosInner = std::cos(l.innerConeAngle);
+        g.spotScale = 1.0f / std::max(cosInner - cosOuter, 1e-4f);
+        g.spotOffset = -cosOuter * g.spotScale;
+        out.push_back(g);
+    }
+    return out;
+}
+
 uint32_t wrapBits(WrapMode m) {
     return m == WrapMode::ClampToEdge ? 1u : m == WrapMode::MirroredRepeat ? 2u : 0u;
 }
@@ -92,15 +113,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     std::vector<gpu::MaterialGpu> materials;
     for (const Material& m : scene.materials)
         materials.push_back(materialFor(scene, prepared, m));
-    // The raster pass shades one directional light so far: the scene's first.
-    gpu::SceneUniforms uniforms{glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f), scene.ambient.sky, scene.ambient.ground};
+    const std::vector<gpu::LightGpu> lights = lightsFor(scene);
+    const gpu::SceneUniforms uniforms{scene.ambient.sky, uint32_t(lights.size()), scene.ambient.ground, 0};
     const gpu::EnvironmentGpu environment = environmentUniforms(scene.environment);
-    for (const Light& l : scene.lights)
-        if (l.type == LightType::Directional) {
-            uniforms.sunDirection = glm::normalize(l.direction);
-            uniforms.sunIrradiance = l.color * l.intensity;
-            break;
-        }
 
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
@@ -111,6 +126,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {materials.data(), materials.size() * sizeof(gpu::MaterialGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
          &g.materials},
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.uniforms},
+        {lights.data(), lights.size() * sizeof(gpu::LightGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.lights},
         {&environment, sizeof(environment), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environment},
     };
     PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));

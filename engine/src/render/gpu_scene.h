@@ -19,6 +19,7 @@ struct GpuScene {
     vk::Buffer indices;     // uint32_t[]
     vk::Buffer materials;   // gpu::MaterialGpu[]
     vk::Buffer uniforms;    // gpu::SceneUniforms
+    vk::Buffer lights;      // gpu::LightGpu[], the scene's punctual lights in world space
     TextureSet textures;    // every image, as size-class arrays (set gpu::kTextureSet)
     vk::Buffer environment; // gpu::EnvironmentGpu
     EnvironmentMap environmentMap;

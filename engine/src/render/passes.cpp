@@ -42,10 +42,11 @@ Result<RasterPass> RasterPass::create(vk::Context& ctx, VkDescriptorSetLayout te
     d.cullMode = VK_CULL_MODE_NONE; // thin and open geometry is shaded from both sides
     d.bindings = {{gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
                   {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-                  {gpu::kBindRasterScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+                  {gpu::kBindRasterScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+                  {gpu::kBindRasterLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.extraSets = {textures};
     d.pushConstantBytes = sizeof(gpu::RasterParams);
-    d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT;
+    d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     RasterPass p;
     auto pipeline = vk::Pipeline::graphics(ctx, d);
     PENUMBRA_TRY(pipeline);
@@ -91,6 +92,7 @@ void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuSc
         .storageBuffer(gpu::kBindRasterVertices, scene.vertices.handle())
         .storageBuffer(gpu::kBindRasterMaterials, scene.materials.handle())
         .uniformBuffer(gpu::kBindRasterScene, scene.uniforms.handle())
+        .storageBuffer(gpu::kBindRasterLights, scene.lights.handle())
         .push(ctx, cmd, m_pipeline);
     const VkDescriptorSet textures = scene.textures.set();
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_pipeline.layout(), gpu::kTextureSet, 1, &textures,

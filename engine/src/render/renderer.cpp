@@ -16,6 +16,7 @@
 #include "core/random.h"
 #include "render/gpu_scene.h"
 #include "render/passes.h"
+#include "shared/brdf.h"
 #include "vk/check.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -38,6 +39,20 @@ std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
     for (OutputEncoding e :
          {OutputEncoding::SrgbFramebuffer, OutputEncoding::SrgbExact, OutputEncoding::Pow22, OutputEncoding::Linear})
         if (s == toString(e)) return e;
+    return std::nullopt;
+}
+
+std::string_view toString(BrdfModel m) {
+    switch (m) {
+    case BrdfModel::Ggx: return "ggx";
+    case BrdfModel::BlinnPhong: return "blinn-phong";
+    }
+    return "?";
+}
+
+std::optional<BrdfModel> parseBrdfModel(std::string_view s) {
+    for (BrdfModel m : {BrdfModel::Ggx, BrdfModel::BlinnPhong})
+        if (s == toString(m)) return m;
     return std::nullopt;
 }
 
@@ -191,6 +206,8 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render:
     gpu::RasterParams params{};
     const Camera& camera = scene.cameras[s.camera];
     params.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
+    params.eye = camera.position;
+    params.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
     // The background needs directions only: the inverse without the camera's translation.
     gpu::BackgroundParams background{};
     background.worldFromClip = glm::inverse(params.clipFromWorld * glm::translate(glm::mat4(1.0f), camera.position));

@@ -1,0 +1,78 @@
+// Direct shading: the punctual lights (KHR_lights_punctual, glTF units and falloff) through
+// shared/brdf.h, emission, and the hemispherical ambient term, diffuse and specular. The
+// including shader declares `lights` (LightGpu[]) and `scene` (SceneUniforms).
+#ifndef PENUMBRA_LIB_SHADING_GLSL
+#define PENUMBRA_LIB_SHADING_GLSL
+#include "shared/brdf.h"
+#include "shared/scene_gpu.h"
+
+// Radiance-to-irradiance factor of light `k` at p and the direction toward it: what
+// arrives on a surface facing the light, per unit of the light's intensity.
+//   point, spot: 1 / d^2, windowed to 0 at `range` by glTF's (1 - (d / range)^4)^2;
+//   spot: times t^2, t = clamp(cos x spotScale + spotOffset, 0, 1);
+//   directional: 1 (intensity is lux).
+vec3 lightIncident(LightGpu light, vec3 p, out vec3 toLight) {
+    if (light.type == kLightDirectional) {
+        toLight = -light.direction;
+        return light.intensity;
+    }
+    vec3 d = light.position - p;
+    float dist2 = max(dot(d, d), 1e-8);
+    toLight = d * inversesqrt(dist2);
+    float falloff = 1.0 / dist2;
+    if (light.range > 0.0) {
+        float r = dist2 / (light.range * light.range);
+        float w = clamp(1.0 - r * r, 0.0, 1.0);
+        falloff *= w * w;
+    }
+    if (light.type == kLightSpot) {
+        float t = clamp(dot(-toLight, light.direction) * light.spotScale + light.spotOffset, 0.0, 1.0);
+        falloff *= t * t;
+    }
+    return light.intensity * falloff;
+}
+
+// Reflected radiance toward v from every punctual light (no shadows).
+vec3 shadePunctual(BrdfSurface s, vec3 p, vec3 n, vec3 v) {
+    vec3 sum = vec3(0.0);
+    for (uint k = 0u; k < scene.lightCount; ++k) {
+        vec3 l;
+        vec3 e = lightIncident(lights[k], p, l);
+        float nl = dot(n, l);
+        if (nl > 0.0) sum += materialBrdf(s, n, v, l) * e * nl;
+    }
+    return sum;
+}
+
+// The split-sum scale and bias of the specular lobe's directional albedo, F0 x a + b, in
+// Karis's analytic fit ("Physically Based Shading on Mobile", 2014): a stand-in until the
+// prefiltered environment brings its table.
+vec2 specularAlbedoFit(float roughness, float nv) {
+    vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022);
+    vec4 c1 = vec4(1.0, 0.0425, 1.04, -0.04);
+    vec4 r = roughness * c0 + c1;
+    float a004 = min(r.x * r.x, exp2(-9.28 * max(nv, 0.0))) * r.x + r.y;
+    return vec2(-1.04, 1.04) * a004 + r.zw;
+}
+
+// The hemispherical ambient (sky above the horizon, ground below) reflected toward v:
+// Lambert from the cosine-weighted hemisphere around n, E = pi (Ls (1 + n.y) + Lg (1 - n.y)) / 2,
+// and the specular lobe from the ambient around the mirror direction, blurred toward the
+// average as the surface roughens.
+vec3 shadeAmbient(BrdfSurface s, vec3 n, vec3 v) {
+    float nv = max(dot(n, v), kBrdfMinCosine);
+    vec3 diffuseIn = mix(scene.ambientGround, scene.ambientSky, 0.5 + 0.5 * n.y);
+    vec3 r = reflect(-v, n);
+    float blur = clamp(s.roughness, 0.05, 1.0);
+    vec3 mirrorIn = mix(scene.ambientGround, scene.ambientSky, smoothstep(-blur, blur, r.y));
+    vec3 specularIn = mix(mirrorIn, diffuseIn, s.roughness * s.roughness);
+    vec2 ab = specularAlbedoFit(s.roughness, nv);
+    vec3 f0Dielectric = min(vec3(0.04) * s.specularColor, vec3(1.0)) * s.specularWeight;
+    vec3 specDielectric = (f0Dielectric * ab.x + ab.y * s.specularWeight);
+    float specMax = max(specDielectric.x, max(specDielectric.y, specDielectric.z));
+    vec3 dielectric = (1.0 - specMax) * s.baseColor * diffuseIn + specDielectric * specularIn;
+    vec3 metal = (s.baseColor * ab.x + ab.y) * specularIn;
+    return mix(dielectric, metal, clamp(s.metallic, 0.0, 1.0));
+}
+
+#endif

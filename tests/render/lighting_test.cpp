@@ -1,0 +1,117 @@
+// Punctual lights in glTF's units (KHR_lights_punctual): a Lambert floor (specular weight 0)
+// seen from straight above, each light type alone, no ambient and no environment. The pixel
+// under the light must show L = (albedo / pi) E with E = I / d^2 (point, spot inside its
+// inner cone), 0 outside a spot's outer cone or beyond a light's range, and E lux for a
+// directional light, whatever the BRDF model.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test.h"
+#include "penumbra/renderer.h"
+
+using namespace penumbra;
+
+namespace {
+
+constexpr float kPi = 3.14159265f;
+constexpr float kAlbedo = 0.5f;
+constexpr float kHeight = 2.0f; // the light's height above the floor
+constexpr uint32_t kSize = 33;  // odd: the centre pixel's centre is the point below the camera
+
+Scene floorScene(const Light& light) {
+    Scene s;
+    Mesh m;
+    m.positions = {{-20, 0, -20}, {20, 0, -20}, {20, 0, 20}, {-20, 0, 20}};
+    m.normals.assign(4, glm::vec3(0, 1, 0));
+    m.indices = {0, 2, 1, 0, 3, 2};
+    s.meshes.push_back(m);
+    s.instances.push_back({0, glm::mat4(1.0f)});
+    Material lambert;
+    lambert.baseColorFactor = glm::vec4(kAlbedo, kAlbedo, kAlbedo, 1.0f);
+    lambert.metallicFactor = 0.0f;
+    lambert.roughnessFactor = 1.0f;
+    lambert.specularFactor = 0.0f; // pure Lambert
+    s.materials.push_back(lambert);
+    Camera c;
+    c.position = {0, 3, 0};
+    c.target = {0, 0, 0};
+    c.up = {0, 0, -1};
+    c.yFov = 1.2f;
+    s.cameras.push_back(c);
+    s.lights.push_back(light);
+    s.ambient = {glm::vec3(0.0f), glm::vec3(0.0f)};
+    s.environment.kind = EnvironmentKind::None;
+    return s;
+}
+
+// Linear radiance (red) at pixel (x, y).
+float radianceAt(const Scene& scene, uint32_t x, uint32_t y, BrdfModel model = BrdfModel::Ggx) {
+    RenderSettings s;
+    s.width = s.height = kSize;
+    s.spp = 1;
+    s.brdf = model;
+    auto out = test::renderer().render(scene, s);
+    EXPECT_TRUE(out) << out.error().message;
+    return out ? out->mean.pixels[(size_t(y) * kSize + x) * 4] : -1.0f;
+}
+
+Light pointAbove(float intensity) {
+    Light l;
+    l.type = LightType::Point;
+    l.position = {0, kHeight, 0};
+    l.intensity = intensity;
+    return l;
+}
+
+} // namespace
+
+class Lighting : public test::GpuTest {};
+
+TEST_F(Lighting, PointLightFallsOffWithTheSquareOfDistance) {
+    const float expected = kAlbedo / kPi * 40.0f / (kHeight * kHeight);
+    for (BrdfModel model : {BrdfModel::Ggx, BrdfModel::BlinnPhong}) {
+        const float got = radianceAt(floorScene(pointAbove(40.0f)), kSize / 2, kSize / 2, model);
+        std::printf("point light, model %d: %.6f, expected %.6f\n", int(model), got, expected);
+        EXPECT_NEAR(got, expected, 1e-4f * expected);
+    }
+    // 8 m from the light, a pixel near the edge gets cos / d^2 of it: less, but not nothing.
+    const float edge = radianceAt(floorScene(pointAbove(40.0f)), 0, kSize / 2);
+    EXPECT_GT(edge, 0.0f);
+    EXPECT_LT(edge, 0.5f * expected);
+}
+
+TEST_F(Lighting, RangeWindowsALightToZero) {
+    Light l = pointAbove(40.0f);
+    l.range = 1.5f; // shorter than the height: nothing reaches the floor
+    EXPECT_EQ(radianceAt(floorScene(l), kSize / 2, kSize / 2), 0.0f);
+    l.range = 200.0f; // (1 - (d / range)^4)^2 of 1 - 2e-8: as good as no window
+    const float expected = kAlbedo / kPi * 40.0f / (kHeight * kHeight);
+    EXPECT_NEAR(radianceAt(floorScene(l), kSize / 2, kSize / 2), expected, 1e-4f * expected);
+}
+
+TEST_F(Lighting, SpotLightConesCutOff) {
+    Light l = pointAbove(40.0f);
+    l.type = LightType::Spot;
+    l.direction = {0, -1, 0};
+    l.innerConeAngle = 0.1f;
+    l.outerConeAngle = 0.2f; // tan(0.2) x 2 m = 0.41 m around the centre
+    const Scene scene = floorScene(l);
+    const float expected = kAlbedo / kPi * 40.0f / (kHeight * kHeight);
+    EXPECT_NEAR(radianceAt(scene, kSize / 2, kSize / 2), expected, 1e-4f * expected) << "inside the inner cone";
+    EXPECT_EQ(radianceAt(scene, kSize / 2 + 6, kSize / 2), 0.0f) << "about 1.4 m out: beyond the outer cone";
+}
+
+TEST_F(Lighting, DirectionalLightIsLux) {
+    Light l;
+    l.type = LightType::Directional;
+    l.direction = {0, -1, 0};
+    l.intensity = 3.0f;
+    l.color = {1.0f, 0.5f, 0.25f};
+    const float expected = kAlbedo / kPi * 3.0f;
+    EXPECT_NEAR(radianceAt(floorScene(l), kSize / 2, kSize / 2), expected, 1e-4f * expected);
+    // The same light at 60 degrees from the normal gives half: E cos(theta).
+    l.direction = glm::normalize(glm::vec3(std::sqrt(3.0f), -1.0f, 0.0f));
+    EXPECT_NEAR(radianceAt(floorScene(l), 3, 30), 0.5f * expected, 1e-4f * expected);
+}
