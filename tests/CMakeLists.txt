@@ -38,7 +38,7 @@ penumbra_test(penumbra_unit_tests SOURCES
   unit/range_allocator_test.cpp unit/device_select_test.cpp unit/metrics_test.cpp
   unit/image_io_test.cpp unit/cli_options_test.cpp unit/ztest_test.cpp unit/scene_test.cpp
   unit/texture_prep_test.cpp unit/gltf_test.cpp unit/gltf_bad_input_test.cpp unit/environment_test.cpp
-  unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp)
+  unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/tangents_test.cpp)
 # The unit tests write EXR files of every layout with OpenEXR itself.
 target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
 # Test kernels: the shared headers compiled as GLSL (for reflection), the ray-buffer BVH

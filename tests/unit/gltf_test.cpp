@@ -37,6 +37,12 @@ std::string pngUri(uint8_t r, uint8_t g, uint8_t b, uint8_t a) {
     return "data:image/png;base64," + base64(png(r, g, b, a));
 }
 
+// Material 0 with a normal map on TEXCOORD_0 (so the loader generates tangents).
+std::string normalMapped() {
+    return "\"materials\":[{\"normalTexture\":{\"index\":0}}],\"textures\":[{\"source\":0}],\"images\":[{\"uri\":\"" +
+           pngUri(128, 128, 255, 255) + "\"}],";
+}
+
 } // namespace
 
 TEST(Gltf, HierarchyComposesTrsAndMatrix) {
@@ -118,6 +124,72 @@ TEST(Gltf, GeneratedTangentsAreMinusOneWhereUvsAreMirrored) {
         expectVec(glm::vec3(t[size_t(v)]), {1, 0, 0});
         EXPECT_EQ(t[size_t(v) + 4].w, -1.0f) << "vertex " << v + 4;
         expectVec(glm::vec3(t[size_t(v) + 4]), {-1, 0, 0});
+    }
+}
+
+TEST(Gltf, GeneratedTangentsSplitMirrorSeamVertices) {
+    // Two quads facing +Z sharing the column x = 1; the right one's U runs right to left, so
+    // MikkTSpace gives the seam vertices 1 and 4 a tangent per side.
+    Doc d;
+    d.add(std::vector<float>{0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0}, kF32, "VEC3", 3);
+    d.add(std::vector<float>{0, 1, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0}, kF32, "VEC2", 2);
+    d.add(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, kF32, "VEC3", 3);
+    d.add(std::vector<float>{0.0f, 0.5f, 0.1f, 0.5f, 0.2f, 0.5f, 0.3f, 0.5f, 0.4f, 0.5f, 0.5f, 0.5f}, kF32, "VEC2", 2);
+    d.add(std::vector<float>{0.1f, 0, 0, 1, 0.2f, 0, 0, 1, 0.3f, 0, 0, 1, 0.4f, 0, 0, 1, 0.5f, 0, 0, 1, 0.6f, 0, 0, 1},
+          kF32, "VEC4", 4);
+    d.add(std::vector<uint8_t>{0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4}, kU8, "SCALAR", 1);
+    auto s = load("mirror_seam.gltf",
+                  d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"TEXCOORD_0\":1,"
+                                     "\"NORMAL\":2,\"TEXCOORD_1\":3,\"COLOR_0\":4},\"indices\":5,\"material\":0}]}],") +
+                         normalMapped() + kOneNode));
+    ASSERT_TRUE(s) << s.error().message;
+    const penumbra::Mesh& m = s->meshes[0];
+    // The left quad (first in the index list) keeps vertices 1 and 4; the right one gets
+    // copies 6 (of 1) and 7 (of 4), with every attribute.
+    ASSERT_EQ(m.positions.size(), 8u);
+    EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 4, 0, 4, 3, 6, 2, 5, 6, 5, 7}));
+    for (const auto& [copy, from] : {std::pair<size_t, size_t>{6, 1}, {7, 4}}) {
+        EXPECT_EQ(m.positions[copy], m.positions[from]) << copy;
+        EXPECT_EQ(m.normals[copy], m.normals[from]) << copy;
+        EXPECT_EQ(m.uv0[copy], m.uv0[from]) << copy;
+        EXPECT_EQ(m.uv1[copy], m.uv1[from]) << copy;
+        EXPECT_EQ(m.colors[copy], m.colors[from]) << copy;
+    }
+    ASSERT_EQ(m.tangents.size(), 8u);
+    for (size_t c = 0; c < m.indices.size(); ++c) {
+        const glm::vec4& t = m.tangents[m.indices[c]];
+        const float side = c < 6 ? 1.0f : -1.0f; // +U runs +X on the left, -X on the right
+        EXPECT_EQ(t.w, side) << "corner " << c;
+        expectVec(glm::vec3(t), {side, 0, 0});
+    }
+}
+
+TEST(Gltf, GeneratedTangentsSplitNothingOnASmoothMapping) {
+    // A bent 2 x 2 grid with generated normals and an ordinary (unmirrored) mapping.
+    Doc d;
+    std::vector<float> pos, uv;
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            pos.insert(pos.end(), {float(i), float(j), 0.2f * float(i * i)});
+            uv.insert(uv.end(), {float(i) / 2, 1.0f - float(j) / 2});
+        }
+    const std::vector<uint8_t> idx{0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4, 3, 4, 7, 3, 7, 6, 4, 5, 8, 4, 8, 7};
+    d.add(pos, kF32, "VEC3", 3);
+    d.add(uv, kF32, "VEC2", 2);
+    d.add(idx, kU8, "SCALAR", 1);
+    auto s = load("smooth_tangents.gltf",
+                  d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"TEXCOORD_0\":1},"
+                                     "\"indices\":2,\"material\":0}]}],") +
+                         normalMapped() + kOneNode));
+    ASSERT_TRUE(s) << s.error().message;
+    const penumbra::Mesh& m = s->meshes[0];
+    EXPECT_EQ(m.positions.size(), 9u);
+    EXPECT_EQ(m.indices, std::vector<uint32_t>(idx.begin(), idx.end()));
+    ASSERT_EQ(m.tangents.size(), 9u);
+    for (size_t v = 0; v < 9; ++v) {
+        EXPECT_EQ(m.tangents[v].w, 1.0f) << "vertex " << v;
+        EXPECT_NEAR(glm::dot(glm::vec3(m.tangents[v]), m.normals[v]), 0.0f, 1e-6f) << "vertex " << v;
+        EXPECT_GT(m.tangents[v].x, 0.8f) << "vertex " << v; // +U is +X, bent towards +Z (slope up to 0.8)
     }
 }
 

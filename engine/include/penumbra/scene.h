@@ -96,7 +96,8 @@ struct Material {
 };
 
 // A triangle list in the mesh's own space. Optional attributes are empty when absent,
-// otherwise one entry per position.
+// otherwise one entry per position. (A new per-vertex array must also be copied where the
+// glTF loader splits vertices for tangents: engine/src/scene/tangents.cpp, splitVertices.)
 struct Mesh {
     std::string name;
     std::vector<glm::vec3> positions;

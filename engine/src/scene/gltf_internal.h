@@ -11,6 +11,7 @@
 #include <tiny_gltf.h>
 
 #include "penumbra/scene.h"
+#include "scene/tangents.h" // generateNormals, generateTangents
 
 namespace penumbra::gltf {
 
@@ -74,9 +75,5 @@ Result<void> loadMaterials(const Context& ctx, Scene& scene);
 Result<void> loadMeshes(const Context& ctx, Scene& scene, std::vector<uint32_t>& firstMesh);
 // Nodes of the default scene: instances, cameras, lights.
 Result<void> loadNodes(const Context& ctx, Scene& scene, const std::vector<uint32_t>& firstMesh);
-
-// Tangent-space helpers (tangents.cpp), on one triangle-list mesh.
-void generateNormals(Mesh& mesh);
-void generateTangents(Mesh& mesh, const std::vector<glm::vec2>& uv);
 
 } // namespace penumbra::gltf

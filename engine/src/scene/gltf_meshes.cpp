@@ -161,10 +161,11 @@ Result<void> loadPrimitive(const Context& ctx, Scene& scene, const tinygltf::Pri
     PENUMBRA_TRY(readIndices(ctx, p, where, mesh));
     if (mesh.normals.empty()) generateNormals(mesh);
     normalizeFrames(mesh);
-    // Tangents only matter for normal mapping; generate them from that texture's UV set.
+    // Tangents only matter for normal mapping; generate them from that texture's UV set
+    // (MikkTSpace, glTF 3.7.2.1; this may add vertices).
     const TextureRef& nt = scene.materials[mesh.material].normalTexture;
     const auto& uv = nt.texCoord == 1 ? mesh.uv1 : mesh.uv0;
-    if (mesh.tangents.empty() && nt.present() && !uv.empty()) generateTangents(mesh, uv);
+    if (mesh.tangents.empty() && nt.present() && !uv.empty()) generateTangents(mesh, nt.texCoord == 1 ? 1 : 0);
     return {};
 }
 
