@@ -64,8 +64,10 @@ TEST(ImageIo, FailedWriteLeavesNoFile) {
     EXPECT_NE(r.error().message.find("/nonexistent-folder/x.png"), std::string::npos) << r.error().message;
     EXPECT_FALSE(fs::exists("/nonexistent-folder/x.png"));
     // A malformed image is refused before anything is written, and leaves no temporary file.
+    // A folder of its own: other tests (separate processes under ctest -j) write atomically,
+    // through temporary files, into the shared scratch folder at the same time.
     Image8 bad;
-    const auto path = scratch("never.png");
+    const auto path = penumbra::test::scratchPath("image_io_no_file", "never.png");
     fs::remove(path);
     EXPECT_FALSE(writePng(path, bad));
     EXPECT_FALSE(fs::exists(path));
