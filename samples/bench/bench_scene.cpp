@@ -40,12 +40,17 @@ std::vector<gpu::BvhRayGpu> primaryRays(uint32_t width, uint32_t height) {
     rays.reserve(size_t(width) * height);
     for (uint32_t ty = 0; ty < height; ty += 8)
         for (uint32_t tx = 0; tx < width; tx += 8)
-            for (uint32_t y = ty; y < std::min(ty + 8, height); ++y)
-                for (uint32_t x = tx; x < std::min(tx + 8, width); ++x) {
+            for (uint32_t i = 0; i < 64; ++i) {
+                // Morton order inside the tile: each run of 8 (one SIMD packet) is a 4x2 block.
+                const uint32_t x = tx + ((i & 1u) | ((i >> 1) & 2u) | ((i >> 2) & 4u));
+                const uint32_t y = ty + (((i >> 1) & 1u) | ((i >> 2) & 2u) | ((i >> 3) & 4u));
+                if (x >= width || y >= height) continue;
+                {
                     const float u = (2.0f * (float(x) + 0.5f) / float(width) - 1.0f) * tanHalf * aspect;
                     const float v = (1.0f - 2.0f * (float(y) + 0.5f) / float(height)) * tanHalf;
                     rays.push_back({eye, 0.0f, glm::normalize(forward + u * right + v * up), kInf});
                 }
+            }
     return rays;
 }
 
