@@ -15,7 +15,8 @@ namespace penumbra::bench {
 scene::TriangleMesh makeBenchMesh(uint32_t triangles);
 
 // width x height primary rays, ordered tile by tile (8x8 pixels: one workgroup of the
-// trace kernel, so neighbouring SIMD lanes trace neighbouring pixels).
+// trace kernel) and in Morton order inside a tile, so the 8 lanes of a lavapipe SIMD
+// packet trace a 4x2 block of neighbouring pixels.
 std::vector<gpu::BvhRayGpu> primaryRays(uint32_t width, uint32_t height);
 
 // One diffuse bounce per primary hit: from the hit point, cosine-distributed about the
