@@ -39,7 +39,7 @@ penumbra_test(penumbra_unit_tests SOURCES
   unit/image_io_test.cpp unit/cli_options_test.cpp unit/ztest_test.cpp unit/scene_test.cpp
   unit/texture_prep_test.cpp unit/gltf_test.cpp unit/gltf_bad_input_test.cpp unit/environment_test.cpp
   unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/brdf_test.cpp
-  unit/tangents_test.cpp)
+  unit/tangents_test.cpp unit/normal_mapping_test.cpp)
 # The unit tests write EXR files of every layout with OpenEXR itself.
 target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
 # Test kernels: the shared headers compiled as GLSL (for reflection), the ray-buffer BVH
@@ -50,6 +50,7 @@ penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_lay
   vk/bvh_trace_test.cpp vk/brdf_gpu_test.cpp)
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
+              render/normal_map_test.cpp
               render/environment_render_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene

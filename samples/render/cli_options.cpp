@@ -177,6 +177,15 @@ const std::vector<Option>& options() {
              o.settings.brdf = *m;
              return Result<void>();
          }},
+        {"--normal-strategy", true,
+         [](CliOptions& o, std::string_view v) {
+             auto n = parseNormalStrategy(v);
+             if (!n)
+                 return Result<void>(
+                     badInput("--normal-strategy: expected none, flip or keller, got '" + std::string(v) + "'"));
+             o.settings.normalStrategy = *n;
+             return Result<void>();
+         }},
     };
     return table;
 }
@@ -237,6 +246,8 @@ usage: penumbra-render [options]
   --exposure EV          scale radiance by 2^EV before encoding (default 0)
   --brdf MODEL           ggx (default: GGX D, Smith G, Schlick F, as glTF) or blinn-phong (the
                          lecture's Blinn-Phong D, Cook-Torrance G, Schlick F)
+  --normal-strategy S    shading normals whose view reflection would dip below the surface:
+                         keller (default: bent to keep it above), flip, or none
   --device NAME|INDEX    Vulkan device by index or name substring (also PENUMBRA_DEVICE)
   --list-devices         print every Vulkan device and why Penumbra would reject it
   --validation           enable the Khronos validation layer (also PENUMBRA_VALIDATION=1);

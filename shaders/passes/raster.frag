@@ -1,11 +1,14 @@
 // Raster pass, fragment stage: the glTF metallic-roughness BRDF (shared/brdf.h, model from
 // the push constants) under the scene's punctual lights and its hemispherical ambient term
-// (lib/shading.glsl), alpha-mask cut-outs, and emission. Writes linear radiance.
+// (lib/shading.glsl), with the material's normal map in the vertex tangent frame and the
+// selected shading-normal strategy (shared/normal_mapping.h), alpha-mask cut-outs, and
+// emission. Writes linear radiance.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
 #include "lib/textures.glsl"
+#include "shared/normal_mapping.h"
 
 layout(scalar, set = 0, binding = kBindRasterMaterials) readonly buffer Materials { MaterialGpu materials[]; };
 layout(scalar, set = 0, binding = kBindRasterScene) uniform Scene { SceneUniforms scene; };
@@ -18,6 +21,7 @@ layout(location = 1) in vec3 inNormal;
 layout(location = 2) flat in uint inMaterial;
 layout(location = 3) in vec4 inUv;
 layout(location = 4) in vec4 inColor;
+layout(location = 5) in vec4 inTangent;
 layout(location = 0) out vec4 outRadiance;
 
 vec4 baseColorAt(MaterialGpu m, vec3 p, UvGradients g) {
@@ -32,15 +36,28 @@ vec4 baseColorAt(MaterialGpu m, vec3 p, UvGradients g) {
 void main() {
     // Derivatives first, in uniform control flow (see lib/textures.glsl).
     UvGradients g = UvGradients(dFdx(inUv.xy), dFdy(inUv.xy), dFdx(inUv.zw), dFdy(inUv.zw));
+    vec3 faceNormal = cross(dFdx(inWorldPos), dFdy(inWorldPos));
     MaterialGpu m = materials[inMaterial];
     vec4 base = baseColorAt(m, inWorldPos, g);
     if ((m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) discard;
+    vec3 v = normalize(params.eye - inWorldPos);
     vec3 n = normalize(inNormal);
-    if (!gl_FrontFacing) n = -n;
+    vec4 tangent = inTangent;
+    if (!gl_FrontFacing) { // the back of a double-sided surface: its whole frame turns over
+        n = -n;
+        tangent = -tangent;
+    }
+    float faceLength = length(faceNormal);
+    vec3 ng = faceLength > 0.0 ? faceNormal / faceLength : n;
+    if (dot(ng, v) < 0.0) ng = -ng; // the geometric normal on the viewer's side
+    if (m.normalTexture.location != kNoTexture) {
+        vec3 texel = sampleSlot(m.normalTexture, inUv.xy, inUv.zw, g, vec4(0.5, 0.5, 1.0, 1.0)).rgb;
+        n = applyTangentSpace(n, tangent, tangentSpaceNormal(texel, m.normalScale));
+    }
+    n = shadingNormal(params.normalStrategy, n, ng, v);
     vec4 mr = sampleSlot(m.metallicRoughnessTexture, inUv.xy, inUv.zw, g, vec4(1.0));
     BrdfSurface surface = BrdfSurface(base.rgb, m.metallic * mr.b, m.specularColor, m.roughness * mr.g,
                                       m.specularFactor, params.brdf);
-    vec3 v = normalize(params.eye - inWorldPos);
     vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0)).rgb;
     outRadiance = vec4(shadePunctual(surface, inWorldPos, n, v) + shadeAmbient(surface, n, v) + emitted, 1.0);
 }

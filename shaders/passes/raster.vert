@@ -13,6 +13,7 @@ layout(location = 1) out vec3 outNormal;
 layout(location = 2) flat out uint outMaterial;
 layout(location = 3) out vec4 outUv; // uv0 in xy, uv1 in zw
 layout(location = 4) out vec4 outColor;
+layout(location = 5) out vec4 outTangent; // world xyz, w = handedness
 
 void main() {
     VertexGpu v = vertices[gl_VertexIndex];
@@ -24,4 +25,5 @@ void main() {
     outMaterial = v.material;
     outUv = vec4(v.uv0, v.uv1);
     outColor = v.color;
+    outTangent = v.tangent;
 }

@@ -10,14 +10,15 @@ const uint kBindRasterMaterials = 1; // storage buffer, MaterialGpu[]
 const uint kBindRasterScene = 2;     // uniform buffer, SceneUniforms
 const uint kBindRasterLights = 3;    // storage buffer, LightGpu[SceneUniforms::lightCount]
 
-// 88 bytes (within the 128 bytes every Vulkan device offers).
+// 92 bytes (within the 128 bytes every Vulkan device offers).
 struct RasterParams {
     mat4 clipFromWorld;
-    vec2 jitterNdc; // sub-pixel offset of this sample, in normalized device coordinates
-    vec3 eye;       // the camera's position (world), where view vectors point
-    uint brdf;      // kBrdf* (shared/brdf.h)
+    vec2 jitterNdc;      // sub-pixel offset of this sample, in normalized device coordinates
+    vec3 eye;            // the camera's position (world), where view vectors point
+    uint brdf;           // kBrdf* (shared/brdf.h)
+    uint normalStrategy; // kNormalStrategy* (shared/normal_mapping.h)
 };
-PENUMBRA_GPU_SIZE(RasterParams, 88);
+PENUMBRA_GPU_SIZE(RasterParams, 92);
 
 PENUMBRA_GPU_END
 #endif

@@ -38,6 +38,7 @@ TEST(CliOptions, ParsesValuesInBothForms) {
     EXPECT_EQ(o->settings.encoding, penumbra::OutputEncoding::Pow22);
     EXPECT_FLOAT_EQ(o->settings.exposure, -1.5f);
     EXPECT_EQ(o->settings.brdf, penumbra::BrdfModel::BlinnPhong);
+    EXPECT_EQ(o->settings.normalStrategy, penumbra::NormalStrategy::Flip);
 }
 
 TEST(CliOptions, BadValuesGiveOneClearLine) {
@@ -58,6 +59,7 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
          "linear, got 'srgb'"},
         {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
         {{"r", "--brdf", "phong"}, "--brdf: expected ggx or blinn-phong, got 'phong'"},
+        {{"r", "--normal-strategy", "bend"}, "--normal-strategy: expected none, flip or keller, got 'bend'"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},
     };
     for (const Case& c : cases) {

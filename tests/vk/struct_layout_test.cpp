@@ -96,7 +96,7 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(LightGpu, pad0), MEMBER(LightGpu, pad1), MEMBER(LightGpu, pad2)}},
         {"RasterParams",
          {MEMBER(RasterParams, clipFromWorld), MEMBER(RasterParams, jitterNdc), MEMBER(RasterParams, eye),
-          MEMBER(RasterParams, brdf)}},
+          MEMBER(RasterParams, brdf), MEMBER(RasterParams, normalStrategy)}},
         {"EnvironmentGpu",
          {MEMBER(EnvironmentGpu, color), MEMBER(EnvironmentGpu, kind), MEMBER(EnvironmentGpu, intensity),
           MEMBER(EnvironmentGpu, cosRotation), MEMBER(EnvironmentGpu, sinRotation), MEMBER(EnvironmentGpu, pad0),

@@ -29,6 +29,17 @@ enum class BrdfModel {
 std::string_view toString(BrdfModel m);
 std::optional<BrdfModel> parseBrdfModel(std::string_view s);
 
+// What becomes of a shading normal (interpolated or normal-mapped) that would let the view
+// direction's reflection fall below the geometric surface (SEED-NOTES section 4).
+enum class NormalStrategy {
+    None,   // nothing: such pixels may go dark or leak light
+    Flip,   // a shading normal facing away from the viewer is mirrored to face it
+    Keller, // bent so the reflected view direction stays just above the surface (Keller et al. 2017)
+};
+
+std::string_view toString(NormalStrategy n);
+std::optional<NormalStrategy> parseNormalStrategy(std::string_view s);
+
 struct RenderSettings {
     uint32_t width = 512;
     uint32_t height = 512;
@@ -41,6 +52,7 @@ struct RenderSettings {
     OutputEncoding encoding = OutputEncoding::SrgbFramebuffer;
     float exposure = 0.0f; // EV: linear radiance is scaled by 2^exposure before encoding
     BrdfModel brdf = BrdfModel::Ggx;
+    NormalStrategy normalStrategy = NormalStrategy::Keller;
 
     static constexpr uint32_t kMaxDimension = 16384;
     static constexpr uint32_t kMaxSpp = 1u << 20;

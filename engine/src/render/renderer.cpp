@@ -17,6 +17,7 @@
 #include "render/gpu_scene.h"
 #include "render/passes.h"
 #include "shared/brdf.h"
+#include "shared/normal_mapping.h"
 #include "vk/check.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -53,6 +54,21 @@ std::string_view toString(BrdfModel m) {
 std::optional<BrdfModel> parseBrdfModel(std::string_view s) {
     for (BrdfModel m : {BrdfModel::Ggx, BrdfModel::BlinnPhong})
         if (s == toString(m)) return m;
+    return std::nullopt;
+}
+
+std::string_view toString(NormalStrategy n) {
+    switch (n) {
+    case NormalStrategy::None: return "none";
+    case NormalStrategy::Flip: return "flip";
+    case NormalStrategy::Keller: return "keller";
+    }
+    return "?";
+}
+
+std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
+    for (NormalStrategy n : {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Keller})
+        if (s == toString(n)) return n;
     return std::nullopt;
 }
 
@@ -208,6 +224,9 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render:
     params.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
     params.eye = camera.position;
     params.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+    params.normalStrategy = s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
+                            : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
+                                                                       : gpu::kNormalStrategyKeller;
     // The background needs directions only: the inverse without the camera's translation.
     gpu::BackgroundParams background{};
     background.worldFromClip = glm::inverse(params.clipFromWorld * glm::translate(glm::mat4(1.0f), camera.position));
