@@ -26,7 +26,9 @@ TEST(CliOptions, ParsesValuesInBothForms) {
                                 "pow22",
                                 "--exposure=-1.5",
                                 "--brdf",
-                                "blinn-phong"};
+                                "blinn-phong",
+                                "--normal-strategy",
+                                "flip"};
     auto o = run(args);
     ASSERT_TRUE(o) << o.error().message;
     EXPECT_EQ(o->settings.width, 64u);
