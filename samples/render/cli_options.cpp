@@ -177,6 +177,15 @@ const std::vector<Option>& options() {
              o.settings.brdf = *m;
              return Result<void>();
          }},
+        {"--tonemap", true,
+         [](CliOptions& o, std::string_view v) {
+             auto t = parseTonemap(v);
+             if (!t)
+                 return Result<void>(
+                     badInput("--tonemap: expected none, reinhard or aces, got '" + std::string(v) + "'"));
+             o.settings.tonemap = *t;
+             return Result<void>();
+         }},
         {"--normal-strategy", true,
          [](CliOptions& o, std::string_view v) {
              auto n = parseNormalStrategy(v);
@@ -244,6 +253,8 @@ usage: penumbra-render [options]
   --output-encoding E    srgb-framebuffer (default; the _SRGB attachment encodes), srgb-exact,
                          pow22 (rgb = L^(1/2.2)) or linear
   --exposure EV          scale radiance by 2^EV before encoding (default 0)
+  --tonemap T            none (default: clamp), reinhard (x / (1 + x)) or aces (filmic), after
+                         the exposure and before the encoding; EXR output is never tone mapped
   --brdf MODEL           ggx (default: GGX D, Smith G, Schlick F, as glTF) or blinn-phong (the
                          lecture's Blinn-Phong D, Cook-Torrance G, Schlick F)
   --normal-strategy S    shading normals whose view reflection would dip below the surface:

@@ -1,4 +1,4 @@
-// The encode pass: linear radiance -> display values in an 8-bit target.
+// The encode pass: linear radiance -> exposure -> tone mapping -> display values in an 8-bit target.
 #ifndef PENUMBRA_SHARED_ENCODE_H
 #define PENUMBRA_SHARED_ENCODE_H
 #include "shared/compat.h"
@@ -13,13 +13,14 @@ const uint kEncodeSrgbExact = 1;       // exact piecewise sRGB in the shader, UN
 const uint kEncodePow22 = 2;           // rgb = L^(1/2.2), UNORM attachment
 const uint kEncodeLinear = 3;          // no encoding, UNORM attachment
 
-// 12 bytes.
+// 16 bytes.
 struct EncodeParams {
     float exposureScale; // 2^EV
     uint mode;           // kEncode*
     uint width;          // row length of the radiance buffer, pixels
+    uint tonemap;        // kTonemap* (shared/tonemap.h)
 };
-PENUMBRA_GPU_SIZE(EncodeParams, 12);
+PENUMBRA_GPU_SIZE(EncodeParams, 16);
 
 PENUMBRA_GPU_END
 #endif

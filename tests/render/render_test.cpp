@@ -141,6 +141,26 @@ TEST_F(Render, ExposureScalesRadianceBeforeEncoding) {
     EXPECT_LE(err, 1);
 }
 
+TEST_F(Render, TonemapsFollowTheirFormulasAfterExposure) {
+    for (Tonemap t : {Tonemap::Reinhard, Tonemap::Aces}) {
+        RenderSettings s = small(1, 0, OutputEncoding::Linear);
+        s.exposure = 2.0f; // bright enough that the curves' shoulders matter
+        s.tonemap = t;
+        const RenderOutput out = render(s);
+        const int err = worstEncodingError(out, [&](double x) {
+            const double e = 4.0 * x;
+            return t == Tonemap::Reinhard
+                       ? e / (1.0 + e)
+                       : std::clamp(e * (2.51 * e + 0.03) / (e * (2.43 * e + 0.59) + 0.14), 0.0, 1.0);
+        });
+        std::printf("%s: worst error vs formula %d levels\n", std::string(toString(t)).c_str(), err);
+        EXPECT_LE(err, 1);
+        // And it is not the plain clamp: some pixels are above 1 after exposure.
+        const int clampErr = worstEncodingError(out, [](double x) { return std::clamp(4.0 * x, 0.0, 1.0); });
+        EXPECT_GT(clampErr, 10);
+    }
+}
+
 TEST_F(Render, TimingsCoverEverySampleAcrossBatches) {
     RenderSettings s = small(70, 5); // three command buffers: 32 + 32 + 6 samples
     s.width = s.height = 32;
@@ -160,7 +180,8 @@ TEST_F(Render, TimingsCoverEverySampleAcrossBatches) {
 // renderer did not flip it back, faces would shade as back faces, with inverted normals.
 TEST_F(Render, MirroredSceneRendersAsTheMirrorImage) {
     Scene scene = makeDemoScene();
-    for (Material& m : scene.materials) m.procedural = Procedural::None; // checker parity is not mirror-symmetric
+    for (Material& m : scene.materials)
+        m.procedural = Procedural::None; // checker parity is not mirror-symmetric
     Scene mirrored = scene;
     const glm::mat4 flipX = glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f));
     for (Instance& inst : mirrored.instances)

@@ -28,7 +28,9 @@ TEST(CliOptions, ParsesValuesInBothForms) {
                                 "--brdf",
                                 "blinn-phong",
                                 "--normal-strategy",
-                                "flip"};
+                                "flip",
+                                "--tonemap",
+                                "aces"};
     auto o = run(args);
     ASSERT_TRUE(o) << o.error().message;
     EXPECT_EQ(o->settings.width, 64u);
@@ -41,6 +43,7 @@ TEST(CliOptions, ParsesValuesInBothForms) {
     EXPECT_FLOAT_EQ(o->settings.exposure, -1.5f);
     EXPECT_EQ(o->settings.brdf, penumbra::BrdfModel::BlinnPhong);
     EXPECT_EQ(o->settings.normalStrategy, penumbra::NormalStrategy::Flip);
+    EXPECT_EQ(o->settings.tonemap, penumbra::Tonemap::Aces);
 }
 
 TEST(CliOptions, BadValuesGiveOneClearLine) {
@@ -61,6 +64,7 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
          "linear, got 'srgb'"},
         {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
         {{"r", "--brdf", "phong"}, "--brdf: expected ggx or blinn-phong, got 'phong'"},
+        {{"r", "--tonemap", "filmic"}, "--tonemap: expected none, reinhard or aces, got 'filmic'"},
         {{"r", "--normal-strategy", "bend"}, "--normal-strategy: expected none, flip or keller, got 'bend'"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},
     };

@@ -20,6 +20,17 @@ enum class OutputEncoding {
 std::string_view toString(OutputEncoding e);
 std::optional<OutputEncoding> parseOutputEncoding(std::string_view s);
 
+// Tone mapping of exposed linear radiance, before the output encoding (shared/tonemap.h).
+// PNG output shows it; EXR output is the linear radiance before exposure and tone mapping.
+enum class Tonemap {
+    None,     // clamp to [0, 1]
+    Reinhard, // x / (1 + x)
+    Aces,     // Narkowicz's fit of the ACES filmic curve
+};
+
+std::string_view toString(Tonemap t);
+std::optional<Tonemap> parseTonemap(std::string_view s);
+
 // The microfacet model every material's specular lobe uses (shared/brdf.h).
 enum class BrdfModel {
     Ggx,        // GGX D, Smith G, Schlick F: glTF's model (alpha = roughness^2)
@@ -51,6 +62,7 @@ struct RenderSettings {
     uint32_t camera = 0; // index into Scene::cameras
     OutputEncoding encoding = OutputEncoding::SrgbFramebuffer;
     float exposure = 0.0f; // EV: linear radiance is scaled by 2^exposure before encoding
+    Tonemap tonemap = Tonemap::None;
     BrdfModel brdf = BrdfModel::Ggx;
     NormalStrategy normalStrategy = NormalStrategy::Keller;
 

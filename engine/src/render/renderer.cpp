@@ -18,6 +18,7 @@
 #include "render/passes.h"
 #include "shared/brdf.h"
 #include "shared/normal_mapping.h"
+#include "shared/tonemap.h"
 #include "vk/check.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -64,6 +65,21 @@ std::string_view toString(NormalStrategy n) {
     case NormalStrategy::Keller: return "keller";
     }
     return "?";
+}
+
+std::string_view toString(Tonemap t) {
+    switch (t) {
+    case Tonemap::None: return "none";
+    case Tonemap::Reinhard: return "reinhard";
+    case Tonemap::Aces: return "aces";
+    }
+    return "?";
+}
+
+std::optional<Tonemap> parseTonemap(std::string_view s) {
+    for (Tonemap t : {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces})
+        if (s == toString(t)) return t;
+    return std::nullopt;
 }
 
 std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
@@ -289,7 +305,10 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
     timestamps.begin(*cmd, "encode");
-    encode.record(*ctx, *cmd, t.mean, t.display, {std::exp2(s.exposure), kModes[int(s.encoding)], s.width});
+    const uint32_t tonemap = s.tonemap == Tonemap::Reinhard ? gpu::kTonemapReinhard
+                             : s.tonemap == Tonemap::Aces   ? gpu::kTonemapAces
+                                                            : gpu::kTonemapNone;
+    encode.record(*ctx, *cmd, t.mean, t.display, {std::exp2(s.exposure), kModes[int(s.encoding)], s.width, tonemap});
     timestamps.end(*cmd);
     vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
                    {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
