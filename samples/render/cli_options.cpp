@@ -177,6 +177,17 @@ const std::vector<Option>& options() {
              o.settings.brdf = *m;
              return Result<void>();
          }},
+        {"--env-cube-size", true,
+         [](CliOptions& o, std::string_view v) {
+             uint32_t n = 0;
+             auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+             if (ec != std::errc() || end != v.data() + v.size() || (n != 0 && (n < 16 || n > 4096 || (n & (n - 1)))))
+                 return Result<void>(badInput("--env-cube-size: expected 0 (automatic) or a power of two in 16..4096, "
+                                              "got '" +
+                                              std::string(v) + "'"));
+             o.settings.environmentCubeSize = n;
+             return Result<void>();
+         }},
         {"--tonemap", true,
          [](CliOptions& o, std::string_view v) {
              auto t = parseTonemap(v);
@@ -253,6 +264,8 @@ usage: penumbra-render [options]
   --output-encoding E    srgb-framebuffer (default; the _SRGB attachment encodes), srgb-exact,
                          pow22 (rgb = L^(1/2.2)) or linear
   --exposure EV          scale radiance by 2^EV before encoding (default 0)
+  --env-cube-size N      face size of the environment cube (skybox): a power of two in
+                         16..4096, or 0 (default) for about one texel per pixel
   --tonemap T            none (default: clamp), reinhard (x / (1 + x)) or aces (filmic), after
                          the exposure and before the encoding; EXR output is never tone mapped
   --brdf MODEL           ggx (default: GGX D, Smith G, Schlick F, as glTF) or blinn-phong (the

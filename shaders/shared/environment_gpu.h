@@ -17,6 +17,7 @@ const uint kEnvironmentLatLong = 3;
 
 const uint kBindEnvironment = 0;    // uniform buffer, EnvironmentGpu
 const uint kBindEnvironmentMap = 1; // combined image sampler: lat-long rgba32f, repeat in s, clamp in t
+const uint kBindBackgroundCube = 0; // the background pass: combined image sampler, the environment cube
 
 // 112 bytes.
 struct EnvironmentGpu {

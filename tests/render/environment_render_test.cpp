@@ -1,6 +1,8 @@
-// The background pass looks up the environment along each pixel's view direction: a
-// lat-long map whose texels store their own direction (0.5 + 0.5 d) makes every rendered
-// pixel report the direction it looked up, compared with the camera ray on the CPU.
+// The background pass (the skybox, drawn from the environment cube) looks up the
+// environment along each pixel's view direction: a lat-long map whose texels store their
+// own direction (0.5 + 0.5 d) makes every rendered pixel report the direction it looked
+// up, compared with the camera ray on the CPU. The cube's own texels are checked against
+// the CPU reference in tests/vk/env_cube_test.cpp.
 #include <cmath>
 #include <memory>
 
@@ -103,16 +105,35 @@ TEST_F(EnvironmentRender, SkyMatchesTheCpuReference) {
     RenderSettings s;
     s.width = s.height = 48;
     s.encoding = OutputEncoding::Linear;
+    s.environmentCubeSize = 1024; // 0.09 degrees per texel, some 30 per pixel here
     auto out = test::renderer().render(scene, s);
     ASSERT_TRUE(out) << out.error().message;
+    // The cube is filtered bilinearly, so near the sun disc's edge (2.85 to 3.15 degrees) a
+    // pixel mixes disc and sky; the disc is 600 times the sky, so even the texel beyond the
+    // edge shows it: pixels from 2.5 to 3.6 degrees are left out. Elsewhere the bilinear
+    // interpolation of the smooth sky (0.09 degrees per texel) is within 0.5%.
+    const float cosEdgeOut = std::cos(glm::radians(3.6f)), cosEdgeIn = std::cos(glm::radians(2.5f));
+    const float turn = glm::radians(scene.environment.rotationDegrees); // the content turns by +rotation
+    const glm::vec3 sun = gpu::rotateAboutY(scene.environment.sky.toSun, std::cos(turn), std::sin(turn));
     double worst = 0, peak = 0;
+    uint32_t skipped = 0;
     for (uint32_t y = 0; y < s.height; ++y)
         for (uint32_t x = 0; x < s.width; ++x) {
-            const glm::vec3 expected = environmentRadiance(scene.environment, cameraRay(c, x, y, s.width, s.height));
-            const float* p = out->mean.at(x, y);
-            worst = std::max(worst, double(glm::length(glm::vec3(p[0], p[1], p[2]) - expected)));
+            const glm::vec3 d = cameraRay(c, x, y, s.width, s.height);
+            const glm::vec3 expected = environmentRadiance(scene.environment, d);
             peak = std::max(peak, double(glm::length(expected)));
+            const float cosSun = glm::dot(d, sun);
+            if (cosSun > cosEdgeOut && cosSun < cosEdgeIn) {
+                ++skipped;
+                continue;
+            }
+            const float* p = out->mean.at(x, y);
+            const double e = glm::length(glm::vec3(p[0], p[1], p[2]) - expected);
+            worst = std::max(worst, e / std::max(1.0, double(glm::length(expected))));
         }
-    std::printf("sky: worst |GPU - CPU| %.3g, brightest expected %.3g\n", worst, peak);
-    EXPECT_LT(worst, 1e-3 * std::max(1.0, peak));
+    std::printf("sky through the cube: worst |GPU - CPU| / max(1, |CPU|) %.3g (brightest expected %.3g), %u edge "
+                "pixels left out\n",
+                worst, peak, skipped);
+    EXPECT_LT(skipped, s.width * s.height / 20);
+    EXPECT_LT(worst, 5e-3);
 }

@@ -15,13 +15,16 @@
 #include "background.frag.spv.h"
 #include "brdf_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
+#include "cube_downsample.comp.spv.h"
 #include "encode.frag.spv.h"
+#include "env_cube.comp.spv.h"
 #include "environment_check.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "raster.frag.spv.h"
 #include "raster.vert.spv.h"
 #include "shared/accumulate.h"
 #include "shared/bvh_trace.h"
+#include "shared/cubemap.h"
 #include "shared/encode.h"
 #include "shared/environment_gpu.h"
 #include "shared/raster.h"
@@ -120,6 +123,9 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(BvhHitGpu, flags)}},
         {"BvhTraceParams", {MEMBER(BvhTraceParams, rayCount), MEMBER(BvhTraceParams, anyHit)}},
         {"BvhTraceCounters", {MEMBER(BvhTraceCounters, stackOverflows)}},
+        {"EnvCubeParams",
+         {MEMBER(EnvCubeParams, size), MEMBER(EnvCubeParams, samples), MEMBER(EnvCubeParams, pad0),
+          MEMBER(EnvCubeParams, pad1)}},
         {"BrdfSurface",
          {MEMBER(BrdfSurface, baseColor), MEMBER(BrdfSurface, metallic), MEMBER(BrdfSurface, specularColor),
           MEMBER(BrdfSurface, roughness), MEMBER(BrdfSurface, specularWeight), MEMBER(BrdfSurface, model)}},
@@ -139,9 +145,10 @@ struct Module {
     size_t count;
 };
 const Module kModules[] = {
-    SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),    SPIRV(kSpirv_accumulate_comp),
-    SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag),    SPIRV(kSpirv_environment_check_comp),
-    SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp), SPIRV(kSpirv_brdf_check_comp)};
+    SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),         SPIRV(kSpirv_accumulate_comp),
+    SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag),         SPIRV(kSpirv_environment_check_comp),
+    SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp),      SPIRV(kSpirv_brdf_check_comp),
+    SPIRV(kSpirv_env_cube_comp),   SPIRV(kSpirv_cube_downsample_comp)};
 #undef SPIRV
 
 } // namespace

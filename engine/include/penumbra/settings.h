@@ -65,6 +65,9 @@ struct RenderSettings {
     Tonemap tonemap = Tonemap::None;
     BrdfModel brdf = BrdfModel::Ggx;
     NormalStrategy normalStrategy = NormalStrategy::Keller;
+    // Face size of the environment cube (the skybox, later the prefiltered lighting): a power
+    // of two in 16..4096, or 0 for about one texel per pixel at the camera's field of view.
+    uint32_t environmentCubeSize = 0;
 
     static constexpr uint32_t kMaxDimension = 16384;
     static constexpr uint32_t kMaxSpp = 1u << 20;

@@ -83,4 +83,48 @@ EnvironmentMap::~EnvironmentMap() {
     if (m_sampler) vkDestroySampler(m_device, m_sampler, nullptr);
 }
 
+Result<EnvironmentCube> EnvironmentCube::create(vk::Context& ctx, vk::MemoryAllocator& alloc, uint32_t faceSize) {
+    EnvironmentCube c;
+    c.m_device = ctx.device();
+    uint32_t levels = 1;
+    while ((faceSize >> levels) > 0)
+        ++levels;
+    vk::ImageDesc desc{faceSize, faceSize, kFormat,
+                       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT};
+    desc.layers = 6;
+    desc.levels = levels;
+    desc.cube = true;
+    auto img = vk::Image::create(ctx.device(), alloc, desc);
+    PENUMBRA_TRY(img);
+    c.m_image = std::move(*img);
+    for (uint32_t l = 0; l < levels; ++l) {
+        auto v = c.m_image.createLevelView(l);
+        PENUMBRA_TRY(v);
+        c.m_levels.push_back(*v);
+    }
+    VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    s.magFilter = s.minFilter = VK_FILTER_LINEAR;
+    s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    s.maxLod = float(levels - 1);
+    PENUMBRA_VK_CHECK(vkCreateSampler(ctx.device(), &s, nullptr, &c.m_sampler));
+    return c;
+}
+
+EnvironmentCube& EnvironmentCube::operator=(EnvironmentCube&& o) noexcept {
+    if (this != &o) {
+        std::swap(m_device, o.m_device);
+        std::swap(m_image, o.m_image);
+        std::swap(m_levels, o.m_levels);
+        std::swap(m_sampler, o.m_sampler);
+    }
+    return *this;
+}
+
+EnvironmentCube::~EnvironmentCube() {
+    for (VkImageView v : m_levels)
+        vkDestroyImageView(m_device, v, nullptr);
+    if (m_sampler) vkDestroySampler(m_device, m_sampler, nullptr);
+}
+
 } // namespace penumbra::render

@@ -23,6 +23,7 @@ struct GpuScene {
     TextureSet textures;    // every image, as size-class arrays (set gpu::kTextureSet)
     vk::Buffer environment; // gpu::EnvironmentGpu
     EnvironmentMap environmentMap;
+    EnvironmentCube environmentCube; // made from the two above by EnvCubePass (the renderer does)
     uint32_t indexCount = 0;
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,

@@ -1,14 +1,19 @@
-// Pipelines and command recording for the raster, accumulate and encode passes.
+// Pipelines and command recording for the raster, accumulate, encode and environment-cube passes.
 #include "render/passes.h"
+
+#include <algorithm>
 
 #include "accumulate.comp.spv.h"
 #include "background.frag.spv.h"
 #include "background.vert.spv.h"
+#include "cube_downsample.comp.spv.h"
 #include "encode.frag.spv.h"
+#include "env_cube.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "raster.frag.spv.h"
 #include "raster.vert.spv.h"
 #include "vk/context.h"
+#include "vk/sync.h"
 
 namespace penumbra::render {
 
@@ -60,8 +65,7 @@ Result<RasterPass> RasterPass::create(vk::Context& ctx, VkDescriptorSetLayout te
     b.depthFormat = kDepthFormat;
     b.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
     b.depthWrite = false;
-    b.bindings = {{gpu::kBindEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-                  {gpu::kBindEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    b.bindings = {{gpu::kBindBackgroundCube, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     b.pushConstantBytes = sizeof(gpu::BackgroundParams);
     b.pushConstantStages = VK_SHADER_STAGE_FRAGMENT_BIT;
     auto background = vk::Pipeline::graphics(ctx, b);
@@ -101,8 +105,7 @@ void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuSc
     vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
     vk::bindWithParams(cmd, m_background, background);
     vk::PushDescriptors()
-        .uniformBuffer(gpu::kBindEnvironment, scene.environment.handle())
-        .sampledImage(gpu::kBindEnvironmentMap, scene.environmentMap.view(), scene.environmentMap.sampler())
+        .sampledImage(gpu::kBindBackgroundCube, scene.environmentCube.cubeView(), scene.environmentCube.sampler())
         .push(ctx, cmd, m_background);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
@@ -163,6 +166,60 @@ void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::B
     vk::PushDescriptors().storageBuffer(gpu::kBindEncodeRadiance, radiance.handle()).push(ctx, cmd, m_pipeline);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
+}
+
+Result<EnvCubePass> EnvCubePass::create(vk::Context& ctx) {
+    constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
+    const vk::BindingDesc convert[] = {{gpu::kBindEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                                       {gpu::kBindEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
+                                       {gpu::kBindEnvCubeTarget, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage}};
+    const vk::BindingDesc downsample[] = {{gpu::kBindEnvCubeSource, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
+                                          {gpu::kBindEnvCubeTarget, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage}};
+    EnvCubePass p;
+    auto c = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_env_cube_comp), convert, sizeof(gpu::EnvCubeParams));
+    PENUMBRA_TRY(c);
+    auto d =
+        vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_cube_downsample_comp), downsample, sizeof(gpu::EnvCubeParams));
+    PENUMBRA_TRY(d);
+    p.m_convert = std::move(*c);
+    p.m_downsample = std::move(*d);
+    return p;
+}
+
+uint32_t EnvCubePass::samplesFor(const Environment& env, uint32_t faceSize) {
+    if (env.kind == EnvironmentKind::LatLong && env.map)
+        return std::clamp((env.map->width + 4 * faceSize - 1) / (4 * faceSize), 1u, 8u);
+    return env.kind == EnvironmentKind::Sky ? 2u : 1u; // the sun disc's edge
+}
+
+void EnvCubePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene,
+                         const EnvironmentCube& cube, uint32_t samples) const {
+    const vk::ImageState storage{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
+    vk::transition(cmd, cube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, storage, cube.levels(), 6);
+    const uint32_t g = gpu::kEnvCubeGroupSize;
+    uint32_t size = cube.faceSize();
+    vk::bindWithParams(cmd, m_convert, gpu::EnvCubeParams{size, samples, 0, 0});
+    vk::PushDescriptors()
+        .uniformBuffer(gpu::kBindEnvironment, scene.environment.handle())
+        .sampledImage(gpu::kBindEnvironmentMap, scene.environmentMap.view(), scene.environmentMap.sampler())
+        .storageImage(gpu::kBindEnvCubeTarget, cube.levelView(0))
+        .push(ctx, cmd, m_convert);
+    vkCmdDispatch(cmd, (size + g - 1) / g, (size + g - 1) / g, 6);
+    for (uint32_t level = 1; level < cube.levels(); ++level) {
+        // The level above is written; read it.
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        size = std::max(size / 2, 1u);
+        vk::bindWithParams(cmd, m_downsample, gpu::EnvCubeParams{size, 1, 0, 0});
+        vk::PushDescriptors()
+            .storageImage(gpu::kBindEnvCubeSource, cube.levelView(level - 1))
+            .storageImage(gpu::kBindEnvCubeTarget, cube.levelView(level))
+            .push(ctx, cmd, m_downsample);
+        vkCmdDispatch(cmd, (size + g - 1) / g, (size + g - 1) / g, 6);
+    }
+    vk::transition(cmd, cube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, storage, vk::kSampledByShaders, cube.levels(),
+                   6);
 }
 
 } // namespace penumbra::render

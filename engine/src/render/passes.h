@@ -5,6 +5,7 @@
 
 #include "render/gpu_scene.h"
 #include "shared/accumulate.h"
+#include "shared/cubemap.h"
 #include "shared/encode.h"
 #include "shared/environment_gpu.h"
 #include "shared/raster.h"
@@ -52,6 +53,23 @@ public:
 
 private:
     vk::Pipeline m_pipeline;
+};
+
+// Reads the scene's environment (uniforms and lat-long map); writes every level of `cube`:
+// level 0 from the environment (samples x samples directions per texel), each further
+// level the 2x2 mean of the one above. Leaves the cube in SHADER_READ_ONLY layout.
+class EnvCubePass {
+public:
+    static Result<EnvCubePass> create(vk::Context& ctx);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const EnvironmentCube& cube,
+                uint32_t samples) const;
+    // Supersampling that keeps level 0 from aliasing the environment: a lat-long map of width
+    // W holds W / 4 texels per 90 degrees, a face size texels.
+    static uint32_t samplesFor(const Environment& env, uint32_t faceSize);
+
+private:
+    vk::Pipeline m_convert;
+    vk::Pipeline m_downsample;
 };
 
 } // namespace penumbra::render

@@ -120,7 +120,21 @@ Result<void> validateSettings(const RenderSettings& s) {
     if (s.spp == 0 || s.spp > RenderSettings::kMaxSpp)
         return badInput("spp " + std::to_string(s.spp) + " is outside 1.." + std::to_string(RenderSettings::kMaxSpp));
     if (!std::isfinite(s.exposure) || std::fabs(s.exposure) > 64.0f) return badInput("exposure must be within +-64 EV");
+    const uint32_t c = s.environmentCubeSize;
+    if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
+        return badInput("environment cube size " + std::to_string(c) +
+                        " is not 0 (automatic) or a power of two in 16..4096");
     return {};
+}
+
+// The cube face size that gives about one texel per pixel at the camera's field of view
+// (a face spans 90 degrees), as a power of two in 16..1024.
+uint32_t automaticCubeSize(const Camera& camera, uint32_t height) {
+    const float texels = 1.5707963f * float(height) / std::max(camera.yFov, 1e-3f);
+    uint32_t size = 16;
+    while (size < 1024 && float(size) < texels)
+        size *= 2;
+    return size;
 }
 
 // Everything one frame writes. Images stay in GENERAL after their first transition;
@@ -150,6 +164,7 @@ struct Renderer::Impl {
     render::TextureSetLayout textureLayout;
     render::RasterPass raster;
     render::AccumulatePass accumulate;
+    render::EnvCubePass envCube;
     std::map<VkFormat, render::EncodePass> encoders;
     // One timestamp pool per command buffer in flight: batch b uses timers[b % 2].
     std::array<vk::TimestampQueries, 2> timers;
@@ -340,6 +355,17 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     auto t0 = std::chrono::steady_clock::now();
     auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, textureLayout, scene);
     PENUMBRA_TRY(gpuScene);
+    {
+        const uint32_t face =
+            s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(scene.cameras[s.camera], s.height);
+        auto cube = render::EnvironmentCube::create(*ctx, *alloc, face);
+        PENUMBRA_TRY(cube);
+        auto cmd = submitter.begin();
+        PENUMBRA_TRY(cmd);
+        envCube.record(*ctx, *cmd, *gpuScene, *cube, render::EnvCubePass::samplesFor(scene.environment, face));
+        PENUMBRA_TRY(submitter.submitAndWait(*cmd));
+        gpuScene->environmentCube = std::move(*cube);
+    }
     out.timings.uploadMs = msSince(t0);
 
     t0 = std::chrono::steady_clock::now();
@@ -401,6 +427,9 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
     auto accumulate = render::AccumulatePass::create(*impl->ctx);
     PENUMBRA_TRY(accumulate);
     impl->accumulate = std::move(*accumulate);
+    auto envCube = render::EnvCubePass::create(*impl->ctx);
+    PENUMBRA_TRY(envCube);
+    impl->envCube = std::move(*envCube);
     for (auto& timer : impl->timers) {
         // Two timestamps per pass: raster and accumulate per sample, plus the resolve's encode.
         auto t = vk::TimestampQueries::create(*impl->ctx, 4 * kSamplesPerSubmit + 2);

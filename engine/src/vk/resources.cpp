@@ -77,6 +77,7 @@ Result<Image> Image::create(VkDevice device, MemoryAllocator& alloc, const Image
         info.pNext = &formatList;
         info.flags = VK_IMAGE_CREATE_MUTABLE_FORMAT_BIT;
     }
+    if (desc.cube) info.flags |= VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
     info.imageType = VK_IMAGE_TYPE_2D;
     info.format = desc.format;
     info.extent = {desc.width, desc.height, 1};
@@ -104,9 +105,22 @@ Result<Image> Image::create(VkDevice device, MemoryAllocator& alloc, const Image
 Result<VkImageView> Image::createView(VkFormat format) const {
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = m_image;
-    view.viewType = (m_desc.arrayView || m_desc.layers > 1) ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+    view.viewType = m_desc.cube                               ? VK_IMAGE_VIEW_TYPE_CUBE
+                    : (m_desc.arrayView || m_desc.layers > 1) ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
+                                                              : VK_IMAGE_VIEW_TYPE_2D;
     view.format = format;
     view.subresourceRange = {m_desc.aspect, 0, m_desc.levels, 0, m_desc.layers};
+    VkImageView handle = VK_NULL_HANDLE;
+    PENUMBRA_VK_CHECK(vkCreateImageView(m_device, &view, nullptr, &handle));
+    return handle;
+}
+
+Result<VkImageView> Image::createLevelView(uint32_t level) const {
+    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view.image = m_image;
+    view.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    view.format = m_desc.format;
+    view.subresourceRange = {m_desc.aspect, level, 1, 0, m_desc.layers};
     VkImageView handle = VK_NULL_HANDLE;
     PENUMBRA_VK_CHECK(vkCreateImageView(m_device, &view, nullptr, &handle));
     return handle;

@@ -79,6 +79,7 @@ struct ImageDesc {
     // R8G8B8A8_UNORM created with a mutable format so that an _SRGB view of the same texels
     // can be made with createView(); the default view stays UNORM.
     bool srgbAlias = false;
+    bool cube = false; // 6 layers, cube-compatible; the image's view is a cube view
 };
 
 class Image {
@@ -97,6 +98,8 @@ public:
     VkExtent2D extent() const { return {m_desc.width, m_desc.height}; }
     // A further view of all levels and layers in `format`; the caller destroys it.
     Result<VkImageView> createView(VkFormat format) const;
+    // A 2D-array view of one mip level, every layer (for storage writes); the caller destroys it.
+    Result<VkImageView> createLevelView(uint32_t level) const;
     void reset();
 
 private:
