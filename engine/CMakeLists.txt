@@ -31,6 +31,7 @@ add_library(penumbra STATIC
   src/scene/procedural_meshes.cpp
   src/render/bvh_trace_kernel.cpp
   src/render/gpu_bvh.cpp
+  src/render/dfg_table.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp

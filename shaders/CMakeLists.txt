@@ -8,7 +8,8 @@ penumbra_add_shaders(penumbra_shaders
   passes/background.vert
   passes/background.frag
   passes/env_cube.comp
-  passes/cube_downsample.comp)
+  passes/cube_downsample.comp
+  passes/env_prefilter.comp)
 # The shared headers are also C++ headers.
 add_library(penumbra_shared_headers INTERFACE)
 target_include_directories(penumbra_shared_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,9 +1,12 @@
 // Direct shading: the punctual lights (KHR_lights_punctual, glTF units and falloff) through
-// shared/brdf.h, emission, and the hemispherical ambient term, diffuse and specular. The
-// including shader declares `lights` (LightGpu[]) and `scene` (SceneUniforms).
+// shared/brdf.h, and the light from all around, diffuse and specular: the environment
+// (shared/env_lighting.h) where there is one, else the hemispherical ambient term. The
+// including shader declares `lights` (LightGpu[]), `scene` (SceneUniforms), `irradianceSh`
+// (IrradianceGpu), `prefilteredEnvironment` (samplerCube) and `dfgTable` (vec2[]).
 #ifndef PENUMBRA_LIB_SHADING_GLSL
 #define PENUMBRA_LIB_SHADING_GLSL
 #include "shared/brdf.h"
+#include "shared/env_lighting.h"
 #include "shared/scene_gpu.h"
 
 // Radiance-to-irradiance factor of light `k` at p and the direction toward it: what
@@ -44,15 +47,31 @@ vec3 shadePunctual(BrdfSurface s, vec3 p, vec3 n, vec3 v) {
     return sum;
 }
 
-// The split-sum scale and bias of the specular lobe's directional albedo, F0 x a + b, in
-// Karis's analytic fit ("Physically Based Shading on Mobile", 2014): a stand-in until the
-// prefiltered environment brings its table.
-vec2 specularAlbedoFit(float roughness, float nv) {
-    vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022);
-    vec4 c1 = vec4(1.0, 0.0425, 1.04, -0.04);
-    vec4 r = roughness * c0 + c1;
-    float a004 = min(r.x * r.x, exp2(-9.28 * max(nv, 0.0))) * r.x + r.y;
-    return vec2(-1.04, 1.04) * a004 + r.zw;
+// The split sum's scale and bias of the specular lobe's directional albedo, F0 a + b, for
+// this model, roughness and N.V: bilinear in the table (shared/env_lighting.h).
+vec2 specularAlbedo(uint model, float roughness, float nv) {
+    float n1 = float(kDfgSize - 1u);
+    vec2 p = vec2(clamp(nv, 0.0, 1.0), clamp(roughness, 0.0, 1.0)) * n1;
+    uvec2 i = min(uvec2(p), uvec2(kDfgSize - 2u));
+    vec2 f = p - vec2(i);
+    uint m = model == kBrdfBlinnPhong ? kBrdfBlinnPhong : kBrdfGgx;
+    vec2 a = mix(dfgTable[dfgIndex(m, i.y, i.x)], dfgTable[dfgIndex(m, i.y, i.x + 1u)], f.x);
+    vec2 b = mix(dfgTable[dfgIndex(m, i.y + 1u, i.x)], dfgTable[dfgIndex(m, i.y + 1u, i.x + 1u)], f.x);
+    return mix(a, b, f.y);
+}
+
+// What a surface reflects toward v of light from all around, given the radiance a white
+// Lambert surface would reflect (E / pi) and the radiance around the mirror direction as
+// the specular lobe of this roughness sees it. The lobe's directional albedo F0 a + b is the
+// split sum's (specularAlbedo); dielectrics keep the rest for diffuse, as materialBrdf does.
+vec3 aroundResponse(BrdfSurface s, float nv, vec3 diffuseIn, vec3 specularIn) {
+    vec2 ab = specularAlbedo(s.model, s.roughness, nv);
+    vec3 f0Dielectric = min(vec3(0.04) * s.specularColor, vec3(1.0)) * s.specularWeight;
+    vec3 specDielectric = f0Dielectric * ab.x + ab.y * s.specularWeight;
+    float specMax = max(specDielectric.x, max(specDielectric.y, specDielectric.z));
+    vec3 dielectric = (1.0 - specMax) * s.baseColor * diffuseIn + specDielectric * specularIn;
+    vec3 metal = (s.baseColor * ab.x + ab.y) * specularIn;
+    return mix(dielectric, metal, clamp(s.metallic, 0.0, 1.0));
 }
 
 // The hemispherical ambient (sky above the horizon, ground below) reflected toward v:
@@ -65,14 +84,18 @@ vec3 shadeAmbient(BrdfSurface s, vec3 n, vec3 v) {
     vec3 r = reflect(-v, n);
     float blur = clamp(s.roughness, 0.05, 1.0);
     vec3 mirrorIn = mix(scene.ambientGround, scene.ambientSky, smoothstep(-blur, blur, r.y));
-    vec3 specularIn = mix(mirrorIn, diffuseIn, s.roughness * s.roughness);
-    vec2 ab = specularAlbedoFit(s.roughness, nv);
-    vec3 f0Dielectric = min(vec3(0.04) * s.specularColor, vec3(1.0)) * s.specularWeight;
-    vec3 specDielectric = (f0Dielectric * ab.x + ab.y * s.specularWeight);
-    float specMax = max(specDielectric.x, max(specDielectric.y, specDielectric.z));
-    vec3 dielectric = (1.0 - specMax) * s.baseColor * diffuseIn + specDielectric * specularIn;
-    vec3 metal = (s.baseColor * ab.x + ab.y) * specularIn;
-    return mix(dielectric, metal, clamp(s.metallic, 0.0, 1.0));
+    return aroundResponse(s, nv, diffuseIn, mix(mirrorIn, diffuseIn, s.roughness * s.roughness));
+}
+
+// The environment reflected toward v: Lambert from the irradiance coefficients, the lobe
+// from the prefiltered cube's mip for this roughness along the mirror direction.
+vec3 shadeEnvironment(BrdfSurface s, vec3 n, vec3 v) {
+    float nv = max(dot(n, v), kBrdfMinCosine);
+    vec3 diffuseIn = irradiance(irradianceSh, n) / kBrdfPi;
+    float levels = float(textureQueryLevels(prefilteredEnvironment));
+    float lod = clamp(s.roughness, 0.0, 1.0) * (levels - 1.0);
+    vec3 specularIn = textureLod(prefilteredEnvironment, reflect(-v, n), lod).rgb;
+    return aroundResponse(s, nv, diffuseIn, specularIn);
 }
 
 #endif

@@ -1,6 +1,6 @@
 // Raster pass, fragment stage: the glTF metallic-roughness BRDF (shared/brdf.h, model from
-// the push constants) under the scene's punctual lights and its hemispherical ambient term
-// (lib/shading.glsl), with the material's normal map in the vertex tangent frame and the
+// the push constants) under the scene's punctual lights and its environment (or, without
+// one, its hemispherical ambient term; lib/shading.glsl), with the material's normal map in the vertex tangent frame and the
 // selected shading-normal strategy (shared/normal_mapping.h), alpha-mask cut-outs, and
 // emission. Writes linear radiance.
 #version 460
@@ -8,12 +8,16 @@
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
 #include "lib/textures.glsl"
+#include "shared/env_lighting.h"
 #include "shared/normal_mapping.h"
 
 layout(scalar, set = 0, binding = kBindRasterMaterials) readonly buffer Materials { MaterialGpu materials[]; };
 layout(scalar, set = 0, binding = kBindRasterScene) uniform Scene { SceneUniforms scene; };
 layout(scalar, set = 0, binding = kBindRasterLights) readonly buffer Lights { LightGpu lights[]; };
 layout(scalar, push_constant) uniform Push { RasterParams params; };
+layout(scalar, set = 0, binding = kBindRasterIrradiance) uniform Irradiance { IrradianceGpu irradianceSh; };
+layout(set = 0, binding = kBindRasterPrefiltered) uniform samplerCube prefilteredEnvironment;
+layout(scalar, set = 0, binding = kBindRasterDfg) readonly buffer Dfg { vec2 dfgTable[]; };
 #include "lib/shading.glsl"
 
 layout(location = 0) in vec3 inWorldPos;
@@ -59,5 +63,6 @@ void main() {
     BrdfSurface surface = BrdfSurface(base.rgb, m.metallic * mr.b, m.specularColor, m.roughness * mr.g,
                                       m.specularFactor, params.brdf);
     vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0)).rgb;
-    outRadiance = vec4(shadePunctual(surface, inWorldPos, n, v) + shadeAmbient(surface, n, v) + emitted, 1.0);
+    vec3 around = scene.environmentLit != 0u ? shadeEnvironment(surface, n, v) : shadeAmbient(surface, n, v);
+    outRadiance = vec4(shadePunctual(surface, inWorldPos, n, v) + around + emitted, 1.0);
 }

@@ -5,10 +5,13 @@
 
 PENUMBRA_GPU_BEGIN
 
-const uint kBindRasterVertices = 0;  // storage buffer, VertexGpu[]
-const uint kBindRasterMaterials = 1; // storage buffer, MaterialGpu[]
-const uint kBindRasterScene = 2;     // uniform buffer, SceneUniforms
-const uint kBindRasterLights = 3;    // storage buffer, LightGpu[SceneUniforms::lightCount]
+const uint kBindRasterVertices = 0;    // storage buffer, VertexGpu[]
+const uint kBindRasterMaterials = 1;   // storage buffer, MaterialGpu[]
+const uint kBindRasterScene = 2;       // uniform buffer, SceneUniforms
+const uint kBindRasterLights = 3;      // storage buffer, LightGpu[SceneUniforms::lightCount]
+const uint kBindRasterIrradiance = 4;  // uniform buffer, IrradianceGpu
+const uint kBindRasterPrefiltered = 5; // combined image sampler: the prefiltered environment cube
+const uint kBindRasterDfg = 6;         // storage buffer, vec2[]: the split sum's table (shared/env_lighting.h)
 
 // 92 bytes (within the 128 bytes every Vulkan device offers).
 struct RasterParams {

@@ -2,7 +2,8 @@
 // seen from straight above, each light type alone, no ambient and no environment. The pixel
 // under the light must show L = (albedo / pi) E with E = I / d^2 (point, spot inside its
 // inner cone), 0 outside a spot's outer cone or beyond a light's range, and E lux for a
-// directional light, whatever the BRDF model.
+// directional light, whatever the BRDF model. Then the environment as a light: a uniform
+// environment (the white furnace) and a sky whose sun a directional light stands for.
 #include <cmath>
 #include <cstdio>
 
@@ -10,6 +11,7 @@
 
 #include "gpu_test.h"
 #include "penumbra/renderer.h"
+#include "shared/brdf.h"
 
 using namespace penumbra;
 
@@ -114,4 +116,80 @@ TEST_F(Lighting, DirectionalLightIsLux) {
     // The same light at 60 degrees from the normal gives half: E cos(theta).
     l.direction = glm::normalize(glm::vec3(std::sqrt(3.0f), -1.0f, 0.0f));
     EXPECT_NEAR(radianceAt(floorScene(l), 3, 30), 0.5f * expected, 1e-4f * expected);
+}
+
+namespace {
+
+Scene furnace(float albedo, float metallic, float roughness, float specularWeight) {
+    Light none;
+    none.intensity = 0.0f;
+    Scene s = floorScene(none);
+    s.lights.clear();
+    s.environment.kind = EnvironmentKind::Uniform;
+    s.environment.color = glm::vec3(1.0f);
+    Material& m = s.materials[0];
+    m.baseColorFactor = glm::vec4(albedo, albedo, albedo, 1.0f);
+    m.metallicFactor = metallic;
+    m.roughnessFactor = roughness;
+    m.specularFactor = specularWeight;
+    return s;
+}
+
+// Directional albedo of a white GGX metal seen head-on, integrated on the CPU (shared/brdf.h).
+double headOnAlbedo(float roughness) {
+    const gpu::BrdfSurface s{glm::vec3(1.0f), 1.0f, glm::vec3(1.0f), roughness, 1.0f, gpu::kBrdfGgx};
+    double sum = 0.0;
+    const int nu = 2048, np = 64;
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < np; ++j) {
+            const float u = (float(i) + 0.5f) / nu, phi = 6.2831853f * (float(j) + 0.5f) / np,
+                        st = std::sqrt(1 - u * u);
+            const glm::vec3 l(st * std::cos(phi), st * std::sin(phi), u);
+            sum += double(gpu::materialBrdf(s, {0, 0, 1}, {0, 0, 1}, l).x) * u;
+        }
+    return sum * 6.2831853 / (double(nu) * np);
+}
+
+} // namespace
+
+TEST_F(Lighting, WhiteFurnaceLambertReflectsItsAlbedo) {
+    // A uniform environment of radiance 1: irradiance pi from every side, so a Lambert
+    // surface shows its albedo. The 9 irradiance coefficients hold a constant exactly.
+    const float got = radianceAt(furnace(0.5f, 0.0f, 1.0f, 0.0f), kSize / 2, kSize / 2);
+    std::printf("white furnace, Lambert albedo 0.5: %.5f\n", got);
+    EXPECT_NEAR(got, 0.5f, 2e-3f);
+}
+
+TEST_F(Lighting, WhiteFurnaceMetalShowsItsLobesAlbedo) {
+    // A white metal in the furnace reflects the lobe's directional albedo: the split sum's
+    // table (importance-sampled) against a grid integral of the same BRDF on the CPU.
+    for (float roughness : {0.2f, 0.5f, 0.8f}) {
+        const float got = radianceAt(furnace(1.0f, 1.0f, roughness, 1.0f), kSize / 2, kSize / 2);
+        const double want = headOnAlbedo(roughness);
+        std::printf("white furnace, metal roughness %.1f: %.4f, CPU albedo %.4f\n", roughness, got, want);
+        EXPECT_NEAR(got, want, 0.01 * want) << "roughness " << roughness;
+    }
+}
+
+TEST_F(Lighting, ASunThatIsALightIsNotCountedTwice) {
+    Light sun;
+    sun.type = LightType::Directional;
+    sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f));
+    sun.intensity = 3.0f;
+    Scene s = floorScene(sun);
+    s.environment.kind = EnvironmentKind::Sky;
+    s.environment.sky.toSun = -sun.direction;
+    s.environment.sky.sunIrradiance = 3.0f;
+    s.environment.sky.sunColor = glm::vec3(1.0f);
+    s.environment.sky.sunRadiusDegrees = 2.0f;
+    s.environment.sky.sunIsLight = true;
+    const float once = radianceAt(s, kSize / 2, kSize / 2);
+    s.environment.sky.sunIsLight = false; // the sky's disc lights the floor as well
+    const float twice = radianceAt(s, kSize / 2, kSize / 2);
+    const float sunAlone = kAlbedo / kPi * 3.0f * -sun.direction.y;
+    std::printf("floor under a sky and its sun: %.4f with the disc left out, %.4f with it (the sun alone %.4f)\n", once,
+                twice, sunAlone);
+    // The disc seen through 9 coefficients is a blurred sun, but its irradiance on a surface
+    // facing it is close to the light's.
+    EXPECT_NEAR(twice - once, sunAlone, 0.1f * sunAlone);
 }

@@ -97,6 +97,7 @@ TEST_F(Textures, AlphaMaskCutsOut) {
     s.materials[0].baseColorTexture.image = 0;
     s.materials[0].baseColorFactor = glm::vec4(0, 0, 0, 1);
     s.materials[0].alphaMode = AlphaMode::Mask;
+    s.materials[0].specularFactor = 0.0f; // black Lambert: reflects none of the environment's light
     s.environment.kind = EnvironmentKind::Uniform;
     s.environment.color = glm::vec3(0.25f);
     const RenderOutput out = render(s);

@@ -18,6 +18,7 @@
 #include "cube_downsample.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "env_cube.comp.spv.h"
+#include "env_prefilter.comp.spv.h"
 #include "environment_check.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "raster.frag.spv.h"
@@ -25,6 +26,7 @@
 #include "shared/accumulate.h"
 #include "shared/bvh_trace.h"
 #include "shared/cubemap.h"
+#include "shared/env_lighting.h"
 #include "shared/encode.h"
 #include "shared/environment_gpu.h"
 #include "shared/raster.h"
@@ -92,7 +94,7 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(TextureSlotGpu, transformRow1)}},
         {"SceneUniforms",
          {MEMBER(SceneUniforms, ambientSky), MEMBER(SceneUniforms, lightCount), MEMBER(SceneUniforms, ambientGround),
-          MEMBER(SceneUniforms, pad0)}},
+          MEMBER(SceneUniforms, environmentLit)}},
         {"LightGpu",
          {MEMBER(LightGpu, position), MEMBER(LightGpu, type), MEMBER(LightGpu, direction), MEMBER(LightGpu, range),
           MEMBER(LightGpu, intensity), MEMBER(LightGpu, spotScale), MEMBER(LightGpu, spotOffset),
@@ -123,6 +125,10 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(BvhHitGpu, flags)}},
         {"BvhTraceParams", {MEMBER(BvhTraceParams, rayCount), MEMBER(BvhTraceParams, anyHit)}},
         {"BvhTraceCounters", {MEMBER(BvhTraceCounters, stackOverflows)}},
+        {"PrefilterParams",
+         {MEMBER(PrefilterParams, size), MEMBER(PrefilterParams, roughness), MEMBER(PrefilterParams, sourceTexels),
+          MEMBER(PrefilterParams, sourceLevels)}},
+        {"IrradianceGpu", {MEMBER(IrradianceGpu, c)}},
         {"EnvCubeParams",
          {MEMBER(EnvCubeParams, size), MEMBER(EnvCubeParams, samples), MEMBER(EnvCubeParams, pad0),
           MEMBER(EnvCubeParams, pad1)}},
@@ -148,7 +154,7 @@ const Module kModules[] = {
     SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),         SPIRV(kSpirv_accumulate_comp),
     SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag),         SPIRV(kSpirv_environment_check_comp),
     SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp),      SPIRV(kSpirv_brdf_check_comp),
-    SPIRV(kSpirv_env_cube_comp),   SPIRV(kSpirv_cube_downsample_comp)};
+    SPIRV(kSpirv_env_cube_comp),   SPIRV(kSpirv_cube_downsample_comp), SPIRV(kSpirv_env_prefilter_comp)};
 #undef SPIRV
 
 } // namespace

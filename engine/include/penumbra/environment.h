@@ -29,6 +29,9 @@ struct SkyDescription {
     glm::vec3 sunColor{1.0f, 0.95f, 0.85f}; // linear RGB tint of the disc
     float sunIrradiance = 3.0f;             // integral of the disc's radiance over solid angle, times sunColor
     float sunRadiusDegrees = 0.2666f;       // angular radius (the real sun: 0.2666 degrees)
+    // The scene's directional light stands for this sun: the skybox shows the disc, but the
+    // environment lighting leaves it out so the sun is not counted twice.
+    bool sunIsLight = false;
 };
 
 struct Environment {

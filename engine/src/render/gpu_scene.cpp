@@ -1,6 +1,8 @@
 // Scene upload: flatten meshes into one vertex and one index buffer, copy via staging.
 #include "render/gpu_scene.h"
 
+#include "render/dfg_table.h"
+
 #include <vector>
 
 #include "scene/world_triangles.h"
@@ -114,8 +116,13 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     for (const Material& m : scene.materials)
         materials.push_back(materialFor(scene, prepared, m));
     const std::vector<gpu::LightGpu> lights = lightsFor(scene);
-    const gpu::SceneUniforms uniforms{scene.ambient.sky, uint32_t(lights.size()), scene.ambient.ground, 0};
     const gpu::EnvironmentGpu environment = environmentUniforms(scene.environment);
+    // What lights the scene: the environment without a sun that a directional light stands for.
+    gpu::EnvironmentGpu lighting = environment;
+    if (scene.environment.kind == EnvironmentKind::Sky && scene.environment.sky.sunIsLight)
+        lighting.sky.sunRadiance = glm::vec3(0.0f);
+    const uint32_t environmentLit = environment.kind != gpu::kEnvironmentNone ? 1u : 0u;
+    const gpu::SceneUniforms uniforms{scene.ambient.sky, uint32_t(lights.size()), scene.ambient.ground, environmentLit};
 
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
@@ -128,6 +135,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.uniforms},
         {lights.data(), lights.size() * sizeof(gpu::LightGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.lights},
         {&environment, sizeof(environment), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environment},
+        {&lighting, sizeof(lighting), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environmentLighting},
+        {dfgTable().data(), dfgTable().size() * sizeof(glm::vec2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
     };
     PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
     auto textures = TextureSet::upload(ctx, alloc, submitter, textureLayout, prepared);

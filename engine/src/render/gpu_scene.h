@@ -23,7 +23,15 @@ struct GpuScene {
     TextureSet textures;    // every image, as size-class arrays (set gpu::kTextureSet)
     vk::Buffer environment; // gpu::EnvironmentGpu
     EnvironmentMap environmentMap;
-    EnvironmentCube environmentCube; // made from the two above by EnvCubePass (the renderer does)
+    vk::Buffer environmentLighting; // gpu::EnvironmentGpu: the environment as a light (without a sun
+                                    // a directional light stands for, SkyDescription::sunIsLight)
+    // Made by the renderer (EnvCubePass, PrefilterPass) from the above: the skybox; the
+    // lighting environment as a small cube, GGX-prefiltered per mip; its irradiance (SH9).
+    EnvironmentCube environmentCube;
+    EnvironmentCube lightingCube;
+    EnvironmentCube prefilteredCube;
+    vk::Buffer irradiance; // gpu::IrradianceGpu
+    vk::Buffer dfg;        // vec2[2 kDfgSize^2]: the split sum's table (dfg_table.h)
     uint32_t indexCount = 0;
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,

@@ -9,6 +9,7 @@
 #include "cube_downsample.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "env_cube.comp.spv.h"
+#include "env_prefilter.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "raster.frag.spv.h"
 #include "raster.vert.spv.h"
@@ -45,10 +46,14 @@ Result<RasterPass> RasterPass::create(vk::Context& ctx, VkDescriptorSetLayout te
     d.colorFormats = {kRadianceFormat};
     d.depthFormat = kDepthFormat;
     d.cullMode = VK_CULL_MODE_NONE; // thin and open geometry is shaded from both sides
-    d.bindings = {{gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
-                  {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-                  {gpu::kBindRasterScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-                  {gpu::kBindRasterLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    d.bindings = {
+        {gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+        {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+        {gpu::kBindRasterScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+        {gpu::kBindRasterLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+        {gpu::kBindRasterIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+        {gpu::kBindRasterPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+        {gpu::kBindRasterDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.extraSets = {textures};
     d.pushConstantBytes = sizeof(gpu::RasterParams);
     d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -97,6 +102,9 @@ void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuSc
         .storageBuffer(gpu::kBindRasterMaterials, scene.materials.handle())
         .uniformBuffer(gpu::kBindRasterScene, scene.uniforms.handle())
         .storageBuffer(gpu::kBindRasterLights, scene.lights.handle())
+        .uniformBuffer(gpu::kBindRasterIrradiance, scene.irradiance.handle())
+        .sampledImage(gpu::kBindRasterPrefiltered, scene.prefilteredCube.cubeView(), scene.prefilteredCube.sampler())
+        .storageBuffer(gpu::kBindRasterDfg, scene.dfg.handle())
         .push(ctx, cmd, m_pipeline);
     const VkDescriptorSet textures = scene.textures.set();
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_pipeline.layout(), gpu::kTextureSet, 1, &textures,
@@ -192,8 +200,8 @@ uint32_t EnvCubePass::samplesFor(const Environment& env, uint32_t faceSize) {
     return env.kind == EnvironmentKind::Sky ? 2u : 1u; // the sun disc's edge
 }
 
-void EnvCubePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene,
-                         const EnvironmentCube& cube, uint32_t samples) const {
+void EnvCubePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& environment,
+                         const EnvironmentMap& map, const EnvironmentCube& cube, uint32_t samples) const {
     const vk::ImageState storage{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
     vk::transition(cmd, cube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, storage, cube.levels(), 6);
@@ -201,8 +209,8 @@ void EnvCubePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuS
     uint32_t size = cube.faceSize();
     vk::bindWithParams(cmd, m_convert, gpu::EnvCubeParams{size, samples, 0, 0});
     vk::PushDescriptors()
-        .uniformBuffer(gpu::kBindEnvironment, scene.environment.handle())
-        .sampledImage(gpu::kBindEnvironmentMap, scene.environmentMap.view(), scene.environmentMap.sampler())
+        .uniformBuffer(gpu::kBindEnvironment, environment.handle())
+        .sampledImage(gpu::kBindEnvironmentMap, map.view(), map.sampler())
         .storageImage(gpu::kBindEnvCubeTarget, cube.levelView(0))
         .push(ctx, cmd, m_convert);
     vkCmdDispatch(cmd, (size + g - 1) / g, (size + g - 1) / g, 6);
@@ -220,6 +228,62 @@ void EnvCubePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuS
     }
     vk::transition(cmd, cube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, storage, vk::kSampledByShaders, cube.levels(),
                    6);
+}
+
+Result<PrefilterPass> PrefilterPass::create(vk::Context& ctx) {
+    constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
+    const vk::BindingDesc bindings[] = {{gpu::kBindPrefilterSource, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
+                                        {gpu::kBindPrefilterTarget, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage}};
+    PrefilterPass p;
+    auto pipeline =
+        vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_env_prefilter_comp), bindings, sizeof(gpu::PrefilterParams));
+    PENUMBRA_TRY(pipeline);
+    p.m_pipeline = std::move(*pipeline);
+    return p;
+}
+
+void PrefilterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const EnvironmentCube& source,
+                           const EnvironmentCube& target) const {
+    const vk::ImageState storage{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+    vk::transition(cmd, target.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, storage, target.levels(),
+                   6);
+    const uint32_t g = gpu::kEnvCubeGroupSize;
+    for (uint32_t level = 0; level < target.levels(); ++level) {
+        const uint32_t size = std::max(target.faceSize() >> level, 1u);
+        const float roughness = target.levels() > 1 ? float(level) / float(target.levels() - 1) : 0.0f;
+        vk::bindWithParams(cmd, m_pipeline,
+                           gpu::PrefilterParams{size, roughness, float(source.faceSize()), source.levels()});
+        vk::PushDescriptors()
+            .sampledImage(gpu::kBindPrefilterSource, source.cubeView(), source.sampler())
+            .storageImage(gpu::kBindPrefilterTarget, target.levelView(level))
+            .push(ctx, cmd, m_pipeline);
+        vkCmdDispatch(cmd, (size + g - 1) / g, (size + g - 1) / g, 6);
+    }
+    vk::transition(cmd, target.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, storage, vk::kSampledByShaders,
+                   target.levels(), 6);
+}
+
+gpu::IrradianceGpu irradianceFromCube(const float* texels, uint32_t size) {
+    glm::dvec3 coeff[9] = {};
+    for (uint32_t f = 0; f < 6; ++f)
+        for (uint32_t y = 0; y < size; ++y)
+            for (uint32_t x = 0; x < size; ++x) {
+                const glm::vec2 st((float(x) + 0.5f) / float(size), (float(y) + 0.5f) / float(size));
+                const glm::vec3 d = gpu::cubeDirection(f, st);
+                // Solid angle of the texel: its area on the unit cube face over |d|^3.
+                const double len2 = double(glm::dot(d, d));
+                const double solidAngle = 4.0 / (double(size) * size) / (len2 * std::sqrt(len2));
+                const glm::vec3 n = glm::normalize(d);
+                const float* p = texels + ((size_t(f) * size + y) * size + x) * 4;
+                const glm::dvec3 radiance(p[0], p[1], p[2]);
+                for (uint32_t i = 0; i < 9; ++i)
+                    coeff[i] += radiance * double(gpu::shBasis(i, n)) * solidAngle;
+            }
+    gpu::IrradianceGpu out{};
+    for (uint32_t i = 0; i < 9; ++i)
+        out.c[i] = glm::vec4(glm::vec3(coeff[i] * double(gpu::shCosineBand(i))), 0.0f);
+    return out;
 }
 
 } // namespace penumbra::render

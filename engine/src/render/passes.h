@@ -7,6 +7,7 @@
 #include "shared/accumulate.h"
 #include "shared/cubemap.h"
 #include "shared/encode.h"
+#include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
 #include "shared/raster.h"
 #include "shared/textures.h"
@@ -61,8 +62,9 @@ private:
 class EnvCubePass {
 public:
     static Result<EnvCubePass> create(vk::Context& ctx);
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const EnvironmentCube& cube,
-                uint32_t samples) const;
+    // `environment` is a uniform buffer of gpu::EnvironmentGpu (the scene's, or its lighting one).
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& environment, const EnvironmentMap& map,
+                const EnvironmentCube& cube, uint32_t samples) const;
     // Supersampling that keeps level 0 from aliasing the environment: a lat-long map of width
     // W holds W / 4 texels per 90 degrees, a face size texels.
     static uint32_t samplesFor(const Environment& env, uint32_t faceSize);
@@ -71,5 +73,22 @@ private:
     vk::Pipeline m_convert;
     vk::Pipeline m_downsample;
 };
+
+// Reads `source` (a cube with its mips, SHADER_READ_ONLY); writes every level of `target`
+// (kPrefilterFaceSize) with the GGX-prefiltered environment (shared/env_lighting.h), and
+// leaves it SHADER_READ_ONLY.
+class PrefilterPass {
+public:
+    static Result<PrefilterPass> create(vk::Context& ctx);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const EnvironmentCube& source,
+                const EnvironmentCube& target) const;
+
+private:
+    vk::Pipeline m_pipeline;
+};
+
+// The irradiance coefficients of a cube level read back as rgba floats, face-major (6 faces of
+// size x size): each texel weighted by its solid angle.
+gpu::IrradianceGpu irradianceFromCube(const float* texels, uint32_t size);
 
 } // namespace penumbra::render

@@ -24,6 +24,7 @@
 #include "vk/context.h"
 #include "vk/sync.h"
 #include "vk/timestamps.h"
+#include "vk/upload.h"
 
 namespace penumbra {
 
@@ -165,6 +166,7 @@ struct Renderer::Impl {
     render::RasterPass raster;
     render::AccumulatePass accumulate;
     render::EnvCubePass envCube;
+    render::PrefilterPass prefilter;
     std::map<VkFormat, render::EncodePass> encoders;
     // One timestamp pool per command buffer in flight: batch b uses timers[b % 2].
     std::array<vk::TimestampQueries, 2> timers;
@@ -173,6 +175,7 @@ struct Renderer::Impl {
     Result<void> checkDeviceLimits(const RenderSettings& s) const;
     Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat);
     Result<const render::EncodePass*> encoder(VkFormat format);
+    Result<void> buildEnvironment(const Scene& scene, const RenderSettings& s, render::GpuScene& gpuScene);
     Result<uint32_t> renderSamples(const Scene& scene, const render::GpuScene& gpuScene, const RenderSettings& s,
                                    FrameTargets& t, FrameTimings& timings);
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
@@ -244,6 +247,54 @@ Result<const render::EncodePass*> Renderer::Impl::encoder(VkFormat format) {
     auto pass = render::EncodePass::create(*ctx, format);
     PENUMBRA_TRY(pass);
     return &encoders.emplace(format, std::move(*pass)).first->second;
+}
+
+// The environment's cubes: the skybox at the face size the settings ask for; the lighting
+// environment (without a sun a directional light stands for) as a small cube, its
+// GGX-prefiltered twin, and its irradiance coefficients from a 16-texel level read back.
+Result<void> Renderer::Impl::buildEnvironment(const Scene& scene, const RenderSettings& s, render::GpuScene& g) {
+    const uint32_t face =
+        s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(scene.cameras[s.camera], s.height);
+    constexpr uint32_t kLightingFace = gpu::kPrefilterFaceSize, kIrradianceFace = 16;
+    auto sky = render::EnvironmentCube::create(*ctx, *alloc, face);
+    PENUMBRA_TRY(sky);
+    auto lighting = render::EnvironmentCube::create(*ctx, *alloc, kLightingFace);
+    PENUMBRA_TRY(lighting);
+    auto prefiltered = render::EnvironmentCube::create(*ctx, *alloc, kLightingFace);
+    PENUMBRA_TRY(prefiltered);
+    const uint32_t irradianceLevel = uint32_t(std::log2(double(kLightingFace / kIrradianceFace)));
+    const VkDeviceSize bytes = VkDeviceSize(kIrradianceFace) * kIrradianceFace * 6 * 16;
+    auto readback =
+        vk::Buffer::create(ctx->device(), *alloc, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback);
+    PENUMBRA_TRY(readback);
+    auto cmd = submitter.begin();
+    PENUMBRA_TRY(cmd);
+    envCube.record(*ctx, *cmd, g.environment, g.environmentMap, *sky,
+                   render::EnvCubePass::samplesFor(scene.environment, face));
+    envCube.record(*ctx, *cmd, g.environmentLighting, g.environmentMap, *lighting,
+                   render::EnvCubePass::samplesFor(scene.environment, kLightingFace));
+    prefilter.record(*ctx, *cmd, *lighting, *prefiltered);
+    const vk::ImageState source{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                VK_ACCESS_2_TRANSFER_READ_BIT};
+    const vk::ImageState sampled = vk::kSampledByShaders;
+    vk::transition(*cmd, lighting->image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, sampled, source, lighting->levels(), 6);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, irradianceLevel, 0, 6};
+    region.imageExtent = {kIrradianceFace, kIrradianceFace, 1};
+    vkCmdCopyImageToBuffer(*cmd, lighting->image().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback->handle(),
+                           1, &region);
+    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
+    PENUMBRA_TRY(submitter.submitAndWait(*cmd));
+    const gpu::IrradianceGpu irradiance =
+        render::irradianceFromCube(static_cast<const float*>(readback->mapped()), kIrradianceFace);
+    const vk::BufferUpload parts[] = {
+        {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.irradiance}};
+    PENUMBRA_TRY(vk::uploadBuffers(*ctx, *alloc, submitter, parts));
+    g.environmentCube = std::move(*sky);
+    g.lightingCube = std::move(*lighting); // left in TRANSFER_SRC: only the prefiltered cube is sampled
+    g.prefilteredCube = std::move(*prefiltered);
+    return {};
 }
 
 // Per sample: raster with this sample's jitter, then fold it into mean and M2. Batches of
@@ -355,17 +406,7 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     auto t0 = std::chrono::steady_clock::now();
     auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, textureLayout, scene);
     PENUMBRA_TRY(gpuScene);
-    {
-        const uint32_t face =
-            s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(scene.cameras[s.camera], s.height);
-        auto cube = render::EnvironmentCube::create(*ctx, *alloc, face);
-        PENUMBRA_TRY(cube);
-        auto cmd = submitter.begin();
-        PENUMBRA_TRY(cmd);
-        envCube.record(*ctx, *cmd, *gpuScene, *cube, render::EnvCubePass::samplesFor(scene.environment, face));
-        PENUMBRA_TRY(submitter.submitAndWait(*cmd));
-        gpuScene->environmentCube = std::move(*cube);
-    }
+    PENUMBRA_TRY(buildEnvironment(scene, s, *gpuScene));
     out.timings.uploadMs = msSince(t0);
 
     t0 = std::chrono::steady_clock::now();
@@ -430,6 +471,9 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
     auto envCube = render::EnvCubePass::create(*impl->ctx);
     PENUMBRA_TRY(envCube);
     impl->envCube = std::move(*envCube);
+    auto prefilter = render::PrefilterPass::create(*impl->ctx);
+    PENUMBRA_TRY(prefilter);
+    impl->prefilter = std::move(*prefilter);
     for (auto& timer : impl->timers) {
         // Two timestamps per pass: raster and accumulate per sample, plus the resolve's encode.
         auto t = vk::TimestampQueries::create(*impl->ctx, 4 * kSamplesPerSubmit + 2);

@@ -188,6 +188,7 @@ Scene makeDemoScene() {
     s.environment.sky.toSun = -sun.direction;
     s.environment.sky.sunColor = sun.color;
     s.environment.sky.sunIrradiance = sun.intensity;
+    s.environment.sky.sunIsLight = true; // the directional light is this sun
     s.ambient.sky = 0.5f * (s.environment.sky.zenith + s.environment.sky.horizon);
     s.ambient.ground = s.environment.sky.ground;
 
