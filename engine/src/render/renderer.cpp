@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -38,11 +39,20 @@ std::string_view toString(OutputEncoding e) {
     return "?";
 }
 
-std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
-    for (OutputEncoding e :
-         {OutputEncoding::SrgbFramebuffer, OutputEncoding::SrgbExact, OutputEncoding::Pow22, OutputEncoding::Linear})
-        if (s == toString(e)) return e;
+namespace {
+
+// The value among `values` whose toString is s.
+template <typename E> std::optional<E> parseNamed(std::string_view s, std::initializer_list<E> values) {
+    for (E v : values)
+        if (s == toString(v)) return v;
     return std::nullopt;
+}
+
+} // namespace
+
+std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
+    return parseNamed(
+        s, {OutputEncoding::SrgbFramebuffer, OutputEncoding::SrgbExact, OutputEncoding::Pow22, OutputEncoding::Linear});
 }
 
 std::string_view toString(BrdfModel m) {
@@ -54,9 +64,7 @@ std::string_view toString(BrdfModel m) {
 }
 
 std::optional<BrdfModel> parseBrdfModel(std::string_view s) {
-    for (BrdfModel m : {BrdfModel::Ggx, BrdfModel::BlinnPhong})
-        if (s == toString(m)) return m;
-    return std::nullopt;
+    return parseNamed(s, {BrdfModel::Ggx, BrdfModel::BlinnPhong});
 }
 
 std::string_view toString(NormalStrategy n) {
@@ -78,15 +86,11 @@ std::string_view toString(Tonemap t) {
 }
 
 std::optional<Tonemap> parseTonemap(std::string_view s) {
-    for (Tonemap t : {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces})
-        if (s == toString(t)) return t;
-    return std::nullopt;
+    return parseNamed(s, {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces});
 }
 
 std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
-    for (NormalStrategy n : {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Keller})
-        if (s == toString(n)) return n;
-    return std::nullopt;
+    return parseNamed(s, {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Keller});
 }
 
 namespace {
