@@ -11,7 +11,7 @@
 #include "shared/env_lighting.h"
 #include "shared/normal_mapping.h"
 
-layout(scalar, set = 0, binding = kBindRasterMaterials) readonly buffer Materials { MaterialGpu materials[]; };
+layout(set = 0, binding = kBindRasterMaterials) uniform usamplerBuffer materialTexels;
 layout(scalar, set = 0, binding = kBindRasterScene) uniform Scene { SceneUniforms scene; };
 layout(scalar, set = 0, binding = kBindRasterLights) readonly buffer Lights { LightGpu lights[]; };
 layout(scalar, push_constant) uniform Push { RasterParams params; };
@@ -28,6 +28,25 @@ layout(location = 4) in vec4 inColor;
 layout(location = 5) in vec4 inTangent;
 layout(location = 0) out vec4 outRadiance;
 
+// Two texels of a material: a texture slot (shared/textures.h gives the places).
+TextureSlotGpu loadSlot(int t) {
+    uvec4 a = texelFetch(materialTexels, t), b = texelFetch(materialTexels, t + 1);
+    return TextureSlotGpu(a.x, a.y, uintBitsToFloat(uvec3(a.z, a.w, b.x)), uintBitsToFloat(b.yzw));
+}
+
+// Material i from its 16 texels (the offsets in shared/scene_gpu.h).
+MaterialGpu loadMaterial(uint i) {
+    int t = int(i * kMaterialTexels);
+    uvec4 t1 = texelFetch(materialTexels, t + 1), t2 = texelFetch(materialTexels, t + 2);
+    uvec4 t3 = texelFetch(materialTexels, t + 3), t4 = texelFetch(materialTexels, t + 4);
+    uvec4 t5 = texelFetch(materialTexels, t + 5);
+    return MaterialGpu(uintBitsToFloat(texelFetch(materialTexels, t)), uintBitsToFloat(t1.xyz),
+                       uintBitsToFloat(t1.w), uintBitsToFloat(t2.x), uintBitsToFloat(t2.y), uintBitsToFloat(t2.z),
+                       uintBitsToFloat(t2.w), uintBitsToFloat(t3.xyz), uintBitsToFloat(t3.w),
+                       uintBitsToFloat(t4.xyz), uintBitsToFloat(t4.w), t5.x, t5.y, t5.z, t5.w, loadSlot(t + 6),
+                       loadSlot(t + 8), loadSlot(t + 10), loadSlot(t + 12), loadSlot(t + 14));
+}
+
 vec4 baseColorAt(MaterialGpu m, vec3 p, UvGradients g) {
     vec4 base = m.baseColorFactor * inColor;
     if (m.pattern == kPatternChecker) {
@@ -41,7 +60,7 @@ void main() {
     // Derivatives first, in uniform control flow (see lib/textures.glsl).
     UvGradients g = UvGradients(dFdx(inUv.xy), dFdy(inUv.xy), dFdx(inUv.zw), dFdy(inUv.zw));
     vec3 faceNormal = cross(dFdx(inWorldPos), dFdy(inWorldPos));
-    MaterialGpu m = materials[inMaterial];
+    MaterialGpu m = loadMaterial(inMaterial);
     vec4 base = baseColorAt(m, inWorldPos, g);
     if ((m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) discard;
     vec3 v = normalize(params.eye - inWorldPos);

@@ -53,6 +53,28 @@ struct MaterialGpu {
     TextureSlotGpu emissiveTexture;
 };
 PENUMBRA_GPU_SIZE(MaterialGpu, 256);
+// The raster pass reads materials as 16 R32G32B32A32_UINT texels each (loadMaterial in
+// raster.frag: lavapipe loads a storage buffer one lane and one word at a time): these
+// offsets are the texels' and components' places.
+PENUMBRA_GPU_OFFSET(MaterialGpu, baseColorFactor, 0);
+PENUMBRA_GPU_OFFSET(MaterialGpu, emissive, 16);
+PENUMBRA_GPU_OFFSET(MaterialGpu, metallic, 28);
+PENUMBRA_GPU_OFFSET(MaterialGpu, roughness, 32);
+PENUMBRA_GPU_OFFSET(MaterialGpu, normalScale, 36);
+PENUMBRA_GPU_OFFSET(MaterialGpu, occlusionStrength, 40);
+PENUMBRA_GPU_OFFSET(MaterialGpu, alphaCutoff, 44);
+PENUMBRA_GPU_OFFSET(MaterialGpu, specularColor, 48);
+PENUMBRA_GPU_OFFSET(MaterialGpu, specularFactor, 60);
+PENUMBRA_GPU_OFFSET(MaterialGpu, patternColor, 64);
+PENUMBRA_GPU_OFFSET(MaterialGpu, patternScale, 76);
+PENUMBRA_GPU_OFFSET(MaterialGpu, pattern, 80);
+PENUMBRA_GPU_OFFSET(MaterialGpu, flags, 84);
+PENUMBRA_GPU_OFFSET(MaterialGpu, baseColorTexture, 96);
+PENUMBRA_GPU_OFFSET(MaterialGpu, metallicRoughnessTexture, 128);
+PENUMBRA_GPU_OFFSET(MaterialGpu, normalTexture, 160);
+PENUMBRA_GPU_OFFSET(MaterialGpu, occlusionTexture, 192);
+PENUMBRA_GPU_OFFSET(MaterialGpu, emissiveTexture, 224);
+const uint kMaterialTexels = 16;
 
 const uint kLightDirectional = 0u;
 const uint kLightPoint = 1u;
@@ -75,9 +97,9 @@ PENUMBRA_GPU_SIZE(LightGpu, 64);
 
 // Lighting for the frame. 32 bytes.
 struct SceneUniforms {
-    vec3 ambientSky;    // radiance of the upper hemisphere
-    uint lightCount;    // LightGpu entries
-    vec3 ambientGround; // radiance of the lower hemisphere
+    vec3 ambientSky;     // radiance of the upper hemisphere
+    uint lightCount;     // LightGpu entries
+    vec3 ambientGround;  // radiance of the lower hemisphere
     uint environmentLit; // 1: the environment lights the scene (shared/env_lighting.h); 0: the ambient term does
 };
 PENUMBRA_GPU_SIZE(SceneUniforms, 32);

@@ -1,8 +1,9 @@
 // Host and shader must agree on every shared struct byte for byte: member offsets from
 // the SPIR-V that renders (OpMemberDecorate Offset) against offsetof in C++, and the
 // member lists must match exactly, so a new member cannot be forgotten here. (BvhNodeGpu
-// and BvhTriangleGpu are read as texels, not through a block: their byte offsets are
-// fixed by PENUMBRA_GPU_OFFSET static_asserts in shared/bvh.h instead.)
+// and BvhTriangleGpu, MaterialGpu and TextureSlotGpu are read as texels, not through a
+// block: their byte offsets are fixed by PENUMBRA_GPU_OFFSET static_asserts in shared/bvh.h,
+// shared/scene_gpu.h and shared/textures.h instead.)
 #include <cstring>
 #include <map>
 #include <string>
@@ -26,8 +27,8 @@
 #include "shared/accumulate.h"
 #include "shared/bvh_trace.h"
 #include "shared/cubemap.h"
-#include "shared/env_lighting.h"
 #include "shared/encode.h"
+#include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
@@ -68,30 +69,6 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"VertexGpu",
          {MEMBER(VertexGpu, position), MEMBER(VertexGpu, normal), MEMBER(VertexGpu, tangent), MEMBER(VertexGpu, uv0),
           MEMBER(VertexGpu, uv1), MEMBER(VertexGpu, color), MEMBER(VertexGpu, material)}},
-        {"MaterialGpu",
-         {MEMBER(MaterialGpu, baseColorFactor),
-          MEMBER(MaterialGpu, emissive),
-          MEMBER(MaterialGpu, metallic),
-          MEMBER(MaterialGpu, roughness),
-          MEMBER(MaterialGpu, normalScale),
-          MEMBER(MaterialGpu, occlusionStrength),
-          MEMBER(MaterialGpu, alphaCutoff),
-          MEMBER(MaterialGpu, specularColor),
-          MEMBER(MaterialGpu, specularFactor),
-          MEMBER(MaterialGpu, patternColor),
-          MEMBER(MaterialGpu, patternScale),
-          MEMBER(MaterialGpu, pattern),
-          MEMBER(MaterialGpu, flags),
-          MEMBER(MaterialGpu, pad0),
-          MEMBER(MaterialGpu, pad1),
-          MEMBER(MaterialGpu, baseColorTexture),
-          MEMBER(MaterialGpu, metallicRoughnessTexture),
-          MEMBER(MaterialGpu, normalTexture),
-          MEMBER(MaterialGpu, occlusionTexture),
-          MEMBER(MaterialGpu, emissiveTexture)}},
-        {"TextureSlotGpu",
-         {MEMBER(TextureSlotGpu, location), MEMBER(TextureSlotGpu, flags), MEMBER(TextureSlotGpu, transformRow0),
-          MEMBER(TextureSlotGpu, transformRow1)}},
         {"SceneUniforms",
          {MEMBER(SceneUniforms, ambientSky), MEMBER(SceneUniforms, lightCount), MEMBER(SceneUniforms, ambientGround),
           MEMBER(SceneUniforms, environmentLit)}},
@@ -151,9 +128,9 @@ struct Module {
     size_t count;
 };
 const Module kModules[] = {
-    SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),         SPIRV(kSpirv_accumulate_comp),
-    SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag),         SPIRV(kSpirv_environment_check_comp),
-    SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp),      SPIRV(kSpirv_brdf_check_comp),
+    SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),          SPIRV(kSpirv_accumulate_comp),
+    SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag),          SPIRV(kSpirv_environment_check_comp),
+    SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp),       SPIRV(kSpirv_brdf_check_comp),
     SPIRV(kSpirv_env_cube_comp),   SPIRV(kSpirv_cube_downsample_comp), SPIRV(kSpirv_env_prefilter_comp)};
 #undef SPIRV
 

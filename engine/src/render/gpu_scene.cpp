@@ -2,6 +2,7 @@
 #include "render/gpu_scene.h"
 
 #include "render/dfg_table.h"
+#include "vk/context.h"
 
 #include <vector>
 
@@ -130,7 +131,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {vertices.data(), vertices.size() * sizeof(gpu::VertexGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.vertices},
         {indices.data(), indices.size() * sizeof(uint32_t),
          VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.indices},
-        {materials.data(), materials.size() * sizeof(gpu::MaterialGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+        {materials.data(), materials.size() * sizeof(gpu::MaterialGpu), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
          &g.materials},
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.uniforms},
         {lights.data(), lights.size() * sizeof(gpu::LightGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.lights},
@@ -139,6 +140,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {dfgTable().data(), dfgTable().size() * sizeof(glm::vec2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
     };
     PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
+    auto materialView = vk::BufferView::create(ctx.device(), g.materials, VK_FORMAT_R32G32B32A32_UINT);
+    PENUMBRA_TRY(materialView);
+    g.materialTexels = std::move(*materialView);
     auto textures = TextureSet::upload(ctx, alloc, submitter, textureLayout, prepared);
     PENUMBRA_TRY(textures);
     g.textures = std::move(*textures);

@@ -15,13 +15,14 @@ class Context;
 namespace penumbra::render {
 
 struct GpuScene {
-    vk::Buffer vertices;    // gpu::VertexGpu[]
-    vk::Buffer indices;     // uint32_t[]
-    vk::Buffer materials;   // gpu::MaterialGpu[]
-    vk::Buffer uniforms;    // gpu::SceneUniforms
-    vk::Buffer lights;      // gpu::LightGpu[], the scene's punctual lights in world space
-    TextureSet textures;    // every image, as size-class arrays (set gpu::kTextureSet)
-    vk::Buffer environment; // gpu::EnvironmentGpu
+    vk::Buffer vertices;           // gpu::VertexGpu[]
+    vk::Buffer indices;            // uint32_t[]
+    vk::Buffer materials;          // gpu::MaterialGpu[]
+    vk::BufferView materialTexels; // R32G32B32A32_UINT view of `materials`, as the raster pass reads it
+    vk::Buffer uniforms;           // gpu::SceneUniforms
+    vk::Buffer lights;             // gpu::LightGpu[], the scene's punctual lights in world space
+    TextureSet textures;           // every image, as size-class arrays (set gpu::kTextureSet)
+    vk::Buffer environment;        // gpu::EnvironmentGpu
     EnvironmentMap environmentMap;
     vk::Buffer environmentLighting; // gpu::EnvironmentGpu: the environment as a light (without a sun
                                     // a directional light stands for, SkyDescription::sunIsLight)

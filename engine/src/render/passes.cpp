@@ -48,7 +48,7 @@ Result<RasterPass> RasterPass::create(vk::Context& ctx, VkDescriptorSetLayout te
     d.cullMode = VK_CULL_MODE_NONE; // thin and open geometry is shaded from both sides
     d.bindings = {
         {gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
-        {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+        {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
         {gpu::kBindRasterScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
         {gpu::kBindRasterLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
         {gpu::kBindRasterIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
@@ -99,7 +99,7 @@ void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuSc
     vk::bindWithParams(cmd, m_pipeline, params);
     vk::PushDescriptors()
         .storageBuffer(gpu::kBindRasterVertices, scene.vertices.handle())
-        .storageBuffer(gpu::kBindRasterMaterials, scene.materials.handle())
+        .uniformTexelBuffer(gpu::kBindRasterMaterials, scene.materialTexels.handle())
         .uniformBuffer(gpu::kBindRasterScene, scene.uniforms.handle())
         .storageBuffer(gpu::kBindRasterLights, scene.lights.handle())
         .uniformBuffer(gpu::kBindRasterIrradiance, scene.irradiance.handle())
