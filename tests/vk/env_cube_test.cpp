@@ -52,9 +52,7 @@ Result<CubeLevels> buildAndRead(test::ComputeDevice& d, const Environment& env, 
     auto cmd = d.submitter.begin();
     PENUMBRA_TRY(cmd);
     pass->record(*d.ctx, *cmd, scene.environment, scene.environmentMap, *cube, samples);
-    const vk::ImageState source{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                VK_ACCESS_2_TRANSFER_READ_BIT};
-    vk::transition(*cmd, cube->image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kSampledByShaders, source,
+    vk::transition(*cmd, cube->image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kSampledByShaders, vk::kCopySource,
                    cube->levels(), 6);
     std::vector<VkBufferImageCopy> regions;
     VkDeviceSize offset = 0;

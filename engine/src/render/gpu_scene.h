@@ -27,9 +27,9 @@ struct GpuScene {
     vk::Buffer environmentLighting; // gpu::EnvironmentGpu: the environment as a light (without a sun
                                     // a directional light stands for, SkyDescription::sunIsLight)
     // Made by the renderer (EnvCubePass, PrefilterPass) from the above: the skybox; the
-    // lighting environment as a small cube, GGX-prefiltered per mip; its irradiance (SH9).
+    // lighting environment GGX-prefiltered per mip; its irradiance (SH9). The small lighting
+    // cube both come from lives only while they are made.
     EnvironmentCube environmentCube;
-    EnvironmentCube lightingCube;
     EnvironmentCube prefilteredCube;
     vk::Buffer irradiance; // gpu::IrradianceGpu
     vk::Buffer dfg;        // vec2[2 kDfgSize^2]: the split sum's table (dfg_table.h)

@@ -202,9 +202,8 @@ uint32_t EnvCubePass::samplesFor(const Environment& env, uint32_t faceSize) {
 
 void EnvCubePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& environment,
                          const EnvironmentMap& map, const EnvironmentCube& cube, uint32_t samples) const {
-    const vk::ImageState storage{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
-    vk::transition(cmd, cube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, storage, cube.levels(), 6);
+    vk::transition(cmd, cube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, vk::kComputeStorage,
+                   cube.levels(), 6);
     const uint32_t g = gpu::kEnvCubeGroupSize;
     uint32_t size = cube.faceSize();
     vk::bindWithParams(cmd, m_convert, gpu::EnvCubeParams{size, samples, 0, 0});
@@ -226,8 +225,8 @@ void EnvCubePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::
             .push(ctx, cmd, m_downsample);
         vkCmdDispatch(cmd, (size + g - 1) / g, (size + g - 1) / g, 6);
     }
-    vk::transition(cmd, cube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, storage, vk::kSampledByShaders, cube.levels(),
-                   6);
+    vk::transition(cmd, cube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kComputeStorage, vk::kSampledByShaders,
+                   cube.levels(), 6);
 }
 
 Result<PrefilterPass> PrefilterPass::create(vk::Context& ctx) {
@@ -244,10 +243,8 @@ Result<PrefilterPass> PrefilterPass::create(vk::Context& ctx) {
 
 void PrefilterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const EnvironmentCube& source,
                            const EnvironmentCube& target) const {
-    const vk::ImageState storage{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
-    vk::transition(cmd, target.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, storage, target.levels(),
-                   6);
+    vk::transition(cmd, target.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, vk::kComputeStorage,
+                   target.levels(), 6);
     const uint32_t g = gpu::kEnvCubeGroupSize;
     for (uint32_t level = 0; level < target.levels(); ++level) {
         const uint32_t size = std::max(target.faceSize() >> level, 1u);
@@ -260,7 +257,7 @@ void PrefilterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const En
             .push(ctx, cmd, m_pipeline);
         vkCmdDispatch(cmd, (size + g - 1) / g, (size + g - 1) / g, 6);
     }
-    vk::transition(cmd, target.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, storage, vk::kSampledByShaders,
+    vk::transition(cmd, target.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kComputeStorage, vk::kSampledByShaders,
                    target.levels(), 6);
 }
 

@@ -76,6 +76,10 @@ std::string_view toString(NormalStrategy n) {
     return "?";
 }
 
+std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
+    return parseNamed(s, {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Keller});
+}
+
 std::string_view toString(Tonemap t) {
     switch (t) {
     case Tonemap::None: return "none";
@@ -87,10 +91,6 @@ std::string_view toString(Tonemap t) {
 
 std::optional<Tonemap> parseTonemap(std::string_view s) {
     return parseNamed(s, {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces});
-}
-
-std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
-    return parseNamed(s, {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Keller});
 }
 
 namespace {
@@ -278,10 +278,8 @@ Result<void> Renderer::Impl::buildEnvironment(const Scene& scene, const RenderSe
     envCube.record(*ctx, *cmd, g.environmentLighting, g.environmentMap, *lighting,
                    render::EnvCubePass::samplesFor(scene.environment, kLightingFace));
     prefilter.record(*ctx, *cmd, *lighting, *prefiltered);
-    const vk::ImageState source{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                VK_ACCESS_2_TRANSFER_READ_BIT};
-    const vk::ImageState sampled = vk::kSampledByShaders;
-    vk::transition(*cmd, lighting->image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, sampled, source, lighting->levels(), 6);
+    vk::transition(*cmd, lighting->image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kSampledByShaders, vk::kCopySource,
+                   lighting->levels(), 6);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, irradianceLevel, 0, 6};
     region.imageExtent = {kIrradianceFace, kIrradianceFace, 1};
@@ -296,7 +294,6 @@ Result<void> Renderer::Impl::buildEnvironment(const Scene& scene, const RenderSe
         {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.irradiance}};
     PENUMBRA_TRY(vk::uploadBuffers(*ctx, *alloc, submitter, parts));
     g.environmentCube = std::move(*sky);
-    g.lightingCube = std::move(*lighting); // left in TRANSFER_SRC: only the prefiltered cube is sampled
     g.prefilteredCube = std::move(*prefiltered);
     return {};
 }
