@@ -26,17 +26,14 @@ void main() {
     vec3 tx = normalize(cross(up, n));
     vec3 ty = cross(n, tx);
     float alpha = brdfAlpha(params.roughness);
-    float a2 = alpha * alpha;
     float texelSolidAngle = 4.0 * kBrdfPi / (6.0 * params.sourceTexels * params.sourceTexels);
     vec3 sum = vec3(0.0);
     float weight = 0.0;
     for (uint i = 0u; i < kPrefilterSamples; ++i) {
         vec2 u = hammersley(i, kPrefilterSamples);
-        // GGX half vector: cos^2 theta = (1 - u) / (1 + (a^2 - 1) u).
-        float cos2 = (1.0 - u.x) / (1.0 + (a2 - 1.0) * u.x);
-        float cosH = sqrt(cos2), sinH = sqrt(max(1.0 - cos2, 0.0));
-        float phi = 2.0 * kBrdfPi * u.y;
-        vec3 h = tx * (sinH * cos(phi)) + ty * (sinH * sin(phi)) + n * cosH;
+        vec4 local = ggxHalfVector(u, alpha);
+        float cosH = local.z, sinH = local.w;
+        vec3 h = tx * local.x + ty * local.y + n * cosH;
         vec3 l = 2.0 * dot(n, h) * h - n;
         float nl = dot(n, l);
         if (nl <= 0.0) continue;

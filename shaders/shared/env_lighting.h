@@ -72,6 +72,18 @@ PENUMBRA_FN vec2 hammersley(uint i, uint n) {
     return vec2(float(i) / float(n), float(b) * 2.3283064365386963e-10f);
 }
 
+// A GGX-distributed half vector for uniform u in [0, 1)^2, in the frame whose z is the
+// normal: cos^2 theta = (1 - u.x) / (1 + (alpha^2 - 1) u.x), phi = 2 pi u.y. xyz is the
+// unit half vector, w its sin theta (so w^2 is |N x H|^2 for ggxD).
+PENUMBRA_FN vec4 ggxHalfVector(vec2 u, float alpha) {
+    float a2 = alpha * alpha;
+    float cos2 = (1.0f - u.x) / (1.0f + (a2 - 1.0f) * u.x);
+    float cosH = sqrt(cos2);
+    float sinH = sqrt(max(1.0f - cos2, 0.0f));
+    float phi = 6.283185307f * u.y;
+    return vec4(sinH * cos(phi), sinH * sin(phi), cosH, sinH);
+}
+
 // Index of entry (model, roughness index, N.V index) in the table.
 PENUMBRA_FN uint dfgIndex(uint model, uint r, uint c) {
     return (model * kDfgSize + r) * kDfgSize + c;

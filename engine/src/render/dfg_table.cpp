@@ -16,15 +16,14 @@ namespace {
 
 glm::vec2 integrate(uint32_t model, float roughness, float nv) {
     constexpr uint32_t kSamples = 512;
-    const float alpha = gpu::brdfAlpha(roughness), a2 = alpha * alpha;
+    const float alpha = gpu::brdfAlpha(roughness);
     const glm::vec3 v(std::sqrt(1.0f - nv * nv), 0.0f, nv);
     double a = 0.0, b = 0.0;
     for (uint32_t i = 0; i < kSamples; ++i) {
         const glm::vec2 u = gpu::hammersley(i, kSamples);
-        const float cos2 = (1.0f - u.x) / (1.0f + (a2 - 1.0f) * u.x);
-        const float cosH = std::sqrt(cos2), sinH = std::sqrt(std::max(1.0f - cos2, 0.0f));
-        const float phi = 2.0f * gpu::kBrdfPi * u.y;
-        const glm::vec3 h(sinH * std::cos(phi), sinH * std::sin(phi), cosH);
+        const glm::vec4 local = gpu::ggxHalfVector(u, alpha);
+        const float cosH = local.z, sinH = local.w;
+        const glm::vec3 h(local);
         const float vh = glm::dot(v, h);
         if (vh <= 0.0f) continue;
         const glm::vec3 l = 2.0f * vh * h - v;
