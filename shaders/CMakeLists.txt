@@ -1,12 +1,10 @@
 # Every pass shader, compiled to embedded SPIR-V at build time (cmake/Shaders.cmake).
 penumbra_add_shaders(penumbra_shaders
-  passes/raster.vert
-  passes/raster.frag
-  passes/accumulate.comp
+  passes/gbuffer.vert
+  passes/gbuffer.frag
+  passes/deferred.comp
   passes/fullscreen.vert
   passes/encode.frag
-  passes/background.vert
-  passes/background.frag
   passes/env_cube.comp
   passes/cube_downsample.comp
   passes/env_prefilter.comp)

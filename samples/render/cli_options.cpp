@@ -206,6 +206,24 @@ const std::vector<Option>& options() {
              o.settings.normalStrategy = *n;
              return Result<void>();
          }},
+        {"--quality", true,
+         [](CliOptions& o, std::string_view v) {
+             auto q = parseQuality(v);
+             if (!q) return Result<void>(badInput("--quality: expected raster, got '" + std::string(v) + "'"));
+             o.settings.quality = *q;
+             return Result<void>();
+         }},
+        {"--debug-view", true,
+         [](CliOptions& o, std::string_view v) {
+             auto d = parseDebugView(v);
+             if (!d)
+                 return Result<void>(badInput("--debug-view: expected none, depth, shading-normal, geometric-normal, "
+                                              "base-color, metallic, roughness, specular, emission, material-id, "
+                                              "triangle-id or barycentrics, got '" +
+                                              std::string(v) + "'"));
+             o.settings.debugView = *d;
+             return Result<void>();
+         }},
     };
     return table;
 }
@@ -272,6 +290,12 @@ usage: penumbra-render [options]
                          lecture's Blinn-Phong D, Cook-Torrance G, Schlick F)
   --normal-strategy S    shading normals whose view reflection would dip below the surface:
                          keller (default: bent to keep it above), flip, or none
+  --quality Q            raster (default): the G-buffer shaded by the punctual lights and the
+                         prefiltered environment, no shadows or indirect light
+  --debug-view V         show one G-buffer channel instead of the shaded image: depth,
+                         shading-normal, geometric-normal, metallic, roughness, material-id,
+                         triangle-id, barycentrics (data, shown as they are) or base-color,
+                         specular, emission (colours, encoded like the image); none (default)
   --device NAME|INDEX    Vulkan device by index or name substring (also PENUMBRA_DEVICE)
   --list-devices         print every Vulkan device and why Penumbra would reject it
   --validation           enable the Khronos validation layer (also PENUMBRA_VALIDATION=1);

@@ -1,15 +1,29 @@
 // Material texture sampling over the size-class arrays of set kTextureSet.
-// lavapipe cannot index sampler arrays dynamically, so each class is its own binding and a
-// switch picks it with a constant index; sampling uses explicit gradients (textureGrad),
-// computed by the caller in uniform control flow, because implicit derivatives are
-// undefined inside the divergent branches this selection creates.
-// Wrap modes are applied here on the coordinate (the samplers repeat): clamp-to-edge
-// clamps to the centre of the edge texels of level 0, mirrored repeat mirrors; filtering
-// across a mirror seam or at coarse mips near a clamped edge reads the opposite edge,
-// an approximation kept for the fixed binding count.
+// lavapipe cannot index sampler arrays dynamically, so each class is its own binding and the
+// shader picks one with a constant index. lavapipe also runs both sides of every branch, so
+// every class a slot could read costs a sample; hence:
+//  - the slot kind fixes the view: base colour and emission read the _SRGB views (decoded to
+//    linear by the sampler, before filtering), normal and metallic-roughness the _UNORM ones;
+//  - the classes the scene's materials use are specialisation constants (kSrgbClasses,
+//    kLinearClasses: bit c for class c), so absent classes cost nothing;
+//  - nearest filtering is the linear sampler at a texel centre of one chosen level, so no
+//    second sampler doubles the samples: the level a nearest-mipmap sampler would pick
+//    (log2 of the footprint, rounded), the coordinate moved to the centre of its texel
+//    there, and gradients of exactly that level's texel size, where trilinear filtering
+//    weighs that one texel by 1.
+// Sampling uses explicit gradients (textureGrad), computed by the caller in uniform control
+// flow, because implicit derivatives are undefined inside the divergent branches this
+// selection creates. Wrap modes are applied here on the coordinate (the sampler repeats):
+// clamp-to-edge clamps to the centre of the edge texels of level 0, mirrored repeat mirrors;
+// filtering across a mirror seam or at coarse mips near a clamped edge reads the opposite
+// edge, an approximation kept for the fixed binding count.
+// Specialisation constants 0 and 1 are this file's.
 #ifndef PENUMBRA_LIB_TEXTURES_GLSL
 #define PENUMBRA_LIB_TEXTURES_GLSL
 #include "shared/textures.h"
+
+layout(constant_id = 0) const uint kSrgbClasses = 0x3Fu;
+layout(constant_id = 1) const uint kLinearClasses = 0x3Fu;
 
 layout(set = kTextureSet, binding = kBindTexturesSrgb + 0) uniform texture2DArray texSrgb0;
 layout(set = kTextureSet, binding = kBindTexturesSrgb + 1) uniform texture2DArray texSrgb1;
@@ -24,7 +38,6 @@ layout(set = kTextureSet, binding = kBindTexturesLinear + 3) uniform texture2DAr
 layout(set = kTextureSet, binding = kBindTexturesLinear + 4) uniform texture2DArray texLinear4;
 layout(set = kTextureSet, binding = kBindTexturesLinear + 5) uniform texture2DArray texLinear5;
 layout(set = kTextureSet, binding = kBindSamplerLinear) uniform sampler samplerLinear;
-layout(set = kTextureSet, binding = kBindSamplerNearest) uniform sampler samplerNearest;
 
 // Texture-space derivatives of both UV sets, taken where control flow is uniform.
 struct UvGradients {
@@ -40,35 +53,35 @@ float wrapCoordinate(float x, uint mode, float halfTexel) {
     return x; // repeat: the sampler wraps
 }
 
-#define PENUMBRA_FETCH(T)                                                                                              \
-    (nearest ? textureGrad(sampler2DArray(T, samplerNearest), p, dx, dy)                                               \
-             : textureGrad(sampler2DArray(T, samplerLinear), p, dx, dy))
+#define PENUMBRA_FETCH(MASK, C, T)                                                                                     \
+    if (((MASK) & (1u << C)) != 0u && c == C) r = textureGrad(sampler2DArray(T, samplerLinear), p, dx, dy)
 
-vec4 fetchClass(uint c, bool srgb, bool nearest, vec3 p, vec2 dx, vec2 dy) {
-    if (srgb) {
-        switch (c) {
-        case 0u: return PENUMBRA_FETCH(texSrgb0);
-        case 1u: return PENUMBRA_FETCH(texSrgb1);
-        case 2u: return PENUMBRA_FETCH(texSrgb2);
-        case 3u: return PENUMBRA_FETCH(texSrgb3);
-        case 4u: return PENUMBRA_FETCH(texSrgb4);
-        default: return PENUMBRA_FETCH(texSrgb5);
-        }
-    }
-    switch (c) {
-    case 0u: return PENUMBRA_FETCH(texLinear0);
-    case 1u: return PENUMBRA_FETCH(texLinear1);
-    case 2u: return PENUMBRA_FETCH(texLinear2);
-    case 3u: return PENUMBRA_FETCH(texLinear3);
-    case 4u: return PENUMBRA_FETCH(texLinear4);
-    default: return PENUMBRA_FETCH(texLinear5);
-    }
+vec4 fetchSrgb(uint c, vec3 p, vec2 dx, vec2 dy) {
+    vec4 r = vec4(1.0);
+    PENUMBRA_FETCH(kSrgbClasses, 0u, texSrgb0);
+    PENUMBRA_FETCH(kSrgbClasses, 1u, texSrgb1);
+    PENUMBRA_FETCH(kSrgbClasses, 2u, texSrgb2);
+    PENUMBRA_FETCH(kSrgbClasses, 3u, texSrgb3);
+    PENUMBRA_FETCH(kSrgbClasses, 4u, texSrgb4);
+    PENUMBRA_FETCH(kSrgbClasses, 5u, texSrgb5);
+    return r;
+}
+
+vec4 fetchLinear(uint c, vec3 p, vec2 dx, vec2 dy) {
+    vec4 r = vec4(1.0);
+    PENUMBRA_FETCH(kLinearClasses, 0u, texLinear0);
+    PENUMBRA_FETCH(kLinearClasses, 1u, texLinear1);
+    PENUMBRA_FETCH(kLinearClasses, 2u, texLinear2);
+    PENUMBRA_FETCH(kLinearClasses, 3u, texLinear3);
+    PENUMBRA_FETCH(kLinearClasses, 4u, texLinear4);
+    PENUMBRA_FETCH(kLinearClasses, 5u, texLinear5);
+    return r;
 }
 #undef PENUMBRA_FETCH
 
 // The texel a material slot sees at (uv0, uv1); `fallback` when the slot has no texture.
-// sRGB-flagged slots come back decoded to linear by the _SRGB view: decoded exactly once.
-vec4 sampleSlot(TextureSlotGpu slot, vec2 uv0, vec2 uv1, UvGradients g, vec4 fallback) {
+// `srgb` (base colour, emission) reads through the _SRGB views: decoded exactly once.
+vec4 sampleSlot(TextureSlotGpu slot, vec2 uv0, vec2 uv1, UvGradients g, vec4 fallback, bool srgb) {
     if (slot.location == kNoTexture) return fallback;
     bool second = (slot.flags & kTexUv1) != 0u;
     vec3 uv = vec3(second ? uv1 : uv0, 1.0);
@@ -78,13 +91,23 @@ vec4 sampleSlot(TextureSlotGpu slot, vec2 uv0, vec2 uv1, UvGradients g, vec4 fal
     mat2 m = mat2(slot.transformRow0.x, slot.transformRow1.x, slot.transformRow0.y, slot.transformRow1.y);
     dx = m * dx;
     dy = m * dy;
-    if ((slot.flags & kTexNoMips) != 0u) dx = dy = vec2(0.0); // zero footprint: level 0
+    bool mips = (slot.flags & kTexNoMips) == 0u;
+    if (!mips) dx = dy = vec2(0.0); // zero footprint: level 0
     uint c = slot.location >> 16;
-    float halfTexel = 0.5 / float(128u << c);
+    float side = float(128u << c);
+    float halfTexel = 0.5 / side;
     t.x = wrapCoordinate(t.x, (slot.flags >> kTexWrapShiftU) & 3u, halfTexel);
     t.y = wrapCoordinate(t.y, (slot.flags >> kTexWrapShiftV) & 3u, halfTexel);
+    if ((slot.flags & kTexNearest) != 0u) {
+        float rho = max(length(dx), length(dy)) * side; // texels per pixel at level 0
+        float level = mips ? clamp(round(log2(max(rho, 1e-30))), 0.0, log2(side)) : 0.0;
+        float texel = exp2(level) / side; // one texel of that level, in uv
+        t = (floor(t / texel) + 0.5) * texel;
+        dx = vec2(mips ? texel : 0.0, 0.0);
+        dy = vec2(0.0, mips ? texel : 0.0);
+    }
     vec3 p = vec3(t, float(slot.location & 0xFFFFu));
-    return fetchClass(c, (slot.flags & kTexSrgb) != 0u, (slot.flags & kTexNearest) != 0u, p, dx, dy);
+    return srgb ? fetchSrgb(c, p, dx, dy) : fetchLinear(c, p, dx, dy);
 }
 
 #endif

@@ -17,7 +17,6 @@ const uint kEnvironmentLatLong = 3;
 
 const uint kBindEnvironment = 0;    // uniform buffer, EnvironmentGpu
 const uint kBindEnvironmentMap = 1; // combined image sampler: lat-long rgba32f, repeat in s, clamp in t
-const uint kBindBackgroundCube = 0; // the background pass: combined image sampler, the environment cube
 
 // 112 bytes.
 struct EnvironmentGpu {
@@ -30,14 +29,6 @@ struct EnvironmentGpu {
     SkyGpu sky; // Sky
 };
 PENUMBRA_GPU_SIZE(EnvironmentGpu, 112);
-
-// Push constants of the background pass. 80 bytes.
-struct BackgroundParams {
-    mat4 worldFromClip; // inverse of clipFromWorld without the camera's translation: clip -> direction
-    vec2 jitterNdc;     // this sample's sub-pixel offset, as in RasterParams
-    vec2 invSize;       // 1 / image size, pixels
-};
-PENUMBRA_GPU_SIZE(BackgroundParams, 80);
 
 PENUMBRA_GPU_END
 #endif

@@ -1,5 +1,5 @@
 // Texture binding (set 1): one 2D array per size class, viewed as _SRGB and as _UNORM,
-// and two samplers. See engine/src/render/texture_prep.h for why arrays per size class.
+// and one sampler. See engine/src/render/texture_prep.h for why arrays per size class.
 #ifndef PENUMBRA_SHARED_TEXTURES_H
 #define PENUMBRA_SHARED_TEXTURES_H
 #include "shared/compat.h"
@@ -10,8 +10,7 @@ const uint kTextureSet = 1;
 const uint kTextureClasses = 6;      // matches render::kTextureClassCount
 const uint kBindTexturesSrgb = 0;    // bindings 0..5: texture2DArray, _SRGB views
 const uint kBindTexturesLinear = 6;  // bindings 6..11: texture2DArray, _UNORM views
-const uint kBindSamplerLinear = 12;  // trilinear, anisotropic where available, repeat
-const uint kBindSamplerNearest = 13; // nearest texel, nearest mip, repeat
+const uint kBindSamplerLinear = 12; // trilinear, repeat (nearest filtering is done with it: lib/textures.glsl)
 
 const uint kNoTexture = 0xFFFFFFFFu;
 
@@ -20,7 +19,6 @@ const uint kTexWrapShiftU = 0; // 2 bits: 0 repeat, 1 clamp to edge, 2 mirrored 
 const uint kTexWrapShiftV = 2;
 const uint kTexNearest = 16; // nearest filtering
 const uint kTexUv1 = 32;     // reads TEXCOORD_1
-const uint kTexSrgb = 64;    // sRGB-encoded: sampled through the _SRGB view
 const uint kTexNoMips = 128; // glTF minFilter NEAREST or LINEAR: level 0 only
 
 // One material texture reference. 32 bytes.

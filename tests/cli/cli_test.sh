@@ -50,12 +50,21 @@ case $case in
   stats) "$bin" --width 64 --height 48 --spp 4 --stats --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     head -c 8 "$dir/x.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "x.png is not a PNG"
-    for k in '"passes"' '"raster"' '"accumulate"' '"encode"' '"gpu_total_ms"' '"cpu_ms"'; do
+    for k in '"passes"' '"gbuffer"' '"deferred"' '"encode"' '"gpu_total_ms"' '"cpu_ms"'; do
       grep -q "$k" "$out" || fail "stats lack $k"; done
     ls "$dir" | grep -q tmp && fail "temporary file left behind"
     cat "$out" ;;
   exr) "$bin" --width 32 --height 32 --out "$dir/x.exr" >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     head -c 4 "$dir/x.exr" | od -An -tx1 | grep -q "76 2f 31 01" || fail "x.exr is not an EXR"; echo ok ;;
+  debug-view) "$bin" --quality raster --debug-view shading-normal --width 32 --height 32 --stats --out "$dir/x.png" \
+      >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"
+    grep -q '"debug_view": "shading-normal"' "$out" || fail "stats lack the debug view"
+    head -c 8 "$dir/x.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "x.png is not a PNG"; echo ok ;;
+  bad-debug-view) "$bin" --debug-view normals --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--debug-view" "$dir/x.png" ;;
+  bad-quality) "$bin" --quality best --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--quality" "$dir/x.png" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac

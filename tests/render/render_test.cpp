@@ -169,8 +169,8 @@ TEST_F(Render, TimingsCoverEverySampleAcrossBatches) {
     double sum = 0;
     for (const auto& p : out.timings.passes)
         counts[p.name] = p.count, sum += p.gpuMs;
-    EXPECT_EQ(counts["raster"], 70u);
-    EXPECT_EQ(counts["accumulate"], 70u);
+    EXPECT_EQ(counts["gbuffer"], 70u);
+    EXPECT_EQ(counts["deferred"], 70u);
     EXPECT_EQ(counts["encode"], 1u);
     EXPECT_NEAR(out.timings.gpuTotalMs, sum, 1e-9);
     EXPECT_GT(sum, 0.0);

@@ -12,21 +12,20 @@
 #include <gtest/gtest.h>
 
 #include "../shaders/brdf_check.h"
-#include "accumulate.comp.spv.h"
-#include "background.frag.spv.h"
 #include "brdf_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
 #include "cube_downsample.comp.spv.h"
+#include "deferred.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "env_cube.comp.spv.h"
 #include "env_prefilter.comp.spv.h"
 #include "environment_check.comp.spv.h"
 #include "fullscreen.vert.spv.h"
-#include "raster.frag.spv.h"
-#include "raster.vert.spv.h"
-#include "shared/accumulate.h"
+#include "gbuffer.frag.spv.h"
+#include "gbuffer.vert.spv.h"
 #include "shared/bvh_trace.h"
 #include "shared/cubemap.h"
+#include "shared/deferred.h"
 #include "shared/encode.h"
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
@@ -78,16 +77,15 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(LightGpu, pad0), MEMBER(LightGpu, pad1), MEMBER(LightGpu, pad2)}},
         {"RasterParams",
          {MEMBER(RasterParams, clipFromWorld), MEMBER(RasterParams, jitterNdc), MEMBER(RasterParams, eye),
-          MEMBER(RasterParams, brdf), MEMBER(RasterParams, normalStrategy)}},
+          MEMBER(RasterParams, normalStrategy)}},
         {"EnvironmentGpu",
          {MEMBER(EnvironmentGpu, color), MEMBER(EnvironmentGpu, kind), MEMBER(EnvironmentGpu, intensity),
           MEMBER(EnvironmentGpu, cosRotation), MEMBER(EnvironmentGpu, sinRotation), MEMBER(EnvironmentGpu, pad0),
           MEMBER(EnvironmentGpu, sky)}},
-        {"BackgroundParams",
-         {MEMBER(BackgroundParams, worldFromClip), MEMBER(BackgroundParams, jitterNdc),
-          MEMBER(BackgroundParams, invSize)}},
-        {"AccumulateParams",
-         {MEMBER(AccumulateParams, size), MEMBER(AccumulateParams, sampleIndex), MEMBER(AccumulateParams, pad0)}},
+        {"DeferredParams",
+         {MEMBER(DeferredParams, worldFromClip), MEMBER(DeferredParams, eye), MEMBER(DeferredParams, brdf),
+          MEMBER(DeferredParams, jitterNdc), MEMBER(DeferredParams, invSize), MEMBER(DeferredParams, size),
+          MEMBER(DeferredParams, sampleIndex), MEMBER(DeferredParams, view), MEMBER(DeferredParams, focusDistance)}},
         {"EncodeParams",
          {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width),
           MEMBER(EncodeParams, tonemap)}},
@@ -128,9 +126,9 @@ struct Module {
     size_t count;
 };
 const Module kModules[] = {
-    SPIRV(kSpirv_raster_vert),     SPIRV(kSpirv_raster_frag),          SPIRV(kSpirv_accumulate_comp),
+    SPIRV(kSpirv_gbuffer_vert),    SPIRV(kSpirv_gbuffer_frag),         SPIRV(kSpirv_deferred_comp),
     SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag),          SPIRV(kSpirv_environment_check_comp),
-    SPIRV(kSpirv_background_frag), SPIRV(kSpirv_bvh_trace_comp),       SPIRV(kSpirv_brdf_check_comp),
+    SPIRV(kSpirv_bvh_trace_comp),  SPIRV(kSpirv_brdf_check_comp),
     SPIRV(kSpirv_env_cube_comp),   SPIRV(kSpirv_cube_downsample_comp), SPIRV(kSpirv_env_prefilter_comp)};
 #undef SPIRV
 
@@ -155,7 +153,7 @@ TEST(StructLayout, ReflectedOffsetsMatchOffsetof) {
 
 TEST(StructLayout, ReflectionSeesADeliberateMismatch) {
     // The same comparison must fail when a host offset is wrong.
-    auto layouts = reflect(kSpirv_raster_vert, sizeof(kSpirv_raster_vert) / 4);
+    auto layouts = reflect(kSpirv_gbuffer_vert, sizeof(kSpirv_gbuffer_vert) / 4);
     Layout wrong = hostLayouts().at("VertexGpu");
     wrong["normal"] = 16; // std430 would put a vec3 after a vec3 at 16, scalar at 12
     EXPECT_NE(layouts.at("VertexGpu"), wrong);

@@ -24,5 +24,6 @@ template <typename T> struct ImageRgba {
 
 using ImageF = ImageRgba<float>;   // linear values (radiance in scene units, or variances)
 using Image8 = ImageRgba<uint8_t>; // display-encoded values, 0..255
+using ImageU32 = ImageRgba<uint32_t>; // integer data (the G-buffer's hit channel)
 
 } // namespace penumbra

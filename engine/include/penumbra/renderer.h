@@ -37,12 +37,21 @@ struct DeviceReport {
     std::vector<std::string> rejections; // why Penumbra cannot use it; empty when usable
 };
 
+// The G-buffer of the last sample (RenderSettings::readBackGBuffer), per pixel; the layout
+// is shaders/shared/gbuffer.h's.
+struct GBufferOutput {
+    ImageU32 hit;    // triangle id (0xFFFFFFFF: nothing hit), barycentrics b1, b2 as float bits, material id
+    ImageF position; // world position, distance from the eye
+    ImageF normals;  // octahedral shading normal, octahedral geometric normal
+};
+
 struct RenderOutput {
     Image8 display;  // display-encoded per RenderSettings::encoding, alpha 255
     ImageF mean;     // linear radiance, the per-pixel mean over all samples (before exposure)
     ImageF variance; // per-pixel sample variance of one sample (zero when spp == 1)
     uint32_t spp = 0;
     FrameTimings timings;
+    GBufferOutput gbuffer; // empty unless RenderSettings::readBackGBuffer
 };
 
 class Renderer {

@@ -51,6 +51,38 @@ enum class NormalStrategy {
 std::string_view toString(NormalStrategy n);
 std::optional<NormalStrategy> parseNormalStrategy(std::string_view s);
 
+// How much of the light transport is simulated.
+enum class Quality {
+    Raster, // the G-buffer shaded by punctual lights and the prefiltered environment, no shadows:
+            // fast and approximate
+};
+
+std::string_view toString(Quality q);
+std::optional<Quality> parseQuality(std::string_view s);
+
+// What the image shows: the shaded scene, or one G-buffer channel to look at
+// (shaders/shared/gbuffer.h). Data views (all but base-color, specular and emission) are
+// written as they are: no exposure, tone mapping or output encoding.
+enum class DebugView {
+    None,
+    Depth,           // distance d from the eye as d / (d + distance to the camera's target)
+    ShadingNormal,   // n / 2 + 1/2, after normal mapping and the normal strategy
+    GeometricNormal, // n / 2 + 1/2, the triangle's, on the viewer's side
+    BaseColor,       // linear base colour after textures, encoded like the image
+    Metallic,
+    Roughness,
+    Specular,   // KHR_materials_specular colour x factor, encoded like the image
+    Emission,   // emitted radiance, encoded like the image
+    MaterialId, // a colour per material
+    TriangleId, // a colour per triangle
+    Barycentrics, // (1 - b1 - b2, b1, b2) of the hit triangle
+};
+
+std::string_view toString(DebugView v);
+std::optional<DebugView> parseDebugView(std::string_view s);
+// Whether a view shows data as it is (no exposure, tone mapping or encoding).
+bool isDataView(DebugView v);
+
 struct RenderSettings {
     uint32_t width = 512;
     uint32_t height = 512;
@@ -68,6 +100,11 @@ struct RenderSettings {
     // Face size of the environment cube (the skybox, later the prefiltered lighting): a power
     // of two in 16..4096, or 0 for about one texel per pixel at the camera's field of view.
     uint32_t environmentCubeSize = 0;
+    Quality quality = Quality::Raster;
+    DebugView debugView = DebugView::None;
+    // Copy the last sample's G-buffer hit, position and normal channels into
+    // RenderOutput::gbuffer (for tests and hosts that continue from it).
+    bool readBackGBuffer = false;
 
     static constexpr uint32_t kMaxDimension = 16384;
     static constexpr uint32_t kMaxSpp = 1u << 20;

@@ -39,7 +39,7 @@ uint32_t wrapBits(WrapMode m) {
     return m == WrapMode::ClampToEdge ? 1u : m == WrapMode::MirroredRepeat ? 2u : 0u;
 }
 
-gpu::TextureSlotGpu slotFor(const Scene& scene, const PreparedTextures& prepared, const TextureRef& t, bool srgb) {
+gpu::TextureSlotGpu slotFor(const Scene& scene, const PreparedTextures& prepared, const TextureRef& t) {
     gpu::TextureSlotGpu g{gpu::kNoTexture, 0, glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)};
     if (!t.present()) return g;
     const Sampler& s = scene.samplers[t.sampler];
@@ -48,7 +48,6 @@ gpu::TextureSlotGpu slotFor(const Scene& scene, const PreparedTextures& prepared
     if (s.magFilter == FilterMode::Nearest) g.flags |= gpu::kTexNearest;
     if (!s.mipmaps) g.flags |= gpu::kTexNoMips;
     if (t.texCoord == 1) g.flags |= gpu::kTexUv1;
-    if (srgb) g.flags |= gpu::kTexSrgb;
     const glm::mat3 m = t.transform.matrix(); // column-major: rows are (m[0][r], m[1][r], m[2][r])
     g.transformRow0 = glm::vec3(m[0][0], m[1][0], m[2][0]);
     g.transformRow1 = glm::vec3(m[0][1], m[1][1], m[2][1]);
@@ -72,11 +71,11 @@ gpu::MaterialGpu materialFor(const Scene& scene, const PreparedTextures& prepare
     g.flags = (m.alphaMode == AlphaMode::Mask ? gpu::kMaterialAlphaMask : 0u) |
               (m.alphaMode == AlphaMode::Blend ? gpu::kMaterialAlphaBlend : 0u) |
               (m.doubleSided ? gpu::kMaterialDoubleSided : 0u);
-    g.baseColorTexture = slotFor(scene, prepared, m.baseColorTexture, true);
-    g.metallicRoughnessTexture = slotFor(scene, prepared, m.metallicRoughnessTexture, false);
-    g.normalTexture = slotFor(scene, prepared, m.normalTexture, false);
-    g.occlusionTexture = slotFor(scene, prepared, m.occlusionTexture, false);
-    g.emissiveTexture = slotFor(scene, prepared, m.emissiveTexture, true);
+    g.baseColorTexture = slotFor(scene, prepared, m.baseColorTexture);
+    g.metallicRoughnessTexture = slotFor(scene, prepared, m.metallicRoughnessTexture);
+    g.normalTexture = slotFor(scene, prepared, m.normalTexture);
+    g.occlusionTexture = slotFor(scene, prepared, m.occlusionTexture);
+    g.emissiveTexture = slotFor(scene, prepared, m.emissiveTexture);
     return g;
 }
 
@@ -127,6 +126,13 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
 
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
+    g.environmentLit = environmentLit != 0;
+    for (const gpu::MaterialGpu& m : materials) {
+        for (const gpu::TextureSlotGpu* t : {&m.baseColorTexture, &m.emissiveTexture})
+            if (t->location != gpu::kNoTexture) g.features.srgbClasses |= 1u << (t->location >> 16);
+        for (const gpu::TextureSlotGpu* t : {&m.normalTexture, &m.metallicRoughnessTexture})
+            if (t->location != gpu::kNoTexture) g.features.linearClasses |= 1u << (t->location >> 16);
+    }
     const vk::BufferUpload parts[] = {
         {vertices.data(), vertices.size() * sizeof(gpu::VertexGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.vertices},
         {indices.data(), indices.size() * sizeof(uint32_t),

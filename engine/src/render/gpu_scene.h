@@ -14,6 +14,14 @@ class Context;
 
 namespace penumbra::render {
 
+// What decides the G-buffer pipeline's code: the texture size classes the scene's materials
+// sample (specialisation constants of gbuffer.frag; lib/textures.glsl).
+struct MaterialFeatures {
+    uint32_t srgbClasses = 0;   // bit c: some base-colour or emissive texture is in size class c
+    uint32_t linearClasses = 0; // bit c: some normal or metallic-roughness texture is in size class c
+    auto operator<=>(const MaterialFeatures&) const = default;
+};
+
 struct GpuScene {
     vk::Buffer vertices;           // gpu::VertexGpu[]
     vk::Buffer indices;            // uint32_t[]
@@ -34,6 +42,8 @@ struct GpuScene {
     vk::Buffer irradiance; // gpu::IrradianceGpu
     vk::Buffer dfg;        // vec2[2 kDfgSize^2]: the split sum's table (dfg_table.h)
     uint32_t indexCount = 0;
+    MaterialFeatures features;
+    bool environmentLit = false; // the environment lights the scene (else the ambient term does)
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
                                    const TextureSetLayout& textureLayout, const Scene& scene);

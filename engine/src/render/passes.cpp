@@ -1,18 +1,16 @@
-// Pipelines and command recording for the raster, accumulate, encode and environment-cube passes.
+// Pipelines and command recording for the G-buffer, deferred, encode and environment-cube passes.
 #include "render/passes.h"
 
 #include <algorithm>
 
-#include "accumulate.comp.spv.h"
-#include "background.frag.spv.h"
-#include "background.vert.spv.h"
 #include "cube_downsample.comp.spv.h"
+#include "deferred.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "env_cube.comp.spv.h"
 #include "env_prefilter.comp.spv.h"
 #include "fullscreen.vert.spv.h"
-#include "raster.frag.spv.h"
-#include "raster.vert.spv.h"
+#include "gbuffer.frag.spv.h"
+#include "gbuffer.vert.spv.h"
 #include "vk/context.h"
 #include "vk/sync.h"
 
@@ -39,110 +37,119 @@ VkRenderingAttachmentInfo attachment(const vk::Image& image, VkAttachmentLoadOp 
 
 } // namespace
 
-Result<RasterPass> RasterPass::create(vk::Context& ctx, VkDescriptorSetLayout textures) {
+Result<GBuffer> GBuffer::create(VkDevice device, vk::MemoryAllocator& alloc, uint32_t width, uint32_t height) {
+    GBuffer g;
+    for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i) {
+        auto img = vk::Image::create(device, alloc,
+                                     {width, height, kGBufferFormats[i],
+                                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
+                                          VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
+        PENUMBRA_TRY(img);
+        g.channels[i] = std::move(*img);
+    }
+    auto depth = vk::Image::create(
+        device, alloc,
+        {width, height, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT});
+    PENUMBRA_TRY(depth);
+    g.depth = std::move(*depth);
+    return g;
+}
+
+Result<GBufferPass> GBufferPass::create(vk::Context& ctx, VkDescriptorSetLayout textures, MaterialFeatures features) {
     vk::GraphicsDesc d;
-    d.vertex = PENUMBRA_SPIRV(kSpirv_raster_vert);
-    d.fragment = PENUMBRA_SPIRV(kSpirv_raster_frag);
-    d.colorFormats = {kRadianceFormat};
+    d.vertex = PENUMBRA_SPIRV(kSpirv_gbuffer_vert);
+    d.fragment = PENUMBRA_SPIRV(kSpirv_gbuffer_frag);
+    d.colorFormats.assign(kGBufferFormats.begin(), kGBufferFormats.end());
     d.depthFormat = kDepthFormat;
     d.cullMode = VK_CULL_MODE_NONE; // thin and open geometry is shaded from both sides
     d.bindings = {
         {gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
-        {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-        {gpu::kBindRasterScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-        {gpu::kBindRasterLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-        {gpu::kBindRasterIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-        {gpu::kBindRasterPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
-        {gpu::kBindRasterDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+        {gpu::kBindRasterIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+        {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.extraSets = {textures};
     d.pushConstantBytes = sizeof(gpu::RasterParams);
     d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    RasterPass p;
+    d.fragmentConstants = {features.srgbClasses, features.linearClasses}; // lib/textures.glsl
+    GBufferPass p;
     auto pipeline = vk::Pipeline::graphics(ctx, d);
     PENUMBRA_TRY(pipeline);
     p.m_pipeline = std::move(*pipeline);
-    // The background: depth 1 with LESS_OR_EQUAL and no depth write lands only where the
-    // cleared depth survived, i.e. where no geometry was drawn.
-    vk::GraphicsDesc b;
-    b.vertex = PENUMBRA_SPIRV(kSpirv_background_vert);
-    b.fragment = PENUMBRA_SPIRV(kSpirv_background_frag);
-    b.colorFormats = {kRadianceFormat};
-    b.depthFormat = kDepthFormat;
-    b.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
-    b.depthWrite = false;
-    b.bindings = {{gpu::kBindBackgroundCube, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-    b.pushConstantBytes = sizeof(gpu::BackgroundParams);
-    b.pushConstantStages = VK_SHADER_STAGE_FRAGMENT_BIT;
-    auto background = vk::Pipeline::graphics(ctx, b);
-    PENUMBRA_TRY(background);
-    p.m_background = std::move(*background);
     return p;
 }
 
-void RasterPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const vk::Image& radiance,
-                        const vk::Image& depth, const gpu::RasterParams& params,
-                        const gpu::BackgroundParams& background) const {
-    VkClearValue clearColor{}; // every pixel is written: by geometry or by the background
+void GBufferPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GBuffer& gbuffer,
+                         const gpu::RasterParams& params) const {
+    std::array<VkRenderingAttachmentInfo, gpu::kGBufferAttachments> colors;
+    for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i) // only the hit channel needs a clear
+        colors[i] = attachment(gbuffer.channels[i], VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+    colors[gpu::kGBufferHit].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    colors[gpu::kGBufferHit].clearValue.color.uint32[0] = gpu::kGBufferNoHit;
     VkClearValue clearDepth{};
     clearDepth.depthStencil = {1.0f, 0};
-    VkRenderingAttachmentInfo color = attachment(radiance, VK_ATTACHMENT_LOAD_OP_CLEAR, clearColor);
-    VkRenderingAttachmentInfo depthAtt = attachment(depth, VK_ATTACHMENT_LOAD_OP_CLEAR, clearDepth);
+    VkRenderingAttachmentInfo depthAtt = attachment(gbuffer.depth, VK_ATTACHMENT_LOAD_OP_CLEAR, clearDepth);
     depthAtt.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    const VkExtent2D extent = gbuffer.depth.extent();
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    info.renderArea = {{0, 0}, radiance.extent()};
+    info.renderArea = {{0, 0}, extent};
     info.layerCount = 1;
-    info.colorAttachmentCount = 1;
-    info.pColorAttachments = &color;
+    info.colorAttachmentCount = uint32_t(colors.size());
+    info.pColorAttachments = colors.data();
     info.pDepthAttachment = &depthAtt;
     vkCmdBeginRendering(cmd, &info);
-    setViewport(cmd, radiance.extent());
+    setViewport(cmd, extent);
     vk::bindWithParams(cmd, m_pipeline, params);
     vk::PushDescriptors()
         .storageBuffer(gpu::kBindRasterVertices, scene.vertices.handle())
+        .storageBuffer(gpu::kBindRasterIndices, scene.indices.handle())
         .uniformTexelBuffer(gpu::kBindRasterMaterials, scene.materialTexels.handle())
-        .uniformBuffer(gpu::kBindRasterScene, scene.uniforms.handle())
-        .storageBuffer(gpu::kBindRasterLights, scene.lights.handle())
-        .uniformBuffer(gpu::kBindRasterIrradiance, scene.irradiance.handle())
-        .sampledImage(gpu::kBindRasterPrefiltered, scene.prefilteredCube.cubeView(), scene.prefilteredCube.sampler())
-        .storageBuffer(gpu::kBindRasterDfg, scene.dfg.handle())
         .push(ctx, cmd, m_pipeline);
     const VkDescriptorSet textures = scene.textures.set();
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_pipeline.layout(), gpu::kTextureSet, 1, &textures,
                             0, nullptr);
-    vkCmdBindIndexBuffer(cmd, scene.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
-    vk::bindWithParams(cmd, m_background, background);
-    vk::PushDescriptors()
-        .sampledImage(gpu::kBindBackgroundCube, scene.environmentCube.cubeView(), scene.environmentCube.sampler())
-        .push(ctx, cmd, m_background);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdDraw(cmd, scene.indexCount, 1, 0, 0); // one vertex per triangle corner (gbuffer.vert)
     vkCmdEndRendering(cmd);
 }
 
-Result<AccumulatePass> AccumulatePass::create(vk::Context& ctx) {
-    const vk::BindingDesc bindings[] = {
-        {gpu::kBindAccumulateSample, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-        {gpu::kBindAccumulateMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-        {gpu::kBindAccumulateM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}};
-    AccumulatePass p;
-    auto pipeline =
-        vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_accumulate_comp), bindings, sizeof(gpu::AccumulateParams));
+Result<DeferredPass> DeferredPass::create(vk::Context& ctx, DeferredVariant variant) {
+    constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
+    std::vector<vk::BindingDesc> bindings;
+    for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i)
+        bindings.push_back({gpu::kBindDeferredGBuffer + i, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage});
+    bindings.insert(bindings.end(),
+                    {{gpu::kBindDeferredMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindDeferredM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindDeferredScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                     {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                     {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
+                     {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage}});
+    const uint32_t constants[] = {variant.view, variant.brdf, variant.environmentLit ? 1u : 0u};
+    DeferredPass p;
+    auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_deferred_comp), bindings,
+                                          sizeof(gpu::DeferredParams), constants);
     PENUMBRA_TRY(pipeline);
     p.m_pipeline = std::move(*pipeline);
     return p;
 }
 
-void AccumulatePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& sample,
-                            const vk::Buffer& mean, const vk::Buffer& m2, uint32_t sampleIndex) const {
-    const VkExtent2D e = sample.extent();
-    vk::bindWithParams(cmd, m_pipeline, gpu::AccumulateParams{{e.width, e.height}, sampleIndex, 0});
-    vk::PushDescriptors()
-        .storageImage(gpu::kBindAccumulateSample, sample.view())
-        .storageBuffer(gpu::kBindAccumulateMean, mean.handle())
-        .storageBuffer(gpu::kBindAccumulateM2, m2.handle())
+void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GBuffer& gbuffer,
+                          const vk::Buffer& mean, const vk::Buffer& m2, const gpu::DeferredParams& params) const {
+    vk::bindWithParams(cmd, m_pipeline, params);
+    vk::PushDescriptors d;
+    for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i)
+        d.storageImage(gpu::kBindDeferredGBuffer + i, gbuffer.channels[i].view());
+    d.storageBuffer(gpu::kBindDeferredMean, mean.handle())
+        .storageBuffer(gpu::kBindDeferredM2, m2.handle())
+        .uniformBuffer(gpu::kBindDeferredScene, scene.uniforms.handle())
+        .storageBuffer(gpu::kBindDeferredLights, scene.lights.handle())
+        .uniformBuffer(gpu::kBindDeferredIrradiance, scene.irradiance.handle())
+        .sampledImage(gpu::kBindDeferredPrefiltered, scene.prefilteredCube.cubeView(), scene.prefilteredCube.sampler())
+        .storageBuffer(gpu::kBindDeferredDfg, scene.dfg.handle())
+        .sampledImage(gpu::kBindDeferredSkybox, scene.environmentCube.cubeView(), scene.environmentCube.sampler())
         .push(ctx, cmd, m_pipeline);
-    const uint32_t t = gpu::kAccumulateTile;
-    vkCmdDispatch(cmd, (e.width + t - 1) / t, (e.height + t - 1) / t, 1);
+    const uint32_t t = gpu::kDeferredTile;
+    vkCmdDispatch(cmd, (params.size.x + t - 1) / t, (params.size.y + t - 1) / t, 1);
 }
 
 Result<EncodePass> EncodePass::create(vk::Context& ctx, VkFormat targetFormat) {

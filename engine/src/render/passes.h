@@ -3,12 +3,16 @@
 // barriers between them.
 #pragma once
 
+#include <array>
+
 #include "render/gpu_scene.h"
-#include "shared/accumulate.h"
+#include "shared/brdf.h"
 #include "shared/cubemap.h"
+#include "shared/deferred.h"
 #include "shared/encode.h"
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
+#include "shared/gbuffer.h"
 #include "shared/raster.h"
 #include "shared/textures.h"
 #include "vk/pipeline.h"
@@ -16,29 +20,49 @@
 
 namespace penumbra::render {
 
-constexpr VkFormat kRadianceFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // linear radiance, full float
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+// The G-buffer's colour attachments, in shared/gbuffer.h's order (which says why).
+constexpr std::array<VkFormat, gpu::kGBufferAttachments> kGBufferFormats = {
+    VK_FORMAT_R32G32B32A32_UINT,   VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
+    VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
 
-// Reads the scene buffers; writes `radiance` (colour attachment, cleared to the
-// background) and `depth` (cleared to 1). Both images in GENERAL layout.
-class RasterPass {
+// The G-buffer of one frame: colour attachments that the deferred pass reads as storage
+// images (all in GENERAL layout after their first transition) and the depth attachment.
+struct GBuffer {
+    std::array<vk::Image, gpu::kGBufferAttachments> channels;
+    vk::Image depth;
+    static Result<GBuffer> create(VkDevice device, vk::MemoryAllocator& alloc, uint32_t width, uint32_t height);
+};
+
+// Reads the scene buffers and textures; writes `gbuffer` (its hit channel cleared to
+// kGBufferNoHit; the others hold values only where something was hit) in GENERAL layout.
+class GBufferPass {
 public:
-    static Result<RasterPass> create(vk::Context& ctx, VkDescriptorSetLayout textures);
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const vk::Image& radiance,
-                const vk::Image& depth, const gpu::RasterParams& params, const gpu::BackgroundParams& background) const;
+    static Result<GBufferPass> create(vk::Context& ctx, VkDescriptorSetLayout textures, MaterialFeatures features);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GBuffer& gbuffer,
+                const gpu::RasterParams& params) const;
 
 private:
     vk::Pipeline m_pipeline;
-    vk::Pipeline m_background; // the environment where no geometry was drawn
 };
 
-// Reads `sample` (storage image, GENERAL); reads and writes `mean` and `m2` (storage
-// buffers, one vec4 per pixel).
-class AccumulatePass {
+// What decides the deferred pipeline's code (its specialisation constants).
+struct DeferredVariant {
+    uint32_t view = gpu::kViewShaded;
+    uint32_t brdf = gpu::kBrdfGgx;
+    bool environmentLit = false;
+    bool operator<(const DeferredVariant& o) const {
+        return view != o.view ? view < o.view : brdf != o.brdf ? brdf < o.brdf : environmentLit < o.environmentLit;
+    }
+};
+
+// Reads `gbuffer` (storage images, GENERAL) and the scene's lights and environment; reads and
+// writes `mean` and `m2` (storage buffers, one vec4 per pixel).
+class DeferredPass {
 public:
-    static Result<AccumulatePass> create(vk::Context& ctx);
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Image& sample, const vk::Buffer& mean,
-                const vk::Buffer& m2, uint32_t sampleIndex) const;
+    static Result<DeferredPass> create(vk::Context& ctx, DeferredVariant variant);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GBuffer& gbuffer,
+                const vk::Buffer& mean, const vk::Buffer& m2, const gpu::DeferredParams& params) const;
 
 private:
     vk::Pipeline m_pipeline;

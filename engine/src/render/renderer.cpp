@@ -1,6 +1,6 @@
 // Renderer: device ownership, scene upload, pass sequencing with barriers, readback.
-// Per sample: raster (jittered) -> accumulate (Welford mean and M2). Then: encode ->
-// copy mean, M2 and the display image to host-visible buffers.
+// Per sample: G-buffer (jittered) -> deferred shading, folded into the Welford mean and M2.
+// Then: encode -> copy mean, M2 and the display image to host-visible buffers.
 #include "penumbra/renderer.h"
 
 #include <algorithm>
@@ -93,6 +93,45 @@ std::optional<Tonemap> parseTonemap(std::string_view s) {
     return parseNamed(s, {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces});
 }
 
+std::string_view toString(Quality q) {
+    switch (q) {
+    case Quality::Raster: return "raster";
+    }
+    return "?";
+}
+
+std::optional<Quality> parseQuality(std::string_view s) {
+    return parseNamed(s, {Quality::Raster});
+}
+
+std::string_view toString(DebugView v) {
+    switch (v) {
+    case DebugView::None: return "none";
+    case DebugView::Depth: return "depth";
+    case DebugView::ShadingNormal: return "shading-normal";
+    case DebugView::GeometricNormal: return "geometric-normal";
+    case DebugView::BaseColor: return "base-color";
+    case DebugView::Metallic: return "metallic";
+    case DebugView::Roughness: return "roughness";
+    case DebugView::Specular: return "specular";
+    case DebugView::Emission: return "emission";
+    case DebugView::MaterialId: return "material-id";
+    case DebugView::TriangleId: return "triangle-id";
+    case DebugView::Barycentrics: return "barycentrics";
+    }
+    return "?";
+}
+
+std::optional<DebugView> parseDebugView(std::string_view s) {
+    return parseNamed(s, {DebugView::None, DebugView::Depth, DebugView::ShadingNormal, DebugView::GeometricNormal,
+                          DebugView::BaseColor, DebugView::Metallic, DebugView::Roughness, DebugView::Specular,
+                          DebugView::Emission, DebugView::MaterialId, DebugView::TriangleId, DebugView::Barycentrics});
+}
+
+bool isDataView(DebugView v) {
+    return v != DebugView::None && v != DebugView::BaseColor && v != DebugView::Specular && v != DebugView::Emission;
+}
+
 namespace {
 
 constexpr uint32_t kSamplesPerSubmit = 32; // bounds one command buffer's length
@@ -146,10 +185,15 @@ uint32_t automaticCubeSize(const Camera& camera, uint32_t height) {
 // mean and M2 are storage buffers (one vec4 per pixel), the display image is copied out
 // from TRANSFER_SRC_OPTIMAL.
 struct FrameTargets {
-    vk::Image sample, depth, display;
+    render::GBuffer gbuffer;
+    vk::Image display;
     vk::Buffer mean, m2;
     vk::Buffer meanReadback, m2Readback, displayReadback;
+    std::array<vk::Buffer, 3> gbufferReadback; // hit, position, normals (RenderSettings::readBackGBuffer)
 };
+
+// The G-buffer channels RenderSettings::readBackGBuffer copies out, all 16 bytes per pixel.
+constexpr uint32_t kReadBackChannels[] = {gpu::kGBufferHit, gpu::kGBufferPosition, gpu::kGBufferNormals};
 
 // Sub-pixel offset of sample i, in pixels: the centre for a single sample, otherwise
 // uniform in the pixel (an unbiased box-filter estimate).
@@ -167,8 +211,9 @@ struct Renderer::Impl {
     std::unique_ptr<vk::MemoryAllocator> alloc;
     vk::Submitter submitter;
     render::TextureSetLayout textureLayout;
-    render::RasterPass raster;
-    render::AccumulatePass accumulate;
+    // Pipelines whose code depends on the scene or the settings, made when first needed.
+    std::map<render::MaterialFeatures, render::GBufferPass> gbufferPasses;
+    std::map<render::DeferredVariant, render::DeferredPass> deferredPasses;
     render::EnvCubePass envCube;
     render::PrefilterPass prefilter;
     std::map<VkFormat, render::EncodePass> encoders;
@@ -177,10 +222,13 @@ struct Renderer::Impl {
     DeviceReport device;
 
     Result<void> checkDeviceLimits(const RenderSettings& s) const;
-    Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat);
+    Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat, bool readBackGBuffer);
     Result<const render::EncodePass*> encoder(VkFormat format);
+    Result<const render::GBufferPass*> gbufferPass(render::MaterialFeatures features);
+    Result<const render::DeferredPass*> deferredPass(render::DeferredVariant variant);
     Result<void> buildEnvironment(const Scene& scene, const RenderSettings& s, render::GpuScene& gpuScene);
     Result<uint32_t> renderSamples(const Scene& scene, const render::GpuScene& gpuScene, const RenderSettings& s,
+                                   const render::GBufferPass& gbufferPass, const render::DeferredPass& deferred,
                                    FrameTargets& t, FrameTimings& timings);
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
                          vk::TimestampQueries& timer);
@@ -205,24 +253,17 @@ Result<void> Renderer::Impl::checkDeviceLimits(const RenderSettings& s) const {
     return {};
 }
 
-Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFormat displayFormat) {
+Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFormat displayFormat,
+                                                   bool readBackGBuffer) {
     FrameTargets t;
     VkDevice d = ctx->device();
-    struct ImageSpec {
-        vk::Image* image;
-        vk::ImageDesc desc;
-    };
-    const ImageSpec images[] = {
-        {&t.sample, {w, h, render::kRadianceFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT}},
-        {&t.depth,
-         {w, h, render::kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT}},
-        {&t.display, {w, h, displayFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}},
-    };
-    for (const auto& spec : images) {
-        auto img = vk::Image::create(d, *alloc, spec.desc);
-        PENUMBRA_TRY(img);
-        *spec.image = std::move(*img);
-    }
+    auto gbuffer = render::GBuffer::create(d, *alloc, w, h);
+    PENUMBRA_TRY(gbuffer);
+    t.gbuffer = std::move(*gbuffer);
+    auto display = vk::Image::create(
+        d, *alloc, {w, h, displayFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
+    PENUMBRA_TRY(display);
+    t.display = std::move(*display);
     const VkDeviceSize floatBytes = VkDeviceSize(w) * h * 16, byteBytes = VkDeviceSize(w) * h * 4;
     struct BufferSpec {
         vk::Buffer* buffer;
@@ -231,13 +272,16 @@ Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFor
         vk::MemoryUsage memory;
     };
     const VkBufferUsageFlags accum = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
-    const BufferSpec buffers[] = {
+    std::vector<BufferSpec> buffers = {
         {&t.mean, floatBytes, accum, vk::MemoryUsage::GpuOnly},
         {&t.m2, floatBytes, accum, vk::MemoryUsage::GpuOnly},
         {&t.meanReadback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
         {&t.m2Readback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
         {&t.displayReadback, byteBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
     };
+    if (readBackGBuffer)
+        for (vk::Buffer& b : t.gbufferReadback)
+            buffers.push_back({&b, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback});
     for (const auto& spec : buffers) {
         auto b = vk::Buffer::create(d, *alloc, spec.size, spec.usage, spec.memory);
         PENUMBRA_TRY(b);
@@ -251,6 +295,20 @@ Result<const render::EncodePass*> Renderer::Impl::encoder(VkFormat format) {
     auto pass = render::EncodePass::create(*ctx, format);
     PENUMBRA_TRY(pass);
     return &encoders.emplace(format, std::move(*pass)).first->second;
+}
+
+Result<const render::GBufferPass*> Renderer::Impl::gbufferPass(render::MaterialFeatures features) {
+    if (auto it = gbufferPasses.find(features); it != gbufferPasses.end()) return &it->second;
+    auto pass = render::GBufferPass::create(*ctx, textureLayout.handle(), features);
+    PENUMBRA_TRY(pass);
+    return &gbufferPasses.emplace(features, std::move(*pass)).first->second;
+}
+
+Result<const render::DeferredPass*> Renderer::Impl::deferredPass(render::DeferredVariant variant) {
+    if (auto it = deferredPasses.find(variant); it != deferredPasses.end()) return &it->second;
+    auto pass = render::DeferredPass::create(*ctx, variant);
+    PENUMBRA_TRY(pass);
+    return &deferredPasses.emplace(variant, std::move(*pass)).first->second;
 }
 
 // The environment's cubes: the skybox at the face size the settings ask for; the lighting
@@ -298,22 +356,29 @@ Result<void> Renderer::Impl::buildEnvironment(const Scene& scene, const RenderSe
     return {};
 }
 
-// Per sample: raster with this sample's jitter, then fold it into mean and M2. Batches of
-// kSamplesPerSubmit per command buffer, at most two in flight; returns the batch count.
+// Per sample: the G-buffer with this sample's jitter, then the deferred pass shades it and
+// folds it into mean and M2. Batches of kSamplesPerSubmit per command buffer, at most two in
+// flight; returns the batch count.
 Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render::GpuScene& gpuScene,
-                                               const RenderSettings& s, FrameTargets& t, FrameTimings& timings) {
+                                               const RenderSettings& s, const render::GBufferPass& gbufferPass,
+                                               const render::DeferredPass& deferred, FrameTargets& t,
+                                               FrameTimings& timings) {
     gpu::RasterParams params{};
     const Camera& camera = scene.cameras[s.camera];
     params.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
     params.eye = camera.position;
-    params.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
     params.normalStrategy = s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
                             : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
                                                                        : gpu::kNormalStrategyKeller;
+    gpu::DeferredParams shade{};
     // The background needs directions only: the inverse without the camera's translation.
-    gpu::BackgroundParams background{};
-    background.worldFromClip = glm::inverse(params.clipFromWorld * glm::translate(glm::mat4(1.0f), camera.position));
-    background.invSize = 1.0f / glm::vec2(float(s.width), float(s.height));
+    shade.worldFromClip = glm::inverse(params.clipFromWorld * glm::translate(glm::mat4(1.0f), camera.position));
+    shade.eye = camera.position;
+    shade.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+    shade.invSize = 1.0f / glm::vec2(float(s.width), float(s.height));
+    shade.size = {s.width, s.height};
+    shade.view = uint32_t(s.debugView);
+    shade.focusDistance = std::max(glm::length(camera.target - camera.position), 1e-6f);
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     uint64_t previous = 0;
     uint32_t batch = 0;
@@ -325,31 +390,33 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render:
         PENUMBRA_TRY(timestamps.drain(timings));
         timestamps.reset(*cmd);
         if (first == 0) {
-            vk::toGeneral(*cmd, t.sample.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
+            for (const vk::Image& channel : t.gbuffer.channels)
+                vk::toGeneral(*cmd, channel.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
+            vk::toGeneral(*cmd, t.gbuffer.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT);
             vk::toGeneral(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
-            vk::toGeneral(*cmd, t.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT);
         }
         for (uint32_t i = first; i < std::min(s.spp, first + kSamplesPerSubmit); ++i) {
             params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
-            background.jitterNdc = params.jitterNdc;
-            // The previous accumulate read `sample` (write after read); depth is cleared again.
+            shade.jitterNdc = params.jitterNdc;
+            shade.sampleIndex = i;
+            // The previous deferred pass read the G-buffer (write after read); depth is cleared again.
             vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
                               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
                                   VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
                                   VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
                                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-            timestamps.begin(*cmd, "raster");
-            raster.record(*ctx, *cmd, gpuScene, t.sample, t.depth, params, background);
+            timestamps.begin(*cmd, "gbuffer");
+            gbufferPass.record(*ctx, *cmd, gpuScene, t.gbuffer, params);
             timestamps.end(*cmd);
-            // The sample is read, and mean/M2 are read and written, by this accumulate and the next.
+            // The G-buffer is read, and mean/M2 are read and written, by this deferred pass and the next.
             vk::memoryBarrier(*cmd,
                               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                               VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-            timestamps.begin(*cmd, "accumulate");
-            accumulate.record(*ctx, *cmd, t.sample, t.mean, t.m2, i);
+            timestamps.begin(*cmd, "deferred");
+            deferred.record(*ctx, *cmd, gpuScene, t.gbuffer, t.mean, t.m2, shade);
             timestamps.end(*cmd);
         }
         auto value = submitter.submit(*cmd);
@@ -375,7 +442,9 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
     const uint32_t tonemap = s.tonemap == Tonemap::Reinhard ? gpu::kTonemapReinhard
                              : s.tonemap == Tonemap::Aces   ? gpu::kTonemapAces
                                                             : gpu::kTonemapNone;
-    encode.record(*ctx, *cmd, t.mean, t.display, {std::exp2(s.exposure), kModes[int(s.encoding)], s.width, tonemap});
+    gpu::EncodeParams params{std::exp2(s.exposure), kModes[int(s.encoding)], s.width, tonemap};
+    if (isDataView(s.debugView)) params = {1.0f, gpu::kEncodeLinear, s.width, gpu::kTonemapNone}; // UNORM target
+    encode.record(*ctx, *cmd, t.mean, t.display, params);
     timestamps.end(*cmd);
     vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
                    {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -389,6 +458,16 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
     region.imageExtent = {s.width, s.height, 1};
     vkCmdCopyImageToBuffer(*cmd, t.display.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.displayReadback.handle(),
                            1, &region);
+    if (s.readBackGBuffer) {
+        // The last deferred pass read the G-buffer: only an execution dependency.
+        for (size_t i = 0; i < std::size(kReadBackChannels); ++i) {
+            const vk::Image& channel = t.gbuffer.channels[kReadBackChannels[i]];
+            vk::transition(*cmd, channel.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                           {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0}, vk::kCopySource);
+            vkCmdCopyImageToBuffer(*cmd, channel.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                   t.gbufferReadback[i].handle(), 1, &region);
+        }
+    }
     vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                       VK_ACCESS_2_HOST_READ_BIT);
     return submitter.submitAndWait(*cmd);
@@ -411,13 +490,23 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     out.timings.uploadMs = msSince(t0);
 
     t0 = std::chrono::steady_clock::now();
-    const VkFormat displayFormat =
-        s.encoding == OutputEncoding::SrgbFramebuffer ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+    // Data views are shown as they are: a UNORM target whatever the encoding.
+    const VkFormat displayFormat = s.encoding == OutputEncoding::SrgbFramebuffer && !isDataView(s.debugView)
+                                       ? VK_FORMAT_R8G8B8A8_SRGB
+                                       : VK_FORMAT_R8G8B8A8_UNORM;
     auto encode = encoder(displayFormat);
     PENUMBRA_TRY(encode);
-    auto targets = createTargets(s.width, s.height, displayFormat);
+    auto gbuffer = gbufferPass(gpuScene->features);
+    PENUMBRA_TRY(gbuffer);
+    render::DeferredVariant variant;
+    variant.view = uint32_t(s.debugView);
+    variant.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+    variant.environmentLit = gpuScene->environmentLit;
+    auto deferred = deferredPass(variant);
+    PENUMBRA_TRY(deferred);
+    auto targets = createTargets(s.width, s.height, displayFormat, s.readBackGBuffer);
     PENUMBRA_TRY(targets);
-    auto batches = renderSamples(scene, *gpuScene, s, *targets, out.timings);
+    auto batches = renderSamples(scene, *gpuScene, s, **gbuffer, **deferred, *targets, out.timings);
     PENUMBRA_TRY(batches);
     vk::TimestampQueries& resolveTimer = timers[*batches % 2]; // its last batch has finished
     PENUMBRA_TRY(resolveTimer.drain(out.timings));
@@ -437,6 +526,15 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     const float toVariance = s.spp > 1 ? 1.0f / float(s.spp - 1) : 0.0f; // unbiased sample variance
     for (size_t i = 0; i < out.variance.pixels.size(); ++i)
         out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
+    if (s.readBackGBuffer) {
+        out.gbuffer.hit = ImageU32(s.width, s.height);
+        out.gbuffer.position = ImageF(s.width, s.height);
+        out.gbuffer.normals = ImageF(s.width, s.height);
+        const size_t bytes = out.gbuffer.hit.pixels.size() * 4;
+        std::memcpy(out.gbuffer.hit.pixels.data(), t.gbufferReadback[0].mapped(), bytes);
+        std::memcpy(out.gbuffer.position.pixels.data(), t.gbufferReadback[1].mapped(), bytes);
+        std::memcpy(out.gbuffer.normals.pixels.data(), t.gbufferReadback[2].mapped(), bytes);
+    }
     out.timings.readbackMs = msSince(t0);
     return out;
 }
@@ -463,12 +561,6 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
     auto textureLayout = render::TextureSetLayout::create(*impl->ctx);
     PENUMBRA_TRY(textureLayout);
     impl->textureLayout = std::move(*textureLayout);
-    auto raster = render::RasterPass::create(*impl->ctx, impl->textureLayout.handle());
-    PENUMBRA_TRY(raster);
-    impl->raster = std::move(*raster);
-    auto accumulate = render::AccumulatePass::create(*impl->ctx);
-    PENUMBRA_TRY(accumulate);
-    impl->accumulate = std::move(*accumulate);
     auto envCube = render::EnvCubePass::create(*impl->ctx);
     PENUMBRA_TRY(envCube);
     impl->envCube = std::move(*envCube);
@@ -476,7 +568,7 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
     PENUMBRA_TRY(prefilter);
     impl->prefilter = std::move(*prefilter);
     for (auto& timer : impl->timers) {
-        // Two timestamps per pass: raster and accumulate per sample, plus the resolve's encode.
+        // Two timestamps per pass: G-buffer and deferred per sample, plus the resolve's encode.
         auto t = vk::TimestampQueries::create(*impl->ctx, 4 * kSamplesPerSubmit + 2);
         PENUMBRA_TRY(t);
         timer = std::move(*t);

@@ -18,7 +18,6 @@ Result<TextureSetLayout> TextureSetLayout::create(vk::Context& ctx) {
         bindings.push_back({gpu::kBindTexturesLinear + c, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 1, stages, nullptr});
     }
     bindings.push_back({gpu::kBindSamplerLinear, VK_DESCRIPTOR_TYPE_SAMPLER, 1, stages, nullptr});
-    bindings.push_back({gpu::kBindSamplerNearest, VK_DESCRIPTOR_TYPE_SAMPLER, 1, stages, nullptr});
     VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     info.bindingCount = uint32_t(bindings.size());
     info.pBindings = bindings.data();
@@ -135,15 +134,12 @@ Result<void> TextureSet::createViewsAndSamplers(const vk::Context& ctx) {
     info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
     info.maxLod = VK_LOD_CLAMP_NONE;
     PENUMBRA_VK_CHECK(vkCreateSampler(ctx.device(), &info, nullptr, &m_linear));
-    info.magFilter = info.minFilter = VK_FILTER_NEAREST;
-    info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    PENUMBRA_VK_CHECK(vkCreateSampler(ctx.device(), &info, nullptr, &m_nearest));
     return {};
 }
 
 void TextureSet::writeDescriptors() const {
-    std::array<VkDescriptorImageInfo, 2 * kTextureClassCount + 2> infos{};
-    std::array<VkWriteDescriptorSet, 2 * kTextureClassCount + 2> writes{};
+    std::array<VkDescriptorImageInfo, 2 * kTextureClassCount + 1> infos{};
+    std::array<VkWriteDescriptorSet, 2 * kTextureClassCount + 1> writes{};
     auto write = [&](size_t i, uint32_t binding, VkDescriptorType type, VkDescriptorImageInfo info) {
         infos[i] = info;
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -160,7 +156,6 @@ void TextureSet::writeDescriptors() const {
               {nullptr, m_linearViews[c], readOnly});
     }
     write(2 * kTextureClassCount, gpu::kBindSamplerLinear, VK_DESCRIPTOR_TYPE_SAMPLER, {m_linear, nullptr, {}});
-    write(2 * kTextureClassCount + 1, gpu::kBindSamplerNearest, VK_DESCRIPTOR_TYPE_SAMPLER, {m_nearest, nullptr, {}});
     vkUpdateDescriptorSets(m_device, uint32_t(writes.size()), writes.data(), 0, nullptr);
 }
 
@@ -171,7 +166,6 @@ TextureSet& TextureSet::operator=(TextureSet&& o) noexcept {
         std::swap(m_srgbViews, o.m_srgbViews);
         std::swap(m_linearViews, o.m_linearViews);
         std::swap(m_linear, o.m_linear);
-        std::swap(m_nearest, o.m_nearest);
         std::swap(m_pool, o.m_pool);
         std::swap(m_set, o.m_set);
     }
@@ -183,7 +177,6 @@ TextureSet::~TextureSet() {
     for (VkImageView v : m_srgbViews)
         if (v) vkDestroyImageView(m_device, v, nullptr);
     if (m_linear) vkDestroySampler(m_device, m_linear, nullptr);
-    if (m_nearest) vkDestroySampler(m_device, m_nearest, nullptr);
     if (m_pool) vkDestroyDescriptorPool(m_device, m_pool, nullptr); // frees m_set
 }
 

@@ -51,7 +51,6 @@ private:
     std::array<VkImageView, kTextureClassCount> m_srgbViews{};
     std::array<VkImageView, kTextureClassCount> m_linearViews{};
     VkSampler m_linear = VK_NULL_HANDLE;
-    VkSampler m_nearest = VK_NULL_HANDLE;
     VkDescriptorPool m_pool = VK_NULL_HANDLE;
     VkDescriptorSet m_set = VK_NULL_HANDLE;
 };

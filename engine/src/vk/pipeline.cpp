@@ -36,6 +36,19 @@ VkPipelineShaderStageCreateInfo stage(VkShaderStageFlagBits s, VkShaderModule m)
     return info;
 }
 
+// Specialisation constants 0..n-1 as 32-bit values; `entries` must outlive the info's use.
+VkSpecializationInfo specialization(std::span<const uint32_t> constants, std::vector<VkSpecializationMapEntry>& entries) {
+    entries.clear();
+    for (uint32_t i = 0; i < constants.size(); ++i)
+        entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    VkSpecializationInfo info{};
+    info.mapEntryCount = uint32_t(entries.size());
+    info.pMapEntries = entries.data();
+    info.dataSize = constants.size_bytes();
+    info.pData = constants.data();
+    return info;
+}
+
 } // namespace
 
 Result<void> Pipeline::createLayout(std::span<const BindingDesc> bindings, uint32_t pushBytes,
@@ -62,7 +75,7 @@ Result<void> Pipeline::createLayout(std::span<const BindingDesc> bindings, uint3
 }
 
 Result<Pipeline> Pipeline::compute(Context& ctx, SpirvCode code, std::span<const BindingDesc> bindings,
-                                   uint32_t pushConstantBytes) {
+                                   uint32_t pushConstantBytes, std::span<const uint32_t> constants) {
     Pipeline p;
     p.m_device = ctx.device();
     p.m_bindPoint = VK_PIPELINE_BIND_POINT_COMPUTE;
@@ -71,6 +84,9 @@ Result<Pipeline> Pipeline::compute(Context& ctx, SpirvCode code, std::span<const
     PENUMBRA_TRY(createModule(p.m_device, code, module));
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = stage(VK_SHADER_STAGE_COMPUTE_BIT, module.module);
+    std::vector<VkSpecializationMapEntry> entries;
+    const VkSpecializationInfo spec = specialization(constants, entries);
+    if (!constants.empty()) info.stage.pSpecializationInfo = &spec;
     info.layout = p.m_layout;
     PENUMBRA_VK_CHECK(vkCreateComputePipelines(p.m_device, VK_NULL_HANDLE, 1, &info, nullptr, &p.m_pipeline));
     return p;
@@ -86,6 +102,9 @@ Result<Pipeline> Pipeline::graphics(Context& ctx, const GraphicsDesc& d) {
     PENUMBRA_TRY(createModule(p.m_device, d.fragment, fs));
     VkPipelineShaderStageCreateInfo stages[] = {stage(VK_SHADER_STAGE_VERTEX_BIT, vs.module),
                                                 stage(VK_SHADER_STAGE_FRAGMENT_BIT, fs.module)};
+    std::vector<VkSpecializationMapEntry> entries;
+    const VkSpecializationInfo spec = specialization(d.fragmentConstants, entries);
+    if (!d.fragmentConstants.empty()) stages[1].pSpecializationInfo = &spec;
 
     VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};

@@ -44,13 +44,15 @@ struct GraphicsDesc {
     std::vector<VkDescriptorSetLayout> extraSets; // sets 1, 2, ...: bound with vkCmdBindDescriptorSets
     uint32_t pushConstantBytes = 0;
     VkShaderStageFlags pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    std::vector<uint32_t> fragmentConstants; // specialisation constants 0, 1, ... of the fragment stage
 };
 
 class Pipeline {
 public:
     Pipeline() = default;
+    // `constants` are the shader's specialisation constants 0, 1, ... (32-bit each).
     static Result<Pipeline> compute(Context& ctx, SpirvCode code, std::span<const BindingDesc> bindings,
-                                    uint32_t pushConstantBytes);
+                                    uint32_t pushConstantBytes, std::span<const uint32_t> constants = {});
     static Result<Pipeline> graphics(Context& ctx, const GraphicsDesc& desc);
     ~Pipeline() { reset(); }
     Pipeline(Pipeline&& o) noexcept { *this = std::move(o); }

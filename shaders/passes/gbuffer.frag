@@ -1,32 +1,32 @@
-// Raster pass, fragment stage: the glTF metallic-roughness BRDF (shared/brdf.h, model from
-// the push constants) under the scene's punctual lights and its environment (or, without
-// one, its hemispherical ambient term; lib/shading.glsl), with the material's normal map in the vertex tangent frame and the
-// selected shading-normal strategy (shared/normal_mapping.h), alpha-mask cut-outs, and
-// emission. Writes linear radiance.
+// G-buffer pass, fragment stage: the material at this pixel's first hit after its textures
+// (base colour with vertex colour and procedural pattern, metallic-roughness, emission), the
+// normal map in the vertex tangent frame with the selected shading-normal strategy
+// (shared/normal_mapping.h), alpha-mask cut-outs, and the exact hit (triangle and
+// barycentrics). Writes the attachments of shared/gbuffer.h; shading is the deferred pass's.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#include "shared/gbuffer.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
 #include "lib/textures.glsl"
-#include "shared/env_lighting.h"
 #include "shared/normal_mapping.h"
 
 layout(set = 0, binding = kBindRasterMaterials) uniform usamplerBuffer materialTexels;
-layout(scalar, set = 0, binding = kBindRasterScene) uniform Scene { SceneUniforms scene; };
-layout(scalar, set = 0, binding = kBindRasterLights) readonly buffer Lights { LightGpu lights[]; };
 layout(scalar, push_constant) uniform Push { RasterParams params; };
-layout(scalar, set = 0, binding = kBindRasterIrradiance) uniform Irradiance { IrradianceGpu irradianceSh; };
-layout(set = 0, binding = kBindRasterPrefiltered) uniform samplerCube prefilteredEnvironment;
-layout(scalar, set = 0, binding = kBindRasterDfg) readonly buffer Dfg { vec2 dfgTable[]; };
-#include "lib/shading.glsl"
 
 layout(location = 0) in vec3 inWorldPos;
 layout(location = 1) in vec3 inNormal;
-layout(location = 2) flat in uint inMaterial;
+layout(location = 2) flat in uvec2 inIds; // triangle, material
 layout(location = 3) in vec4 inUv;
 layout(location = 4) in vec4 inColor;
 layout(location = 5) in vec4 inTangent;
-layout(location = 0) out vec4 outRadiance;
+layout(location = 6) in vec2 inBarycentrics;
+layout(location = kGBufferHit) out uvec4 outHit;
+layout(location = kGBufferPosition) out vec4 outPosition;
+layout(location = kGBufferNormals) out vec4 outNormals;
+layout(location = kGBufferBaseColor) out vec4 outBaseColor;
+layout(location = kGBufferSpecular) out vec4 outSpecular;
+layout(location = kGBufferEmission) out vec4 outEmission;
 
 // Two texels of a material: a texture slot (shared/textures.h gives the places).
 TextureSlotGpu loadSlot(int t) {
@@ -53,17 +53,19 @@ vec4 baseColorAt(MaterialGpu m, vec3 p, UvGradients g) {
         ivec3 cell = ivec3(floor(p / m.patternScale));
         if (((cell.x + cell.y + cell.z) & 1) != 0) base.rgb = m.patternColor;
     }
-    return base * sampleSlot(m.baseColorTexture, inUv.xy, inUv.zw, g, vec4(1.0));
+    return base * sampleSlot(m.baseColorTexture, inUv.xy, inUv.zw, g, vec4(1.0), true);
 }
 
 void main() {
     // Derivatives first, in uniform control flow (see lib/textures.glsl).
     UvGradients g = UvGradients(dFdx(inUv.xy), dFdy(inUv.xy), dFdx(inUv.zw), dFdy(inUv.zw));
     vec3 faceNormal = cross(dFdx(inWorldPos), dFdy(inWorldPos));
-    MaterialGpu m = loadMaterial(inMaterial);
+    MaterialGpu m = loadMaterial(inIds.y);
     vec4 base = baseColorAt(m, inWorldPos, g);
     if ((m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) discard;
-    vec3 v = normalize(params.eye - inWorldPos);
+    vec3 toEye = params.eye - inWorldPos;
+    float distance = length(toEye);
+    vec3 v = toEye / distance;
     vec3 n = normalize(inNormal);
     vec4 tangent = inTangent;
     if (!gl_FrontFacing) { // the back of a double-sided surface: its whole frame turns over
@@ -74,14 +76,16 @@ void main() {
     vec3 ng = faceLength > 0.0 ? faceNormal / faceLength : n;
     if (dot(ng, v) < 0.0) ng = -ng; // the geometric normal on the viewer's side
     if (m.normalTexture.location != kNoTexture) {
-        vec3 texel = sampleSlot(m.normalTexture, inUv.xy, inUv.zw, g, vec4(0.5, 0.5, 1.0, 1.0)).rgb;
+        vec3 texel = sampleSlot(m.normalTexture, inUv.xy, inUv.zw, g, vec4(0.5, 0.5, 1.0, 1.0), false).rgb;
         n = applyTangentSpace(n, tangent, tangentSpaceNormal(texel, m.normalScale));
     }
     n = shadingNormal(params.normalStrategy, n, ng, v);
-    vec4 mr = sampleSlot(m.metallicRoughnessTexture, inUv.xy, inUv.zw, g, vec4(1.0));
-    BrdfSurface surface = BrdfSurface(base.rgb, m.metallic * mr.b, m.specularColor, m.roughness * mr.g,
-                                      m.specularFactor, params.brdf);
-    vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0)).rgb;
-    vec3 around = scene.environmentLit != 0u ? shadeEnvironment(surface, n, v) : shadeAmbient(surface, n, v);
-    outRadiance = vec4(shadePunctual(surface, inWorldPos, n, v) + around + emitted, 1.0);
+    vec4 mr = sampleSlot(m.metallicRoughnessTexture, inUv.xy, inUv.zw, g, vec4(1.0), false);
+    vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0), true).rgb;
+    outHit = uvec4(inIds.x, floatBitsToUint(inBarycentrics), inIds.y);
+    outPosition = vec4(inWorldPos, distance);
+    outNormals = vec4(octEncode(n), octEncode(ng));
+    outBaseColor = vec4(base.rgb, m.metallic * mr.b);
+    outSpecular = vec4(m.specularColor, m.specularFactor);
+    outEmission = vec4(emitted, m.roughness * mr.g);
 }

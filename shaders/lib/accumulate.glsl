@@ -1,0 +1,22 @@
+// Folding one sample into a pixel's running mean and M2 with Welford's update, which stays
+// accurate for thousands of samples where sum / sum-of-squares would cancel; the per-pixel
+// sample variance follows as M2 / (n - 1). The including shader declares `means` and `m2s`
+// (vec4[], one per pixel, row-major). They are storage buffers: on lavapipe a buffer access
+// costs a fraction of a storage-image access.
+#ifndef PENUMBRA_LIB_ACCUMULATE_GLSL
+#define PENUMBRA_LIB_ACCUMULATE_GLSL
+
+void accumulateSample(uint pixel, uint sampleIndex, vec4 x) {
+    if (sampleIndex == 0u) {
+        means[pixel] = x;
+        m2s[pixel] = vec4(0.0);
+        return;
+    }
+    vec4 mean = means[pixel];
+    vec4 delta = x - mean;
+    mean += delta / float(sampleIndex + 1u);
+    m2s[pixel] += delta * (x - mean);
+    means[pixel] = mean;
+}
+
+#endif
