@@ -12,7 +12,8 @@ namespace penumbra::bench {
 Result<void> runPassesBench(const PassesBenchOptions& o) {
     auto renderer = Renderer::create({false, o.device});
     PENUMBRA_TRY(renderer);
-    const Scene scene = makeDemoScene();
+    auto scene = renderer->prepare(makeDemoScene());
+    PENUMBRA_TRY(scene);
     std::printf("penumbra-bench passes: device %s, the demo scene in raster quality, 1 sample per pixel, fastest "
                 "of %u frames\n",
                 renderer->device().name.c_str(), o.frames);
@@ -26,20 +27,22 @@ Result<void> runPassesBench(const PassesBenchOptions& o) {
         FrameTimings best;
         double bestFrame = 1e30;
         for (uint32_t f = 0; f < o.frames; ++f) {
-            auto out = renderer->render(scene, s);
+            auto out = renderer->render(*scene, s);
             PENUMBRA_TRY(out);
             const double frame = out->timings.renderMs + out->timings.readbackMs;
             if (frame < bestFrame) bestFrame = frame, best = out->timings;
         }
-        std::printf("\n%ux%u: frame %.1f ms (record, submit, passes, wait: %.1f; readback %.1f); scene preparation "
-                    "%.1f ms (upload, environment cubes)\n",
-                    size.w, size.h, bestFrame, best.renderMs, best.readbackMs, best.uploadMs);
+        std::printf("\n%ux%u: frame %.1f ms (record, submit, passes, wait: %.1f; readback %.1f)\n", size.w, size.h,
+                    bestFrame, best.renderMs, best.readbackMs);
         std::printf("  %-12s %10s %6s\n", "pass", "GPU ms", "runs");
         for (const PassTiming& p : best.passes)
             std::printf("  %-12s %10.2f %6u\n", p.name.c_str(), p.gpuMs, p.count);
         std::printf("  %-12s %10.2f\n", "GPU total", best.gpuTotalMs);
         if (size.h == 720) frame720 = bestFrame;
     }
+    std::printf("\nScene preparation, once: %.1f ms (upload, lighting cubes); the skybox cube is made by the first "
+                "frame of each size.\n",
+                scene->prepareMs());
     std::printf("\nTarget: a 1280x720 raster-quality frame under 33 ms: %.1f ms (%s). GPU timestamps on lavapipe "
                 "split its threaded work unevenly between passes; the frame time is the wall clock.\n",
                 frame720, frame720 < 33.0 ? "met" : "not met");

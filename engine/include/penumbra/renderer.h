@@ -54,6 +54,28 @@ struct RenderOutput {
     GBufferOutput gbuffer; // empty unless RenderSettings::readBackGBuffer
 };
 
+class Renderer;
+
+// A scene uploaded to a renderer's device once, to be rendered many times: the frames of an
+// interactive viewer, a benchmark's repeats. It keeps what rendering needs of the Scene (its
+// cameras and environment, the lighting cubes made from it), so the Scene may change or go
+// away afterwards; it must not outlive the Renderer that prepared it.
+class PreparedScene {
+public:
+    PreparedScene(PreparedScene&&) noexcept;
+    PreparedScene& operator=(PreparedScene&&) noexcept;
+    ~PreparedScene();
+
+    double prepareMs() const; // CPU: upload and environment lighting, including the waits
+
+    struct Impl;
+
+private:
+    friend class Renderer;
+    explicit PreparedScene(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> m_impl;
+};
+
 class Renderer {
 public:
     static Result<Renderer> create(const RendererCreateInfo& info);
@@ -63,7 +85,12 @@ public:
     Renderer& operator=(Renderer&&) noexcept;
     ~Renderer();
 
+    // Upload and render once (timings.uploadMs covers the preparation).
     Result<RenderOutput> render(const Scene& scene, const RenderSettings& settings);
+    // Upload once, render many times: frames after the first at the same size reuse their
+    // targets too.
+    Result<PreparedScene> prepare(const Scene& scene);
+    Result<RenderOutput> render(const PreparedScene& scene, const RenderSettings& settings);
 
     const DeviceReport& device() const;
     bool validationEnabled() const;

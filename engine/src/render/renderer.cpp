@@ -205,6 +205,22 @@ glm::vec2 jitter(uint64_t seed, uint32_t i, uint32_t spp) {
 
 } // namespace
 
+struct PreparedScene::Impl {
+    render::GpuScene gpu; // its environmentCube is the skybox at skyboxFace
+    std::vector<Camera> cameras;
+    Environment environment;
+    uint32_t skyboxFace = 0; // 0: not made yet
+    double prepareMs = 0.0;
+};
+
+PreparedScene::PreparedScene(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+PreparedScene::PreparedScene(PreparedScene&&) noexcept = default;
+PreparedScene& PreparedScene::operator=(PreparedScene&&) noexcept = default;
+PreparedScene::~PreparedScene() = default;
+double PreparedScene::prepareMs() const {
+    return m_impl->prepareMs;
+}
+
 struct Renderer::Impl {
     // Declaration order is destruction order reversed: the context goes last.
     std::unique_ptr<vk::Context> ctx;
@@ -226,13 +242,26 @@ struct Renderer::Impl {
     Result<const render::EncodePass*> encoder(VkFormat format);
     Result<const render::GBufferPass*> gbufferPass(render::MaterialFeatures features);
     Result<const render::DeferredPass*> deferredPass(render::DeferredVariant variant);
-    Result<void> buildEnvironment(const Scene& scene, const RenderSettings& s, render::GpuScene& gpuScene);
-    Result<uint32_t> renderSamples(const Scene& scene, const render::GpuScene& gpuScene, const RenderSettings& s,
+    Result<void> buildLighting(const Scene& scene, render::GpuScene& gpuScene);
+    Result<void> buildSkybox(PreparedScene::Impl& scene, uint32_t face);
+    Result<uint32_t> renderSamples(const Camera& camera, const render::GpuScene& gpuScene, const RenderSettings& s,
                                    const render::GBufferPass& gbufferPass, const render::DeferredPass& deferred,
                                    FrameTargets& t, FrameTimings& timings);
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
                          vk::TimestampQueries& timer);
-    Result<RenderOutput> render(const Scene& scene, const RenderSettings& s);
+    Result<PreparedScene::Impl> prepare(const Scene& scene);
+    Result<RenderOutput> render(PreparedScene::Impl& scene, const RenderSettings& s);
+    Result<FrameTargets*> targetsFor(const RenderSettings& s, VkFormat displayFormat);
+
+    // The last frame's targets, reused by the next frame of the same size and kind.
+    struct TargetKey {
+        uint32_t width = 0, height = 0;
+        VkFormat display = VK_FORMAT_UNDEFINED;
+        bool readBackGBuffer = false;
+        bool operator==(const TargetKey&) const = default;
+    };
+    std::optional<FrameTargets> lastTargets;
+    TargetKey lastTargetKey;
 };
 
 // What this device can bind and render, checked before anything is allocated.
@@ -311,15 +340,10 @@ Result<const render::DeferredPass*> Renderer::Impl::deferredPass(render::Deferre
     return &deferredPasses.emplace(variant, std::move(*pass)).first->second;
 }
 
-// The environment's cubes: the skybox at the face size the settings ask for; the lighting
-// environment (without a sun a directional light stands for) as a small cube, its
-// GGX-prefiltered twin, and its irradiance coefficients from a 16-texel level read back.
-Result<void> Renderer::Impl::buildEnvironment(const Scene& scene, const RenderSettings& s, render::GpuScene& g) {
-    const uint32_t face =
-        s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(scene.cameras[s.camera], s.height);
+// The lighting environment (without a sun a directional light stands for) as a small cube,
+// its GGX-prefiltered twin, and its irradiance coefficients from a 16-texel level read back.
+Result<void> Renderer::Impl::buildLighting(const Scene& scene, render::GpuScene& g) {
     constexpr uint32_t kLightingFace = gpu::kPrefilterFaceSize, kIrradianceFace = 16;
-    auto sky = render::EnvironmentCube::create(*ctx, *alloc, face);
-    PENUMBRA_TRY(sky);
     auto lighting = render::EnvironmentCube::create(*ctx, *alloc, kLightingFace);
     PENUMBRA_TRY(lighting);
     auto prefiltered = render::EnvironmentCube::create(*ctx, *alloc, kLightingFace);
@@ -331,8 +355,6 @@ Result<void> Renderer::Impl::buildEnvironment(const Scene& scene, const RenderSe
     PENUMBRA_TRY(readback);
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
-    envCube.record(*ctx, *cmd, g.environment, g.environmentMap, *sky,
-                   render::EnvCubePass::samplesFor(scene.environment, face));
     envCube.record(*ctx, *cmd, g.environmentLighting, g.environmentMap, *lighting,
                    render::EnvCubePass::samplesFor(scene.environment, kLightingFace));
     prefilter.record(*ctx, *cmd, *lighting, *prefiltered);
@@ -351,20 +373,33 @@ Result<void> Renderer::Impl::buildEnvironment(const Scene& scene, const RenderSe
     const vk::BufferUpload parts[] = {
         {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.irradiance}};
     PENUMBRA_TRY(vk::uploadBuffers(*ctx, *alloc, submitter, parts));
-    g.environmentCube = std::move(*sky);
     g.prefilteredCube = std::move(*prefiltered);
+    return {};
+}
+
+// The skybox cube at this face size, made when a render first needs it (kept for the next).
+Result<void> Renderer::Impl::buildSkybox(PreparedScene::Impl& p, uint32_t face) {
+    if (p.skyboxFace == face) return {};
+    auto sky = render::EnvironmentCube::create(*ctx, *alloc, face);
+    PENUMBRA_TRY(sky);
+    auto cmd = submitter.begin();
+    PENUMBRA_TRY(cmd);
+    envCube.record(*ctx, *cmd, p.gpu.environment, p.gpu.environmentMap, *sky,
+                   render::EnvCubePass::samplesFor(p.environment, face));
+    PENUMBRA_TRY(submitter.submitAndWait(*cmd));
+    p.gpu.environmentCube = std::move(*sky);
+    p.skyboxFace = face;
     return {};
 }
 
 // Per sample: the G-buffer with this sample's jitter, then the deferred pass shades it and
 // folds it into mean and M2. Batches of kSamplesPerSubmit per command buffer, at most two in
 // flight; returns the batch count.
-Result<uint32_t> Renderer::Impl::renderSamples(const Scene& scene, const render::GpuScene& gpuScene,
+Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const render::GpuScene& gpuScene,
                                                const RenderSettings& s, const render::GBufferPass& gbufferPass,
                                                const render::DeferredPass& deferred, FrameTargets& t,
                                                FrameTimings& timings) {
     gpu::RasterParams params{};
-    const Camera& camera = scene.cameras[s.camera];
     params.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
     params.eye = camera.position;
     params.normalStrategy = s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
@@ -473,21 +508,45 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
     return submitter.submitAndWait(*cmd);
 }
 
-Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSettings& s) {
+Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
+    PENUMBRA_TRY(validateScene(scene));
+    const auto t0 = std::chrono::steady_clock::now();
+    PreparedScene::Impl p;
+    auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, textureLayout, scene);
+    PENUMBRA_TRY(gpuScene);
+    p.gpu = std::move(*gpuScene);
+    PENUMBRA_TRY(buildLighting(scene, p.gpu));
+    p.cameras = scene.cameras;
+    p.environment = scene.environment;
+    p.prepareMs = msSince(t0);
+    return p;
+}
+
+Result<FrameTargets*> Renderer::Impl::targetsFor(const RenderSettings& s, VkFormat displayFormat) {
+    const TargetKey key{s.width, s.height, displayFormat, s.readBackGBuffer};
+    if (lastTargets && lastTargetKey == key) return &*lastTargets;
+    lastTargets.reset(); // free the old ones first
+    auto targets = createTargets(s.width, s.height, displayFormat, s.readBackGBuffer);
+    PENUMBRA_TRY(targets);
+    lastTargets = std::move(*targets);
+    lastTargetKey = key;
+    return &*lastTargets;
+}
+
+Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const RenderSettings& s) {
     PENUMBRA_TRY(validateSettings(s));
     PENUMBRA_TRY(checkDeviceLimits(s));
-    PENUMBRA_TRY(validateScene(scene));
     if (s.camera >= scene.cameras.size())
         return badInput("camera " + std::to_string(s.camera) + " does not exist: the scene has " +
                         std::to_string(scene.cameras.size()) + " camera(s), numbered from 0");
+    const Camera& camera = scene.cameras[s.camera];
     RenderOutput out;
     out.spp = s.spp;
 
     auto t0 = std::chrono::steady_clock::now();
-    auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, textureLayout, scene);
-    PENUMBRA_TRY(gpuScene);
-    PENUMBRA_TRY(buildEnvironment(scene, s, *gpuScene));
+    PENUMBRA_TRY(buildSkybox(scene, s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(camera, s.height)));
     out.timings.uploadMs = msSince(t0);
+    const render::GpuScene* gpuScene = &scene.gpu;
 
     t0 = std::chrono::steady_clock::now();
     // Data views are shown as they are: a UNORM target whatever the encoding.
@@ -504,19 +563,19 @@ Result<RenderOutput> Renderer::Impl::render(const Scene& scene, const RenderSett
     variant.environmentLit = gpuScene->environmentLit;
     auto deferred = deferredPass(variant);
     PENUMBRA_TRY(deferred);
-    auto targets = createTargets(s.width, s.height, displayFormat, s.readBackGBuffer);
+    auto targets = targetsFor(s, displayFormat);
     PENUMBRA_TRY(targets);
-    auto batches = renderSamples(scene, *gpuScene, s, **gbuffer, **deferred, *targets, out.timings);
+    auto batches = renderSamples(camera, *gpuScene, s, **gbuffer, **deferred, **targets, out.timings);
     PENUMBRA_TRY(batches);
     vk::TimestampQueries& resolveTimer = timers[*batches % 2]; // its last batch has finished
     PENUMBRA_TRY(resolveTimer.drain(out.timings));
-    PENUMBRA_TRY(resolve(s, **encode, *targets, resolveTimer));
+    PENUMBRA_TRY(resolve(s, **encode, **targets, resolveTimer));
     out.timings.renderMs = msSince(t0);
     for (auto& timer : timers)
         PENUMBRA_TRY(timer.drain(out.timings)); // everything has finished
 
     t0 = std::chrono::steady_clock::now();
-    const FrameTargets& t = *targets;
+    const FrameTargets& t = **targets;
     out.display = Image8(s.width, s.height);
     out.mean = ImageF(s.width, s.height);
     out.variance = ImageF(s.width, s.height);
@@ -587,7 +646,27 @@ Result<std::vector<DeviceReport>> Renderer::listDevices() {
 }
 
 Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& settings) {
-    return m_impl->render(scene, settings);
+    PENUMBRA_TRY(validateSettings(settings)); // before the upload
+    PENUMBRA_TRY(m_impl->checkDeviceLimits(settings));
+    if (settings.camera >= scene.cameras.size())
+        return badInput("camera " + std::to_string(settings.camera) + " does not exist: the scene has " +
+                        std::to_string(scene.cameras.size()) + " camera(s), numbered from 0");
+    auto prepared = m_impl->prepare(scene);
+    PENUMBRA_TRY(prepared);
+    auto out = m_impl->render(*prepared, settings);
+    PENUMBRA_TRY(out);
+    out->timings.uploadMs += prepared->prepareMs;
+    return out;
+}
+
+Result<PreparedScene> Renderer::prepare(const Scene& scene) {
+    auto p = m_impl->prepare(scene);
+    PENUMBRA_TRY(p);
+    return PreparedScene(std::make_unique<PreparedScene::Impl>(std::move(*p)));
+}
+
+Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings) {
+    return m_impl->render(*scene.m_impl, settings);
 }
 
 const DeviceReport& Renderer::device() const {
