@@ -19,13 +19,12 @@ layout(constant_id = 2) const uint kEnvironmentLit = 0u;
 
 layout(local_size_x = kDeferredTile, local_size_y = kDeferredTile) in;
 layout(set = 0, binding = kBindDeferredGBuffer + kGBufferHit, rgba32ui) uniform readonly uimage2D hitImage;
-layout(set = 0, binding = kBindDeferredGBuffer + kGBufferPosition, rgba32f) uniform readonly image2D positionImage;
-layout(set = 0, binding = kBindDeferredGBuffer + kGBufferNormals, rgba32f) uniform readonly image2D normalsImage;
-layout(set = 0, binding = kBindDeferredGBuffer + kGBufferBaseColor, rgba32f) uniform readonly image2D baseColorImage;
-layout(set = 0, binding = kBindDeferredGBuffer + kGBufferSpecular, rgba32f) uniform readonly image2D specularImage;
-layout(set = 0, binding = kBindDeferredGBuffer + kGBufferEmission, rgba32f) uniform readonly image2D emissionImage;
+layout(set = 0, binding = kBindDeferredGBuffer + kGBufferSurface, rgba32ui) uniform readonly uimage2D surfaceImage;
+layout(set = 0, binding = kBindDeferredGBuffer + kGBufferAlbedo, rgba32ui) uniform readonly uimage2D albedoImage;
+layout(set = 0, binding = kBindDeferredGBuffer + kGBufferEmission, rgba32ui) uniform readonly uimage2D emissionImage;
 layout(scalar, set = 0, binding = kBindDeferredMean) buffer Mean { vec4 means[]; };
 layout(scalar, set = 0, binding = kBindDeferredM2) buffer M2 { vec4 m2s[]; };
+layout(set = 0, binding = kBindDeferredMaterials) uniform usamplerBuffer materialTexels;
 layout(scalar, set = 0, binding = kBindDeferredScene) uniform Scene { SceneUniforms scene; };
 layout(scalar, set = 0, binding = kBindDeferredLights) readonly buffer Lights { LightGpu lights[]; };
 layout(scalar, set = 0, binding = kBindDeferredIrradiance) uniform Irradiance { IrradianceGpu irradianceSh; };
@@ -45,57 +44,73 @@ vec3 idColor(uint id) {
     return vec3(uvec3(h, h >> 8, h >> 16) & 255u) / 255.0;
 }
 
+// One pixel's G-buffer as shading sees it.
+struct Surface {
+    float distance; // from the eye along the view ray
+    vec3 n;         // shading normal
+    uint material;
+    vec3 baseColor;
+    float metallic;
+    float roughness;
+    vec3 emission;
+};
+
+Surface loadSurface(uvec4 s, vec4 albedo, vec4 emission) {
+    return Surface(uintBitsToFloat(s.x), octDecode(uintBitsToFloat(s.yz)), s.w, albedo.rgb, albedo.a, emission.a,
+                   emission.rgb);
+}
+
+// The material's KHR_materials_specular colour (xyz) and factor (w): texel 3 of its 16
+// (shared/scene_gpu.h).
+vec4 specularOf(uint material) {
+    return uintBitsToFloat(texelFetch(materialTexels, int(material * kMaterialTexels + 3u)));
+}
+
 // The G-buffer channel kView shows, at a pixel that hit something.
-vec3 channel(ivec2 p, uvec4 hit) {
-    if (kView == kViewDepth) {
-        float d = imageLoad(positionImage, p).w;
-        return vec3(d / (d + params.focusDistance));
-    }
-    if (kView == kViewShadingNormal) return octDecode(imageLoad(normalsImage, p).xy) * 0.5 + 0.5;
-    if (kView == kViewGeometricNormal) return octDecode(imageLoad(normalsImage, p).zw) * 0.5 + 0.5;
-    if (kView == kViewBaseColor) return imageLoad(baseColorImage, p).rgb;
-    if (kView == kViewMetallic) return vec3(imageLoad(baseColorImage, p).a);
-    if (kView == kViewRoughness) return vec3(imageLoad(emissionImage, p).a);
+vec3 channel(ivec2 p, Surface s) {
+    if (kView == kViewDepth) return vec3(s.distance / (s.distance + params.focusDistance));
+    if (kView == kViewShadingNormal) return s.n * 0.5 + 0.5;
+    if (kView == kViewBaseColor) return s.baseColor;
+    if (kView == kViewMetallic) return vec3(s.metallic);
+    if (kView == kViewRoughness) return vec3(s.roughness);
     if (kView == kViewSpecular) {
-        vec4 s = imageLoad(specularImage, p);
-        return s.rgb * s.a;
+        vec4 f = specularOf(s.material);
+        return f.rgb * f.w;
     }
-    if (kView == kViewEmission) return imageLoad(emissionImage, p).rgb;
-    if (kView == kViewMaterialId) return idColor(hit.w);
+    if (kView == kViewEmission) return s.emission;
+    if (kView == kViewMaterialId) return idColor(s.material);
+    uvec4 hit = imageLoad(hitImage, p);
+    if (kView == kViewGeometricNormal) return octDecode(unpackSnorm2x16(hit.w)) * 0.5 + 0.5;
     if (kView == kViewTriangleId) return idColor(hit.x);
     vec2 b = uintBitsToFloat(hit.yz); // kViewBarycentrics
     return vec3(1.0 - b.x - b.y, b.x, b.y);
 }
 
-// The shaded radiance at a pixel that hit something.
-vec3 shaded(ivec2 p) {
-    vec3 position = imageLoad(positionImage, p).xyz;
-    vec4 base = imageLoad(baseColorImage, p);
-    vec4 specular = imageLoad(specularImage, p);
-    vec4 emission = imageLoad(emissionImage, p);
-    vec3 n = octDecode(imageLoad(normalsImage, p).xy);
-    vec3 v = normalize(params.eye - position);
-    BrdfSurface s = BrdfSurface(base.rgb, base.a, specular.rgb, emission.a, specular.a, kBrdfModel);
-    vec3 around = kEnvironmentLit != 0u ? shadeEnvironment(s, n, v) : shadeAmbient(s, n, v);
-    return shadePunctual(s, position, n, v) + around + emission.rgb;
+// The shaded radiance toward the eye from a pixel that hit something; `toEye` is the unit
+// direction back along its view ray.
+vec3 shaded(Surface g, vec3 toEye) {
+    vec3 position = params.eye - toEye * g.distance;
+    vec4 specular = specularOf(g.material);
+    BrdfSurface s = BrdfSurface(g.baseColor, g.metallic, specular.rgb, g.roughness, specular.w, kBrdfModel);
+    vec3 around = kEnvironmentLit != 0u ? shadeEnvironment(s, g.n, toEye) : shadeAmbient(s, g.n, toEye);
+    return shadePunctual(s, position, g.n, toEye) + around + g.emission;
 }
 
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(p), params.size))) return;
-    uvec4 hit = imageLoad(hitImage, p);
+    // The view ray: geometry moved by +jitter, so this pixel centre sees the scene at ndc - jitter.
+    vec2 ndc = (vec2(p) + 0.5) * params.invSize * 2.0 - 1.0 - params.jitterNdc;
+    vec4 far = params.worldFromClip * vec4(ndc, 1.0, 1.0);
+    vec3 dir = normalize(far.xyz / far.w);
+    uvec4 surface = imageLoad(surfaceImage, p);
     vec3 radiance;
-    if (hit.x == kGBufferNoHit) {
-        if (kView == kViewShaded) {
-            // Geometry moved by +jitter, so this pixel centre sees the scene at ndc - jitter.
-            vec2 ndc = (vec2(p) + 0.5) * params.invSize * 2.0 - 1.0 - params.jitterNdc;
-            vec4 far = params.worldFromClip * vec4(ndc, 1.0, 1.0);
-            radiance = textureLod(skybox, far.xyz / far.w, 0.0).rgb;
-        } else {
-            radiance = vec3(0.0); // nothing there
-        }
+    if (surface.w == kGBufferNoHit) {
+        radiance = kView == kViewShaded ? textureLod(skybox, dir, 0.0).rgb : vec3(0.0); // nothing there
     } else {
-        radiance = kView == kViewShaded ? shaded(p) : channel(p, hit);
+        Surface s = loadSurface(surface, uintBitsToFloat(imageLoad(albedoImage, p)),
+                                uintBitsToFloat(imageLoad(emissionImage, p)));
+        radiance = kView == kViewShaded ? shaded(s, -dir) : channel(p, s);
     }
     accumulateSample(uint(p.y) * params.size.x + uint(p.x), params.sampleIndex, vec4(radiance, 1.0));
 }

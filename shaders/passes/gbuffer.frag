@@ -22,11 +22,9 @@ layout(location = 4) in vec4 inColor;
 layout(location = 5) in vec4 inTangent;
 layout(location = 6) in vec2 inBarycentrics;
 layout(location = kGBufferHit) out uvec4 outHit;
-layout(location = kGBufferPosition) out vec4 outPosition;
-layout(location = kGBufferNormals) out vec4 outNormals;
-layout(location = kGBufferBaseColor) out vec4 outBaseColor;
-layout(location = kGBufferSpecular) out vec4 outSpecular;
-layout(location = kGBufferEmission) out vec4 outEmission;
+layout(location = kGBufferSurface) out uvec4 outSurface;
+layout(location = kGBufferAlbedo) out uvec4 outAlbedo;
+layout(location = kGBufferEmission) out uvec4 outEmission;
 
 // Two texels of a material: a texture slot (shared/textures.h gives the places).
 TextureSlotGpu loadSlot(int t) {
@@ -82,10 +80,8 @@ void main() {
     n = shadingNormal(params.normalStrategy, n, ng, v);
     vec4 mr = sampleSlot(m.metallicRoughnessTexture, inUv.xy, inUv.zw, g, vec4(1.0), false);
     vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0), true).rgb;
-    outHit = uvec4(inIds.x, floatBitsToUint(inBarycentrics), inIds.y);
-    outPosition = vec4(inWorldPos, distance);
-    outNormals = vec4(octEncode(n), octEncode(ng));
-    outBaseColor = vec4(base.rgb, m.metallic * mr.b);
-    outSpecular = vec4(m.specularColor, m.specularFactor);
-    outEmission = vec4(emitted, m.roughness * mr.g);
+    outHit = uvec4(inIds.x, floatBitsToUint(inBarycentrics), packSnorm2x16(octEncode(ng)));
+    outSurface = uvec4(floatBitsToUint(vec3(distance, octEncode(n))), inIds.y);
+    outAlbedo = floatBitsToUint(vec4(base.rgb, m.metallic * mr.b));
+    outEmission = floatBitsToUint(vec4(emitted, m.roughness * mr.g));
 }

@@ -7,16 +7,17 @@
 
 PENUMBRA_GPU_BEGIN
 
-// Bindings 0..5 are the G-buffer attachments, as storage images, in shared/gbuffer.h's order.
+// Bindings 0..3 are the G-buffer attachments, as storage images, in shared/gbuffer.h's order.
 const uint kBindDeferredGBuffer = 0;
-const uint kBindDeferredMean = 6;         // storage buffer vec4[], read-write: running mean
-const uint kBindDeferredM2 = 7;           // storage buffer vec4[], read-write: sum of squared deviations
-const uint kBindDeferredScene = 8;        // uniform buffer, SceneUniforms
-const uint kBindDeferredLights = 9;       // storage buffer, LightGpu[SceneUniforms::lightCount]
-const uint kBindDeferredIrradiance = 10;  // uniform buffer, IrradianceGpu
-const uint kBindDeferredPrefiltered = 11; // combined image sampler: the prefiltered environment cube
-const uint kBindDeferredDfg = 12;         // storage buffer, vec2[]: the split sum's table (shared/env_lighting.h)
-const uint kBindDeferredSkybox = 13;      // combined image sampler: the environment cube at display size
+const uint kBindDeferredMean = 4;         // storage buffer vec4[], read-write: running mean
+const uint kBindDeferredM2 = 5;           // storage buffer vec4[], read-write: sum of squared deviations
+const uint kBindDeferredMaterials = 6;    // uniform texel buffer R32G32B32A32_UINT, MaterialGpu[]
+const uint kBindDeferredScene = 7;        // uniform buffer, SceneUniforms
+const uint kBindDeferredLights = 8;       // storage buffer, LightGpu[SceneUniforms::lightCount]
+const uint kBindDeferredIrradiance = 9;   // uniform buffer, IrradianceGpu
+const uint kBindDeferredPrefiltered = 10; // combined image sampler: the prefiltered environment cube
+const uint kBindDeferredDfg = 11;         // storage buffer, vec2[]: the split sum's table (shared/env_lighting.h)
+const uint kBindDeferredSkybox = 12;      // combined image sampler: the environment cube at display size
 const uint kDeferredTile = 8;             // 8x8 threads per workgroup
 
 // 116 bytes (within the 128 bytes every Vulkan device offers).

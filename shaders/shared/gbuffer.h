@@ -1,36 +1,35 @@
 // The G-buffer: what the raster pass leaves at each pixel's first hit, for the deferred
-// shading pass and for the path tracer to continue a path from it. Six colour attachments
-// and a depth attachment, all written by passes/gbuffer.frag:
+// shading pass and for the path tracer to continue a path from it. Four R32G32B32A32_UINT
+// colour attachments (bit patterns: an integer target stores them untouched) and a depth
+// attachment, all written by passes/gbuffer.frag:
 //
-//   #  name        format               contents
-//   0  hit         R32G32B32A32_UINT    triangle id (kGBufferNoHit where nothing was drawn),
-//                                       barycentrics b1, b2 (float bits), material id
-//   1  position    R32G32B32A32_SFLOAT  world position xyz, distance from the eye along the view ray
-//   2  normals     R32G32B32A32_SFLOAT  shading normal (after normal mapping and the normal
-//                                       strategy), geometric normal (on the viewer's side):
-//                                       both world space, octahedral (octEncode)
-//   3  baseColor   R32G32B32A32_SFLOAT  base colour (linear, after textures), metallic
-//   4  specular    R32G32B32A32_SFLOAT  KHR_materials_specular colour, specular factor
-//   5  emission    R32G32B32A32_SFLOAT  emitted radiance, roughness
-//   -  depth       D32_SFLOAT           the depth test's; not kept after the pass
+//   #  name      contents (32-bit words x, y, z, w)
+//   0  hit       triangle id, barycentrics b1, b2 (float), geometric normal (octahedral,
+//                snorm16 x 2, on the viewer's side)
+//   1  surface   distance from the eye along the view ray (float), shading normal (octahedral,
+//                float x 2; after normal mapping and the normal strategy), material id
+//   2  albedo    base colour (linear, after textures and vertex colour), metallic (floats)
+//   3  emission  emitted radiance, roughness (floats)
+//   -  depth     D32_SFLOAT, the depth test's; not kept after the pass
 //
-// Why these formats:
+// Where nothing was drawn, hit.x and surface.w are kGBufferNoHit and the rest is undefined.
+// Why this layout:
 //  - The hit is exact: the triangle id is the index the BVH stores (world triangle order), and
 //    the barycentrics are the rasteriser's perspective-correct ones at the sample point, so
 //    v0 + b1 (v1 - v0) + b2 (v2 - v0) is the point on that triangle the view ray meets, in
 //    the path tracer's own float arithmetic. 32-bit floats, because a 16-bit barycentric
-//    would move the point by 1/2048 of the triangle's size.
-//  - The position is float32 as the rasteriser interpolates it: the shading pass needs it for
-//    view and light vectors, and rebuilding it from a 24- or 32-bit depth loses metres at
-//    the far plane.
-//  - Normals are float32 octahedral: a 16-bit encoding moves a normal by up to 5e-5 rad, which
-//    changes a GGX highlight of roughness 0.05 by several percent.
-//  - Material values are float32 too, so deferred shading gives the bits shading at the
-//    fragment would: half floats (11 significant bits) shifted smooth surfaces by 1e-4
-//    relative, which a 16-sample image's Z-test against a 1024-sample reference detects,
-//    and they cap emission at 65504. Six 16-byte channels cost no measurable time on
-//    lavapipe against three 8-byte ones (the deferred pass is bound by shading).
-// A pixel with kGBufferNoHit holds nothing else: the background shows through.
+//    would move the point by 1/65536 of the triangle's size.
+//  - Shading reads `surface`, `albedo` and `emission`: on lavapipe each 16-byte channel load
+//    costs the deferred pass about 4 ms at 1280x720, so the hit stays out of its way. The position is eye + distance x the view ray's direction, which
+//    the shading pass has anyway; a depth buffer would lose metres at the far plane.
+//  - The shading normal is float32 octahedral: 16 bits would move it by up to 5e-5 rad, which
+//    changes a GGX highlight of roughness 0.05 by several percent. The geometric normal only
+//    decides sides (and the path tracer can recompute it from the triangle): 16 bits.
+//  - Material values are floats, so deferred shading gives the bits shading at the fragment
+//    would. Half floats (11 significant bits) were tried: they shift smooth surfaces by 1e-4
+//    relative, which a 16-sample image's Z-test against a 1024-sample reference detects, and
+//    cap emission at 65504; they saved no measurable time. The KHR_materials_specular
+//    factors are the material's, read by id.
 #ifndef PENUMBRA_SHARED_GBUFFER_H
 #define PENUMBRA_SHARED_GBUFFER_H
 #include "shared/compat.h"
@@ -38,12 +37,10 @@
 PENUMBRA_GPU_BEGIN
 
 const uint kGBufferHit = 0;
-const uint kGBufferPosition = 1;
-const uint kGBufferNormals = 2;
-const uint kGBufferBaseColor = 3;
-const uint kGBufferSpecular = 4;
-const uint kGBufferEmission = 5;
-const uint kGBufferAttachments = 6;
+const uint kGBufferSurface = 1;
+const uint kGBufferAlbedo = 2;
+const uint kGBufferEmission = 3;
+const uint kGBufferAttachments = 4;
 
 const uint kGBufferNoHit = 0xFFFFFFFFu;
 
@@ -58,7 +55,7 @@ const uint kViewGeometricNormal = 3; // data: n / 2 + 1/2
 const uint kViewBaseColor = 4;       // colour
 const uint kViewMetallic = 5;        // data
 const uint kViewRoughness = 6;       // data
-const uint kViewSpecular = 7;        // colour: specular colour x factor
+const uint kViewSpecular = 7;        // colour: KHR_materials_specular colour x factor
 const uint kViewEmission = 8;        // colour
 const uint kViewMaterialId = 9;      // data: a colour hashed from the id
 const uint kViewTriangleId = 10;     // data: a colour hashed from the id

@@ -37,12 +37,13 @@ struct DeviceReport {
     std::vector<std::string> rejections; // why Penumbra cannot use it; empty when usable
 };
 
-// The G-buffer of the last sample (RenderSettings::readBackGBuffer), per pixel; the layout
-// is shaders/shared/gbuffer.h's.
+// The G-buffer of the last sample (RenderSettings::readBackGBuffer): its channels' 32-bit
+// words per pixel, as shaders/shared/gbuffer.h lays them out.
 struct GBufferOutput {
-    ImageU32 hit;    // triangle id (0xFFFFFFFF: nothing hit), barycentrics b1, b2 as float bits, material id
-    ImageF position; // world position, distance from the eye
-    ImageF normals;  // octahedral shading normal, octahedral geometric normal
+    ImageU32 hit;      // triangle id (0xFFFFFFFF: nothing hit), barycentrics b1, b2, geometric normal
+    ImageU32 surface;  // distance from the eye, shading normal, material id
+    ImageU32 albedo;   // base colour, metallic (float bits)
+    ImageU32 emission; // emitted radiance, roughness (float bits)
 };
 
 struct RenderOutput {

@@ -102,8 +102,8 @@ struct RenderSettings {
     uint32_t environmentCubeSize = 0;
     Quality quality = Quality::Raster;
     DebugView debugView = DebugView::None;
-    // Copy the last sample's G-buffer hit, position and normal channels into
-    // RenderOutput::gbuffer (for tests and hosts that continue from it).
+    // Copy the last sample's G-buffer into RenderOutput::gbuffer (for tests and hosts that
+    // continue from it).
     bool readBackGBuffer = false;
 
     static constexpr uint32_t kMaxDimension = 16384;

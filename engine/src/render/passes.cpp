@@ -41,7 +41,7 @@ Result<GBuffer> GBuffer::create(VkDevice device, vk::MemoryAllocator& alloc, uin
     GBuffer g;
     for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i) {
         auto img = vk::Image::create(device, alloc,
-                                     {width, height, kGBufferFormats[i],
+                                     {width, height, kGBufferFormat,
                                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
                                           VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
         PENUMBRA_TRY(img);
@@ -59,7 +59,7 @@ Result<GBufferPass> GBufferPass::create(vk::Context& ctx, VkDescriptorSetLayout 
     vk::GraphicsDesc d;
     d.vertex = PENUMBRA_SPIRV(kSpirv_gbuffer_vert);
     d.fragment = PENUMBRA_SPIRV(kSpirv_gbuffer_frag);
-    d.colorFormats.assign(kGBufferFormats.begin(), kGBufferFormats.end());
+    d.colorFormats.assign(gpu::kGBufferAttachments, kGBufferFormat);
     d.depthFormat = kDepthFormat;
     d.cullMode = VK_CULL_MODE_NONE; // thin and open geometry is shaded from both sides
     d.bindings = {
@@ -80,10 +80,12 @@ Result<GBufferPass> GBufferPass::create(vk::Context& ctx, VkDescriptorSetLayout 
 void GBufferPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GBuffer& gbuffer,
                          const gpu::RasterParams& params) const {
     std::array<VkRenderingAttachmentInfo, gpu::kGBufferAttachments> colors;
-    for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i) // only the hit channel needs a clear
-        colors[i] = attachment(gbuffer.channels[i], VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
-    colors[gpu::kGBufferHit].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    colors[gpu::kGBufferHit].clearValue.color.uint32[0] = gpu::kGBufferNoHit;
+    VkClearValue noHit{};
+    noHit.color.uint32[0] = noHit.color.uint32[3] = gpu::kGBufferNoHit; // hit.x and surface.w
+    for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i)
+        colors[i] = attachment(gbuffer.channels[i], VK_ATTACHMENT_LOAD_OP_CLEAR, noHit);
+    colors[gpu::kGBufferAlbedo].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE; // read only where hit
+    colors[gpu::kGBufferEmission].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     VkClearValue clearDepth{};
     clearDepth.depthStencil = {1.0f, 0};
     VkRenderingAttachmentInfo depthAtt = attachment(gbuffer.depth, VK_ATTACHMENT_LOAD_OP_CLEAR, clearDepth);
@@ -118,6 +120,7 @@ Result<DeferredPass> DeferredPass::create(vk::Context& ctx, DeferredVariant vari
     bindings.insert(bindings.end(),
                     {{gpu::kBindDeferredMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                      {gpu::kBindDeferredM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindDeferredMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindDeferredScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
                      {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                      {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
@@ -141,6 +144,7 @@ void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gpu
         d.storageImage(gpu::kBindDeferredGBuffer + i, gbuffer.channels[i].view());
     d.storageBuffer(gpu::kBindDeferredMean, mean.handle())
         .storageBuffer(gpu::kBindDeferredM2, m2.handle())
+        .uniformTexelBuffer(gpu::kBindDeferredMaterials, scene.materialTexels.handle())
         .uniformBuffer(gpu::kBindDeferredScene, scene.uniforms.handle())
         .storageBuffer(gpu::kBindDeferredLights, scene.lights.handle())
         .uniformBuffer(gpu::kBindDeferredIrradiance, scene.irradiance.handle())

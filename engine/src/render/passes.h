@@ -21,10 +21,8 @@
 namespace penumbra::render {
 
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-// The G-buffer's colour attachments, in shared/gbuffer.h's order (which says why).
-constexpr std::array<VkFormat, gpu::kGBufferAttachments> kGBufferFormats = {
-    VK_FORMAT_R32G32B32A32_UINT,   VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT,
-    VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
+// Every G-buffer colour attachment (shared/gbuffer.h says why).
+constexpr VkFormat kGBufferFormat = VK_FORMAT_R32G32B32A32_UINT;
 
 // The G-buffer of one frame: colour attachments that the deferred pass reads as storage
 // images (all in GENERAL layout after their first transition) and the depth attachment.

@@ -189,11 +189,8 @@ struct FrameTargets {
     vk::Image display;
     vk::Buffer mean, m2;
     vk::Buffer meanReadback, m2Readback, displayReadback;
-    std::array<vk::Buffer, 3> gbufferReadback; // hit, position, normals (RenderSettings::readBackGBuffer)
+    std::array<vk::Buffer, gpu::kGBufferAttachments> gbufferReadback; // RenderSettings::readBackGBuffer
 };
-
-// The G-buffer channels RenderSettings::readBackGBuffer copies out, all 16 bytes per pixel.
-constexpr uint32_t kReadBackChannels[] = {gpu::kGBufferHit, gpu::kGBufferPosition, gpu::kGBufferNormals};
 
 // Sub-pixel offset of sample i, in pixels: the centre for a single sample, otherwise
 // uniform in the pixel (an unbiased box-filter estimate).
@@ -495,8 +492,8 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                            1, &region);
     if (s.readBackGBuffer) {
         // The last deferred pass read the G-buffer: only an execution dependency.
-        for (size_t i = 0; i < std::size(kReadBackChannels); ++i) {
-            const vk::Image& channel = t.gbuffer.channels[kReadBackChannels[i]];
+        for (size_t i = 0; i < gpu::kGBufferAttachments; ++i) {
+            const vk::Image& channel = t.gbuffer.channels[i];
             vk::transition(*cmd, channel.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
                            {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0}, vk::kCopySource);
             vkCmdCopyImageToBuffer(*cmd, channel.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
@@ -586,13 +583,12 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     for (size_t i = 0; i < out.variance.pixels.size(); ++i)
         out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
     if (s.readBackGBuffer) {
-        out.gbuffer.hit = ImageU32(s.width, s.height);
-        out.gbuffer.position = ImageF(s.width, s.height);
-        out.gbuffer.normals = ImageF(s.width, s.height);
-        const size_t bytes = out.gbuffer.hit.pixels.size() * 4;
-        std::memcpy(out.gbuffer.hit.pixels.data(), t.gbufferReadback[0].mapped(), bytes);
-        std::memcpy(out.gbuffer.position.pixels.data(), t.gbufferReadback[1].mapped(), bytes);
-        std::memcpy(out.gbuffer.normals.pixels.data(), t.gbufferReadback[2].mapped(), bytes);
+        ImageU32* channels[] = {&out.gbuffer.hit, &out.gbuffer.surface, &out.gbuffer.albedo, &out.gbuffer.emission};
+        static_assert(std::size(channels) == gpu::kGBufferAttachments);
+        for (size_t i = 0; i < gpu::kGBufferAttachments; ++i) {
+            *channels[i] = ImageU32(s.width, s.height);
+            std::memcpy(channels[i]->pixels.data(), t.gbufferReadback[i].mapped(), channels[i]->pixels.size() * 4);
+        }
     }
     out.timings.readbackMs = msSince(t0);
     return out;
