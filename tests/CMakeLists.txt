@@ -50,7 +50,7 @@ penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_lay
   vk/bvh_trace_test.cpp vk/brdf_gpu_test.cpp vk/env_cube_test.cpp)
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
-              render/normal_map_test.cpp
+              render/normal_map_test.cpp render/raster_test.cpp render/encoding_test.cpp
               render/environment_render_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene

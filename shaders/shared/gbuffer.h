@@ -14,11 +14,15 @@
 //
 // Where nothing was drawn, hit.x and surface.w are kGBufferNoHit and the rest is undefined.
 // Why this layout:
-//  - The hit is exact: the triangle id is the index the BVH stores (world triangle order), and
-//    the barycentrics are the rasteriser's perspective-correct ones at the sample point, so
-//    v0 + b1 (v1 - v0) + b2 (v2 - v0) is the point on that triangle the view ray meets, in
-//    the path tracer's own float arithmetic. 32-bit floats, because a 16-bit barycentric
-//    would move the point by 1/65536 of the triangle's size.
+//  - The hit names its triangle exactly: the id is the index the BVH stores (world triangle
+//    order). The barycentrics are the rasteriser's perspective-correct ones at the sample
+//    point, so v0 + b1 (v1 - v0) + b2 (v2 - v0), in the path tracer's own float arithmetic,
+//    is a point of that triangle's plane within 2e-5 of the distance from the point the view
+//    ray meets (tests/render/raster_test.cpp measures it). The rasteriser decides coverage
+//    on vertices snapped to its sub-pixel grid, so on triangles much narrower than a pixel
+//    the point can lie just outside the triangle; it is not clamped, because clamping moves
+//    it along the sliver, off the view ray. 32-bit floats: 16-bit barycentrics would move
+//    the point by up to 1/65536 of the triangle's size.
 //  - Shading reads `surface`, `albedo` and `emission`: on lavapipe each 16-byte channel load
 //    costs the deferred pass about 4 ms at 1280x720, so the hit stays out of its way. The position is eye + distance x the view ray's direction, which
 //    the shading pass has anyway; a depth buffer would lose metres at the far plane.

@@ -127,3 +127,42 @@ TEST_F(NormalMap, MirroredUvsMatchAMirroredTexture) {
         changed += std::abs(int(f->display.pixels[p]) - int(b->display.pixels[p])) > 5;
     EXPECT_GT(changed, f->display.pixelCount() / 10);
 }
+
+// A normal map that says "no change" renders as no normal map: every texel decoding to the
+// tangent-space normal (0, 0, 1), through the whole path (texture, tangent frame, strategy,
+// G-buffer), within 1e-4 in linear radiance. In 8 bits glTF's decode 2 t - 1 has no exact
+// zero: #8080FF decodes to (1/255, 1/255, 1), a 0.32 degree tilt, so the exact case is the
+// map at normalTexture.scale 0; #8080FF at scale 1 is bounded by the tilt it encodes.
+TEST_F(NormalMap, FlatNormalMapRendersAsNoNormalMap) {
+    Scene none = planeScene(false);
+    none.materials[0].normalTexture.image = -1;
+    Scene flat = planeScene(false);
+    flat.materials[0].normalScale = 0.0f; // any texels: x and y scaled to 0
+    Scene rgb8080ff = planeScene(false);
+    for (size_t i = 0; i < rgb8080ff.images[0].rgba8.size(); i += 4) {
+        uint8_t* p = &rgb8080ff.images[0].rgba8[i];
+        p[0] = 128, p[1] = 128, p[2] = 255;
+    }
+    RenderSettings s;
+    s.width = 128;
+    s.height = 96;
+    s.spp = 4;
+    auto a = test::renderer().render(none, s);
+    auto b = test::renderer().render(flat, s);
+    auto c = test::renderer().render(rgb8080ff, s);
+    ASSERT_TRUE(a && b && c);
+    double worstFlat = 0, worst8080ff = 0, brightest = 0;
+    for (size_t i = 0; i < a->mean.pixels.size(); ++i) {
+        if (i % 4 == 3) continue;
+        worstFlat = std::max(worstFlat, double(std::fabs(a->mean.pixels[i] - b->mean.pixels[i])));
+        worst8080ff = std::max(worst8080ff, double(std::fabs(a->mean.pixels[i] - c->mean.pixels[i])));
+        brightest = std::max(brightest, double(a->mean.pixels[i]));
+    }
+    std::printf("flat normal map vs none: worst %.2e; #8080FF vs none: worst %.2e (brightest radiance %.3f)\n",
+                worstFlat, worst8080ff, brightest);
+    EXPECT_GT(brightest, 0.2) << "the plane must be lit";
+    EXPECT_LE(worstFlat, 1e-4);
+    // A 0.0055 rad tilt changes a cosine by at most 0.0055: a few tenths of a percent of the
+    // brightest radiance, here where the glossy highlight moves.
+    EXPECT_LE(worst8080ff, 0.02 * brightest);
+}

@@ -128,3 +128,35 @@ TEST_F(Textures, GltfEmissiveQuadThroughTheLoader) {
             EXPECT_NEAR(out.mean.at(p.x, p.y)[c], p.expected[c], 2e-3f)
                 << "pixel " << p.x << "," << p.y << " channel " << c;
 }
+
+// Data textures are never decoded: a normal map and a metallic-roughness texture of known
+// texels, read back through the G-buffer's debug views (data, shown as they are).
+TEST_F(Textures, NormalAndMetallicRoughnessTexturesAreNeverDecoded) {
+    Image texel{"data", 128, 128, {}};
+    for (size_t i = 0; i < size_t(128) * 128; ++i)
+        texel.rgba8.insert(texel.rgba8.end(), {200, 100, 180, 255});
+    Scene s = screenQuad(texel);
+    Material& m = s.materials[0];
+    m.emissiveTexture = {};
+    m.normalTexture.image = 0;
+    m.metallicRoughnessTexture.image = 0;
+    m.metallicFactor = m.roughnessFactor = 1.0f; // the texture alone
+    RenderSettings settings;
+    settings.width = settings.height = 32;
+    settings.normalStrategy = NormalStrategy::None;
+    auto view = [&](DebugView v) {
+        settings.debugView = v;
+        auto out = test::renderer().render(s, settings);
+        EXPECT_TRUE(out) << out.error().message;
+        return out ? out->display : Image8{};
+    };
+    // Tangent frame: the quad's default tangent +x, bitangent +y, normal +z.
+    const glm::vec3 ts = glm::normalize(glm::vec3(200, 100, 180) / 255.0f * 2.0f - 1.0f);
+    const Image8 normal = view(DebugView::ShadingNormal), rough = view(DebugView::Roughness),
+                 metal = view(DebugView::Metallic);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(normal.at(16, 16)[c], 255.0f * (0.5f * ts[c] + 0.5f), 1.0f)
+            << "channel " << c << " (an sRGB decode would give " << 255.0f * (0.5f * 0.156f + 0.5f) << " for x)";
+    EXPECT_NEAR(rough.at(16, 16)[0], 100, 1) << "roughness is green, as stored (decoded it would be 32)";
+    EXPECT_NEAR(metal.at(16, 16)[0], 180, 1) << "metallic is blue, as stored (decoded it would be 116)";
+}
