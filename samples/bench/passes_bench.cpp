@@ -14,8 +14,8 @@ Result<void> runPassesBench(const PassesBenchOptions& o) {
     PENUMBRA_TRY(renderer);
     auto scene = renderer->prepare(makeDemoScene());
     PENUMBRA_TRY(scene);
-    std::printf("penumbra-bench passes: device %s, the demo scene in raster quality, 1 sample per pixel, fastest "
-                "of %u frames\n",
+    std::printf("penumbra-bench passes: device %s, the demo scene in raster quality, 1 sample per pixel, the "
+                "display image read back, fastest of %u frames\n",
                 renderer->device().name.c_str(), o.frames);
     const struct { uint32_t w, h; } sizes[] = {{640, 360}, {1280, 720}};
     double frame720 = 0.0;
@@ -24,6 +24,7 @@ Result<void> runPassesBench(const PassesBenchOptions& o) {
         s.width = size.w;
         s.height = size.h;
         s.spp = 1;
+        s.readBackRadiance = false; // an interactive frame: the display image only
         FrameTimings best;
         double bestFrame = 1e30;
         for (uint32_t f = 0; f < o.frames; ++f) {

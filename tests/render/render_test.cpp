@@ -234,3 +234,26 @@ TEST_F(Render, BadSettingsAreErrorsNotCrashes) {
     ASSERT_FALSE(c);
     EXPECT_NE(c.error().message.find("the scene has 1 camera(s)"), std::string::npos) << c.error().message;
 }
+
+TEST_F(Render, DisplayOnlyFramesGiveTheSameDisplay) {
+    RenderSettings s = small(1);
+    const RenderOutput full = render(s);
+    s.readBackRadiance = false;
+    const RenderOutput displayOnly = render(s);
+    EXPECT_TRUE(displayOnly.mean.pixels.empty() && displayOnly.variance.pixels.empty());
+    EXPECT_EQ(displayOnly.display.pixels, full.display.pixels);
+}
+
+TEST_F(Render, APreparedSceneRendersAsTheSceneDoes) {
+    // Frames from one upload, at two sizes and back (targets and skybox made again), match
+    // renders that upload the scene themselves.
+    auto prepared = test::renderer().prepare(makeDemoScene());
+    ASSERT_TRUE(prepared) << prepared.error().message;
+    for (uint32_t size : {128u, 64u, 128u}) {
+        RenderSettings s = small(2);
+        s.width = s.height = size;
+        auto a = test::renderer().render(*prepared, s);
+        ASSERT_TRUE(a) << a.error().message;
+        EXPECT_EQ(a->mean.pixels, render(s).mean.pixels) << size;
+    }
+}

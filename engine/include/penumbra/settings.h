@@ -102,6 +102,9 @@ struct RenderSettings {
     uint32_t environmentCubeSize = 0;
     Quality quality = Quality::Raster;
     DebugView debugView = DebugView::None;
+    // Copy the mean radiance and the variance into RenderOutput (false: the display image only,
+    // what an interactive frame needs; saves two float images' copies).
+    bool readBackRadiance = true;
     // Copy the last sample's G-buffer into RenderOutput::gbuffer (for tests and hosts that
     // continue from it).
     bool readBackGBuffer = false;

@@ -235,7 +235,8 @@ struct Renderer::Impl {
     DeviceReport device;
 
     Result<void> checkDeviceLimits(const RenderSettings& s) const;
-    Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat, bool readBackGBuffer);
+    Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat, bool readBackRadiance,
+                                       bool readBackGBuffer);
     Result<const render::EncodePass*> encoder(VkFormat format);
     Result<const render::GBufferPass*> gbufferPass(render::MaterialFeatures features);
     Result<const render::DeferredPass*> deferredPass(render::DeferredVariant variant);
@@ -254,7 +255,7 @@ struct Renderer::Impl {
     struct TargetKey {
         uint32_t width = 0, height = 0;
         VkFormat display = VK_FORMAT_UNDEFINED;
-        bool readBackGBuffer = false;
+        bool readBackRadiance = false, readBackGBuffer = false;
         bool operator==(const TargetKey&) const = default;
     };
     std::optional<FrameTargets> lastTargets;
@@ -280,7 +281,7 @@ Result<void> Renderer::Impl::checkDeviceLimits(const RenderSettings& s) const {
 }
 
 Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFormat displayFormat,
-                                                   bool readBackGBuffer) {
+                                                   bool readBackRadiance, bool readBackGBuffer) {
     FrameTargets t;
     VkDevice d = ctx->device();
     auto gbuffer = render::GBuffer::create(d, *alloc, w, h);
@@ -301,10 +302,11 @@ Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFor
     std::vector<BufferSpec> buffers = {
         {&t.mean, floatBytes, accum, vk::MemoryUsage::GpuOnly},
         {&t.m2, floatBytes, accum, vk::MemoryUsage::GpuOnly},
-        {&t.meanReadback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
-        {&t.m2Readback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
         {&t.displayReadback, byteBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
     };
+    if (readBackRadiance)
+        for (vk::Buffer* b : {&t.meanReadback, &t.m2Readback})
+            buffers.push_back({b, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback});
     if (readBackGBuffer)
         for (vk::Buffer& b : t.gbufferReadback)
             buffers.push_back({&b, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback});
@@ -483,8 +485,10 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT},
                    {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
     const VkBufferCopy whole{0, 0, t.mean.size()};
-    vkCmdCopyBuffer(*cmd, t.mean.handle(), t.meanReadback.handle(), 1, &whole);
-    vkCmdCopyBuffer(*cmd, t.m2.handle(), t.m2Readback.handle(), 1, &whole);
+    if (s.readBackRadiance) {
+        vkCmdCopyBuffer(*cmd, t.mean.handle(), t.meanReadback.handle(), 1, &whole);
+        vkCmdCopyBuffer(*cmd, t.m2.handle(), t.m2Readback.handle(), 1, &whole);
+    }
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {s.width, s.height, 1};
@@ -520,10 +524,10 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
 }
 
 Result<FrameTargets*> Renderer::Impl::targetsFor(const RenderSettings& s, VkFormat displayFormat) {
-    const TargetKey key{s.width, s.height, displayFormat, s.readBackGBuffer};
+    const TargetKey key{s.width, s.height, displayFormat, s.readBackRadiance, s.readBackGBuffer};
     if (lastTargets && lastTargetKey == key) return &*lastTargets;
     lastTargets.reset(); // free the old ones first
-    auto targets = createTargets(s.width, s.height, displayFormat, s.readBackGBuffer);
+    auto targets = createTargets(s.width, s.height, displayFormat, s.readBackRadiance, s.readBackGBuffer);
     PENUMBRA_TRY(targets);
     lastTargets = std::move(*targets);
     lastTargetKey = key;
@@ -574,14 +578,16 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     t0 = std::chrono::steady_clock::now();
     const FrameTargets& t = **targets;
     out.display = Image8(s.width, s.height);
-    out.mean = ImageF(s.width, s.height);
-    out.variance = ImageF(s.width, s.height);
     std::memcpy(out.display.pixels.data(), t.displayReadback.mapped(), out.display.pixels.size());
-    std::memcpy(out.mean.pixels.data(), t.meanReadback.mapped(), out.mean.pixels.size() * sizeof(float));
-    const float* m2 = static_cast<const float*>(t.m2Readback.mapped());
-    const float toVariance = s.spp > 1 ? 1.0f / float(s.spp - 1) : 0.0f; // unbiased sample variance
-    for (size_t i = 0; i < out.variance.pixels.size(); ++i)
-        out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
+    if (s.readBackRadiance) {
+        out.mean = ImageF(s.width, s.height);
+        out.variance = ImageF(s.width, s.height);
+        std::memcpy(out.mean.pixels.data(), t.meanReadback.mapped(), out.mean.pixels.size() * sizeof(float));
+        const float* m2 = static_cast<const float*>(t.m2Readback.mapped());
+        const float toVariance = s.spp > 1 ? 1.0f / float(s.spp - 1) : 0.0f; // unbiased sample variance
+        for (size_t i = 0; i < out.variance.pixels.size(); ++i)
+            out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
+    }
     if (s.readBackGBuffer) {
         ImageU32* channels[] = {&out.gbuffer.hit, &out.gbuffer.surface, &out.gbuffer.albedo, &out.gbuffer.emission};
         static_assert(std::size(channels) == gpu::kGBufferAttachments);
