@@ -1,7 +1,7 @@
 // Direct shading: the punctual lights (KHR_lights_punctual, glTF units and falloff) through
 // shared/brdf.h, and the light from all around, diffuse and specular: the environment
 // (shared/env_lighting.h) where there is one, else the hemispherical ambient term. The
-// including shader declares `lights` (LightGpu[]), `scene` (SceneUniforms), `irradianceSh`
+// including shader declares `lightTexels` (usamplerBuffer of LightGpu), `scene` (SceneUniforms), `irradianceSh`
 // (IrradianceGpu), `prefilteredEnvironment` (samplerCube) and `dfgTable` (vec2[]).
 #ifndef PENUMBRA_LIB_SHADING_GLSL
 #define PENUMBRA_LIB_SHADING_GLSL
@@ -35,12 +35,21 @@ vec3 lightIncident(LightGpu light, vec3 p, out vec3 toLight) {
     return light.intensity * falloff;
 }
 
+// Light k from its four texels (the offsets in shared/scene_gpu.h).
+LightGpu loadLight(uint k) {
+    int t = int(k * kLightTexels);
+    uvec4 a = texelFetch(lightTexels, t), b = texelFetch(lightTexels, t + 1);
+    uvec4 c = texelFetch(lightTexels, t + 2), d = texelFetch(lightTexels, t + 3);
+    return LightGpu(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), uintBitsToFloat(b.w), uintBitsToFloat(c.xyz),
+                    uintBitsToFloat(c.w), uintBitsToFloat(d.x), 0u, 0u, 0u);
+}
+
 // Reflected radiance toward v from every punctual light (no shadows).
 vec3 shadePunctual(BrdfSurface s, vec3 p, vec3 n, vec3 v) {
     vec3 sum = vec3(0.0);
     for (uint k = 0u; k < scene.lightCount; ++k) {
         vec3 l;
-        vec3 e = lightIncident(lights[k], p, l);
+        vec3 e = lightIncident(loadLight(k), p, l);
         float nl = dot(n, l);
         if (nl > 0.0) sum += materialBrdf(s, n, v, l) * e * nl;
     }

@@ -4,8 +4,10 @@
 // every class a slot could read costs a sample; hence:
 //  - the slot kind fixes the view: base colour and emission read the _SRGB views (decoded to
 //    linear by the sampler, before filtering), normal and metallic-roughness the _UNORM ones;
-//  - the classes the scene's materials use are specialisation constants (kSrgbClasses,
-//    kLinearClasses: bit c for class c), so absent classes cost nothing;
+//  - the classes the scene's materials use, per slot kind, are specialisation constants
+//    (kBaseColorClasses, kEmissiveClasses, kNormalClasses, kMetallicRoughnessClasses: bit c
+//    for class c), so absent classes cost nothing, and a slot kind no material uses costs
+//    nothing at all;
 //  - nearest filtering is the linear sampler at a texel centre of one chosen level, so no
 //    second sampler doubles the samples: the level a nearest-mipmap sampler would pick
 //    (log2 of the footprint, rounded), the coordinate moved to the centre of its texel
@@ -17,13 +19,15 @@
 // clamp-to-edge clamps to the centre of the edge texels of level 0, mirrored repeat mirrors;
 // filtering across a mirror seam or at coarse mips near a clamped edge reads the opposite
 // edge, an approximation kept for the fixed binding count.
-// Specialisation constants 0 and 1 are this file's.
+// Specialisation constants 0..3 are this file's.
 #ifndef PENUMBRA_LIB_TEXTURES_GLSL
 #define PENUMBRA_LIB_TEXTURES_GLSL
 #include "shared/textures.h"
 
-layout(constant_id = 0) const uint kSrgbClasses = 0x3Fu;
-layout(constant_id = 1) const uint kLinearClasses = 0x3Fu;
+layout(constant_id = 0) const uint kBaseColorClasses = 0x3Fu;
+layout(constant_id = 1) const uint kEmissiveClasses = 0x3Fu;
+layout(constant_id = 2) const uint kNormalClasses = 0x3Fu;
+layout(constant_id = 3) const uint kMetallicRoughnessClasses = 0x3Fu;
 
 layout(set = kTextureSet, binding = kBindTexturesSrgb + 0) uniform texture2DArray texSrgb0;
 layout(set = kTextureSet, binding = kBindTexturesSrgb + 1) uniform texture2DArray texSrgb1;
@@ -56,33 +60,34 @@ float wrapCoordinate(float x, uint mode, float halfTexel) {
 #define PENUMBRA_FETCH(MASK, C, T)                                                                                     \
     if (((MASK) & (1u << C)) != 0u && c == C) r = textureGrad(sampler2DArray(T, samplerLinear), p, dx, dy)
 
-vec4 fetchSrgb(uint c, vec3 p, vec2 dx, vec2 dy) {
+vec4 fetchSrgb(uint classes, uint c, vec3 p, vec2 dx, vec2 dy) {
     vec4 r = vec4(1.0);
-    PENUMBRA_FETCH(kSrgbClasses, 0u, texSrgb0);
-    PENUMBRA_FETCH(kSrgbClasses, 1u, texSrgb1);
-    PENUMBRA_FETCH(kSrgbClasses, 2u, texSrgb2);
-    PENUMBRA_FETCH(kSrgbClasses, 3u, texSrgb3);
-    PENUMBRA_FETCH(kSrgbClasses, 4u, texSrgb4);
-    PENUMBRA_FETCH(kSrgbClasses, 5u, texSrgb5);
+    PENUMBRA_FETCH(classes, 0u, texSrgb0);
+    PENUMBRA_FETCH(classes, 1u, texSrgb1);
+    PENUMBRA_FETCH(classes, 2u, texSrgb2);
+    PENUMBRA_FETCH(classes, 3u, texSrgb3);
+    PENUMBRA_FETCH(classes, 4u, texSrgb4);
+    PENUMBRA_FETCH(classes, 5u, texSrgb5);
     return r;
 }
 
-vec4 fetchLinear(uint c, vec3 p, vec2 dx, vec2 dy) {
+vec4 fetchLinear(uint classes, uint c, vec3 p, vec2 dx, vec2 dy) {
     vec4 r = vec4(1.0);
-    PENUMBRA_FETCH(kLinearClasses, 0u, texLinear0);
-    PENUMBRA_FETCH(kLinearClasses, 1u, texLinear1);
-    PENUMBRA_FETCH(kLinearClasses, 2u, texLinear2);
-    PENUMBRA_FETCH(kLinearClasses, 3u, texLinear3);
-    PENUMBRA_FETCH(kLinearClasses, 4u, texLinear4);
-    PENUMBRA_FETCH(kLinearClasses, 5u, texLinear5);
+    PENUMBRA_FETCH(classes, 0u, texLinear0);
+    PENUMBRA_FETCH(classes, 1u, texLinear1);
+    PENUMBRA_FETCH(classes, 2u, texLinear2);
+    PENUMBRA_FETCH(classes, 3u, texLinear3);
+    PENUMBRA_FETCH(classes, 4u, texLinear4);
+    PENUMBRA_FETCH(classes, 5u, texLinear5);
     return r;
 }
 #undef PENUMBRA_FETCH
 
 // The texel a material slot sees at (uv0, uv1); `fallback` when the slot has no texture.
-// `srgb` (base colour, emission) reads through the _SRGB views: decoded exactly once.
-vec4 sampleSlot(TextureSlotGpu slot, vec2 uv0, vec2 uv1, UvGradients g, vec4 fallback, bool srgb) {
-    if (slot.location == kNoTexture) return fallback;
+// `classes` is the slot kind's constant; `srgb` (base colour, emission) reads through the
+// _SRGB views: decoded exactly once.
+vec4 sampleSlot(TextureSlotGpu slot, vec2 uv0, vec2 uv1, UvGradients g, vec4 fallback, uint classes, bool srgb) {
+    if (classes == 0u || slot.location == kNoTexture) return fallback;
     bool second = (slot.flags & kTexUv1) != 0u;
     vec3 uv = vec3(second ? uv1 : uv0, 1.0);
     vec2 dx = second ? g.dx1 : g.dx0, dy = second ? g.dy1 : g.dy0;
@@ -107,7 +112,7 @@ vec4 sampleSlot(TextureSlotGpu slot, vec2 uv0, vec2 uv1, UvGradients g, vec4 fal
         dy = vec2(0.0, mips ? texel : 0.0);
     }
     vec3 p = vec3(t, float(slot.location & 0xFFFFu));
-    return srgb ? fetchSrgb(c, p, dx, dy) : fetchLinear(c, p, dx, dy);
+    return srgb ? fetchSrgb(classes, c, p, dx, dy) : fetchLinear(classes, c, p, dx, dy);
 }
 
 #endif

@@ -26,7 +26,7 @@ layout(scalar, set = 0, binding = kBindDeferredMean) buffer Mean { vec4 means[];
 layout(scalar, set = 0, binding = kBindDeferredM2) buffer M2 { vec4 m2s[]; };
 layout(set = 0, binding = kBindDeferredMaterials) uniform usamplerBuffer materialTexels;
 layout(scalar, set = 0, binding = kBindDeferredScene) uniform Scene { SceneUniforms scene; };
-layout(scalar, set = 0, binding = kBindDeferredLights) readonly buffer Lights { LightGpu lights[]; };
+layout(set = 0, binding = kBindDeferredLights) uniform usamplerBuffer lightTexels;
 layout(scalar, set = 0, binding = kBindDeferredIrradiance) uniform Irradiance { IrradianceGpu irradianceSh; };
 layout(set = 0, binding = kBindDeferredPrefiltered) uniform samplerCube prefilteredEnvironment;
 layout(scalar, set = 0, binding = kBindDeferredDfg) readonly buffer Dfg { vec2 dfgTable[]; };

@@ -11,6 +11,12 @@
 #include "lib/textures.glsl"
 #include "shared/normal_mapping.h"
 
+// Whether any material is alpha-masked or has a procedural pattern (engine/src/render/
+// gpu_scene.h, MaterialFeatures): without a discard in the code, the depth test runs before
+// shading and hidden fragments cost nothing.
+layout(constant_id = 4) const bool kAnyAlphaMask = true;
+layout(constant_id = 5) const bool kAnyPattern = true;
+
 layout(set = 0, binding = kBindRasterMaterials) uniform usamplerBuffer materialTexels;
 layout(scalar, push_constant) uniform Push { RasterParams params; };
 
@@ -47,11 +53,11 @@ MaterialGpu loadMaterial(uint i) {
 
 vec4 baseColorAt(MaterialGpu m, vec3 p, UvGradients g) {
     vec4 base = m.baseColorFactor * inColor;
-    if (m.pattern == kPatternChecker) {
+    if (kAnyPattern && m.pattern == kPatternChecker) {
         ivec3 cell = ivec3(floor(p / m.patternScale));
         if (((cell.x + cell.y + cell.z) & 1) != 0) base.rgb = m.patternColor;
     }
-    return base * sampleSlot(m.baseColorTexture, inUv.xy, inUv.zw, g, vec4(1.0), true);
+    return base * sampleSlot(m.baseColorTexture, inUv.xy, inUv.zw, g, vec4(1.0), kBaseColorClasses, true);
 }
 
 void main() {
@@ -60,7 +66,7 @@ void main() {
     vec3 faceNormal = cross(dFdx(inWorldPos), dFdy(inWorldPos));
     MaterialGpu m = loadMaterial(inIds.y);
     vec4 base = baseColorAt(m, inWorldPos, g);
-    if ((m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) discard;
+    if (kAnyAlphaMask && (m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) discard;
     vec3 toEye = params.eye - inWorldPos;
     float distance = length(toEye);
     vec3 v = toEye / distance;
@@ -74,12 +80,12 @@ void main() {
     vec3 ng = faceLength > 0.0 ? faceNormal / faceLength : n;
     if (dot(ng, v) < 0.0) ng = -ng; // the geometric normal on the viewer's side
     if (m.normalTexture.location != kNoTexture) {
-        vec3 texel = sampleSlot(m.normalTexture, inUv.xy, inUv.zw, g, vec4(0.5, 0.5, 1.0, 1.0), false).rgb;
+        vec3 texel = sampleSlot(m.normalTexture, inUv.xy, inUv.zw, g, vec4(0.5, 0.5, 1.0, 1.0), kNormalClasses, false).rgb;
         n = applyTangentSpace(n, tangent, tangentSpaceNormal(texel, m.normalScale));
     }
     n = shadingNormal(params.normalStrategy, n, ng, v);
-    vec4 mr = sampleSlot(m.metallicRoughnessTexture, inUv.xy, inUv.zw, g, vec4(1.0), false);
-    vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0), true).rgb;
+    vec4 mr = sampleSlot(m.metallicRoughnessTexture, inUv.xy, inUv.zw, g, vec4(1.0), kMetallicRoughnessClasses, false);
+    vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0), kEmissiveClasses, true).rgb;
     outHit = uvec4(inIds.x, floatBitsToUint(inBarycentrics), packSnorm2x16(octEncode(ng)));
     outSurface = uvec4(floatBitsToUint(vec3(distance, octEncode(n))), inIds.y);
     outAlbedo = floatBitsToUint(vec4(base.rgb, m.metallic * mr.b));

@@ -94,6 +94,16 @@ struct LightGpu {
     uint pad2;
 };
 PENUMBRA_GPU_SIZE(LightGpu, 64);
+// Read as four R32G32B32A32_UINT texels (loadLight in lib/shading.glsl): a storage-buffer
+// load on lavapipe is one lane and one word at a time.
+PENUMBRA_GPU_OFFSET(LightGpu, position, 0);
+PENUMBRA_GPU_OFFSET(LightGpu, type, 12);
+PENUMBRA_GPU_OFFSET(LightGpu, direction, 16);
+PENUMBRA_GPU_OFFSET(LightGpu, range, 28);
+PENUMBRA_GPU_OFFSET(LightGpu, intensity, 32);
+PENUMBRA_GPU_OFFSET(LightGpu, spotScale, 44);
+PENUMBRA_GPU_OFFSET(LightGpu, spotOffset, 48);
+const uint kLightTexels = 4;
 
 // Lighting for the frame. 32 bytes.
 struct SceneUniforms {

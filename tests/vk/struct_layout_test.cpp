@@ -1,7 +1,7 @@
 // Host and shader must agree on every shared struct byte for byte: member offsets from
 // the SPIR-V that renders (OpMemberDecorate Offset) against offsetof in C++, and the
 // member lists must match exactly, so a new member cannot be forgotten here. (BvhNodeGpu
-// and BvhTriangleGpu, MaterialGpu and TextureSlotGpu are read as texels, not through a
+// and BvhTriangleGpu, MaterialGpu, TextureSlotGpu and LightGpu are read as texels, not through a
 // block: their byte offsets are fixed by PENUMBRA_GPU_OFFSET static_asserts in shared/bvh.h,
 // shared/scene_gpu.h and shared/textures.h instead.)
 #include <cstring>
@@ -71,10 +71,6 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"SceneUniforms",
          {MEMBER(SceneUniforms, ambientSky), MEMBER(SceneUniforms, lightCount), MEMBER(SceneUniforms, ambientGround),
           MEMBER(SceneUniforms, environmentLit)}},
-        {"LightGpu",
-         {MEMBER(LightGpu, position), MEMBER(LightGpu, type), MEMBER(LightGpu, direction), MEMBER(LightGpu, range),
-          MEMBER(LightGpu, intensity), MEMBER(LightGpu, spotScale), MEMBER(LightGpu, spotOffset),
-          MEMBER(LightGpu, pad0), MEMBER(LightGpu, pad1), MEMBER(LightGpu, pad2)}},
         {"RasterParams",
          {MEMBER(RasterParams, clipFromWorld), MEMBER(RasterParams, jitterNdc), MEMBER(RasterParams, eye),
           MEMBER(RasterParams, normalStrategy)}},

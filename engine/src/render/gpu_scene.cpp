@@ -115,23 +115,30 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     std::vector<gpu::MaterialGpu> materials;
     for (const Material& m : scene.materials)
         materials.push_back(materialFor(scene, prepared, m));
-    const std::vector<gpu::LightGpu> lights = lightsFor(scene);
+    std::vector<gpu::LightGpu> lights = lightsFor(scene);
+    const uint32_t lightCount = uint32_t(lights.size());
+    if (lights.empty()) lights.push_back({}); // a texel buffer view needs texels; SceneUniforms counts none
     const gpu::EnvironmentGpu environment = environmentUniforms(scene.environment);
     // What lights the scene: the environment without a sun that a directional light stands for.
     gpu::EnvironmentGpu lighting = environment;
     if (scene.environment.kind == EnvironmentKind::Sky && scene.environment.sky.sunIsLight)
         lighting.sky.sunRadiance = glm::vec3(0.0f);
     const uint32_t environmentLit = environment.kind != gpu::kEnvironmentNone ? 1u : 0u;
-    const gpu::SceneUniforms uniforms{scene.ambient.sky, uint32_t(lights.size()), scene.ambient.ground, environmentLit};
+    const gpu::SceneUniforms uniforms{scene.ambient.sky, lightCount, scene.ambient.ground, environmentLit};
 
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
     g.environmentLit = environmentLit != 0;
+    auto classOf = [](const gpu::TextureSlotGpu& t) {
+        return t.location == gpu::kNoTexture ? 0u : 1u << (t.location >> 16);
+    };
     for (const gpu::MaterialGpu& m : materials) {
-        for (const gpu::TextureSlotGpu* t : {&m.baseColorTexture, &m.emissiveTexture})
-            if (t->location != gpu::kNoTexture) g.features.srgbClasses |= 1u << (t->location >> 16);
-        for (const gpu::TextureSlotGpu* t : {&m.normalTexture, &m.metallicRoughnessTexture})
-            if (t->location != gpu::kNoTexture) g.features.linearClasses |= 1u << (t->location >> 16);
+        g.features.baseColorClasses |= classOf(m.baseColorTexture);
+        g.features.emissiveClasses |= classOf(m.emissiveTexture);
+        g.features.normalClasses |= classOf(m.normalTexture);
+        g.features.metallicRoughnessClasses |= classOf(m.metallicRoughnessTexture);
+        g.features.anyAlphaMask |= (m.flags & gpu::kMaterialAlphaMask) != 0;
+        g.features.anyPattern |= m.pattern != gpu::kPatternPlain;
     }
     const vk::BufferUpload parts[] = {
         {vertices.data(), vertices.size() * sizeof(gpu::VertexGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.vertices},
@@ -140,7 +147,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {materials.data(), materials.size() * sizeof(gpu::MaterialGpu), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
          &g.materials},
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.uniforms},
-        {lights.data(), lights.size() * sizeof(gpu::LightGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.lights},
+        {lights.data(), lights.size() * sizeof(gpu::LightGpu), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.lights},
         {&environment, sizeof(environment), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environment},
         {&lighting, sizeof(lighting), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environmentLighting},
         {dfgTable().data(), dfgTable().size() * sizeof(glm::vec2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
@@ -149,6 +156,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     auto materialView = vk::BufferView::create(ctx.device(), g.materials, VK_FORMAT_R32G32B32A32_UINT);
     PENUMBRA_TRY(materialView);
     g.materialTexels = std::move(*materialView);
+    auto lightView = vk::BufferView::create(ctx.device(), g.lights, VK_FORMAT_R32G32B32A32_UINT);
+    PENUMBRA_TRY(lightView);
+    g.lightTexels = std::move(*lightView);
     auto textures = TextureSet::upload(ctx, alloc, submitter, textureLayout, prepared);
     PENUMBRA_TRY(textures);
     g.textures = std::move(*textures);

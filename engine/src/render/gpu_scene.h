@@ -15,10 +15,12 @@ class Context;
 namespace penumbra::render {
 
 // What decides the G-buffer pipeline's code: the texture size classes the scene's materials
-// sample (specialisation constants of gbuffer.frag; lib/textures.glsl).
+// sample, per slot kind (specialisation constants of gbuffer.frag; lib/textures.glsl).
 struct MaterialFeatures {
-    uint32_t srgbClasses = 0;   // bit c: some base-colour or emissive texture is in size class c
-    uint32_t linearClasses = 0; // bit c: some normal or metallic-roughness texture is in size class c
+    // Bit c: some material's texture of that kind is in size class c.
+    uint32_t baseColorClasses = 0, emissiveClasses = 0, normalClasses = 0, metallicRoughnessClasses = 0;
+    bool anyAlphaMask = false; // some material cuts out (alphaMode MASK)
+    bool anyPattern = false;   // some material has a procedural pattern
     auto operator<=>(const MaterialFeatures&) const = default;
 };
 
@@ -29,6 +31,7 @@ struct GpuScene {
     vk::BufferView materialTexels; // R32G32B32A32_UINT view of `materials`, as the raster pass reads it
     vk::Buffer uniforms;           // gpu::SceneUniforms
     vk::Buffer lights;             // gpu::LightGpu[], the scene's punctual lights in world space
+    vk::BufferView lightTexels;    // R32G32B32A32_UINT view of `lights`, as the deferred pass reads it
     TextureSet textures;           // every image, as size-class arrays (set gpu::kTextureSet)
     vk::Buffer environment;        // gpu::EnvironmentGpu
     EnvironmentMap environmentMap;

@@ -69,7 +69,8 @@ Result<GBufferPass> GBufferPass::create(vk::Context& ctx, VkDescriptorSetLayout 
     d.extraSets = {textures};
     d.pushConstantBytes = sizeof(gpu::RasterParams);
     d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    d.fragmentConstants = {features.srgbClasses, features.linearClasses}; // lib/textures.glsl
+    d.fragmentConstants = {features.baseColorClasses,         features.emissiveClasses, features.normalClasses,
+                           features.metallicRoughnessClasses, features.anyAlphaMask,    features.anyPattern};
     GBufferPass p;
     auto pipeline = vk::Pipeline::graphics(ctx, d);
     PENUMBRA_TRY(pipeline);
@@ -122,7 +123,7 @@ Result<DeferredPass> DeferredPass::create(vk::Context& ctx, DeferredVariant vari
                      {gpu::kBindDeferredM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                      {gpu::kBindDeferredMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindDeferredScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
-                     {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
                      {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                      {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
@@ -146,7 +147,7 @@ void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gpu
         .storageBuffer(gpu::kBindDeferredM2, m2.handle())
         .uniformTexelBuffer(gpu::kBindDeferredMaterials, scene.materialTexels.handle())
         .uniformBuffer(gpu::kBindDeferredScene, scene.uniforms.handle())
-        .storageBuffer(gpu::kBindDeferredLights, scene.lights.handle())
+        .uniformTexelBuffer(gpu::kBindDeferredLights, scene.lightTexels.handle())
         .uniformBuffer(gpu::kBindDeferredIrradiance, scene.irradiance.handle())
         .sampledImage(gpu::kBindDeferredPrefiltered, scene.prefilteredCube.cubeView(), scene.prefilteredCube.sampler())
         .storageBuffer(gpu::kBindDeferredDfg, scene.dfg.handle())
