@@ -24,7 +24,8 @@ struct GoldenTolerance {
 };
 
 struct GoldenOptions {
-    GoldenTolerance sameDriver;            // Filament's Mesa bound by default
+    GoldenTolerance sameDriver;            // 5 levels on 0.1% of pixels: same driver, same bits but for
+                                           // a few rounding-order differences at edges
     GoldenTolerance otherDriver{16, 0.01}; // stated looser bound for other drivers/versions
 };
 

@@ -104,10 +104,9 @@ void splitVertices(Mesh& mesh, const std::vector<glm::vec4>& corner) {
 
 void generateTangents(Mesh& mesh, uint32_t texCoord) {
     // glTF's UV origin is the image's top left (v down, glTF 3.9.3: the normal map's +Y is
-    // up in the image). MikkTSpace, as Blender runs it before exporting glTF with v
-    // flipped, works with v up: so it gets (u, 1 - v) and its w is kept. (three.js runs it
-    // on the raw UVs and negates w. That gives the same tangents, except w at corners no
-    // triangle gives a direction to, MikkTSpace's default: -1 here, +1 there.)
+    // up in the image). MikkTSpace works with v up: so it gets (u, 1 - v) and its w is
+    // kept. (Running it on the raw UVs and negating w gives the same tangents, except w at
+    // corners no triangle gives a direction to, MikkTSpace's default: -1 here, +1 there.)
     const std::vector<glm::vec2>& uv = texCoord == 1 ? mesh.uv1 : mesh.uv0;
     std::vector<glm::vec2> vUp(uv.size());
     for (size_t i = 0; i < uv.size(); ++i)
