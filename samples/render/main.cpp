@@ -79,7 +79,8 @@ void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput&
                 jsonString(r.device().driver).c_str());
     std::printf("  \"width\": %u, \"height\": %u, \"spp\": %u, \"seed\": %llu, \"camera\": %u,\n", o.settings.width,
                 o.settings.height, out.spp, static_cast<unsigned long long>(o.settings.seed), o.settings.camera);
-    std::printf("  \"quality\": %s, \"debug_view\": %s,\n", jsonString(std::string(toString(o.settings.quality))).c_str(),
+    std::printf("  \"quality\": %s, \"debug_view\": %s,\n",
+                jsonString(std::string(toString(o.settings.quality))).c_str(),
                 jsonString(std::string(toString(o.settings.debugView))).c_str());
     std::printf("  \"output_encoding\": %s,\n", jsonString(std::string(toString(o.settings.encoding))).c_str());
     std::printf("  \"passes\": [");

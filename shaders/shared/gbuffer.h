@@ -24,8 +24,8 @@
 //    it along the sliver, off the view ray. 32-bit floats: 16-bit barycentrics would move
 //    the point by up to 1/65536 of the triangle's size.
 //  - Shading reads `surface`, `albedo` and `emission`: on lavapipe each 16-byte channel load
-//    costs the deferred pass about 4 ms at 1280x720, so the hit stays out of its way. The position is eye + distance x the view ray's direction, which
-//    the shading pass has anyway; a depth buffer would lose metres at the far plane.
+//    costs the deferred pass about 4 ms at 1280x720, so the hit stays out of its way. The position is eye + distance x
+//    the view ray's direction, which the shading pass has anyway; a depth buffer would lose metres at the far plane.
 //  - The shading normal is float32 octahedral: 16 bits would move it by up to 5e-5 rad, which
 //    changes a GGX highlight of roughness 0.05 by several percent. The geometric normal only
 //    decides sides (and the path tracer can recompute it from the triangle): 16 bits.

@@ -7,9 +7,9 @@
 PENUMBRA_GPU_BEGIN
 
 const uint kTextureSet = 1;
-const uint kTextureClasses = 6;      // matches render::kTextureClassCount
-const uint kBindTexturesSrgb = 0;    // bindings 0..5: texture2DArray, _SRGB views
-const uint kBindTexturesLinear = 6;  // bindings 6..11: texture2DArray, _UNORM views
+const uint kTextureClasses = 6;     // matches render::kTextureClassCount
+const uint kBindTexturesSrgb = 0;   // bindings 0..5: texture2DArray, _SRGB views
+const uint kBindTexturesLinear = 6; // bindings 6..11: texture2DArray, _UNORM views
 const uint kBindSamplerLinear = 12; // trilinear, repeat (nearest filtering is done with it: lib/textures.glsl)
 
 const uint kNoTexture = 0xFFFFFFFFu;

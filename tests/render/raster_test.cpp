@@ -187,9 +187,9 @@ TEST_F(Raster, HitRebuildsThePointTheViewRayMeets) {
                 hits, misses, worstOffRay, outside, worstOutside, worstNormal);
     EXPECT_GT(hits, size_t(kSize * kSize / 2));
     EXPECT_GT(misses, size_t(kSize * kSize / 10)) << "the sky must show";
-    EXPECT_LT(worstOffRay, 5e-5);  // the rasteriser's interpolation, against float rounding
+    EXPECT_LT(worstOffRay, 5e-5);   // the rasteriser's interpolation, against float rounding
     EXPECT_LT(outside, hits / 100); // sub-pixel snapping, on slivers only
-    EXPECT_LT(worstNormal, 2e-4);  // 16-bit octahedral
+    EXPECT_LT(worstNormal, 2e-4);   // 16-bit octahedral
 }
 
 TEST_F(Raster, DebugViewsMatchGoldens) {
@@ -201,8 +201,8 @@ TEST_F(Raster, DebugViewsMatchGoldens) {
         size_t minColours;
     } views[] = {{DebugView::Depth, 60},         {DebugView::ShadingNormal, 500}, {DebugView::GeometricNormal, 300},
                  {DebugView::BaseColor, 8},      {DebugView::Metallic, 2},        {DebugView::Roughness, 4},
-                 {DebugView::Specular, 2},       {DebugView::MaterialId, 10},
-                 {DebugView::TriangleId, 2000},  {DebugView::Barycentrics, 2000}};
+                 {DebugView::Specular, 2},       {DebugView::MaterialId, 10},     {DebugView::TriangleId, 2000},
+                 {DebugView::Barycentrics, 2000}};
     for (const auto& v : views) {
         SCOPED_TRACE(std::string(toString(v.view)));
         expectGolden("gbuffer_" + std::string(toString(v.view)) + "_128", scene, small(v.view), v.minColours);

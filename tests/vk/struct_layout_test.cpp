@@ -122,10 +122,10 @@ struct Module {
     size_t count;
 };
 const Module kModules[] = {
-    SPIRV(kSpirv_gbuffer_vert),    SPIRV(kSpirv_gbuffer_frag),         SPIRV(kSpirv_deferred_comp),
-    SPIRV(kSpirv_fullscreen_vert), SPIRV(kSpirv_encode_frag),          SPIRV(kSpirv_environment_check_comp),
-    SPIRV(kSpirv_bvh_trace_comp),  SPIRV(kSpirv_brdf_check_comp),
-    SPIRV(kSpirv_env_cube_comp),   SPIRV(kSpirv_cube_downsample_comp), SPIRV(kSpirv_env_prefilter_comp)};
+    SPIRV(kSpirv_gbuffer_vert),         SPIRV(kSpirv_gbuffer_frag),      SPIRV(kSpirv_deferred_comp),
+    SPIRV(kSpirv_fullscreen_vert),      SPIRV(kSpirv_encode_frag),       SPIRV(kSpirv_environment_check_comp),
+    SPIRV(kSpirv_bvh_trace_comp),       SPIRV(kSpirv_brdf_check_comp),   SPIRV(kSpirv_env_cube_comp),
+    SPIRV(kSpirv_cube_downsample_comp), SPIRV(kSpirv_env_prefilter_comp)};
 #undef SPIRV
 
 } // namespace

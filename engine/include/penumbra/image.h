@@ -22,8 +22,8 @@ template <typename T> struct ImageRgba {
     bool sameSize(const ImageRgba& o) const { return width == o.width && height == o.height; }
 };
 
-using ImageF = ImageRgba<float>;   // linear values (radiance in scene units, or variances)
-using Image8 = ImageRgba<uint8_t>; // display-encoded values, 0..255
+using ImageF = ImageRgba<float>;      // linear values (radiance in scene units, or variances)
+using Image8 = ImageRgba<uint8_t>;    // display-encoded values, 0..255
 using ImageU32 = ImageRgba<uint32_t>; // integer data (the G-buffer's hit channel)
 
 } // namespace penumbra

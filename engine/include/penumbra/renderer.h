@@ -47,7 +47,7 @@ struct GBufferOutput {
 };
 
 struct RenderOutput {
-    Image8 display;  // display-encoded per RenderSettings::encoding, alpha 255
+    Image8 display; // display-encoded per RenderSettings::encoding, alpha 255
     // Both empty unless RenderSettings::readBackRadiance.
     ImageF mean;     // linear radiance, the per-pixel mean over all samples (before exposure)
     ImageF variance; // per-pixel sample variance of one sample (zero when spp == 1)

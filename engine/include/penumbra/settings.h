@@ -71,10 +71,10 @@ enum class DebugView {
     BaseColor,       // linear base colour after textures, encoded like the image
     Metallic,
     Roughness,
-    Specular,   // KHR_materials_specular colour x factor, encoded like the image
-    Emission,   // emitted radiance, encoded like the image
-    MaterialId, // a colour per material
-    TriangleId, // a colour per triangle
+    Specular,     // KHR_materials_specular colour x factor, encoded like the image
+    Emission,     // emitted radiance, encoded like the image
+    MaterialId,   // a colour per material
+    TriangleId,   // a colour per triangle
     Barycentrics, // (1 - b1 - b2, b1, b2) of the hit triangle
 };
 

@@ -16,7 +16,8 @@ struct PassTiming {
 struct FrameTimings {
     std::vector<PassTiming> passes;
     double gpuTotalMs = 0.0; // sum over passes: GPU time spent in passes
-    double uploadMs = 0.0;   // CPU: scene upload including the wait for the copy
+    double uploadMs = 0.0;   // CPU: scene upload and environment cubes, with the waits (rendering a
+                             // PreparedScene: the skybox cube, when this frame's size needs a new one)
     double renderMs = 0.0;   // CPU: record, submit and wait for the passes
     double readbackMs = 0.0; // CPU: copy results to host images
 };

@@ -40,10 +40,10 @@ VkRenderingAttachmentInfo attachment(const vk::Image& image, VkAttachmentLoadOp 
 Result<GBuffer> GBuffer::create(VkDevice device, vk::MemoryAllocator& alloc, uint32_t width, uint32_t height) {
     GBuffer g;
     for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i) {
-        auto img = vk::Image::create(device, alloc,
-                                     {width, height, kGBufferFormat,
-                                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
-                                          VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
+        auto img = vk::Image::create(
+            device, alloc,
+            {width, height, kGBufferFormat,
+             VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
         PENUMBRA_TRY(img);
         g.channels[i] = std::move(*img);
     }
@@ -62,10 +62,9 @@ Result<GBufferPass> GBufferPass::create(vk::Context& ctx, VkDescriptorSetLayout 
     d.colorFormats.assign(gpu::kGBufferAttachments, kGBufferFormat);
     d.depthFormat = kDepthFormat;
     d.cullMode = VK_CULL_MODE_NONE; // thin and open geometry is shaded from both sides
-    d.bindings = {
-        {gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
-        {gpu::kBindRasterIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
-        {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    d.bindings = {{gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+                  {gpu::kBindRasterIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+                  {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.extraSets = {textures};
     d.pushConstantBytes = sizeof(gpu::RasterParams);
     d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -118,16 +117,15 @@ Result<DeferredPass> DeferredPass::create(vk::Context& ctx, DeferredVariant vari
     std::vector<vk::BindingDesc> bindings;
     for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i)
         bindings.push_back({gpu::kBindDeferredGBuffer + i, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage});
-    bindings.insert(bindings.end(),
-                    {{gpu::kBindDeferredMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindDeferredM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindDeferredMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindDeferredScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
-                     {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
-                     {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
-                     {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage}});
+    bindings.insert(bindings.end(), {{gpu::kBindDeferredMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindDeferredM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindDeferredMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                                     {gpu::kBindDeferredScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                                     {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                                     {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                                     {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
+                                     {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage}});
     const uint32_t constants[] = {variant.view, variant.brdf, variant.environmentLit ? 1u : 0u};
     DeferredPass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_deferred_comp), bindings,

@@ -464,8 +464,6 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
 // Encode the mean for display, then copy mean, M2 and the display image to the host.
 Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
                                      vk::TimestampQueries& timestamps) {
-    static constexpr uint32_t kModes[] = {gpu::kEncodeSrgbFramebuffer, gpu::kEncodeSrgbExact, gpu::kEncodePow22,
-                                          gpu::kEncodeLinear};
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
     timestamps.reset(*cmd);
@@ -476,8 +474,16 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
     const uint32_t tonemap = s.tonemap == Tonemap::Reinhard ? gpu::kTonemapReinhard
                              : s.tonemap == Tonemap::Aces   ? gpu::kTonemapAces
                                                             : gpu::kTonemapNone;
-    gpu::EncodeParams params{std::exp2(s.exposure), kModes[int(s.encoding)], s.width, tonemap};
-    if (isDataView(s.debugView)) params = {1.0f, gpu::kEncodeLinear, s.width, gpu::kTonemapNone}; // UNORM target
+    // The shader's encoding follows from the target it writes: an _SRGB target encodes in
+    // hardware, so the shader writes linear values; on UNORM the shader applies the curve.
+    const bool srgbTarget = t.display.desc().format == VK_FORMAT_R8G8B8A8_SRGB;
+    uint32_t mode = gpu::kEncodeSrgbFramebuffer;
+    if (!srgbTarget) // srgb-framebuffer always has an _SRGB target, so only these are left
+        mode = isDataView(s.debugView) || s.encoding == OutputEncoding::Linear ? gpu::kEncodeLinear
+               : s.encoding == OutputEncoding::Pow22                           ? gpu::kEncodePow22
+                                                                               : gpu::kEncodeSrgbExact;
+    gpu::EncodeParams params{std::exp2(s.exposure), mode, s.width, tonemap};
+    if (isDataView(s.debugView)) params.exposureScale = 1.0f, params.tonemap = gpu::kTonemapNone; // shown as they are
     encode.record(*ctx, *cmd, t.mean, t.display, params);
     timestamps.end(*cmd);
     vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
@@ -545,7 +551,8 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     out.spp = s.spp;
 
     auto t0 = std::chrono::steady_clock::now();
-    PENUMBRA_TRY(buildSkybox(scene, s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(camera, s.height)));
+    PENUMBRA_TRY(
+        buildSkybox(scene, s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(camera, s.height)));
     out.timings.uploadMs = msSince(t0);
     const render::GpuScene* gpuScene = &scene.gpu;
 

@@ -37,7 +37,8 @@ VkPipelineShaderStageCreateInfo stage(VkShaderStageFlagBits s, VkShaderModule m)
 }
 
 // Specialisation constants 0..n-1 as 32-bit values; `entries` must outlive the info's use.
-VkSpecializationInfo specialization(std::span<const uint32_t> constants, std::vector<VkSpecializationMapEntry>& entries) {
+VkSpecializationInfo specialization(std::span<const uint32_t> constants,
+                                    std::vector<VkSpecializationMapEntry>& entries) {
     entries.clear();
     for (uint32_t i = 0; i < constants.size(); ++i)
         entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
