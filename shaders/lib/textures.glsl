@@ -57,30 +57,24 @@ float wrapCoordinate(float x, uint mode, float halfTexel) {
     return x; // repeat: the sampler wraps
 }
 
-#define PENUMBRA_FETCH(MASK, C, T)                                                                                     \
-    if (((MASK) & (1u << C)) != 0u && c == C) r = textureGrad(sampler2DArray(T, samplerLinear), p, dx, dy)
-
-vec4 fetchSrgb(uint classes, uint c, vec3 p, vec2 dx, vec2 dy) {
-    vec4 r = vec4(1.0);
-    PENUMBRA_FETCH(classes, 0u, texSrgb0);
-    PENUMBRA_FETCH(classes, 1u, texSrgb1);
-    PENUMBRA_FETCH(classes, 2u, texSrgb2);
-    PENUMBRA_FETCH(classes, 3u, texSrgb3);
-    PENUMBRA_FETCH(classes, 4u, texSrgb4);
-    PENUMBRA_FETCH(classes, 5u, texSrgb5);
-    return r;
-}
-
-vec4 fetchLinear(uint classes, uint c, vec3 p, vec2 dx, vec2 dy) {
-    vec4 r = vec4(1.0);
-    PENUMBRA_FETCH(classes, 0u, texLinear0);
-    PENUMBRA_FETCH(classes, 1u, texLinear1);
-    PENUMBRA_FETCH(classes, 2u, texLinear2);
-    PENUMBRA_FETCH(classes, 3u, texLinear3);
-    PENUMBRA_FETCH(classes, 4u, texLinear4);
-    PENUMBRA_FETCH(classes, 5u, texLinear5);
-    return r;
-}
+// vec4 NAME(classes, c, p, dx, dy): the sample of size class c from the arrays PREFIX0..5,
+// with code only for the classes in the constant `classes`.
+#define PENUMBRA_FETCH(C, T)                                                                                           \
+    if ((classes & (1u << C)) != 0u && c == C) r = textureGrad(sampler2DArray(T, samplerLinear), p, dx, dy)
+#define PENUMBRA_FETCH_FUNCTION(NAME, PREFIX)                                                                          \
+    vec4 NAME(uint classes, uint c, vec3 p, vec2 dx, vec2 dy) {                                                        \
+        vec4 r = vec4(1.0);                                                                                            \
+        PENUMBRA_FETCH(0u, PREFIX##0);                                                                                 \
+        PENUMBRA_FETCH(1u, PREFIX##1);                                                                                 \
+        PENUMBRA_FETCH(2u, PREFIX##2);                                                                                 \
+        PENUMBRA_FETCH(3u, PREFIX##3);                                                                                 \
+        PENUMBRA_FETCH(4u, PREFIX##4);                                                                                 \
+        PENUMBRA_FETCH(5u, PREFIX##5);                                                                                 \
+        return r;                                                                                                      \
+    }
+PENUMBRA_FETCH_FUNCTION(fetchSrgb, texSrgb)
+PENUMBRA_FETCH_FUNCTION(fetchLinear, texLinear)
+#undef PENUMBRA_FETCH_FUNCTION
 #undef PENUMBRA_FETCH
 
 // The texel a material slot sees at (uv0, uv1); `fallback` when the slot has no texture.

@@ -85,6 +85,15 @@ Scene planeScene(bool mirroredUv) {
     return s;
 }
 
+// The plane's render settings: 128 x 96, 4 jittered samples.
+RenderSettings planeSettings() {
+    RenderSettings s;
+    s.width = 128;
+    s.height = 96;
+    s.spp = 4;
+    return s;
+}
+
 } // namespace
 
 class NormalMap : public test::GpuTest {};
@@ -95,10 +104,7 @@ TEST_F(NormalMap, MirroredUvsMatchAMirroredTexture) {
     for (const glm::vec4& t : mirrored.meshes[0].tangents)
         flipped += t.w < 0.0f;
     ASSERT_GT(flipped, 0u) << "the mirrored half must get handedness -1";
-    RenderSettings s;
-    s.width = 128;
-    s.height = 96;
-    s.spp = 4;
+    const RenderSettings s = planeSettings();
     auto a = test::renderer().render(mirrored, s);
     auto b = test::renderer().render(plain, s);
     ASSERT_TRUE(a && b);
@@ -143,10 +149,7 @@ TEST_F(NormalMap, FlatNormalMapRendersAsNoNormalMap) {
         uint8_t* p = &rgb8080ff.images[0].rgba8[i];
         p[0] = 128, p[1] = 128, p[2] = 255;
     }
-    RenderSettings s;
-    s.width = 128;
-    s.height = 96;
-    s.spp = 4;
+    const RenderSettings s = planeSettings();
     auto a = test::renderer().render(none, s);
     auto b = test::renderer().render(flat, s);
     auto c = test::renderer().render(rgb8080ff, s);

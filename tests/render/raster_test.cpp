@@ -169,9 +169,9 @@ TEST_F(Raster, HitRebuildsThePointTheViewRayMeets) {
             const float distance = bitsToFloat(surface[0]);
             const glm::vec3 onRay = cam.position + distance * viewRay(cam, x, y, kSize, kSize);
             worstOffRay = std::max(worstOffRay, double(glm::length(onTriangle - onRay)) / distance);
-            const double out = std::max({double(-b1), double(-b2), double(b1 + b2 - 1.0f)});
-            worstOutside = std::max(worstOutside, out);
-            outside += out > 1e-4;
+            const double beyond = std::max({double(-b1), double(-b2), double(b1 + b2 - 1.0f)});
+            worstOutside = std::max(worstOutside, beyond);
+            outside += beyond > 1e-4;
             // The geometric normal is the triangle's, on the camera's side.
             glm::vec3 face = glm::normalize(glm::cross(v1 - v0, v2 - v0));
             if (glm::dot(face, cam.position - onTriangle) < 0.0f) face = -face;

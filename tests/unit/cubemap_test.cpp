@@ -27,7 +27,9 @@ TEST(Cubemap, FaceCoordinatesInvertDirections) {
         const vec3 d = gpu::cubeDirection(f, st) * (0.5f + rng.uniform()); // any length
         const vec3 back = gpu::cubeFaceCoordinates(d);
         // On an edge either face is right; elsewhere the face must be f.
-        if (std::abs(st.x - 0.5f) < 0.499f && std::abs(st.y - 0.5f) < 0.499f) ASSERT_EQ(uint32_t(back.z), f);
+        if (std::abs(st.x - 0.5f) < 0.499f && std::abs(st.y - 0.5f) < 0.499f) {
+            ASSERT_EQ(uint32_t(back.z), f);
+        }
         const vec3 again = gpu::cubeDirection(uint32_t(back.z), {back.x, back.y});
         ASSERT_LT(glm::length(glm::normalize(again) - glm::normalize(d)), 1e-5f) << "face " << f;
     }
