@@ -4,7 +4,8 @@
 // Rules for shared structs: no bool, size_t or pointers; explicit padding; a
 // PENUMBRA_GPU_SIZE check beside each struct (tests also compare member offsets with
 // the SPIR-V reflection of the compiled shaders).
-// Shared functions: mark them PENUMBRA_FN (inline in C++, nothing in GLSL), write float
+// Shared functions: mark them PENUMBRA_FN (inline in C++, nothing in GLSL), output parameters
+// PENUMBRA_OUT(T) (T& in C++, out T in GLSL), write float
 // literals with an f suffix (GLM has no float-double mixed operators), and keep to
 // functions both languages have with the same meaning (atan(y, x), acos, clamp, mix, ...).
 // PENUMBRA_PRECISE marks values that
@@ -24,6 +25,7 @@
     using uint = std::uint32_t;
 #define PENUMBRA_GPU_END }
 #define PENUMBRA_FN inline
+#define PENUMBRA_OUT(T) T&
 #define PENUMBRA_PRECISE
 // GCC in ISO mode (-std=c++20, as here) never contracts a * b + c into an FMA; clang must be told.
 #if defined(__clang__)
@@ -45,6 +47,7 @@
 #define PENUMBRA_GPU_SIZE(T, bytes)
 #define PENUMBRA_GPU_OFFSET(T, member, bytes)
 #define PENUMBRA_FN
+#define PENUMBRA_OUT(T) out T
 #define PENUMBRA_PRECISE precise
 #define PENUMBRA_NO_CONTRACT
 #endif

@@ -2,12 +2,17 @@
 // directly (validation on, PENUMBRA_DEVICE honoured, as everywhere in the tests).
 #pragma once
 
+#include <cstring>
 #include <memory>
+#include <vector>
 
 #include "gpu_test.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "vk/memory.h"
+#include "vk/pipeline.h"
+#include "vk/resources.h"
+#include "vk/sync.h"
 
 namespace penumbra::test {
 
@@ -27,6 +32,30 @@ struct ComputeDevice {
         if (!s) return nullptr;
         d->submitter = std::move(*s);
         return d;
+    }
+
+    // Runs a check kernel over `items` in place: binding 0 is a storage buffer holding them,
+    // the push constant their count, 64 invocations a group, one item each.
+    template <typename T> Result<void> runInPlace(vk::SpirvCode kernel, std::vector<T>& items) {
+        const vk::BindingDesc bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}};
+        auto pipeline = vk::Pipeline::compute(*ctx, kernel, bindings, sizeof(uint32_t));
+        PENUMBRA_TRY(pipeline);
+        const size_t bytes = items.size() * sizeof(T);
+        auto buffer = vk::Buffer::create(ctx->device(), *alloc, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                         vk::MemoryUsage::Readback);
+        PENUMBRA_TRY(buffer);
+        buffer->upload(items.data(), bytes);
+        auto cmd = submitter.begin();
+        PENUMBRA_TRY(cmd);
+        const uint32_t count = uint32_t(items.size());
+        vk::bindWithParams(*cmd, *pipeline, count);
+        vk::PushDescriptors().storageBuffer(0, buffer->handle()).push(*ctx, *cmd, *pipeline);
+        vkCmdDispatch(*cmd, (count + 63) / 64, 1, 1);
+        vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        PENUMBRA_TRY(submitter.submitAndWait(*cmd));
+        std::memcpy(items.data(), buffer->mapped(), bytes);
+        return {};
     }
 };
 

@@ -11,9 +11,6 @@
 #include "../shaders/brdf_check.h"
 #include "brdf_check.comp.spv.h"
 #include "compute_device.h"
-#include "vk/pipeline.h"
-#include "vk/resources.h"
-#include "vk/sync.h"
 
 using namespace penumbra;
 using glm::vec3;
@@ -50,27 +47,8 @@ TEST(BrdfGpu, GlslAgreesWithCpp) {
     ASSERT_TRUE(d);
     const size_t before = d->ctx->validationLog().count();
     std::vector<gpu::BrdfCheckCase> cases = gridCases();
-    {
-        const VkShaderStageFlags stage = VK_SHADER_STAGE_COMPUTE_BIT;
-        const vk::BindingDesc bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage}};
-        auto pipeline = vk::Pipeline::compute(*d->ctx, PENUMBRA_SPIRV(kSpirv_brdf_check_comp), bindings, 4);
-        ASSERT_TRUE(pipeline) << pipeline.error().message;
-        const size_t bytes = cases.size() * sizeof(gpu::BrdfCheckCase);
-        auto buffer = vk::Buffer::create(d->ctx->device(), *d->alloc, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                         vk::MemoryUsage::Readback);
-        ASSERT_TRUE(buffer) << buffer.error().message;
-        buffer->upload(cases.data(), bytes);
-        auto cmd = d->submitter.begin();
-        ASSERT_TRUE(cmd);
-        const uint32_t count = uint32_t(cases.size());
-        vk::bindWithParams(*cmd, *pipeline, count);
-        vk::PushDescriptors().storageBuffer(0, buffer->handle()).push(*d->ctx, *cmd, *pipeline);
-        vkCmdDispatch(*cmd, (count + 63) / 64, 1, 1);
-        vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-        ASSERT_TRUE(d->submitter.submitAndWait(*cmd));
-        std::memcpy(cases.data(), buffer->mapped(), bytes);
-    }
+    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), cases);
+    ASSERT_TRUE(ran) << ran.error().message;
     double worst = 0.0;
     size_t nonZero = 0;
     for (const gpu::BrdfCheckCase& c : cases) {

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "../shaders/brdf_check.h"
+#include "../shaders/lens_check.h"
 #include "brdf_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
 #include "cube_downsample.comp.spv.h"
@@ -23,6 +24,7 @@
 #include "fullscreen.vert.spv.h"
 #include "gbuffer.frag.spv.h"
 #include "gbuffer.vert.spv.h"
+#include "lens_check.comp.spv.h"
 #include "shared/bvh_trace.h"
 #include "shared/cubemap.h"
 #include "shared/deferred.h"
@@ -106,6 +108,14 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"BrdfSurface",
          {MEMBER(BrdfSurface, baseColor), MEMBER(BrdfSurface, metallic), MEMBER(BrdfSurface, specularColor),
           MEMBER(BrdfSurface, roughness), MEMBER(BrdfSurface, specularWeight), MEMBER(BrdfSurface, model)}},
+        {"LensCameraGpu",
+         {MEMBER(LensCameraGpu, position), MEMBER(LensCameraGpu, apertureRadius), MEMBER(LensCameraGpu, right),
+          MEMBER(LensCameraGpu, focusDistance), MEMBER(LensCameraGpu, up), MEMBER(LensCameraGpu, tanHalfFovY),
+          MEMBER(LensCameraGpu, forward), MEMBER(LensCameraGpu, aspect), MEMBER(LensCameraGpu, blades),
+          MEMBER(LensCameraGpu, bladeRotation), MEMBER(LensCameraGpu, pad0), MEMBER(LensCameraGpu, pad1)}},
+        {"LensCheckCase",
+         {MEMBER(LensCheckCase, camera), MEMBER(LensCheckCase, ndc), MEMBER(LensCheckCase, u),
+          MEMBER(LensCheckCase, origin), MEMBER(LensCheckCase, direction)}},
         {"BrdfCheckCase",
          {MEMBER(BrdfCheckCase, surface), MEMBER(BrdfCheckCase, n), MEMBER(BrdfCheckCase, v), MEMBER(BrdfCheckCase, l),
           MEMBER(BrdfCheckCase, f)}},
@@ -122,10 +132,10 @@ struct Module {
     size_t count;
 };
 const Module kModules[] = {
-    SPIRV(kSpirv_gbuffer_vert),         SPIRV(kSpirv_gbuffer_frag),      SPIRV(kSpirv_deferred_comp),
-    SPIRV(kSpirv_fullscreen_vert),      SPIRV(kSpirv_encode_frag),       SPIRV(kSpirv_environment_check_comp),
-    SPIRV(kSpirv_bvh_trace_comp),       SPIRV(kSpirv_brdf_check_comp),   SPIRV(kSpirv_env_cube_comp),
-    SPIRV(kSpirv_cube_downsample_comp), SPIRV(kSpirv_env_prefilter_comp)};
+    SPIRV(kSpirv_gbuffer_vert),         SPIRV(kSpirv_gbuffer_frag),       SPIRV(kSpirv_deferred_comp),
+    SPIRV(kSpirv_fullscreen_vert),      SPIRV(kSpirv_encode_frag),        SPIRV(kSpirv_environment_check_comp),
+    SPIRV(kSpirv_bvh_trace_comp),       SPIRV(kSpirv_brdf_check_comp),    SPIRV(kSpirv_env_cube_comp),
+    SPIRV(kSpirv_cube_downsample_comp), SPIRV(kSpirv_env_prefilter_comp), SPIRV(kSpirv_lens_check_comp)};
 #undef SPIRV
 
 } // namespace
