@@ -32,6 +32,7 @@ add_library(penumbra STATIC
   src/render/bvh_trace_kernel.cpp
   src/render/gpu_bvh.cpp
   src/render/dfg_table.cpp
+  src/render/env_distribution.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp

@@ -35,21 +35,36 @@ struct ComputeDevice {
     }
 
     // Runs a check kernel over `items` in place: binding 0 is a storage buffer holding them,
-    // the push constant their count, 64 invocations a group, one item each.
-    template <typename T> Result<void> runInPlace(vk::SpirvCode kernel, std::vector<T>& items) {
-        const vk::BindingDesc bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT}};
-        auto pipeline = vk::Pipeline::compute(*ctx, kernel, bindings, sizeof(uint32_t));
+    // the push constant their count, 64 invocations a group, one item each. With `table`,
+    // binding 1 is a storage buffer holding it (read-only data the kernel looks things up in).
+    template <typename T, typename U = uint32_t>
+    Result<void> runInPlace(vk::SpirvCode kernel, std::vector<T>& items, const std::vector<U>* table = nullptr) {
+        const VkShaderStageFlags stage = VK_SHADER_STAGE_COMPUTE_BIT;
+        const vk::BindingDesc bindings[] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage},
+                                            {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage}};
+        auto pipeline = vk::Pipeline::compute(*ctx, kernel, std::span(bindings, table ? 2 : 1), sizeof(uint32_t));
         PENUMBRA_TRY(pipeline);
         const size_t bytes = items.size() * sizeof(T);
         auto buffer = vk::Buffer::create(ctx->device(), *alloc, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                          vk::MemoryUsage::Readback);
         PENUMBRA_TRY(buffer);
         buffer->upload(items.data(), bytes);
+        vk::Buffer tableBuffer;
+        if (table) {
+            auto b = vk::Buffer::create(ctx->device(), *alloc, table->size() * sizeof(U),
+                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::Readback);
+            PENUMBRA_TRY(b);
+            b->upload(table->data(), table->size() * sizeof(U));
+            tableBuffer = std::move(*b);
+        }
         auto cmd = submitter.begin();
         PENUMBRA_TRY(cmd);
         const uint32_t count = uint32_t(items.size());
         vk::bindWithParams(*cmd, *pipeline, count);
-        vk::PushDescriptors().storageBuffer(0, buffer->handle()).push(*ctx, *cmd, *pipeline);
+        vk::PushDescriptors descriptors;
+        descriptors.storageBuffer(0, buffer->handle());
+        if (table) descriptors.storageBuffer(1, tableBuffer.handle());
+        descriptors.push(*ctx, *cmd, *pipeline);
         vkCmdDispatch(*cmd, (count + 63) / 64, 1, 1);
         vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                           VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "../shaders/brdf_check.h"
+#include "../shaders/env_sampling_check.h"
 #include "../shaders/lens_check.h"
 #include "brdf_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
@@ -20,6 +21,7 @@
 #include "encode.frag.spv.h"
 #include "env_cube.comp.spv.h"
 #include "env_prefilter.comp.spv.h"
+#include "env_sampling_check.comp.spv.h"
 #include "environment_check.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "gbuffer.frag.spv.h"
@@ -108,6 +110,12 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"BrdfSurface",
          {MEMBER(BrdfSurface, baseColor), MEMBER(BrdfSurface, metallic), MEMBER(BrdfSurface, specularColor),
           MEMBER(BrdfSurface, roughness), MEMBER(BrdfSurface, specularWeight), MEMBER(BrdfSurface, model)}},
+        {"EnvAliasEntry",
+         {MEMBER(EnvAliasEntry, threshold), MEMBER(EnvAliasEntry, alias), MEMBER(EnvAliasEntry, pdf),
+          MEMBER(EnvAliasEntry, pad0)}},
+        {"EnvSamplingCase",
+         {MEMBER(EnvSamplingCase, u), MEMBER(EnvSamplingCase, width), MEMBER(EnvSamplingCase, height),
+          MEMBER(EnvSamplingCase, direction), MEMBER(EnvSamplingCase, pdf)}},
         {"LensCameraGpu",
          {MEMBER(LensCameraGpu, position), MEMBER(LensCameraGpu, apertureRadius), MEMBER(LensCameraGpu, right),
           MEMBER(LensCameraGpu, focusDistance), MEMBER(LensCameraGpu, up), MEMBER(LensCameraGpu, tanHalfFovY),
@@ -132,10 +140,11 @@ struct Module {
     size_t count;
 };
 const Module kModules[] = {
-    SPIRV(kSpirv_gbuffer_vert),         SPIRV(kSpirv_gbuffer_frag),       SPIRV(kSpirv_deferred_comp),
-    SPIRV(kSpirv_fullscreen_vert),      SPIRV(kSpirv_encode_frag),        SPIRV(kSpirv_environment_check_comp),
-    SPIRV(kSpirv_bvh_trace_comp),       SPIRV(kSpirv_brdf_check_comp),    SPIRV(kSpirv_env_cube_comp),
-    SPIRV(kSpirv_cube_downsample_comp), SPIRV(kSpirv_env_prefilter_comp), SPIRV(kSpirv_lens_check_comp)};
+    SPIRV(kSpirv_gbuffer_vert),           SPIRV(kSpirv_gbuffer_frag),       SPIRV(kSpirv_deferred_comp),
+    SPIRV(kSpirv_fullscreen_vert),        SPIRV(kSpirv_encode_frag),        SPIRV(kSpirv_environment_check_comp),
+    SPIRV(kSpirv_bvh_trace_comp),         SPIRV(kSpirv_brdf_check_comp),    SPIRV(kSpirv_env_cube_comp),
+    SPIRV(kSpirv_cube_downsample_comp),   SPIRV(kSpirv_env_prefilter_comp), SPIRV(kSpirv_lens_check_comp),
+    SPIRV(kSpirv_env_sampling_check_comp)};
 #undef SPIRV
 
 } // namespace

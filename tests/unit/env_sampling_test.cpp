@@ -1,0 +1,190 @@
+// Environment importance sampling (shared/env_sampling.h, render/env_distribution.h): the
+// solid-angle pdf integrates to 1, sampled directions follow it (chi-square on the texel
+// quarters, whose probabilities are exact), the poles give no Inf or NaN, and the test
+// rejects a sampler that forgets the sin(theta) factor.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "chi_square.h"
+#include "penumbra/environment.h"
+#include "render/env_distribution.h"
+#include "test_util.h"
+
+using namespace penumbra;
+using render::EnvironmentDistribution;
+
+namespace {
+
+ImageF constantMap(uint32_t w, uint32_t h, float value) {
+    ImageF m(w, h);
+    for (size_t i = 0; i < m.pixels.size(); ++i)
+        m.pixels[i] = i % 4 == 3 ? 1.0f : value;
+    return m;
+}
+
+// Dim everywhere, one texel 10^5 times brighter.
+ImageF oneBrightTexel(uint32_t w, uint32_t h, uint32_t x, uint32_t y) {
+    ImageF m = constantMap(w, h, 0.01f);
+    for (int c = 0; c < 3; ++c)
+        m.at(x, y)[c] = 1000.0f;
+    return m;
+}
+
+ImageF randomMap(uint32_t w, uint32_t h, uint64_t seed) {
+    ImageF m(w, h);
+    test::TestRng rng{seed};
+    for (size_t i = 0; i < m.pixels.size(); ++i)
+        m.pixels[i] = i % 4 == 3 ? 1.0f : 5.0f * rng.uniform() * rng.uniform();
+    return m;
+}
+
+struct NamedMap {
+    const char* name;
+    ImageF map;
+};
+
+std::vector<NamedMap> maps() {
+    std::vector<NamedMap> out = {{"constant 32x16", constantMap(32, 16, 1.0f)},
+                                 {"one bright texel 16x8", oneBrightTexel(16, 8, 5, 3)},
+                                 {"bright texel in the top row 16x8", oneBrightTexel(16, 8, 11, 0)},
+                                 {"random 3x2", randomMap(3, 2, 9)},
+                                 {"black 8x4", constantMap(8, 4, 0.0f)}};
+    auto load = loadLatLongMap(PENUMBRA_TEST_DATA_DIR "/env/OrientationLatLong.exr");
+    EXPECT_TRUE(load) << load.error().message;
+    if (load) out.push_back({"OrientationLatLong.exr", *load->environment.map});
+    return out;
+}
+
+// Integral of the pdf over the sphere: midpoints of a lat-long grid k times finer than the
+// map (pdf x sin(theta) is constant within a texel, so this is exact up to rounding).
+double integral(const EnvironmentDistribution& d, uint32_t k) {
+    const uint32_t gw = d.width * k, gh = d.height * k;
+    double sum = 0.0;
+    for (uint32_t y = 0; y < gh; ++y) {
+        const double theta = M_PI * (y + 0.5) / gh;
+        for (uint32_t x = 0; x < gw; ++x) {
+            const glm::vec2 st(float((x + 0.5) / gw), float((y + 0.5) / gh));
+            sum += double(d.pdf(gpu::latLongDirectionFromImage(st))) * std::sin(theta);
+        }
+    }
+    return sum * (2.0 * M_PI / gw) * (M_PI / gh);
+}
+
+// Chi-square of n samples over the quarters of each texel, against `texelShare` (the
+// probability the test expects for each texel, a quarter of it for each quarter).
+test::ChiSquareResult quarterChiSquare(const EnvironmentDistribution& d, const std::vector<double>& texelShare,
+                                       uint32_t n, uint64_t seed) {
+    const uint32_t gw = 2 * d.width, gh = 2 * d.height;
+    std::vector<double> observed(size_t(gw) * gh, 0.0), expected(size_t(gw) * gh, 0.0);
+    for (uint32_t y = 0; y < gh; ++y)
+        for (uint32_t x = 0; x < gw; ++x)
+            expected[size_t(y) * gw + x] = 0.25 * texelShare[size_t(y / 2) * d.width + x / 2] * n;
+    test::TestRng rng{seed};
+    for (uint32_t i = 0; i < n; ++i) {
+        float pdf = 0.0f;
+        const glm::vec3 dir = d.sample({rng.uniform(), rng.uniform(), rng.uniform()}, pdf);
+        const glm::vec2 st = gpu::latLongImageFromDirection(dir);
+        const uint32_t x = std::min(uint32_t(st.x * float(gw)), gw - 1);
+        const uint32_t y = std::min(uint32_t(st.y * float(gh)), gh - 1);
+        observed[size_t(y) * gw + x] += 1.0;
+    }
+    return test::chiSquare(observed, expected);
+}
+
+std::vector<double> tableShares(const EnvironmentDistribution& d) {
+    std::vector<double> share;
+    for (const gpu::EnvAliasEntry& e : d.table)
+        share.push_back(e.pdf);
+    return share;
+}
+
+} // namespace
+
+TEST(EnvSampling, ThePdfIntegratesToOne) {
+    for (const NamedMap& m : maps()) {
+        const EnvironmentDistribution d = render::buildEnvironmentDistribution(m.map);
+        const uint32_t k = std::max(1u, 1024u / m.map.width);
+        const double total = integral(d, k);
+        std::printf("%s: integral of the pdf %.6f\n", m.name, total);
+        EXPECT_NEAR(total, 1.0, 1e-3) << m.name;
+    }
+}
+
+TEST(EnvSampling, TexelSharesFollowLuminanceTimesSine) {
+    // The alias table's own probabilities (each slot's kept share plus what it lends) must
+    // reproduce the texel shares; a bright texel's share is its luminance x sin(theta) share.
+    const ImageF map = oneBrightTexel(16, 8, 5, 3);
+    const EnvironmentDistribution d = render::buildEnvironmentDistribution(map);
+    std::vector<double> fromAlias(d.table.size(), 0.0);
+    for (size_t i = 0; i < d.table.size(); ++i) {
+        fromAlias[i] += d.table[i].threshold / double(d.table.size());
+        fromAlias[d.table[i].alias] += (1.0 - d.table[i].threshold) / double(d.table.size());
+    }
+    double worst = 0.0, sum = 0.0;
+    for (size_t i = 0; i < d.table.size(); ++i) {
+        worst = std::max(worst, std::fabs(fromAlias[i] - d.table[i].pdf));
+        sum += d.table[i].pdf;
+    }
+    EXPECT_LT(worst, 1e-6);
+    EXPECT_NEAR(sum, 1.0, 1e-6);
+    const double sin3 = std::sin(M_PI * 3.5 / 8.0), weightBright = 1000.0 * sin3;
+    double weightAll = 0.0;
+    for (uint32_t y = 0; y < 8; ++y)
+        weightAll += 16 * 0.01 * std::sin(M_PI * (y + 0.5) / 8.0);
+    weightAll += (1000.0 - 0.01) * sin3;
+    EXPECT_NEAR(d.table[3 * 16 + 5].pdf, weightBright / weightAll, 1e-6);
+}
+
+TEST(EnvSampling, SamplesFollowThePdf) {
+    // One random stream per map (the same stream would make the maps' outcomes correlated).
+    uint64_t seed = 100;
+    for (const NamedMap& m : maps()) {
+        if (m.map.pixelCount() > 4096) continue; // the chi-square needs several samples per cell
+        const EnvironmentDistribution d = render::buildEnvironmentDistribution(m.map);
+        const test::ChiSquareResult r = quarterChiSquare(d, tableShares(d), 1000000, ++seed);
+        std::printf("%s: chi-square %.1f with %d degrees of freedom, p = %.3f\n", m.name, r.statistic,
+                    r.degreesOfFreedom, r.pValue);
+        EXPECT_GT(r.pValue, 1e-3) << m.name;
+    }
+}
+
+TEST(EnvSampling, ChiSquareRejectsASamplerWithoutTheSine) {
+    // Expectations from luminance alone (no sin(theta)): the sampler must fail against them.
+    const ImageF map = randomMap(16, 8, 4);
+    const EnvironmentDistribution d = render::buildEnvironmentDistribution(map);
+    std::vector<double> luminanceOnly;
+    double total = 0.0;
+    for (size_t i = 0; i < map.pixelCount(); ++i) {
+        const float* p = &map.pixels[i * 4];
+        luminanceOnly.push_back(0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]);
+        total += luminanceOnly.back();
+    }
+    for (double& s : luminanceOnly)
+        s /= total;
+    EXPECT_LT(quarterChiSquare(d, luminanceOnly, 400000, 22).pValue, 1e-6);
+}
+
+TEST(EnvSampling, ThePolesGiveNoInfOrNan) {
+    const EnvironmentDistribution d = render::buildEnvironmentDistribution(oneBrightTexel(16, 8, 11, 0));
+    EXPECT_EQ(d.pdf({0.0f, 1.0f, 0.0f}), 0.0f) << "the north pole has no mass";
+    EXPECT_EQ(d.pdf({0.0f, -1.0f, 0.0f}), 0.0f) << "the south pole has no mass";
+    // Samples at the very edges of the top and bottom rows, and in the bright top-row texel.
+    size_t zero = 0;
+    for (float ux : {0.0f, 0.3f, 0.7071f, 0.99999994f})
+        for (float uy : {0.0f, 0.5f, 0.99999994f})
+            for (float uz : {0.0f, 1e-7f, 0.5f, 0.99999994f}) {
+                float pdf = -1.0f;
+                const glm::vec3 dir = d.sample({ux, uy, uz}, pdf);
+                ASSERT_TRUE(std::isfinite(dir.x) && std::isfinite(dir.y) && std::isfinite(dir.z));
+                ASSERT_TRUE(std::isfinite(pdf) && pdf >= 0.0f) << ux << " " << uy << " " << uz;
+                if (pdf > 0.0f) {
+                    EXPECT_TRUE(std::isfinite(1.0f / pdf));
+                } else {
+                    EXPECT_GT(std::fabs(dir.y), 0.9999f) << "only the poles may have pdf 0";
+                    ++zero;
+                }
+            }
+    std::printf("%zu of 48 edge samples landed on a pole (pdf 0: the caller drops them)\n", zero);
+}
