@@ -9,8 +9,11 @@
 #include <gtest/gtest.h>
 
 #include "../shaders/brdf_check.h"
+#include "../shaders/brdf_sampling_check.h"
 #include "brdf_check.comp.spv.h"
+#include "brdf_sampling_check.comp.spv.h"
 #include "compute_device.h"
+#include "test_util.h"
 
 using namespace penumbra;
 using glm::vec3;
@@ -65,4 +68,41 @@ TEST(BrdfGpu, GlslAgreesWithCpp) {
     std::printf("%zu cases (%zu non-zero channels): worst relative difference %.2e\n", cases.size(), nonZero, worst);
     EXPECT_GT(nonZero, cases.size()) << "the grid must exercise the lobes, not only zeros";
     EXPECT_TRUE(test::noValidationMessagesSince(d->ctx->validationLog(), before));
+}
+
+// shared/brdf_sampling.h on the device against C++: the same directions and pdfs, within
+// float rounding (pdfs of peaked lobes relative, the rest absolute).
+TEST(BrdfGpu, SamplingAgreesWithCpp) {
+    auto d = test::ComputeDevice::create();
+    ASSERT_TRUE(d);
+    const size_t before = d->ctx->validationLog().count();
+    test::TestRng rng{8};
+    std::vector<gpu::BrdfSamplingCase> cases;
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+        for (float roughness : {0.05f, 0.3f, 0.7f, 1.0f})
+            for (float metallic : {0.0f, 1.0f})
+                for (int i = 0; i < 128; ++i) {
+                    gpu::BrdfSamplingCase c{};
+                    c.surface = {vec3(0.7f, 0.5f, 0.2f), metallic, vec3(1.0f), roughness, 1.0f, model};
+                    c.n = rng.direction();
+                    const vec3 w = rng.direction();
+                    c.v = glm::normalize(w + (glm::dot(w, c.n) < 0.0f ? -1.5f : 1.5f) * glm::dot(w, c.n) * c.n);
+                    if (glm::dot(c.v, c.n) < 0.0f) c.v = -c.v;
+                    c.u = {rng.uniform(), rng.uniform(), rng.uniform()};
+                    cases.push_back(c);
+                }
+    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_sampling_check_comp), cases);
+    ASSERT_TRUE(ran) << ran.error().message;
+    double worstL = 0.0, worstPdf = 0.0;
+    for (const gpu::BrdfSamplingCase& c : cases) {
+        float pdf = 0.0f;
+        const vec3 l = gpu::sampleMaterial(c.surface, c.n, c.v, c.u, pdf);
+        worstL = std::max(worstL, double(glm::length(c.l - l)));
+        worstPdf = std::max(worstPdf, std::abs(double(c.pdf) - pdf) / std::max(double(pdf), 1.0));
+    }
+    std::printf("%zu samples: worst direction difference %.2e, worst pdf difference %.2e (relative above 1)\n",
+                cases.size(), worstL, worstPdf);
+    EXPECT_LT(worstL, 1e-4);
+    EXPECT_LT(worstPdf, 1e-3);
+    EXPECT_EQ(d->ctx->validationLog().count(), before);
 }

@@ -12,9 +12,11 @@
 #include <gtest/gtest.h>
 
 #include "../shaders/brdf_check.h"
+#include "../shaders/brdf_sampling_check.h"
 #include "../shaders/env_sampling_check.h"
 #include "../shaders/lens_check.h"
 #include "brdf_check.comp.spv.h"
+#include "brdf_sampling_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
 #include "cube_downsample.comp.spv.h"
 #include "deferred.comp.spv.h"
@@ -110,6 +112,9 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"BrdfSurface",
          {MEMBER(BrdfSurface, baseColor), MEMBER(BrdfSurface, metallic), MEMBER(BrdfSurface, specularColor),
           MEMBER(BrdfSurface, roughness), MEMBER(BrdfSurface, specularWeight), MEMBER(BrdfSurface, model)}},
+        {"BrdfSamplingCase",
+         {MEMBER(BrdfSamplingCase, surface), MEMBER(BrdfSamplingCase, n), MEMBER(BrdfSamplingCase, v),
+          MEMBER(BrdfSamplingCase, u), MEMBER(BrdfSamplingCase, l), MEMBER(BrdfSamplingCase, pdf)}},
         {"EnvAliasEntry",
          {MEMBER(EnvAliasEntry, threshold), MEMBER(EnvAliasEntry, alias), MEMBER(EnvAliasEntry, pdf),
           MEMBER(EnvAliasEntry, pad0)}},
@@ -139,12 +144,20 @@ struct Module {
     const uint32_t* words;
     size_t count;
 };
-const Module kModules[] = {
-    SPIRV(kSpirv_gbuffer_vert),           SPIRV(kSpirv_gbuffer_frag),       SPIRV(kSpirv_deferred_comp),
-    SPIRV(kSpirv_fullscreen_vert),        SPIRV(kSpirv_encode_frag),        SPIRV(kSpirv_environment_check_comp),
-    SPIRV(kSpirv_bvh_trace_comp),         SPIRV(kSpirv_brdf_check_comp),    SPIRV(kSpirv_env_cube_comp),
-    SPIRV(kSpirv_cube_downsample_comp),   SPIRV(kSpirv_env_prefilter_comp), SPIRV(kSpirv_lens_check_comp),
-    SPIRV(kSpirv_env_sampling_check_comp)};
+const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
+                           SPIRV(kSpirv_gbuffer_frag),
+                           SPIRV(kSpirv_deferred_comp),
+                           SPIRV(kSpirv_fullscreen_vert),
+                           SPIRV(kSpirv_encode_frag),
+                           SPIRV(kSpirv_environment_check_comp),
+                           SPIRV(kSpirv_bvh_trace_comp),
+                           SPIRV(kSpirv_brdf_check_comp),
+                           SPIRV(kSpirv_env_cube_comp),
+                           SPIRV(kSpirv_cube_downsample_comp),
+                           SPIRV(kSpirv_env_prefilter_comp),
+                           SPIRV(kSpirv_lens_check_comp),
+                           SPIRV(kSpirv_env_sampling_check_comp),
+                           SPIRV(kSpirv_brdf_sampling_check_comp)};
 #undef SPIRV
 
 } // namespace
