@@ -31,6 +31,8 @@ add_library(penumbra STATIC
   src/scene/procedural_meshes.cpp
   src/render/bvh_trace_kernel.cpp
   src/render/gpu_bvh.cpp
+  src/render/alias_table.cpp
+  src/render/emitters.cpp
   src/render/dfg_table.cpp
   src/render/env_distribution.cpp
   src/render/gpu_scene.cpp

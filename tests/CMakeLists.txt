@@ -40,7 +40,7 @@ penumbra_test(penumbra_unit_tests SOURCES
   unit/texture_prep_test.cpp unit/gltf_test.cpp unit/gltf_bad_input_test.cpp unit/environment_test.cpp
   unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/brdf_test.cpp
   unit/tangents_test.cpp unit/normal_mapping_test.cpp unit/cubemap_test.cpp unit/lens_test.cpp
-  unit/env_sampling_test.cpp unit/brdf_sampling_test.cpp)
+  unit/env_sampling_test.cpp unit/brdf_sampling_test.cpp unit/emitters_test.cpp)
 # The unit tests write EXR files of every layout with OpenEXR itself.
 target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
 # Test kernels: the shared headers compiled as GLSL (for reflection), the ray-buffer BVH

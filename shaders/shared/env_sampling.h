@@ -7,39 +7,15 @@
 // as 0 (the sin weighting gives those directions no mass, and no sample lands exactly there
 // with a finite weight). Directions are in map space: the caller applies the environment's
 // rotation (rotateAboutY in shared/latlong.h), which leaves the pdf unchanged.
-// The functions here are pure: each side fetches the table entries itself (the CPU from an
-// array, the shaders from a buffer), between envAliasSlot and envAliasPick. The table is
-// built on the CPU by engine/src/render/env_distribution.h.
+// The table is built on the CPU by engine/src/render/env_distribution.h.
 #ifndef PENUMBRA_SHARED_ENV_SAMPLING_H
 #define PENUMBRA_SHARED_ENV_SAMPLING_H
+#include "shared/alias_table.h"
 #include "shared/compat.h"
 #include "shared/latlong.h"
 
 // (No `const` on locals: in GLSL that means a compile-time constant.)
 PENUMBRA_GPU_BEGIN
-
-// One texel's alias-table entry. 16 bytes (one R32G32B32A32 texel).
-struct EnvAliasEntry {
-    float threshold; // keep this texel when the slot's fraction is below it, else take `alias`
-    uint alias;      // the texel that fills the rest of this slot
-    float pdf;       // p_texel: this texel's share of the whole distribution
-    uint pad0;
-};
-PENUMBRA_GPU_SIZE(EnvAliasEntry, 16);
-
-// The slot u0 in [0, 1) falls in, of `count`, and the fraction within it (reused for the
-// threshold test, so one random number chooses the texel).
-PENUMBRA_FN uint envAliasSlot(float u0, uint count, PENUMBRA_OUT(float) fraction) {
-    float scaled = u0 * float(count);
-    float slot = min(floor(scaled), float(count) - 1.0f);
-    fraction = min(scaled - slot, 1.0f);
-    return uint(slot);
-}
-
-// The texel the slot's entry picks for that fraction.
-PENUMBRA_FN uint envAliasPick(uint slot, EnvAliasEntry e, float fraction) {
-    return fraction < e.threshold ? slot : e.alias;
-}
 
 // A direction uniform in the (s, t) rectangle of texel `texel` (row-major, width w) of a
 // w x h map, from u in [0, 1)^2.

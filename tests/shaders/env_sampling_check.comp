@@ -6,7 +6,7 @@
 
 layout(local_size_x = 64) in;
 layout(scalar, set = 0, binding = 0) buffer Cases { EnvSamplingCase cases[]; };
-layout(scalar, set = 0, binding = 1) readonly buffer Table { EnvAliasEntry table[]; };
+layout(scalar, set = 0, binding = 1) readonly buffer Table { AliasEntry table[]; };
 layout(scalar, push_constant) uniform Push { uint count; };
 
 void main() {
@@ -14,8 +14,8 @@ void main() {
     if (i >= count) return;
     EnvSamplingCase c = cases[i];
     float fraction;
-    uint slot = envAliasSlot(c.u.x, c.width * c.height, fraction);
-    uint texel = envAliasPick(slot, table[slot], fraction);
+    uint slot = aliasSlot(c.u.x, c.width * c.height, fraction);
+    uint texel = aliasPick(slot, table[slot], fraction);
     vec3 d = envTexelDirection(texel, c.width, c.height, c.u.yz);
     float sinTheta;
     uint at = envTexelOf(d, c.width, c.height, sinTheta);

@@ -95,7 +95,7 @@ test::ChiSquareResult quarterChiSquare(const EnvironmentDistribution& d, const s
 
 std::vector<double> tableShares(const EnvironmentDistribution& d) {
     std::vector<double> share;
-    for (const gpu::EnvAliasEntry& e : d.table)
+    for (const gpu::AliasEntry& e : d.table)
         share.push_back(e.pdf);
     return share;
 }

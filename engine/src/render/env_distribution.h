@@ -16,7 +16,7 @@ namespace penumbra::render {
 
 struct EnvironmentDistribution {
     uint32_t width = 0, height = 0;
-    std::vector<gpu::EnvAliasEntry> table; // width x height, row-major like the map
+    std::vector<gpu::AliasEntry> table; // width x height, row-major like the map
 
     // A map-space direction from u in [0, 1)^3 (u.x picks the texel, u.yz the point in it),
     // and its solid-angle pdf.

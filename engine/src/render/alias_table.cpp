@@ -1,0 +1,46 @@
+// Vose's alias method (see alias_table.h).
+#include "render/alias_table.h"
+
+#include <cmath>
+
+namespace penumbra::render {
+
+std::vector<gpu::AliasEntry> buildAliasTable(std::span<const double> weights) {
+    const size_t n = weights.size();
+    double total = 0.0;
+    for (double w : weights)
+        total += std::isfinite(w) && w > 0.0 ? w : 0.0;
+    std::vector<gpu::AliasEntry> table(n);
+    std::vector<double> scaled(n);
+    std::vector<uint32_t> small, large;
+    for (size_t i = 0; i < n; ++i) {
+        const double w = std::isfinite(weights[i]) && weights[i] > 0.0 ? weights[i] : 0.0;
+        const double p = total > 0.0 ? w / total : 1.0 / double(n);
+        table[i] = {1.0f, uint32_t(i), float(p), 0u};
+        scaled[i] = p * double(n);
+        (scaled[i] < 1.0 ? small : large).push_back(uint32_t(i));
+    }
+    while (!small.empty() && !large.empty()) {
+        const uint32_t s = small.back(), l = large.back();
+        small.pop_back();
+        large.pop_back();
+        table[s].threshold = float(scaled[s]);
+        table[s].alias = l;
+        scaled[l] = (scaled[l] + scaled[s]) - 1.0;
+        (scaled[l] < 1.0 ? small : large).push_back(l);
+    }
+    // What is left holds (up to rounding) exactly one slot's worth: it keeps itself.
+    for (uint32_t i : small)
+        table[i].threshold = 1.0f;
+    for (uint32_t i : large)
+        table[i].threshold = 1.0f;
+    return table;
+}
+
+uint32_t sampleAlias(std::span<const gpu::AliasEntry> table, float u) {
+    float fraction = 0.0f;
+    const uint32_t slot = gpu::aliasSlot(u, uint32_t(table.size()), fraction);
+    return gpu::aliasPick(slot, table[slot], fraction);
+}
+
+} // namespace penumbra::render
