@@ -1,3 +1,4 @@
+// The path tracer's shared sampling headers compiled as GLSL against C++. First
 // shared/lens.h compiled as GLSL (tests/shaders/lens_check.comp) against the same header
 // compiled as C++: primary rays for discs, n-gons and the pinhole, random image points and
 // lens samples, within float rounding. (Aperture 0 giving the pinhole's rays to the bit is
@@ -10,8 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "../shaders/lens_check.h"
+#include "../shaders/random_check.h"
 #include "compute_device.h"
 #include "lens_check.comp.spv.h"
+#include "random_check.comp.spv.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -55,5 +58,31 @@ TEST(LensGpu, GlslAgreesWithCpp) {
                 worstOrigin, worstDirection, pinholeMismatches);
     EXPECT_LT(worstOrigin, 1e-4);    // a few ulps of coordinates up to 100 m
     EXPECT_LT(worstDirection, 1e-5); // sin, cos and sqrt are not correctly rounded on either side
+    EXPECT_EQ(d->ctx->validationLog().count(), before);
+}
+
+// shared/random.h on the device gives the C++ numbers to the bit (integer arithmetic only),
+// so a render's random choices do not depend on where they are made; shared/mis.h agrees
+// within rounding.
+TEST(RandomGpu, BitIdenticalToCpp) {
+    auto d = test::ComputeDevice::create();
+    ASSERT_TRUE(d);
+    const size_t before = d->ctx->validationLog().count();
+    std::vector<gpu::RandomCheckCase> cases;
+    for (uint32_t i = 0; i < 4096; ++i)
+        cases.push_back({gpu::foldSeed(0xC0FFEEull * i), {i % 61, i / 61}, i * 7, i % 5, {}, 0.0f});
+    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_random_check_comp), cases);
+    ASSERT_TRUE(ran) << ran.error().message;
+    size_t differing = 0;
+    double worstWeight = 0.0;
+    for (const gpu::RandomCheckCase& c : cases) {
+        const glm::vec4 r = gpu::random4(c.seed, c.pixel, c.sampleIndex, c.group);
+        differing += r != c.r;
+        worstWeight = std::max(worstWeight, std::fabs(double(gpu::powerHeuristic(r.x, r.y)) - c.weight));
+    }
+    std::printf("%zu draws: %zu differ from C++; worst MIS weight difference %.2e\n", cases.size(), differing,
+                worstWeight);
+    EXPECT_EQ(differing, 0u);
+    EXPECT_LT(worstWeight, 1e-6);
     EXPECT_EQ(d->ctx->validationLog().count(), before);
 }

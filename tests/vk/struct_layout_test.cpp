@@ -15,6 +15,7 @@
 #include "../shaders/brdf_sampling_check.h"
 #include "../shaders/env_sampling_check.h"
 #include "../shaders/lens_check.h"
+#include "../shaders/random_check.h"
 #include "brdf_check.comp.spv.h"
 #include "brdf_sampling_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
@@ -29,6 +30,7 @@
 #include "gbuffer.frag.spv.h"
 #include "gbuffer.vert.spv.h"
 #include "lens_check.comp.spv.h"
+#include "random_check.comp.spv.h"
 #include "shared/bvh_trace.h"
 #include "shared/cubemap.h"
 #include "shared/deferred.h"
@@ -112,6 +114,9 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"BrdfSurface",
          {MEMBER(BrdfSurface, baseColor), MEMBER(BrdfSurface, metallic), MEMBER(BrdfSurface, specularColor),
           MEMBER(BrdfSurface, roughness), MEMBER(BrdfSurface, specularWeight), MEMBER(BrdfSurface, model)}},
+        {"RandomCheckCase",
+         {MEMBER(RandomCheckCase, seed), MEMBER(RandomCheckCase, pixel), MEMBER(RandomCheckCase, sampleIndex),
+          MEMBER(RandomCheckCase, group), MEMBER(RandomCheckCase, r), MEMBER(RandomCheckCase, weight)}},
         {"BrdfSamplingCase",
          {MEMBER(BrdfSamplingCase, surface), MEMBER(BrdfSamplingCase, n), MEMBER(BrdfSamplingCase, v),
           MEMBER(BrdfSamplingCase, u), MEMBER(BrdfSamplingCase, l), MEMBER(BrdfSamplingCase, pdf)}},
@@ -156,7 +161,8 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_env_prefilter_comp),
                            SPIRV(kSpirv_lens_check_comp),
                            SPIRV(kSpirv_env_sampling_check_comp),
-                           SPIRV(kSpirv_brdf_sampling_check_comp)};
+                           SPIRV(kSpirv_brdf_sampling_check_comp),
+                           SPIRV(kSpirv_random_check_comp)};
 #undef SPIRV
 
 } // namespace
