@@ -1,0 +1,44 @@
+// Materials as the shaders read them: MaterialGpu from its texels (the including shader
+// declares `materialTexels`, a usamplerBuffer over MaterialGpu[]), and the base colour with
+// vertex colour, procedural pattern and texture. Specialisation constants 4 and 5 are this
+// file's (0..3 are lib/textures.glsl's): whether any material of the scene is alpha-masked
+// or has a pattern (engine/src/render/gpu_scene.h, MaterialFeatures), so that without them
+// there is no discard (the depth test then runs before shading) and no pattern code.
+#ifndef PENUMBRA_LIB_MATERIALS_GLSL
+#define PENUMBRA_LIB_MATERIALS_GLSL
+#include "lib/textures.glsl"
+#include "shared/scene_gpu.h"
+
+layout(constant_id = 4) const bool kAnyAlphaMask = true;
+layout(constant_id = 5) const bool kAnyPattern = true;
+
+// Two texels of a material: a texture slot (shared/textures.h gives the places).
+TextureSlotGpu loadSlot(int t) {
+    uvec4 a = texelFetch(materialTexels, t), b = texelFetch(materialTexels, t + 1);
+    return TextureSlotGpu(a.x, a.y, uintBitsToFloat(uvec3(a.z, a.w, b.x)), uintBitsToFloat(b.yzw));
+}
+
+// Material i from its 16 texels (the offsets in shared/scene_gpu.h).
+MaterialGpu loadMaterial(uint i) {
+    int t = int(i * kMaterialTexels);
+    uvec4 t1 = texelFetch(materialTexels, t + 1), t2 = texelFetch(materialTexels, t + 2);
+    uvec4 t3 = texelFetch(materialTexels, t + 3), t4 = texelFetch(materialTexels, t + 4);
+    uvec4 t5 = texelFetch(materialTexels, t + 5);
+    return MaterialGpu(uintBitsToFloat(texelFetch(materialTexels, t)), uintBitsToFloat(t1.xyz),
+                       uintBitsToFloat(t1.w), uintBitsToFloat(t2.x), uintBitsToFloat(t2.y), uintBitsToFloat(t2.z),
+                       uintBitsToFloat(t2.w), uintBitsToFloat(t3.xyz), uintBitsToFloat(t3.w),
+                       uintBitsToFloat(t4.xyz), uintBitsToFloat(t4.w), t5.x, t5.y, t5.z, t5.w, loadSlot(t + 6),
+                       loadSlot(t + 8), loadSlot(t + 10), loadSlot(t + 12), loadSlot(t + 14));
+}
+
+// The base colour (linear RGBA) at world point p with vertex colour `color`.
+vec4 baseColorAt(MaterialGpu m, vec3 p, vec4 color, vec2 uv0, vec2 uv1, UvGradients g) {
+    vec4 base = m.baseColorFactor * color;
+    if (kAnyPattern && m.pattern == kPatternChecker) {
+        ivec3 cell = ivec3(floor(p / m.patternScale));
+        if (((cell.x + cell.y + cell.z) & 1) != 0) base.rgb = m.patternColor;
+    }
+    return base * sampleSlot(m.baseColorTexture, uv0, uv1, g, vec4(1.0), kBaseColorClasses, true);
+}
+
+#endif
