@@ -3,6 +3,7 @@ penumbra_add_shaders(penumbra_shaders
   passes/gbuffer.vert
   passes/gbuffer.frag
   passes/deferred.comp
+  passes/path_trace.comp
   passes/fullscreen.vert
   passes/encode.frag
   passes/env_cube.comp

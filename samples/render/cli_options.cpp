@@ -209,9 +209,14 @@ const std::vector<Option>& options() {
         {"--quality", true,
          [](CliOptions& o, std::string_view v) {
              auto q = parseQuality(v);
-             if (!q) return Result<void>(badInput("--quality: expected raster, got '" + std::string(v) + "'"));
+             if (!q)
+                 return Result<void>(badInput("--quality: expected raster or reference, got '" + std::string(v) + "'"));
              o.settings.quality = *q;
              return Result<void>();
+         }},
+        {"--max-depth", true,
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.maxDepth, parseInteger<uint32_t>("--max-depth", v, 1, RenderSettings::kMaxDepth));
          }},
         {"--debug-view", true,
          [](CliOptions& o, std::string_view v) {
@@ -291,7 +296,9 @@ usage: penumbra-render [options]
   --normal-strategy S    shading normals whose view reflection would dip below the surface:
                          keller (default: bent to keep it above), flip, or none
   --quality Q            raster (default): the G-buffer shaded by the punctual lights and the
-                         prefiltered environment, no shadows or indirect light
+                         prefiltered environment, no shadows or indirect light; reference:
+                         path tracing from the camera (thin lens, shadows, indirect light)
+  --max-depth N          path tracing: surface interactions per path at most (default 5)
   --debug-view V         show one G-buffer channel instead of the shaded image: depth,
                          shading-normal, geometric-normal, metallic, roughness, material-id,
                          triangle-id, barycentrics (data, shown as they are) or base-color,

@@ -53,8 +53,9 @@ std::optional<NormalStrategy> parseNormalStrategy(std::string_view s);
 
 // How much of the light transport is simulated.
 enum class Quality {
-    Raster, // the G-buffer shaded by punctual lights and the prefiltered environment, no shadows:
-            // fast and approximate
+    Raster,    // the G-buffer shaded by punctual lights and the prefiltered environment, no shadows:
+               // fast and approximate
+    Reference, // path tracing from the camera through the BVH (thin lens, shadows, indirect light)
 };
 
 std::string_view toString(Quality q);
@@ -101,6 +102,10 @@ struct RenderSettings {
     // of two in 16..4096, or 0 for about one texel per pixel at the camera's field of view.
     uint32_t environmentCubeSize = 0;
     Quality quality = Quality::Raster;
+    // Path tracing: surface interactions per path at most, and the first at which Russian
+    // roulette may end a path (survivors are divided by their survival probability).
+    uint32_t maxDepth = 5;
+    uint32_t rouletteDepth = 3;
     DebugView debugView = DebugView::None;
     // Copy the mean radiance and the variance into RenderOutput (false: the display image only,
     // what an interactive frame needs; saves two float images' copies).
@@ -111,6 +116,7 @@ struct RenderSettings {
 
     static constexpr uint32_t kMaxDimension = 16384;
     static constexpr uint32_t kMaxSpp = 1u << 20;
+    static constexpr uint32_t kMaxDepth = 1024;
 };
 
 } // namespace penumbra

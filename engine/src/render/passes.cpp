@@ -11,6 +11,7 @@
 #include "fullscreen.vert.spv.h"
 #include "gbuffer.frag.spv.h"
 #include "gbuffer.vert.spv.h"
+#include "path_trace.comp.spv.h"
 #include "vk/context.h"
 #include "vk/sync.h"
 
@@ -152,6 +153,55 @@ void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gpu
         .sampledImage(gpu::kBindDeferredSkybox, scene.environmentCube.cubeView(), scene.environmentCube.sampler())
         .push(ctx, cmd, m_pipeline);
     const uint32_t t = gpu::kDeferredTile;
+    vkCmdDispatch(cmd, (params.size.x + t - 1) / t, (params.size.y + t - 1) / t, 1);
+}
+
+Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLayout textures,
+                                            MaterialFeatures features) {
+    constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
+    std::vector<vk::BindingDesc> bindings;
+    GpuBvh::addBindings(bindings, gpu::kBindPathBvh, kStage);
+    bindings.insert(bindings.end(), {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                                     {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                                     {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                                     {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                                     {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                                     {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
+                                     {gpu::kBindPathMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
+    const uint32_t constants[] = {features.baseColorClasses,         features.emissiveClasses, features.normalClasses,
+                                  features.metallicRoughnessClasses, features.anyAlphaMask,    features.anyPattern};
+    const VkDescriptorSetLayout sets[] = {textures};
+    PathTracePass p;
+    auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,
+                                          sizeof(gpu::PathTraceParams), constants, sets);
+    PENUMBRA_TRY(pipeline);
+    p.m_pipeline = std::move(*pipeline);
+    return p;
+}
+
+void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GpuBvh& bvh,
+                           const vk::Buffer& mean, const vk::Buffer& m2, const gpu::PathTraceParams& params) const {
+    vk::bindWithParams(cmd, m_pipeline, params);
+    vk::PushDescriptors d;
+    bvh.push(d, gpu::kBindPathBvh);
+    d.storageBuffer(gpu::kBindPathVertices, scene.vertices.handle())
+        .storageBuffer(gpu::kBindPathIndices, scene.indices.handle())
+        .uniformTexelBuffer(gpu::kBindPathMaterials, scene.materialTexels.handle())
+        .uniformTexelBuffer(gpu::kBindPathLights, scene.lightTexels.handle())
+        .uniformBuffer(gpu::kBindPathScene, scene.uniforms.handle())
+        .uniformBuffer(gpu::kBindPathEnvironment, scene.environment.handle())
+        .uniformBuffer(gpu::kBindPathLighting, scene.environmentLighting.handle())
+        .sampledImage(gpu::kBindPathEnvironmentMap, scene.environmentMap.view(), scene.environmentMap.sampler())
+        .storageBuffer(gpu::kBindPathMean, mean.handle())
+        .storageBuffer(gpu::kBindPathM2, m2.handle())
+        .push(ctx, cmd, m_pipeline);
+    const VkDescriptorSet textures = scene.textures.set();
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipeline.layout(), gpu::kTextureSet, 1, &textures, 0,
+                            nullptr);
+    const uint32_t t = gpu::kPathTile;
     vkCmdDispatch(cmd, (params.size.x + t - 1) / t, (params.size.y + t - 1) / t, 1);
 }
 

@@ -5,6 +5,7 @@
 
 #include <array>
 
+#include "render/gpu_bvh.h"
 #include "render/gpu_scene.h"
 #include "shared/brdf.h"
 #include "shared/cubemap.h"
@@ -13,6 +14,7 @@
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
 #include "shared/gbuffer.h"
+#include "shared/path_trace.h"
 #include "shared/raster.h"
 #include "shared/textures.h"
 #include "vk/pipeline.h"
@@ -61,6 +63,18 @@ public:
     static Result<DeferredPass> create(vk::Context& ctx, DeferredVariant variant);
     void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GBuffer& gbuffer,
                 const vk::Buffer& mean, const vk::Buffer& m2, const gpu::DeferredParams& params) const;
+
+private:
+    vk::Pipeline m_pipeline;
+};
+
+// Reads the scene (BVH, vertices, materials, textures, lights, environments); reads and
+// writes `mean` and `m2` (storage buffers, one vec4 per pixel): one path per pixel.
+class PathTracePass {
+public:
+    static Result<PathTracePass> create(vk::Context& ctx, VkDescriptorSetLayout textures, MaterialFeatures features);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GpuBvh& bvh,
+                const vk::Buffer& mean, const vk::Buffer& m2, const gpu::PathTraceParams& params) const;
 
 private:
     vk::Pipeline m_pipeline;

@@ -14,11 +14,16 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "accel/bvh.h"
+#include "accel/bvh_flatten.h"
 #include "core/random.h"
+#include "render/gpu_bvh.h"
 #include "render/gpu_scene.h"
 #include "render/passes.h"
+#include "scene/world_triangles.h"
 #include "shared/brdf.h"
 #include "shared/normal_mapping.h"
+#include "shared/random.h"
 #include "shared/tonemap.h"
 #include "vk/check.h"
 #include "vk/commands.h"
@@ -96,12 +101,13 @@ std::optional<Tonemap> parseTonemap(std::string_view s) {
 std::string_view toString(Quality q) {
     switch (q) {
     case Quality::Raster: return "raster";
+    case Quality::Reference: return "reference";
     }
     return "?";
 }
 
 std::optional<Quality> parseQuality(std::string_view s) {
-    return parseNamed(s, {Quality::Raster});
+    return parseNamed(s, {Quality::Raster, Quality::Reference});
 }
 
 std::string_view toString(DebugView v) {
@@ -164,6 +170,10 @@ Result<void> validateSettings(const RenderSettings& s) {
     if (s.spp == 0 || s.spp > RenderSettings::kMaxSpp)
         return badInput("spp " + std::to_string(s.spp) + " is outside 1.." + std::to_string(RenderSettings::kMaxSpp));
     if (!std::isfinite(s.exposure) || std::fabs(s.exposure) > 64.0f) return badInput("exposure must be within +-64 EV");
+    if (s.maxDepth == 0 || s.maxDepth > RenderSettings::kMaxDepth)
+        return badInput("max depth " + std::to_string(s.maxDepth) + " is outside 1.." +
+                        std::to_string(RenderSettings::kMaxDepth));
+    if (s.rouletteDepth == 0) return badInput("Russian roulette depth must be at least 1");
     const uint32_t c = s.environmentCubeSize;
     if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
         return badInput("environment cube size " + std::to_string(c) +
@@ -204,6 +214,8 @@ glm::vec2 jitter(uint64_t seed, uint32_t i, uint32_t spp) {
 
 struct PreparedScene::Impl {
     render::GpuScene gpu; // its environmentCube is the skybox at skyboxFace
+    WorldTriangles world; // until the BVH is made from it
+    std::optional<render::GpuBvh> bvh;
     std::vector<Camera> cameras;
     Environment environment;
     uint32_t skyboxFace = 0; // 0: not made yet
@@ -227,6 +239,7 @@ struct Renderer::Impl {
     // Pipelines whose code depends on the scene or the settings, made when first needed.
     std::map<render::MaterialFeatures, render::GBufferPass> gbufferPasses;
     std::map<render::DeferredVariant, render::DeferredPass> deferredPasses;
+    std::map<render::MaterialFeatures, render::PathTracePass> pathPasses;
     render::EnvCubePass envCube;
     render::PrefilterPass prefilter;
     std::map<VkFormat, render::EncodePass> encoders;
@@ -240,11 +253,18 @@ struct Renderer::Impl {
     Result<const render::EncodePass*> encoder(VkFormat format);
     Result<const render::GBufferPass*> gbufferPass(render::MaterialFeatures features);
     Result<const render::DeferredPass*> deferredPass(render::DeferredVariant variant);
+    Result<const render::PathTracePass*> pathPass(render::MaterialFeatures features);
+    Result<void> buildBvh(PreparedScene::Impl& scene);
     Result<void> buildLighting(const Scene& scene, render::GpuScene& gpuScene);
     Result<void> buildSkybox(PreparedScene::Impl& scene, uint32_t face);
     Result<uint32_t> renderSamples(const Camera& camera, const render::GpuScene& gpuScene, const RenderSettings& s,
                                    const render::GBufferPass& gbufferPass, const render::DeferredPass& deferred,
                                    FrameTargets& t, FrameTimings& timings);
+    Result<uint32_t> tracePaths(const Camera& camera, const render::GpuScene& gpuScene, const render::GpuBvh& bvh,
+                                const RenderSettings& s, const render::PathTracePass& pass, FrameTargets& t,
+                                FrameTimings& timings);
+    template <typename F>
+    Result<uint32_t> sampleBatches(const RenderSettings& s, FrameTargets& t, FrameTimings& timings, F&& perSample);
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
                          vk::TimestampQueries& timer);
     Result<PreparedScene::Impl> prepare(const Scene& scene);
@@ -332,6 +352,27 @@ Result<const render::GBufferPass*> Renderer::Impl::gbufferPass(render::MaterialF
     return &gbufferPasses.emplace(features, std::move(*pass)).first->second;
 }
 
+Result<const render::PathTracePass*> Renderer::Impl::pathPass(render::MaterialFeatures features) {
+    if (auto it = pathPasses.find(features); it != pathPasses.end()) return &it->second;
+    auto pass = render::PathTracePass::create(*ctx, textureLayout.handle(), features);
+    PENUMBRA_TRY(pass);
+    return &pathPasses.emplace(features, std::move(*pass)).first->second;
+}
+
+// The BVH over the scene's world triangles, made when a render first traces rays.
+Result<void> Renderer::Impl::buildBvh(PreparedScene::Impl& p) {
+    if (p.bvh) return {};
+    auto bvh = accel::buildBvh(p.world.positions, p.world.indices);
+    PENUMBRA_TRY(bvh);
+    auto flat = accel::flattenBvh(*bvh, p.world.positions, p.world.indices);
+    PENUMBRA_TRY(flat);
+    auto gpu = render::GpuBvh::upload(*ctx, *alloc, submitter, *flat);
+    PENUMBRA_TRY(gpu);
+    p.bvh = std::move(*gpu);
+    p.world = {}; // the BVH holds what tracing needs
+    return {};
+}
+
 Result<const render::DeferredPass*> Renderer::Impl::deferredPass(render::DeferredVariant variant) {
     if (auto it = deferredPasses.find(variant); it != deferredPasses.end()) return &it->second;
     auto pass = render::DeferredPass::create(*ctx, variant);
@@ -414,6 +455,72 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
     shade.view = uint32_t(s.debugView);
     shade.focusDistance = std::max(glm::length(camera.target - camera.position), 1e-6f);
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
+    return sampleBatches(s, t, timings, [&](VkCommandBuffer cmd, uint32_t i, vk::TimestampQueries& timestamps) {
+        params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
+        shade.jitterNdc = params.jitterNdc;
+        shade.sampleIndex = i;
+        // The previous deferred pass read the G-buffer (write after read); depth is cleared again.
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
+                              VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                              VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                              VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+        timestamps.begin(cmd, "gbuffer");
+        gbufferPass.record(*ctx, cmd, gpuScene, t.gbuffer, params);
+        timestamps.end(cmd);
+        // The G-buffer is read, and mean/M2 are read and written, by this deferred pass and the next.
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        timestamps.begin(cmd, "deferred");
+        deferred.record(*ctx, cmd, gpuScene, t.gbuffer, t.mean, t.m2, shade);
+        timestamps.end(cmd);
+    });
+}
+
+// Per sample: one path per pixel, folded into mean and M2.
+Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::GpuScene& gpuScene,
+                                            const render::GpuBvh& bvh, const RenderSettings& s,
+                                            const render::PathTracePass& pass, FrameTargets& t, FrameTimings& timings) {
+    gpu::PathTraceParams params{};
+    gpu::LensCameraGpu& c = params.camera;
+    c.position = camera.position;
+    c.forward = glm::normalize(camera.target - camera.position);
+    c.right = glm::normalize(glm::cross(c.forward, camera.up));
+    c.up = glm::cross(c.right, c.forward);
+    c.apertureRadius = camera.apertureRadius;
+    c.focusDistance = camera.focusDistance;
+    c.tanHalfFovY = std::tan(0.5f * camera.yFov);
+    c.aspect = float(s.width) / float(s.height);
+    params.size = {s.width, s.height};
+    params.seed = gpu::foldSeed(s.seed);
+    params.maxDepth = s.maxDepth;
+    params.rouletteDepth = s.rouletteDepth;
+    params.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+    params.normalStrategy = s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
+                            : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
+                                                                       : gpu::kNormalStrategyKeller;
+    return sampleBatches(s, t, timings, [&](VkCommandBuffer cmd, uint32_t i, vk::TimestampQueries& timestamps) {
+        params.sampleIndex = i;
+        // The previous sample read and wrote mean and M2.
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        timestamps.begin(cmd, "path");
+        pass.record(*ctx, cmd, gpuScene, bvh, t.mean, t.m2, params);
+        timestamps.end(cmd);
+    });
+}
+
+// Records perSample(cmd, i, timestamps) for every sample i, kSamplesPerSubmit per command
+// buffer, at most two in flight; the first also moves the targets to GENERAL. Returns the
+// batch count.
+template <typename F>
+Result<uint32_t> Renderer::Impl::sampleBatches(const RenderSettings& s, FrameTargets& t, FrameTimings& timings,
+                                               F&& perSample) {
     uint64_t previous = 0;
     uint32_t batch = 0;
     for (uint32_t first = 0; first < s.spp; first += kSamplesPerSubmit, ++batch) {
@@ -429,30 +536,8 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
             vk::toGeneral(*cmd, t.gbuffer.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT);
             vk::toGeneral(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
         }
-        for (uint32_t i = first; i < std::min(s.spp, first + kSamplesPerSubmit); ++i) {
-            params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
-            shade.jitterNdc = params.jitterNdc;
-            shade.sampleIndex = i;
-            // The previous deferred pass read the G-buffer (write after read); depth is cleared again.
-            vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
-                                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-            timestamps.begin(*cmd, "gbuffer");
-            gbufferPass.record(*ctx, *cmd, gpuScene, t.gbuffer, params);
-            timestamps.end(*cmd);
-            // The G-buffer is read, and mean/M2 are read and written, by this deferred pass and the next.
-            vk::memoryBarrier(*cmd,
-                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-            timestamps.begin(*cmd, "deferred");
-            deferred.record(*ctx, *cmd, gpuScene, t.gbuffer, t.mean, t.m2, shade);
-            timestamps.end(*cmd);
-        }
+        for (uint32_t i = first; i < std::min(s.spp, first + kSamplesPerSubmit); ++i)
+            perSample(*cmd, i, timestamps);
         auto value = submitter.submit(*cmd);
         PENUMBRA_TRY(value);
         PENUMBRA_TRY(submitter.wait(previous));
@@ -525,6 +610,7 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
     PENUMBRA_TRY(buildLighting(scene, p.gpu));
     p.cameras = scene.cameras;
     p.environment = scene.environment;
+    p.world = flattenTriangles(scene);
     p.prepareMs = msSince(t0);
     return p;
 }
@@ -563,17 +649,25 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
                                        : VK_FORMAT_R8G8B8A8_UNORM;
     auto encode = encoder(displayFormat);
     PENUMBRA_TRY(encode);
-    auto gbuffer = gbufferPass(gpuScene->features);
-    PENUMBRA_TRY(gbuffer);
-    render::DeferredVariant variant;
-    variant.view = uint32_t(s.debugView);
-    variant.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
-    variant.environmentLit = gpuScene->environmentLit;
-    auto deferred = deferredPass(variant);
-    PENUMBRA_TRY(deferred);
     auto targets = targetsFor(s, displayFormat);
     PENUMBRA_TRY(targets);
-    auto batches = renderSamples(camera, *gpuScene, s, **gbuffer, **deferred, **targets, out.timings);
+    Result<uint32_t> batches = 0u;
+    if (s.quality == Quality::Reference) {
+        PENUMBRA_TRY(buildBvh(scene));
+        auto path = pathPass(gpuScene->features);
+        PENUMBRA_TRY(path);
+        batches = tracePaths(camera, *gpuScene, *scene.bvh, s, **path, **targets, out.timings);
+    } else {
+        auto gbuffer = gbufferPass(gpuScene->features);
+        PENUMBRA_TRY(gbuffer);
+        render::DeferredVariant variant;
+        variant.view = uint32_t(s.debugView);
+        variant.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+        variant.environmentLit = gpuScene->environmentLit;
+        auto deferred = deferredPass(variant);
+        PENUMBRA_TRY(deferred);
+        batches = renderSamples(camera, *gpuScene, s, **gbuffer, **deferred, **targets, out.timings);
+    }
     PENUMBRA_TRY(batches);
     vk::TimestampQueries& resolveTimer = timers[*batches % 2]; // its last batch has finished
     PENUMBRA_TRY(resolveTimer.drain(out.timings));

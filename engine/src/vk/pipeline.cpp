@@ -76,11 +76,12 @@ Result<void> Pipeline::createLayout(std::span<const BindingDesc> bindings, uint3
 }
 
 Result<Pipeline> Pipeline::compute(Context& ctx, SpirvCode code, std::span<const BindingDesc> bindings,
-                                   uint32_t pushConstantBytes, std::span<const uint32_t> constants) {
+                                   uint32_t pushConstantBytes, std::span<const uint32_t> constants,
+                                   std::span<const VkDescriptorSetLayout> extraSets) {
     Pipeline p;
     p.m_device = ctx.device();
     p.m_bindPoint = VK_PIPELINE_BIND_POINT_COMPUTE;
-    PENUMBRA_TRY(p.createLayout(bindings, pushConstantBytes, VK_SHADER_STAGE_COMPUTE_BIT));
+    PENUMBRA_TRY(p.createLayout(bindings, pushConstantBytes, VK_SHADER_STAGE_COMPUTE_BIT, extraSets));
     ShaderModule module;
     PENUMBRA_TRY(createModule(p.m_device, code, module));
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};

@@ -51,8 +51,10 @@ class Pipeline {
 public:
     Pipeline() = default;
     // `constants` are the shader's specialisation constants 0, 1, ... (32-bit each).
+    // `extraSets` are sets 1, 2, ... (bound with vkCmdBindDescriptorSets).
     static Result<Pipeline> compute(Context& ctx, SpirvCode code, std::span<const BindingDesc> bindings,
-                                    uint32_t pushConstantBytes, std::span<const uint32_t> constants = {});
+                                    uint32_t pushConstantBytes, std::span<const uint32_t> constants = {},
+                                    std::span<const VkDescriptorSetLayout> extraSets = {});
     static Result<Pipeline> graphics(Context& ctx, const GraphicsDesc& desc);
     ~Pipeline() { reset(); }
     Pipeline(Pipeline&& o) noexcept { *this = std::move(o); }

@@ -1,0 +1,162 @@
+// Path-tracing pass (reference quality): one path per pixel and sample, from a thin-lens
+// camera ray (shared/lens.h) through the BVH (lib/bvh.glsl). At each surface: its emission,
+// next event estimation to every punctual light (a shadow ray each: delta lights need no
+// MIS), then a direction from the material's own sampler (shared/brdf_sampling.h); paths
+// that escape see the environment (the full one for camera rays, the lighting one after a
+// bounce, so a sun that a directional light stands for is not counted twice). Russian
+// roulette from rouletteDepth on, survivors divided by their survival probability. The
+// result is folded into the running mean and M2.
+// Not yet here (the path-tracing issue): environment and emissive-triangle sampling with
+// MIS, the hybrid start from the G-buffer.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shared/brdf_sampling.h"
+#include "shared/environment_gpu.h"
+#include "shared/normal_mapping.h"
+#include "shared/path_trace.h"
+#include "shared/random.h"
+#include "shared/scene_gpu.h"
+
+#define PENUMBRA_BVH_BINDING kBindPathBvh
+#include "lib/bvh.glsl"
+
+layout(local_size_x = kPathTile, local_size_y = kPathTile) in;
+layout(scalar, set = 0, binding = kBindPathVertices) readonly buffer Vertices { VertexGpu vertices[]; };
+layout(scalar, set = 0, binding = kBindPathIndices) readonly buffer Indices { uint indices[]; };
+layout(set = 0, binding = kBindPathMaterials) uniform usamplerBuffer materialTexels;
+layout(set = 0, binding = kBindPathLights) uniform usamplerBuffer lightTexels;
+layout(scalar, set = 0, binding = kBindPathScene) uniform Scene { SceneUniforms scene; };
+layout(scalar, set = 0, binding = kBindPathEnvironment) uniform Environment { EnvironmentGpu environment; };
+layout(scalar, set = 0, binding = kBindPathLighting) uniform Lighting { EnvironmentGpu lighting; };
+layout(set = 0, binding = kBindPathEnvironmentMap) uniform sampler2D environmentMap;
+layout(scalar, set = 0, binding = kBindPathMean) buffer Mean { vec4 means[]; };
+layout(scalar, set = 0, binding = kBindPathM2) buffer M2 { vec4 m2s[]; };
+layout(scalar, push_constant) uniform Push { PathTraceParams params; };
+#include "lib/accumulate.glsl"
+#include "lib/environment.glsl"
+#include "lib/materials.glsl"
+
+// lightIncident from lib/shading.glsl, which needs the raster's bindings: the same formulas.
+vec3 punctualIncident(LightGpu light, vec3 p, out vec3 toLight, out float distance) {
+    if (light.type == kLightDirectional) {
+        toLight = -light.direction;
+        distance = kBvhInfinity;
+        return light.intensity;
+    }
+    vec3 d = light.position - p;
+    float dist2 = max(dot(d, d), 1e-8);
+    distance = sqrt(dist2);
+    toLight = d / distance;
+    float falloff = 1.0 / dist2;
+    if (light.range > 0.0) {
+        float r = dist2 / (light.range * light.range);
+        float w = clamp(1.0 - r * r, 0.0, 1.0);
+        falloff *= w * w;
+    }
+    if (light.type == kLightSpot) {
+        float t = clamp(dot(-toLight, light.direction) * light.spotScale + light.spotOffset, 0.0, 1.0);
+        falloff *= t * t;
+    }
+    return light.intensity * falloff;
+}
+
+LightGpu loadLight(uint k) {
+    int t = int(k * kLightTexels);
+    uvec4 a = texelFetch(lightTexels, t), b = texelFetch(lightTexels, t + 1);
+    uvec4 c = texelFetch(lightTexels, t + 2), d = texelFetch(lightTexels, t + 3);
+    return LightGpu(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), uintBitsToFloat(b.w), uintBitsToFloat(c.xyz),
+                    uintBitsToFloat(c.w), uintBitsToFloat(d.x), 0u, 0u, 0u);
+}
+
+// A point just off the surface along the geometric normal, scaled to the coordinates'
+// magnitude so that float rounding cannot put it back under the surface.
+vec3 offsetAlong(vec3 p, vec3 ng) {
+    float scale = max(max(abs(p.x), abs(p.y)), max(abs(p.z), 1.0));
+    return p + ng * (scale * 2e-5);
+}
+
+bool visible(vec3 from, vec3 dir, float distance) {
+    BvhHitGpu h = bvhAnyHit(BvhRayGpu(from, 0.0, dir, distance * (1.0 - 1e-4)));
+    return h.triangle == kBvhNoHit;
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(uvec2(pixel), params.size))) return;
+    vec4 r0 = random4(params.seed, uvec2(pixel), params.sampleIndex, 0u);
+    // A uniform point in the pixel (box filter); row 0 at the top, as in the raster's image.
+    vec2 ndc = (vec2(pixel) + r0.xy) / vec2(params.size) * 2.0 - 1.0;
+    vec3 origin, dir;
+    lensRay(params.camera, ndc, r0.zw, origin, dir);
+    vec3 radiance = vec3(0.0), throughput = vec3(1.0);
+    UvGradients noFootprint = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0)); // level 0
+    for (uint depth = 0u; depth < params.maxDepth; ++depth) {
+        BvhHitGpu hit = bvhClosestHit(BvhRayGpu(origin, 0.0, dir, kBvhInfinity));
+        if (hit.triangle == kBvhNoHit) {
+            radiance += throughput * (depth == 0u ? environmentRadianceOf(environment, dir)
+                                                  : environmentRadianceOf(lighting, dir));
+            break;
+        }
+        VertexGpu a = vertices[indices[3u * hit.triangle]];
+        VertexGpu b = vertices[indices[3u * hit.triangle + 1u]];
+        VertexGpu c = vertices[indices[3u * hit.triangle + 2u]];
+        vec3 w = vec3(1.0 - hit.barycentrics.x - hit.barycentrics.y, hit.barycentrics);
+        // On the triangle, from its corners: exact on axis-aligned planes, where origin + t dir
+        // would wander by rounding (and flip a procedural checker's cells).
+        vec3 position = w.x * a.position + w.y * b.position + w.z * c.position;
+        vec3 v = -dir;
+        vec3 ngWinding = normalize(cross(b.position - a.position, c.position - a.position));
+        bool front = dot(ngWinding, v) >= 0.0;
+        vec3 ng = front ? ngWinding : -ngWinding; // on the side the ray came from
+        vec3 n = normalize(w.x * a.normal + w.y * b.normal + w.z * c.normal);
+        vec4 tangent = w.x * a.tangent + w.y * b.tangent + w.z * c.tangent;
+        tangent.w = a.tangent.w;
+        if (!front) { // the back of a double-sided surface: its whole frame turns over
+            n = -n;
+            tangent = -tangent;
+        }
+        vec2 uv0 = w.x * a.uv0 + w.y * b.uv0 + w.z * c.uv0, uv1 = w.x * a.uv1 + w.y * b.uv1 + w.z * c.uv1;
+        vec4 color = w.x * a.color + w.y * b.color + w.z * c.color;
+        MaterialGpu m = loadMaterial(a.material);
+        vec4 base = baseColorAt(m, position, color, uv0, uv1, noFootprint);
+        if (kAnyAlphaMask && (m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) {
+            origin = offsetAlong(position, -ng); // cut out: the path goes on through
+            continue;
+        }
+        if (m.normalTexture.location != kNoTexture) {
+            vec3 texel = sampleSlot(m.normalTexture, uv0, uv1, noFootprint, vec4(0.5, 0.5, 1.0, 1.0), kNormalClasses,
+                                    false).rgb;
+            n = applyTangentSpace(n, tangent, tangentSpaceNormal(texel, m.normalScale));
+        }
+        n = shadingNormal(params.normalStrategy, n, ng, v);
+        vec4 mr = sampleSlot(m.metallicRoughnessTexture, uv0, uv1, noFootprint, vec4(1.0), kMetallicRoughnessClasses,
+                             false);
+        vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, noFootprint, vec4(1.0), kEmissiveClasses,
+                                               true).rgb;
+        radiance += throughput * emitted;
+        BrdfSurface s = BrdfSurface(base.rgb, m.metallic * mr.b, m.specularColor, m.roughness * mr.g,
+                                    m.specularFactor, params.brdf);
+        vec3 from = offsetAlong(position, ng);
+        for (uint k = 0u; k < scene.lightCount; ++k) {
+            vec3 l;
+            float distance;
+            vec3 e = punctualIncident(loadLight(k), position, l, distance);
+            float nl = dot(n, l);
+            if (nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance))
+                radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
+        }
+        vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 1u + depth);
+        float pdf;
+        vec3 l = sampleMaterial(s, n, v, u.xyz, pdf);
+        if (!(pdf > 0.0) || dot(ng, l) <= 0.0) break; // below the surface: the path ends
+        throughput *= materialBrdf(s, n, v, l) * dot(n, l) / pdf;
+        if (depth + 1u >= params.rouletteDepth) {
+            float survive = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
+            if (!(u.w < survive)) break;
+            throughput /= survive;
+        }
+        origin = from;
+        dir = l;
+    }
+    accumulateSample(uint(pixel.y) * params.size.x + uint(pixel.x), params.sampleIndex, vec4(radiance, 1.0));
+}

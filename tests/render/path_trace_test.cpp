@@ -1,0 +1,158 @@
+// Reference-quality path tracing against analytic answers: a white Lambert sphere in a
+// uniform environment of radiance 1 is 1 everywhere (the furnace), and inside a closed
+// sphere of albedo 0.5 that emits 0.5 a path of d interactions gathers 1 - 0.5^d, exactly
+// without Russian roulette and in expectation with it; the demo scene's reference render
+// has no NaN or Inf.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test.h"
+#include "penumbra/image_io.h"
+#include "penumbra/renderer.h"
+#include "test_util.h"
+
+using namespace penumbra;
+
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+// A closed, flat-shaded UV sphere: each triangle has its own corners and its face normal, so
+// shading and geometric normals agree. (With interpolated normals some cosine-sampled
+// directions fall below the faces and end their paths: a darkening of the shading-normal
+// kind, which these analytic checks must not mix in.)
+Mesh sphereMesh(uint32_t rings = 24, uint32_t segments = 48) {
+    auto at = [&](uint32_t r, uint32_t s) {
+        const float phi = kPi * float(r) / float(rings), theta = 2.0f * kPi * float(s) / float(segments);
+        return glm::vec3(std::sin(phi) * std::sin(theta), std::cos(phi), std::sin(phi) * std::cos(theta));
+    };
+    Mesh m;
+    auto triangle = [&](glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+        const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+        for (const glm::vec3& p : {a, b, c}) {
+            m.indices.push_back(uint32_t(m.positions.size()));
+            m.positions.push_back(p);
+            m.normals.push_back(n);
+        }
+    };
+    for (uint32_t r = 0; r < rings; ++r)
+        for (uint32_t s = 0; s < segments; ++s) {
+            // None at the poles, where they would be degenerate.
+            if (r > 0) triangle(at(r, s), at(r + 1, s), at(r, s + 1));
+            if (r + 1 < rings) triangle(at(r, s + 1), at(r + 1, s), at(r + 1, s + 1));
+        }
+    return m;
+}
+
+Material lambert(glm::vec3 albedo) {
+    Material m;
+    m.baseColorFactor = glm::vec4(albedo, 1.0f);
+    m.specularFactor = 0.0f; // pure Lambert: cosine sampling is exact, f cos / pdf = albedo
+    return m;
+}
+
+RenderSettings reference(uint32_t spp, uint32_t maxDepth, uint32_t rouletteDepth) {
+    RenderSettings s;
+    s.width = s.height = 32;
+    s.spp = spp;
+    s.quality = Quality::Reference;
+    s.maxDepth = maxDepth;
+    s.rouletteDepth = rouletteDepth;
+    s.encoding = OutputEncoding::Linear;
+    return s;
+}
+
+// The camera at the centre of a closed sphere of albedo 0.5 that emits 0.5.
+Scene insideSphere() {
+    Scene s;
+    s.meshes = {sphereMesh()};
+    s.instances = {{0, glm::mat4(3.0f)}};
+    Material m = lambert(glm::vec3(0.5f));
+    m.emissiveFactor = glm::vec3(0.5f);
+    s.materials = {m};
+    Camera c;
+    c.position = {0.0f, 0.0f, 0.0f};
+    c.target = {0.0f, 0.0f, -1.0f};
+    c.yFov = 1.2f;
+    s.cameras = {c};
+    return s;
+}
+
+class PathTrace : public test::GpuTest {};
+
+} // namespace
+
+TEST_F(PathTrace, WhiteFurnace) {
+    Scene s;
+    s.meshes = {sphereMesh()};
+    s.instances = {{0, glm::mat4(1.0f)}};
+    s.materials = {lambert(glm::vec3(1.0f))};
+    Camera c;
+    c.position = {0.0f, 0.3f, 3.0f};
+    c.target = {0.0f, 0.0f, 0.0f};
+    c.yFov = 0.9f;
+    s.cameras = {c};
+    s.environment.kind = EnvironmentKind::Uniform;
+    s.environment.color = glm::vec3(1.0f);
+    auto out = test::renderer().render(s, reference(4, 5, 3));
+    ASSERT_TRUE(out) << out.error().message;
+    double worst = 0.0;
+    for (size_t i = 0; i < out->mean.pixels.size(); ++i)
+        if (i % 4 != 3) worst = std::max(worst, std::fabs(double(out->mean.pixels[i]) - 1.0));
+    std::printf("white furnace: worst |L - 1| = %.2e\n", worst);
+    EXPECT_LT(worst, 0.025); // pbrt's tolerance for analytic scenes; cosine sampling makes it exact here
+    EXPECT_LT(worst, 1e-4);
+}
+
+TEST_F(PathTrace, DepthLimitGivesTheGeometricSeries) {
+    const Scene s = insideSphere();
+    for (uint32_t d = 1; d <= 5; ++d) {
+        // Russian roulette after the last interaction: none, every path is the same number.
+        auto out = test::renderer().render(s, reference(2, d, d + 1));
+        ASSERT_TRUE(out) << out.error().message;
+        const double expected = 1.0 - std::pow(0.5, d);
+        double worst = 0.0;
+        for (size_t i = 0; i < out->mean.pixels.size(); ++i)
+            if (i % 4 != 3) worst = std::max(worst, std::fabs(double(out->mean.pixels[i]) - expected));
+        std::printf("depth %u: expected %.5f, worst deviation %.2e\n", d, expected, worst);
+        EXPECT_LT(worst, 1e-4) << "depth " << d;
+    }
+}
+
+TEST_F(PathTrace, RussianRouletteStaysUnbiased) {
+    // Roulette from the first interaction on: noisy paths, the same expectation.
+    const Scene s = insideSphere();
+    const uint32_t d = 6, spp = 64;
+    auto out = test::renderer().render(s, reference(spp, d, 1));
+    ASSERT_TRUE(out) << out.error().message;
+    double sum = 0.0, variance = 0.0;
+    const size_t pixels = out->mean.pixelCount();
+    for (size_t p = 0; p < pixels; ++p) {
+        sum += out->mean.pixels[p * 4 + 1];
+        variance += out->variance.pixels[p * 4 + 1];
+    }
+    const double n = double(pixels), mean = sum / n, expected = 1.0 - std::pow(0.5, d);
+    const double standardError = std::sqrt(variance / n / (double(spp) * n));
+    std::printf("roulette: mean %.5f, expected %.5f, standard error %.5f\n", mean, expected, standardError);
+    EXPECT_GT(variance, 0.0) << "roulette must make paths differ";
+    EXPECT_LT(std::fabs(mean - expected), 4.0 * standardError + 1e-6);
+}
+
+TEST_F(PathTrace, TheDemoHasNoNanOrInf) {
+    RenderSettings s = reference(2, 5, 3);
+    s.width = 96;
+    s.height = 54;
+    auto out = test::renderer().render(makeDemoScene(), s);
+    ASSERT_TRUE(out) << out.error().message;
+    (void)writePng(test::scratchPath("path_trace", "demo_reference.png"), out->display);
+    size_t bad = 0;
+    double sum = 0.0;
+    for (float v : out->mean.pixels) {
+        bad += !std::isfinite(v);
+        sum += v;
+    }
+    EXPECT_EQ(bad, 0u);
+    EXPECT_GT(sum / double(out->mean.pixels.size()), 0.1) << "the demo must be lit";
+}
