@@ -218,6 +218,14 @@ const std::vector<Option>& options() {
          [](CliOptions& o, std::string_view v) {
              return assign(o.settings.maxDepth, parseInteger<uint32_t>("--max-depth", v, 1, RenderSettings::kMaxDepth));
          }},
+        {"--sampling", true,
+         [](CliOptions& o, std::string_view v) {
+             auto l = parseLightSampling(v);
+             if (!l)
+                 return Result<void>(badInput("--sampling: expected mis, brdf or nee, got '" + std::string(v) + "'"));
+             o.settings.sampling = *l;
+             return Result<void>();
+         }},
         {"--debug-view", true,
          [](CliOptions& o, std::string_view v) {
              auto d = parseDebugView(v);
@@ -299,6 +307,9 @@ usage: penumbra-render [options]
                          prefiltered environment, no shadows or indirect light; reference:
                          path tracing from the camera (thin lens, shadows, indirect light)
   --max-depth N          path tracing: surface interactions per path at most (default 5)
+  --sampling S           path tracing, how the environment is found: mis (default: light and
+                         material samples, power heuristic), brdf (material samples only) or
+                         nee (light samples only)
   --debug-view V         show one G-buffer channel instead of the shaded image: depth,
                          shading-normal, geometric-normal, metallic, roughness, material-id,
                          triangle-id, barycentrics (data, shown as they are) or base-color,

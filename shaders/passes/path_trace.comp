@@ -1,17 +1,21 @@
 // Path-tracing pass (reference quality): one path per pixel and sample, from a thin-lens
 // camera ray (shared/lens.h) through the BVH (lib/bvh.glsl). At each surface: its emission,
 // next event estimation to every punctual light (a shadow ray each: delta lights need no
-// MIS), then a direction from the material's own sampler (shared/brdf_sampling.h); paths
-// that escape see the environment (the full one for camera rays, the lighting one after a
-// bounce, so a sun that a directional light stands for is not counted twice). Russian
-// roulette from rouletteDepth on, survivors divided by their survival probability. The
-// result is folded into the running mean and M2.
-// Not yet here (the path-tracing issue): environment and emissive-triangle sampling with
-// MIS, the hybrid start from the G-buffer.
+// MIS) and to the environment (shared/env_sampling.h), then a direction from the material's
+// own sampler (shared/brdf_sampling.h). Paths that escape see the environment: the full one
+// for camera rays, the lighting one after a bounce (a sun that a directional light stands
+// for is not counted twice). Environment light found both ways is weighted by the power
+// heuristic (shared/mis.h), or comes one way only (params.sampling). Russian roulette from
+// rouletteDepth on, survivors divided by their survival probability. The result is folded
+// into the running mean and M2.
+// Not yet here (the path-tracing issue): emissive-triangle sampling, the hybrid start from
+// the G-buffer.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/brdf_sampling.h"
+#include "shared/env_sampling.h"
 #include "shared/environment_gpu.h"
+#include "shared/mis.h"
 #include "shared/normal_mapping.h"
 #include "shared/path_trace.h"
 #include "shared/random.h"
@@ -31,6 +35,7 @@ layout(scalar, set = 0, binding = kBindPathLighting) uniform Lighting { Environm
 layout(set = 0, binding = kBindPathEnvironmentMap) uniform sampler2D environmentMap;
 layout(scalar, set = 0, binding = kBindPathMean) buffer Mean { vec4 means[]; };
 layout(scalar, set = 0, binding = kBindPathM2) buffer M2 { vec4 m2s[]; };
+layout(set = 0, binding = kBindPathLightingTable) uniform usamplerBuffer lightingTable;
 layout(scalar, push_constant) uniform Push { PathTraceParams params; };
 #include "lib/accumulate.glsl"
 #include "lib/environment.glsl"
@@ -80,6 +85,32 @@ bool visible(vec3 from, vec3 dir, float distance) {
     return h.triangle == kBvhNoHit;
 }
 
+AliasEntry loadAlias(uint i) {
+    uvec4 t = texelFetch(lightingTable, int(i));
+    return AliasEntry(uintBitsToFloat(t.x), t.y, uintBitsToFloat(t.z), t.w);
+}
+
+// The solid-angle pdf with which sampleLighting returns world direction d.
+float lightingPdf(vec3 d) {
+    uvec2 size = params.envTableSize;
+    vec3 m = rotateAboutY(d, lighting.cosRotation, -lighting.sinRotation); // world -> map
+    float sinTheta;
+    uint texel = envTexelOf(m, size.x, size.y, sinTheta);
+    return envSolidAnglePdf(loadAlias(texel).pdf, size.x, size.y, sinTheta);
+}
+
+// A world direction toward the lighting environment, by its table, and its pdf.
+vec3 sampleLighting(vec3 u, out float pdf) {
+    uvec2 size = params.envTableSize;
+    float fraction;
+    uint slot = aliasSlot(u.x, size.x * size.y, fraction);
+    uint texel = aliasPick(slot, loadAlias(slot), fraction);
+    vec3 m = envTexelDirection(texel, size.x, size.y, u.yz);
+    vec3 d = rotateAboutY(m, lighting.cosRotation, lighting.sinRotation); // map -> world
+    pdf = lightingPdf(d);
+    return d;
+}
+
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(pixel), params.size))) return;
@@ -89,12 +120,20 @@ void main() {
     vec3 origin, dir;
     lensRay(params.camera, ndc, r0.zw, origin, dir);
     vec3 radiance = vec3(0.0), throughput = vec3(1.0);
+    bool envLight = params.envTableSize.x > 0u;
+    float lastPdf = 0.0; // of the material sample that made the current ray
     UvGradients noFootprint = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0)); // level 0
     for (uint depth = 0u; depth < params.maxDepth; ++depth) {
         BvhHitGpu hit = bvhClosestHit(BvhRayGpu(origin, 0.0, dir, kBvhInfinity));
         if (hit.triangle == kBvhNoHit) {
-            radiance += throughput * (depth == 0u ? environmentRadianceOf(environment, dir)
-                                                  : environmentRadianceOf(lighting, dir));
+            if (depth == 0u) {
+                radiance += environmentRadianceOf(environment, dir);
+            } else {
+                float weight = 1.0;
+                if (envLight && params.sampling == kSamplingNee) weight = 0.0;
+                if (envLight && params.sampling == kSamplingMis) weight = powerHeuristic(lastPdf, lightingPdf(dir));
+                radiance += throughput * environmentRadianceOf(lighting, dir) * weight;
+            }
             break;
         }
         VertexGpu a = vertices[indices[3u * hit.triangle]];
@@ -145,11 +184,24 @@ void main() {
             if (nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance))
                 radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
         }
-        vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 1u + depth);
+        if (envLight && params.sampling != kSamplingBrdf) {
+            vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 2u * depth + 2u);
+            float pdfLight;
+            vec3 l = sampleLighting(ue.xyz, pdfLight);
+            float nl = dot(n, l);
+            if (pdfLight > 0.0 && nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, kBvhInfinity)) {
+                float weight =
+                    params.sampling == kSamplingMis ? powerHeuristic(pdfLight, materialPdf(s, n, v, l)) : 1.0;
+                radiance += throughput * materialBrdf(s, n, v, l) * environmentRadianceOf(lighting, l) * nl *
+                            (weight / pdfLight);
+            }
+        }
+        vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 2u * depth + 1u);
         float pdf;
         vec3 l = sampleMaterial(s, n, v, u.xyz, pdf);
         if (!(pdf > 0.0) || dot(ng, l) <= 0.0) break; // below the surface: the path ends
         throughput *= materialBrdf(s, n, v, l) * dot(n, l) / pdf;
+        lastPdf = pdf;
         if (depth + 1u >= params.rouletteDepth) {
             float survive = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
             if (!(u.w < survive)) break;

@@ -17,9 +17,17 @@ const uint kBindPathLighting = 8;       // uniform buffer, EnvironmentGpu: the e
 const uint kBindPathEnvironmentMap = 9; // combined image sampler: the lat-long map
 const uint kBindPathMean = 10;          // storage buffer vec4[], read-write: running mean
 const uint kBindPathM2 = 11;            // storage buffer vec4[], read-write: sum of squared deviations
+const uint kBindPathLightingTable = 12; // uniform texel buffer R32G32B32A32_UINT: the lighting environment's
+                                        // AliasEntry[] (shared/env_sampling.h), envTableSize texels
 const uint kPathTile = 8;               // 8x8 threads per workgroup
 
-// 112 bytes (within the 128 bytes every Vulkan device offers).
+// How paths find the environment (and, later, emissive triangles); punctual lights are
+// always sampled, since no direction from the material can hit them.
+const uint kSamplingMis = 0;  // light samples and material samples, weighted by the power heuristic
+const uint kSamplingBrdf = 1; // material samples only: a path finds a light by hitting it
+const uint kSamplingNee = 2;  // light samples only: light that material samples hit is not counted
+
+// 124 bytes (within the 128 bytes every Vulkan device offers).
 struct PathTraceParams {
     LensCameraGpu camera;
     uvec2 size;          // image size, pixels
@@ -29,8 +37,10 @@ struct PathTraceParams {
     uint rouletteDepth;  // Russian roulette from this interaction on
     uint brdf;           // kBrdf* (shared/brdf.h)
     uint normalStrategy; // kNormalStrategy* (shared/normal_mapping.h)
+    uvec2 envTableSize;  // the lighting table's map size; 0 x 0: no environment to sample
+    uint sampling;       // kSampling*
 };
-PENUMBRA_GPU_SIZE(PathTraceParams, 112);
+PENUMBRA_GPU_SIZE(PathTraceParams, 124);
 
 PENUMBRA_GPU_END
 #endif

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "gpu_test.h"
+#include "penumbra/environment.h"
 #include "penumbra/image_io.h"
 #include "penumbra/renderer.h"
 #include "test_util.h"
@@ -84,7 +85,8 @@ class PathTrace : public test::GpuTest {};
 
 } // namespace
 
-TEST_F(PathTrace, WhiteFurnace) {
+// A white Lambert sphere under a uniform environment of radiance 1.
+Scene furnace() {
     Scene s;
     s.meshes = {sphereMesh()};
     s.instances = {{0, glm::mat4(1.0f)}};
@@ -96,14 +98,110 @@ TEST_F(PathTrace, WhiteFurnace) {
     s.cameras = {c};
     s.environment.kind = EnvironmentKind::Uniform;
     s.environment.color = glm::vec3(1.0f);
-    auto out = test::renderer().render(s, reference(4, 5, 3));
-    ASSERT_TRUE(out) << out.error().message;
-    double worst = 0.0;
-    for (size_t i = 0; i < out->mean.pixels.size(); ++i)
-        if (i % 4 != 3) worst = std::max(worst, std::fabs(double(out->mean.pixels[i]) - 1.0));
-    std::printf("white furnace: worst |L - 1| = %.2e\n", worst);
-    EXPECT_LT(worst, 0.025); // pbrt's tolerance for analytic scenes; cosine sampling makes it exact here
-    EXPECT_LT(worst, 1e-4);
+    return s;
+}
+
+TEST_F(PathTrace, WhiteFurnace) {
+    // Material samples alone: cosine sampling of a Lambert surface has f cos / pdf = 1, so
+    // every path is exactly 1. With environment samples (NEE, MIS) paths vary; their mean
+    // over the image must still be 1 within pbrt's analytic-scene tolerance, 0.025.
+    for (LightSampling sampling : {LightSampling::Brdf, LightSampling::Nee, LightSampling::Mis}) {
+        RenderSettings settings = reference(sampling == LightSampling::Brdf ? 4 : 32, 5, 3);
+        settings.sampling = sampling;
+        auto out = test::renderer().render(furnace(), settings);
+        ASSERT_TRUE(out) << out.error().message;
+        double worst = 0.0, sum = 0.0;
+        for (size_t i = 0; i < out->mean.pixels.size(); ++i)
+            if (i % 4 != 3) {
+                worst = std::max(worst, std::fabs(double(out->mean.pixels[i]) - 1.0));
+                sum += out->mean.pixels[i];
+            }
+        const double mean = sum / double(out->mean.pixelCount() * 3);
+        std::printf("white furnace, %s: image mean %.5f, worst pixel |L - 1| = %.2e\n",
+                    std::string(toString(sampling)).c_str(), mean, worst);
+        EXPECT_NEAR(mean, 1.0, 0.025) << toString(sampling);
+        if (sampling == LightSampling::Brdf) {
+            EXPECT_LT(worst, 1e-4);
+        }
+    }
+}
+
+TEST_F(PathTrace, SamplingStrategiesAgree) {
+    // Environment light found by material samples only, by light samples only, and by both
+    // with MIS: three estimates of the same image (a lat-long map, a rough metal and a rough
+    // dielectric sphere on a Lambert floor, under a sun), compared pixel by pixel with a
+    // two-sample Z-test (Sidak-corrected, alpha 0.01). The lobes are rough on purpose: on a
+    // glossy lobe light samples alone rarely land in it, and at 64 samples their mean and
+    // variance are a heavy tail's (mostly too low), which no Z-test can judge.
+    auto load = loadLatLongMap(PENUMBRA_TEST_DATA_DIR "/env/OrientationLatLong.exr");
+    ASSERT_TRUE(load) << load.error().message;
+    Scene s;
+    Mesh floor;
+    floor.positions = {{-3, -1, -3}, {3, -1, -3}, {-3, -1, 3}, {3, -1, 3}};
+    floor.normals.assign(4, glm::vec3(0, 1, 0));
+    floor.indices = {0, 2, 1, 1, 2, 3};
+    floor.material = 2;
+    Mesh ball = sphereMesh();
+    Mesh glossy = ball;
+    glossy.material = 1;
+    s.meshes = {ball, glossy, floor};
+    glm::mat4 left(0.8f), right(0.8f);
+    left[3] = glm::vec4(-0.9f, -0.2f, 0.0f, 1.0f);
+    right[3] = glm::vec4(0.9f, -0.2f, 0.0f, 1.0f);
+    s.instances = {{0, left}, {1, right}, {2, glm::mat4(1.0f)}};
+    Material metal;
+    metal.baseColorFactor = glm::vec4(0.95f, 0.64f, 0.54f, 1.0f);
+    metal.metallicFactor = 1.0f;
+    metal.roughnessFactor = 0.8f;
+    Material dielectric;
+    dielectric.baseColorFactor = glm::vec4(0.1f, 0.3f, 0.7f, 1.0f);
+    dielectric.roughnessFactor = 0.6f;
+    s.materials = {metal, dielectric, lambert(glm::vec3(0.6f))};
+    Camera c;
+    c.position = {0.0f, 0.8f, 4.0f};
+    c.target = {0.0f, -0.3f, 0.0f};
+    c.yFov = 0.8f;
+    s.cameras = {c};
+    s.environment = load->environment;
+    s.environment.rotationDegrees = 40.0f;
+    Light sun;
+    sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, -0.4f));
+    sun.intensity = 1.5f;
+    s.lights = {sun};
+    std::vector<RenderOutput> outs;
+    for (LightSampling sampling : {LightSampling::Mis, LightSampling::Brdf, LightSampling::Nee}) {
+        RenderSettings settings = reference(64, 4, 3);
+        settings.width = 48;
+        settings.height = 36;
+        settings.sampling = sampling;
+        settings.seed = uint64_t(sampling) + 1; // independent estimates
+        auto out = test::renderer().render(s, settings);
+        ASSERT_TRUE(out) << out.error().message;
+        (void)writePng(test::scratchPath("path_trace", "strategies_" + std::string(toString(sampling)) + ".png"),
+                       out->display);
+        outs.push_back(std::move(*out));
+    }
+    const double tests = double(outs[0].mean.pixelCount() * 3);
+    const double perTest = 1.0 - std::pow(1.0 - 0.01, 1.0 / tests);
+    for (size_t k : {1u, 2u}) {
+        size_t failed = 0;
+        double worst = 0.0;
+        for (size_t i = 0; i < outs[0].mean.pixels.size(); ++i) {
+            if (i % 4 == 3) continue;
+            const double d = double(outs[0].mean.pixels[i]) - double(outs[k].mean.pixels[i]);
+            const double var = (double(outs[0].variance.pixels[i]) + double(outs[k].variance.pixels[i])) / 64.0;
+            if (var < 1e-12) {
+                failed += std::fabs(d) > 1e-4;
+                continue;
+            }
+            const double z = std::fabs(d) / std::sqrt(var);
+            worst = std::max(worst, z);
+            failed += std::erfc(z / std::sqrt(2.0)) < perTest;
+        }
+        std::printf("mis vs %s: %zu of %.0f pixel channels differ significantly (worst |z| %.2f)\n",
+                    k == 1 ? "brdf" : "nee", failed, tests, worst);
+        EXPECT_LE(double(failed), 0.0025 * tests) << (k == 1 ? "brdf" : "nee");
+    }
 }
 
 TEST_F(PathTrace, DepthLimitGivesTheGeometricSeries) {

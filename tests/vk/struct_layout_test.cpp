@@ -30,6 +30,7 @@
 #include "gbuffer.frag.spv.h"
 #include "gbuffer.vert.spv.h"
 #include "lens_check.comp.spv.h"
+#include "path_trace.comp.spv.h"
 #include "random_check.comp.spv.h"
 #include "shared/bvh_trace.h"
 #include "shared/cubemap.h"
@@ -37,6 +38,7 @@
 #include "shared/encode.h"
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
+#include "shared/path_trace.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
 #include "shared/sky.h"
@@ -125,6 +127,11 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"EnvSamplingCase",
          {MEMBER(EnvSamplingCase, u), MEMBER(EnvSamplingCase, width), MEMBER(EnvSamplingCase, height),
           MEMBER(EnvSamplingCase, direction), MEMBER(EnvSamplingCase, pdf)}},
+        {"PathTraceParams",
+         {MEMBER(PathTraceParams, camera), MEMBER(PathTraceParams, size), MEMBER(PathTraceParams, sampleIndex),
+          MEMBER(PathTraceParams, seed), MEMBER(PathTraceParams, maxDepth), MEMBER(PathTraceParams, rouletteDepth),
+          MEMBER(PathTraceParams, brdf), MEMBER(PathTraceParams, normalStrategy), MEMBER(PathTraceParams, envTableSize),
+          MEMBER(PathTraceParams, sampling)}},
         {"LensCameraGpu",
          {MEMBER(LensCameraGpu, position), MEMBER(LensCameraGpu, apertureRadius), MEMBER(LensCameraGpu, right),
           MEMBER(LensCameraGpu, focusDistance), MEMBER(LensCameraGpu, up), MEMBER(LensCameraGpu, tanHalfFovY),
@@ -162,7 +169,8 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_lens_check_comp),
                            SPIRV(kSpirv_env_sampling_check_comp),
                            SPIRV(kSpirv_brdf_sampling_check_comp),
-                           SPIRV(kSpirv_random_check_comp)};
+                           SPIRV(kSpirv_random_check_comp),
+                           SPIRV(kSpirv_path_trace_comp)};
 #undef SPIRV
 
 } // namespace

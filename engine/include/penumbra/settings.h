@@ -61,6 +61,17 @@ enum class Quality {
 std::string_view toString(Quality q);
 std::optional<Quality> parseQuality(std::string_view s);
 
+// How the path tracer finds the environment (punctual lights are always sampled: no
+// direction from a material can hit them).
+enum class LightSampling {
+    Mis,  // light samples and material samples, weighted by the power heuristic
+    Brdf, // material samples only
+    Nee,  // light samples only (next event estimation)
+};
+
+std::string_view toString(LightSampling l);
+std::optional<LightSampling> parseLightSampling(std::string_view s);
+
 // What the image shows: the shaded scene, or one G-buffer channel to look at
 // (shaders/shared/gbuffer.h). Data views (all but base-color, specular and emission) are
 // written as they are: no exposure, tone mapping or output encoding.
@@ -106,6 +117,7 @@ struct RenderSettings {
     // roulette may end a path (survivors are divided by their survival probability).
     uint32_t maxDepth = 5;
     uint32_t rouletteDepth = 3;
+    LightSampling sampling = LightSampling::Mis;
     DebugView debugView = DebugView::None;
     // Copy the mean radiance and the variance into RenderOutput (false: the display image only,
     // what an interactive frame needs; saves two float images' copies).

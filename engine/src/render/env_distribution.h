@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "penumbra/environment.h"
 #include "penumbra/image.h"
 #include "shared/env_sampling.h"
 
@@ -29,5 +30,13 @@ struct EnvironmentDistribution {
 // texel row's polar angle. A map with no positive weight gives the sine weights alone
 // (uniform over the sphere's area, texel by texel).
 EnvironmentDistribution buildEnvironmentDistribution(const ImageF& map);
+
+// The distribution that samples an environment as a light, in its map space (before its
+// rotation): a lat-long map's own texels, box-averaged down to at most kMaxLightingWidth
+// across (the pdf only steers samples; their radiance is the full map's); a sky or uniform
+// colour evaluated at the texel centres of a kProceduralWidth x kProceduralWidth / 2 grid.
+// Empty for no environment.
+constexpr uint32_t kMaxLightingWidth = 1024, kProceduralWidth = 256;
+EnvironmentDistribution buildLightingDistribution(const Environment& env);
 
 } // namespace penumbra::render

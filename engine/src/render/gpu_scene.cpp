@@ -2,6 +2,7 @@
 #include "render/gpu_scene.h"
 
 #include "render/dfg_table.h"
+#include "render/env_distribution.h"
 #include "vk/context.h"
 
 #include <vector>
@@ -126,8 +127,16 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     const uint32_t environmentLit = environment.kind != gpu::kEnvironmentNone ? 1u : 0u;
     const gpu::SceneUniforms uniforms{scene.ambient.sky, lightCount, scene.ambient.ground, environmentLit};
 
+    // The environment as a light: without a sun that a directional light stands for.
+    Environment lightingEnvironment = scene.environment;
+    if (lightingEnvironment.kind == EnvironmentKind::Sky && lightingEnvironment.sky.sunIsLight)
+        lightingEnvironment.sky.sunIrradiance = 0.0f;
+    EnvironmentDistribution lightingDistribution = buildLightingDistribution(lightingEnvironment);
+    if (lightingDistribution.table.empty()) lightingDistribution.table.push_back({}); // a view needs texels
+
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
+    g.lightingTableSize = {lightingDistribution.width, lightingDistribution.height};
     g.environmentLit = environmentLit != 0;
     auto classOf = [](const gpu::TextureSlotGpu& t) {
         return t.location == gpu::kNoTexture ? 0u : 1u << (t.location >> 16);
@@ -151,11 +160,16 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {&environment, sizeof(environment), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environment},
         {&lighting, sizeof(lighting), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environmentLighting},
         {dfgTable().data(), dfgTable().size() * sizeof(glm::vec2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
+        {lightingDistribution.table.data(), lightingDistribution.table.size() * sizeof(gpu::AliasEntry),
+         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.lightingTable},
     };
     PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
     auto materialView = vk::BufferView::create(ctx.device(), g.materials, VK_FORMAT_R32G32B32A32_UINT);
     PENUMBRA_TRY(materialView);
     g.materialTexels = std::move(*materialView);
+    auto tableView = vk::BufferView::create(ctx.device(), g.lightingTable, VK_FORMAT_R32G32B32A32_UINT);
+    PENUMBRA_TRY(tableView);
+    g.lightingTableTexels = std::move(*tableView);
     auto lightView = vk::BufferView::create(ctx.device(), g.lights, VK_FORMAT_R32G32B32A32_UINT);
     PENUMBRA_TRY(lightView);
     g.lightTexels = std::move(*lightView);

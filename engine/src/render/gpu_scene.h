@@ -44,6 +44,11 @@ struct GpuScene {
     EnvironmentCube prefilteredCube;
     vk::Buffer irradiance; // gpu::IrradianceGpu
     vk::Buffer dfg;        // vec2[2 kDfgSize^2]: the split sum's table (dfg_table.h)
+    // The lighting environment's sampling distribution (env_distribution.h), an alias table
+    // read as one R32G32B32A32_UINT texel per entry; size 0 x 0 without an environment.
+    vk::Buffer lightingTable;
+    vk::BufferView lightingTableTexels;
+    glm::uvec2 lightingTableSize{0, 0};
     uint32_t indexCount = 0;
     MaterialFeatures features;
     bool environmentLit = false; // the environment lights the scene (else the ambient term does)

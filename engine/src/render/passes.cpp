@@ -170,7 +170,8 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
                                      {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
                                      {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                                      {gpu::kBindPathMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                                     {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
+                                     {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindPathLightingTable, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
     const uint32_t constants[] = {features.baseColorClasses,         features.emissiveClasses, features.normalClasses,
                                   features.metallicRoughnessClasses, features.anyAlphaMask,    features.anyPattern};
     const VkDescriptorSetLayout sets[] = {textures};
@@ -197,6 +198,7 @@ void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gp
         .sampledImage(gpu::kBindPathEnvironmentMap, scene.environmentMap.view(), scene.environmentMap.sampler())
         .storageBuffer(gpu::kBindPathMean, mean.handle())
         .storageBuffer(gpu::kBindPathM2, m2.handle())
+        .uniformTexelBuffer(gpu::kBindPathLightingTable, scene.lightingTableTexels.handle())
         .push(ctx, cmd, m_pipeline);
     const VkDescriptorSet textures = scene.textures.set();
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipeline.layout(), gpu::kTextureSet, 1, &textures, 0,

@@ -110,6 +110,19 @@ std::optional<Quality> parseQuality(std::string_view s) {
     return parseNamed(s, {Quality::Raster, Quality::Reference});
 }
 
+std::string_view toString(LightSampling l) {
+    switch (l) {
+    case LightSampling::Mis: return "mis";
+    case LightSampling::Brdf: return "brdf";
+    case LightSampling::Nee: return "nee";
+    }
+    return "?";
+}
+
+std::optional<LightSampling> parseLightSampling(std::string_view s) {
+    return parseNamed(s, {LightSampling::Mis, LightSampling::Brdf, LightSampling::Nee});
+}
+
 std::string_view toString(DebugView v) {
     switch (v) {
     case DebugView::None: return "none";
@@ -498,6 +511,10 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
     params.seed = gpu::foldSeed(s.seed);
     params.maxDepth = s.maxDepth;
     params.rouletteDepth = s.rouletteDepth;
+    params.envTableSize = gpuScene.lightingTableSize;
+    params.sampling = s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
+                      : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
+                                                         : gpu::kSamplingMis;
     params.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
     params.normalStrategy = s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
                             : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
