@@ -1,15 +1,16 @@
 // Path-tracing pass (reference quality): one path per pixel and sample, from a thin-lens
 // camera ray (shared/lens.h) through the BVH (lib/bvh.glsl). At each surface: its emission,
 // next event estimation to every punctual light (a shadow ray each: delta lights need no
-// MIS) and to the environment (shared/env_sampling.h), then a direction from the material's
-// own sampler (shared/brdf_sampling.h). Paths that escape see the environment: the full one
-// for camera rays, the lighting one after a bounce (a sun that a directional light stands
-// for is not counted twice). Environment light found both ways is weighted by the power
-// heuristic (shared/mis.h), or comes one way only (params.sampling). Russian roulette from
-// rouletteDepth on, survivors divided by their survival probability. The result is folded
-// into the running mean and M2.
-// Not yet here (the path-tracing issue): emissive-triangle sampling, the hybrid start from
-// the G-buffer.
+// MIS), to the environment (shared/env_sampling.h) and to one emissive triangle chosen by
+// power (render/emitters.h), then a direction from the material's own sampler
+// (shared/brdf_sampling.h). Paths that escape see the environment: the full one for camera
+// rays, the lighting one after a bounce (a sun that a directional light stands for is not
+// counted twice). Environment and emitter light found both ways is weighted by the power
+// heuristic (shared/mis.h), or comes one way only (params.sampling). Emitters shine from both
+// sides, as a hit on either side counts their emission. Russian roulette from rouletteDepth
+// on, survivors divided by their survival probability. The result is folded into the
+// running mean and M2.
+// Not yet here (the path-tracing issue): the hybrid start from the G-buffer.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/brdf_sampling.h"
@@ -36,6 +37,8 @@ layout(set = 0, binding = kBindPathEnvironmentMap) uniform sampler2D environment
 layout(scalar, set = 0, binding = kBindPathMean) buffer Mean { vec4 means[]; };
 layout(scalar, set = 0, binding = kBindPathM2) buffer M2 { vec4 m2s[]; };
 layout(set = 0, binding = kBindPathLightingTable) uniform usamplerBuffer lightingTable;
+layout(set = 0, binding = kBindPathEmitters) uniform usamplerBuffer emitterTable;
+layout(set = 0, binding = kBindPathEmitterProbability) uniform samplerBuffer emitterProbability;
 layout(scalar, push_constant) uniform Push { PathTraceParams params; };
 #include "lib/accumulate.glsl"
 #include "lib/environment.glsl"
@@ -111,6 +114,42 @@ vec3 sampleLighting(vec3 u, out float pdf) {
     return d;
 }
 
+// The solid-angle pdf of choosing the point `distance` away on emitting triangle `tri` (area
+// `area`, |cos| between its normal and the ray `cosLight`) by sampleEmitter.
+float emitterPdf(uint tri, float area, float distance, float cosLight) {
+    float p = texelFetch(emitterProbability, int(tri)).x;
+    return cosLight > 0.0 && area > 0.0 ? p * distance * distance / (area * cosLight) : 0.0;
+}
+
+// A point on an emissive triangle chosen by power (uniform on it), seen from `from`: the unit
+// direction and distance to it, its emitted radiance and the solid-angle pdf.
+vec3 sampleEmitter(vec3 u, vec3 from, out vec3 toLight, out float distance, out float pdf) {
+    pdf = 0.0;
+    float fraction;
+    uint slot = aliasSlot(u.x, params.emitterCount, fraction);
+    uvec4 e = texelFetch(emitterTable, int(slot));
+    uint chosen = fraction < uintBitsToFloat(e.x) ? slot : e.y;
+    uint tri = texelFetch(emitterTable, int(chosen)).w;
+    VertexGpu a = vertices[indices[3u * tri]];
+    VertexGpu b = vertices[indices[3u * tri + 1u]];
+    VertexGpu c = vertices[indices[3u * tri + 2u]];
+    float su = sqrt(u.y); // uniform on the triangle
+    vec3 w = vec3(1.0 - su, su * (1.0 - u.z), su * u.z);
+    vec3 p = w.x * a.position + w.y * b.position + w.z * c.position;
+    vec3 cr = cross(b.position - a.position, c.position - a.position);
+    float twiceArea = length(cr);
+    vec3 d = p - from;
+    distance = length(d);
+    if (!(distance > 0.0) || !(twiceArea > 0.0)) return vec3(0.0);
+    toLight = d / distance;
+    float cosLight = abs(dot(cr, toLight)) / twiceArea;
+    pdf = emitterPdf(tri, 0.5 * twiceArea, distance, cosLight);
+    MaterialGpu m = loadMaterial(a.material);
+    vec2 uv0 = w.x * a.uv0 + w.y * b.uv0 + w.z * c.uv0, uv1 = w.x * a.uv1 + w.y * b.uv1 + w.z * c.uv1;
+    UvGradients none = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0));
+    return m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, none, vec4(1.0), kEmissiveClasses, true).rgb;
+}
+
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(pixel), params.size))) return;
@@ -123,7 +162,12 @@ void main() {
     bool envLight = params.envTableSize.x > 0u;
     float lastPdf = 0.0; // of the material sample that made the current ray
     UvGradients noFootprint = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0)); // level 0
-    for (uint depth = 0u; depth < params.maxDepth; ++depth) {
+    // Interactions 0 .. maxDepth - 1; the ray leaving the last one is traced too, for the
+    // environment it may escape to (not a surface interaction, and its light samples were
+    // taken there), but what it hits is beyond the limit. So every strategy counts the same
+    // paths: emitter samples at interaction k light interaction k + 1, and are taken only
+    // where k + 1 is within the limit.
+    for (uint depth = 0u; depth <= params.maxDepth; ++depth) {
         BvhHitGpu hit = bvhClosestHit(BvhRayGpu(origin, 0.0, dir, kBvhInfinity));
         if (hit.triangle == kBvhNoHit) {
             if (depth == 0u) {
@@ -136,6 +180,7 @@ void main() {
             }
             break;
         }
+        if (depth == params.maxDepth) break;
         VertexGpu a = vertices[indices[3u * hit.triangle]];
         VertexGpu b = vertices[indices[3u * hit.triangle + 1u]];
         VertexGpu c = vertices[indices[3u * hit.triangle + 2u]];
@@ -172,7 +217,14 @@ void main() {
                              false);
         vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, noFootprint, vec4(1.0), kEmissiveClasses,
                                                true).rgb;
-        radiance += throughput * emitted;
+        float emitWeight = 1.0; // camera rays see emitters as they are
+        if (depth > 0u && params.emitterCount > 0u && params.sampling != kSamplingBrdf) {
+            float twiceArea = length(cross(b.position - a.position, c.position - a.position));
+            float lightPdf = emitterPdf(hit.triangle, 0.5 * twiceArea, hit.t, abs(dot(ngWinding, dir)));
+            emitWeight = params.sampling == kSamplingNee ? (lightPdf > 0.0 ? 0.0 : 1.0)
+                                                         : powerHeuristic(lastPdf, lightPdf);
+        }
+        radiance += throughput * emitted * emitWeight;
         BrdfSurface s = BrdfSurface(base.rgb, m.metallic * mr.b, m.specularColor, m.roughness * mr.g,
                                     m.specularFactor, params.brdf);
         vec3 from = offsetAlong(position, ng);
@@ -185,7 +237,7 @@ void main() {
                 radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
         }
         if (envLight && params.sampling != kSamplingBrdf) {
-            vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 2u * depth + 2u);
+            vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 2u);
             float pdfLight;
             vec3 l = sampleLighting(ue.xyz, pdfLight);
             float nl = dot(n, l);
@@ -196,7 +248,19 @@ void main() {
                             (weight / pdfLight);
             }
         }
-        vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 2u * depth + 1u);
+        if (params.emitterCount > 0u && params.sampling != kSamplingBrdf && depth + 1u < params.maxDepth) {
+            vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 3u);
+            vec3 l;
+            float distance, pdfLight;
+            vec3 le = sampleEmitter(ue.xyz, from, l, distance, pdfLight);
+            float nl = dot(n, l);
+            if (pdfLight > 0.0 && nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance)) {
+                float weight =
+                    params.sampling == kSamplingMis ? powerHeuristic(pdfLight, materialPdf(s, n, v, l)) : 1.0;
+                radiance += throughput * materialBrdf(s, n, v, l) * le * nl * (weight / pdfLight);
+            }
+        }
+        vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 1u);
         float pdf;
         vec3 l = sampleMaterial(s, n, v, u.xyz, pdf);
         if (!(pdf > 0.0) || dot(ng, l) <= 0.0) break; // below the surface: the path ends

@@ -19,15 +19,19 @@ const uint kBindPathMean = 10;          // storage buffer vec4[], read-write: ru
 const uint kBindPathM2 = 11;            // storage buffer vec4[], read-write: sum of squared deviations
 const uint kBindPathLightingTable = 12; // uniform texel buffer R32G32B32A32_UINT: the lighting environment's
                                         // AliasEntry[] (shared/env_sampling.h), envTableSize texels
-const uint kPathTile = 8;               // 8x8 threads per workgroup
+const uint kBindPathEmitters = 13;      // uniform texel buffer R32G32B32A32_UINT: AliasEntry[emitterCount] by power,
+                                        // pad0 the emitter's world triangle (render/emitters.h)
+const uint kBindPathEmitterProbability = 14; // uniform texel buffer R32_SFLOAT: per world triangle, its
+                                             // probability of being chosen (0: does not emit)
+const uint kPathTile = 8;                    // 8x8 threads per workgroup
 
-// How paths find the environment (and, later, emissive triangles); punctual lights are
-// always sampled, since no direction from the material can hit them.
+// How paths find the environment and emissive triangles; punctual lights are always
+// sampled, since no direction from the material can hit them.
 const uint kSamplingMis = 0;  // light samples and material samples, weighted by the power heuristic
 const uint kSamplingBrdf = 1; // material samples only: a path finds a light by hitting it
 const uint kSamplingNee = 2;  // light samples only: light that material samples hit is not counted
 
-// 124 bytes (within the 128 bytes every Vulkan device offers).
+// 128 bytes (the most every Vulkan device offers).
 struct PathTraceParams {
     LensCameraGpu camera;
     uvec2 size;          // image size, pixels
@@ -39,8 +43,9 @@ struct PathTraceParams {
     uint normalStrategy; // kNormalStrategy* (shared/normal_mapping.h)
     uvec2 envTableSize;  // the lighting table's map size; 0 x 0: no environment to sample
     uint sampling;       // kSampling*
+    uint emitterCount;   // emissive triangles; 0: none to sample
 };
-PENUMBRA_GPU_SIZE(PathTraceParams, 124);
+PENUMBRA_GPU_SIZE(PathTraceParams, 128);
 
 PENUMBRA_GPU_END
 #endif

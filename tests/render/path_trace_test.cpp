@@ -207,8 +207,11 @@ TEST_F(PathTrace, SamplingStrategiesAgree) {
 TEST_F(PathTrace, DepthLimitGivesTheGeometricSeries) {
     const Scene s = insideSphere();
     for (uint32_t d = 1; d <= 5; ++d) {
-        // Russian roulette after the last interaction: none, every path is the same number.
-        auto out = test::renderer().render(s, reference(2, d, d + 1));
+        // Russian roulette after the last interaction and material samples only (the emitter's
+        // own samples would add noise): every path is the same number.
+        RenderSettings settings = reference(2, d, d + 1);
+        settings.sampling = LightSampling::Brdf;
+        auto out = test::renderer().render(s, settings);
         ASSERT_TRUE(out) << out.error().message;
         const double expected = 1.0 - std::pow(0.5, d);
         double worst = 0.0;
@@ -219,8 +222,34 @@ TEST_F(PathTrace, DepthLimitGivesTheGeometricSeries) {
     }
 }
 
+TEST_F(PathTrace, EveryStrategyCountsTheSamePaths) {
+    // Light samples of the emitter at interaction k light interaction k + 1: at the depth
+    // limit they must stop where material samples do, or NEE and MIS would add a bounce.
+    const Scene s = insideSphere();
+    for (uint32_t d : {2u, 4u})
+        for (LightSampling sampling : {LightSampling::Nee, LightSampling::Mis}) {
+            RenderSettings settings = reference(256, d, d + 1);
+            settings.width = settings.height = 16;
+            settings.sampling = sampling;
+            auto out = test::renderer().render(s, settings);
+            ASSERT_TRUE(out) << out.error().message;
+            double sum = 0.0, variance = 0.0;
+            const double n = double(out->mean.pixelCount());
+            for (size_t p = 0; p < out->mean.pixelCount(); ++p) {
+                sum += out->mean.pixels[p * 4 + 1];
+                variance += out->variance.pixels[p * 4 + 1];
+            }
+            const double mean = sum / n, expected = 1.0 - std::pow(0.5, d);
+            const double standardError = std::sqrt(variance / n / (256.0 * n));
+            std::printf("depth %u, %s: mean %.5f, expected %.5f, standard error %.5f\n", d,
+                        std::string(toString(sampling)).c_str(), mean, expected, standardError);
+            EXPECT_LT(std::fabs(mean - expected), 4.0 * standardError + 1e-5) << toString(sampling) << " depth " << d;
+        }
+}
+
 TEST_F(PathTrace, RussianRouletteStaysUnbiased) {
-    // Roulette from the first interaction on: noisy paths, the same expectation.
+    // Roulette from the first interaction on, and the emitter sampled too (MIS): noisy paths,
+    // the same expectation.
     const Scene s = insideSphere();
     const uint32_t d = 6, spp = 64;
     auto out = test::renderer().render(s, reference(spp, d, 1));

@@ -131,7 +131,7 @@ const std::map<std::string, Layout>& hostLayouts() {
          {MEMBER(PathTraceParams, camera), MEMBER(PathTraceParams, size), MEMBER(PathTraceParams, sampleIndex),
           MEMBER(PathTraceParams, seed), MEMBER(PathTraceParams, maxDepth), MEMBER(PathTraceParams, rouletteDepth),
           MEMBER(PathTraceParams, brdf), MEMBER(PathTraceParams, normalStrategy), MEMBER(PathTraceParams, envTableSize),
-          MEMBER(PathTraceParams, sampling)}},
+          MEMBER(PathTraceParams, sampling), MEMBER(PathTraceParams, emitterCount)}},
         {"LensCameraGpu",
          {MEMBER(LensCameraGpu, position), MEMBER(LensCameraGpu, apertureRadius), MEMBER(LensCameraGpu, right),
           MEMBER(LensCameraGpu, focusDistance), MEMBER(LensCameraGpu, up), MEMBER(LensCameraGpu, tanHalfFovY),

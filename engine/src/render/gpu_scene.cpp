@@ -2,6 +2,7 @@
 #include "render/gpu_scene.h"
 
 #include "render/dfg_table.h"
+#include "render/emitters.h"
 #include "render/env_distribution.h"
 #include "vk/context.h"
 
@@ -102,7 +103,8 @@ void appendVertices(const Mesh& m, const glm::mat4& worldFromLocal, std::vector<
 } // namespace
 
 Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
-                                  const TextureSetLayout& textureLayout, const Scene& scene) {
+                                  const TextureSetLayout& textureLayout, const Scene& scene,
+                                  const WorldTriangles& world) {
     const PreparedTextures prepared = prepareTextures(scene);
     // Instances are flattened into world space: one vertex and one index buffer for all.
     std::vector<gpu::VertexGpu> vertices;
@@ -134,8 +136,18 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     EnvironmentDistribution lightingDistribution = buildLightingDistribution(lightingEnvironment);
     if (lightingDistribution.table.empty()) lightingDistribution.table.push_back({}); // a view needs texels
 
+    const EmitterList emitters = buildEmitterList(scene, world);
+    std::vector<gpu::AliasEntry> emitterTable = emitters.table;
+    for (size_t i = 0; i < emitterTable.size(); ++i)
+        emitterTable[i].pad0 = emitters.triangles[i];
+    std::vector<float> emitterProbability(emitters.empty() ? 1 : world.indices.size() / 3, 0.0f);
+    for (size_t i = 0; i < emitters.triangles.size(); ++i)
+        emitterProbability[emitters.triangles[i]] = emitters.table[i].pdf;
+    if (emitterTable.empty()) emitterTable.push_back({}); // a view needs texels
+
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
+    g.emitterCount = uint32_t(emitters.triangles.size());
     g.lightingTableSize = {lightingDistribution.width, lightingDistribution.height};
     g.environmentLit = environmentLit != 0;
     auto classOf = [](const gpu::TextureSlotGpu& t) {
@@ -162,6 +174,10 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {dfgTable().data(), dfgTable().size() * sizeof(glm::vec2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
         {lightingDistribution.table.data(), lightingDistribution.table.size() * sizeof(gpu::AliasEntry),
          VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.lightingTable},
+        {emitterTable.data(), emitterTable.size() * sizeof(gpu::AliasEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+         &g.emitterTable},
+        {emitterProbability.data(), emitterProbability.size() * sizeof(float), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+         &g.emitterProbability},
     };
     PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
     auto materialView = vk::BufferView::create(ctx.device(), g.materials, VK_FORMAT_R32G32B32A32_UINT);
@@ -170,6 +186,12 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     auto tableView = vk::BufferView::create(ctx.device(), g.lightingTable, VK_FORMAT_R32G32B32A32_UINT);
     PENUMBRA_TRY(tableView);
     g.lightingTableTexels = std::move(*tableView);
+    auto emitterView = vk::BufferView::create(ctx.device(), g.emitterTable, VK_FORMAT_R32G32B32A32_UINT);
+    PENUMBRA_TRY(emitterView);
+    g.emitterTableTexels = std::move(*emitterView);
+    auto probabilityView = vk::BufferView::create(ctx.device(), g.emitterProbability, VK_FORMAT_R32_SFLOAT);
+    PENUMBRA_TRY(probabilityView);
+    g.emitterProbabilityTexels = std::move(*probabilityView);
     auto lightView = vk::BufferView::create(ctx.device(), g.lights, VK_FORMAT_R32G32B32A32_UINT);
     PENUMBRA_TRY(lightView);
     g.lightTexels = std::move(*lightView);

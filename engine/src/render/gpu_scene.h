@@ -5,6 +5,7 @@
 #include "penumbra/scene.h"
 #include "render/environment_map.h"
 #include "render/texture_set.h"
+#include "scene/world_triangles.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
 
@@ -49,12 +50,19 @@ struct GpuScene {
     vk::Buffer lightingTable;
     vk::BufferView lightingTableTexels;
     glm::uvec2 lightingTableSize{0, 0};
+    // The emissive triangles (emitters.h): an alias table by power whose entries carry their
+    // world triangle id in pad0, and each world triangle's probability of being chosen (0 for
+    // those that do not emit), both read as texel buffers; emitterCount 0 without emitters.
+    vk::Buffer emitterTable, emitterProbability;
+    vk::BufferView emitterTableTexels, emitterProbabilityTexels;
+    uint32_t emitterCount = 0;
     uint32_t indexCount = 0;
     MaterialFeatures features;
     bool environmentLit = false; // the environment lights the scene (else the ambient term does)
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
-                                   const TextureSetLayout& textureLayout, const Scene& scene);
+                                   const TextureSetLayout& textureLayout, const Scene& scene,
+                                   const WorldTriangles& world);
 };
 
 } // namespace penumbra::render

@@ -161,17 +161,20 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
     constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
     std::vector<vk::BindingDesc> bindings;
     GpuBvh::addBindings(bindings, gpu::kBindPathBvh, kStage);
-    bindings.insert(bindings.end(), {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                                     {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                                     {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                                     {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                                     {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
-                                     {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
-                                     {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
-                                     {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
-                                     {gpu::kBindPathMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                                     {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                                     {gpu::kBindPathLightingTable, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
+    bindings.insert(bindings.end(),
+                    {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                     {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                     {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                     {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                     {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                     {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
+                     {gpu::kBindPathMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindPathLightingTable, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                     {gpu::kBindPathEmitters, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                     {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
     const uint32_t constants[] = {features.baseColorClasses,         features.emissiveClasses, features.normalClasses,
                                   features.metallicRoughnessClasses, features.anyAlphaMask,    features.anyPattern};
     const VkDescriptorSetLayout sets[] = {textures};
@@ -199,6 +202,8 @@ void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gp
         .storageBuffer(gpu::kBindPathMean, mean.handle())
         .storageBuffer(gpu::kBindPathM2, m2.handle())
         .uniformTexelBuffer(gpu::kBindPathLightingTable, scene.lightingTableTexels.handle())
+        .uniformTexelBuffer(gpu::kBindPathEmitters, scene.emitterTableTexels.handle())
+        .uniformTexelBuffer(gpu::kBindPathEmitterProbability, scene.emitterProbabilityTexels.handle())
         .push(ctx, cmd, m_pipeline);
     const VkDescriptorSet textures = scene.textures.set();
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipeline.layout(), gpu::kTextureSet, 1, &textures, 0,

@@ -512,6 +512,7 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
     params.maxDepth = s.maxDepth;
     params.rouletteDepth = s.rouletteDepth;
     params.envTableSize = gpuScene.lightingTableSize;
+    params.emitterCount = gpuScene.emitterCount;
     params.sampling = s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
                       : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
                                                          : gpu::kSamplingMis;
@@ -621,13 +622,13 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
     PENUMBRA_TRY(validateScene(scene));
     const auto t0 = std::chrono::steady_clock::now();
     PreparedScene::Impl p;
-    auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, textureLayout, scene);
+    p.world = flattenTriangles(scene);
+    auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, textureLayout, scene, p.world);
     PENUMBRA_TRY(gpuScene);
     p.gpu = std::move(*gpuScene);
     PENUMBRA_TRY(buildLighting(scene, p.gpu));
     p.cameras = scene.cameras;
     p.environment = scene.environment;
-    p.world = flattenTriangles(scene);
     p.prepareMs = msSince(t0);
     return p;
 }
