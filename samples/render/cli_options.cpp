@@ -210,7 +210,8 @@ const std::vector<Option>& options() {
          [](CliOptions& o, std::string_view v) {
              auto q = parseQuality(v);
              if (!q)
-                 return Result<void>(badInput("--quality: expected raster or reference, got '" + std::string(v) + "'"));
+                 return Result<void>(
+                     badInput("--quality: expected raster, hybrid or reference, got '" + std::string(v) + "'"));
              o.settings.quality = *q;
              return Result<void>();
          }},
@@ -304,8 +305,9 @@ usage: penumbra-render [options]
   --normal-strategy S    shading normals whose view reflection would dip below the surface:
                          keller (default: bent to keep it above), flip, or none
   --quality Q            raster (default): the G-buffer shaded by the punctual lights and the
-                         prefiltered environment, no shadows or indirect light; reference:
-                         path tracing from the camera (thin lens, shadows, indirect light)
+                         prefiltered environment, no shadows or indirect light; hybrid: path
+                         tracing from the G-buffer's first hits; reference: path tracing from
+                         the camera (thin lens, shadows, indirect light)
   --max-depth N          path tracing: surface interactions per path at most (default 5)
   --sampling S           path tracing, how the environment is found: mis (default: light and
                          material samples, power heuristic), brdf (material samples only) or

@@ -10,7 +10,11 @@
 // sides, as a hit on either side counts their emission. Russian roulette from rouletteDepth
 // on, survivors divided by their survival probability. The result is folded into the
 // running mean and M2.
-// Not yet here (the path-tracing issue): the hybrid start from the G-buffer.
+// Hybrid quality (kFromGBuffer) starts each path at the G-buffer's hit for this sample
+// (shared/gbuffer.h: the triangle and its barycentrics) instead of tracing the camera ray:
+// the rest of the path is the same code.
+// The BRDF model, the normal strategy and the hybrid start are specialisation constants 6..8
+// (0..5 are lib/textures.glsl's and lib/materials.glsl's).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/brdf_sampling.h"
@@ -21,6 +25,12 @@
 #include "shared/path_trace.h"
 #include "shared/random.h"
 #include "shared/scene_gpu.h"
+
+#include "shared/gbuffer.h"
+
+layout(constant_id = 6) const uint kBrdfModel = kBrdfGgx;
+layout(constant_id = 7) const uint kNormalStrategy = kNormalStrategyKeller;
+layout(constant_id = 8) const bool kFromGBuffer = false;
 
 #define PENUMBRA_BVH_BINDING kBindPathBvh
 #include "lib/bvh.glsl"
@@ -39,6 +49,7 @@ layout(scalar, set = 0, binding = kBindPathM2) buffer M2 { vec4 m2s[]; };
 layout(set = 0, binding = kBindPathLightingTable) uniform usamplerBuffer lightingTable;
 layout(set = 0, binding = kBindPathEmitters) uniform usamplerBuffer emitterTable;
 layout(set = 0, binding = kBindPathEmitterProbability) uniform samplerBuffer emitterProbability;
+layout(set = 0, binding = kBindPathGBufferHit, rgba32ui) uniform readonly uimage2D gbufferHit;
 layout(scalar, push_constant) uniform Push { PathTraceParams params; };
 #include "lib/accumulate.glsl"
 #include "lib/environment.glsl"
@@ -155,9 +166,13 @@ void main() {
     if (any(greaterThanEqual(uvec2(pixel), params.size))) return;
     vec4 r0 = random4(params.seed, uvec2(pixel), params.sampleIndex, 0u);
     // A uniform point in the pixel (box filter); row 0 at the top, as in the raster's image.
-    vec2 ndc = (vec2(pixel) + r0.xy) / vec2(params.size) * 2.0 - 1.0;
+    // Hybrid: the G-buffer's sample point, the pixel centre moved by this sample's jitter
+    // (geometry moved by +jitter, so the centre sees the scene at ndc - jitter).
+    vec2 ndc = kFromGBuffer ? (vec2(pixel) + 0.5) / vec2(params.size) * 2.0 - 1.0 - params.jitterNdc
+                            : (vec2(pixel) + r0.xy) / vec2(params.size) * 2.0 - 1.0;
     vec3 origin, dir;
     lensRay(params.camera, ndc, r0.zw, origin, dir);
+    uvec4 first = kFromGBuffer ? imageLoad(gbufferHit, pixel) : uvec4(0u);
     vec3 radiance = vec3(0.0), throughput = vec3(1.0);
     bool envLight = params.envTableSize.x > 0u;
     float lastPdf = 0.0; // of the material sample that made the current ray
@@ -168,7 +183,12 @@ void main() {
     // paths: emitter samples at interaction k light interaction k + 1, and are taken only
     // where k + 1 is within the limit.
     for (uint depth = 0u; depth <= params.maxDepth; ++depth) {
-        BvhHitGpu hit = bvhClosestHit(BvhRayGpu(origin, 0.0, dir, kBvhInfinity));
+        BvhHitGpu hit;
+        if (kFromGBuffer && depth == 0u) { // the first hit is the rasteriser's
+            hit = BvhHitGpu(first.x == kGBufferNoHit ? kBvhNoHit : first.x, 0.0, uintBitsToFloat(first.yz), 0u);
+        } else {
+            hit = bvhClosestHit(BvhRayGpu(origin, 0.0, dir, kBvhInfinity));
+        }
         if (hit.triangle == kBvhNoHit) {
             if (depth == 0u) {
                 radiance += environmentRadianceOf(environment, dir);
@@ -188,6 +208,10 @@ void main() {
         // On the triangle, from its corners: exact on axis-aligned planes, where origin + t dir
         // would wander by rounding (and flip a procedural checker's cells).
         vec3 position = w.x * a.position + w.y * b.position + w.z * c.position;
+        if (kFromGBuffer && depth == 0u) { // the ray toward the rasterised point, and its length
+            hit.t = length(position - origin);
+            dir = (position - origin) / hit.t;
+        }
         vec3 v = -dir;
         vec3 ngWinding = normalize(cross(b.position - a.position, c.position - a.position));
         bool front = dot(ngWinding, v) >= 0.0;
@@ -212,7 +236,7 @@ void main() {
                                     false).rgb;
             n = applyTangentSpace(n, tangent, tangentSpaceNormal(texel, m.normalScale));
         }
-        n = shadingNormal(params.normalStrategy, n, ng, v);
+        n = shadingNormal(kNormalStrategy, n, ng, v);
         vec4 mr = sampleSlot(m.metallicRoughnessTexture, uv0, uv1, noFootprint, vec4(1.0), kMetallicRoughnessClasses,
                              false);
         vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, noFootprint, vec4(1.0), kEmissiveClasses,
@@ -226,7 +250,7 @@ void main() {
         }
         radiance += throughput * emitted * emitWeight;
         BrdfSurface s = BrdfSurface(base.rgb, m.metallic * mr.b, m.specularColor, m.roughness * mr.g,
-                                    m.specularFactor, params.brdf);
+                                    m.specularFactor, kBrdfModel);
         vec3 from = offsetAlong(position, ng);
         for (uint k = 0u; k < scene.lightCount; ++k) {
             vec3 l;

@@ -23,6 +23,7 @@ const uint kBindPathEmitters = 13;      // uniform texel buffer R32G32B32A32_UIN
                                         // pad0 the emitter's world triangle (render/emitters.h)
 const uint kBindPathEmitterProbability = 14; // uniform texel buffer R32_SFLOAT: per world triangle, its
                                              // probability of being chosen (0: does not emit)
+const uint kBindPathGBufferHit = 15;         // storage image rgba32ui: the G-buffer's hit channel (hybrid)
 const uint kPathTile = 8;                    // 8x8 threads per workgroup
 
 // How paths find the environment and emissive triangles; punctual lights are always
@@ -34,16 +35,15 @@ const uint kSamplingNee = 2;  // light samples only: light that material samples
 // 128 bytes (the most every Vulkan device offers).
 struct PathTraceParams {
     LensCameraGpu camera;
-    uvec2 size;          // image size, pixels
-    uint sampleIndex;    // 0 for the first sample
-    uint seed;           // foldSeed(RenderSettings::seed) (shared/random.h)
-    uint maxDepth;       // surface interactions per path at most
-    uint rouletteDepth;  // Russian roulette from this interaction on
-    uint brdf;           // kBrdf* (shared/brdf.h)
-    uint normalStrategy; // kNormalStrategy* (shared/normal_mapping.h)
-    uvec2 envTableSize;  // the lighting table's map size; 0 x 0: no environment to sample
-    uint sampling;       // kSampling*
-    uint emitterCount;   // emissive triangles; 0: none to sample
+    uvec2 size;         // image size, pixels
+    uint sampleIndex;   // 0 for the first sample
+    uint seed;          // foldSeed(RenderSettings::seed) (shared/random.h)
+    uint maxDepth;      // surface interactions per path at most
+    uint rouletteDepth; // Russian roulette from this interaction on
+    vec2 jitterNdc;     // hybrid: this sample's G-buffer jitter, for the rays of pixels it missed
+    uvec2 envTableSize; // the lighting table's map size; 0 x 0: no environment to sample
+    uint sampling;      // kSampling*
+    uint emitterCount;  // emissive triangles; 0: none to sample
 };
 PENUMBRA_GPU_SIZE(PathTraceParams, 128);
 

@@ -81,6 +81,69 @@ Scene insideSphere() {
     return s;
 }
 
+// A lat-long map, a rough metal and a rough dielectric sphere on a Lambert floor, under a
+// sun; a pinhole camera.
+Scene strategiesScene() {
+    auto load = loadLatLongMap(PENUMBRA_TEST_DATA_DIR "/env/OrientationLatLong.exr");
+    EXPECT_TRUE(load) << load.error().message;
+    Scene s;
+    Mesh floor;
+    floor.positions = {{-3, -1, -3}, {3, -1, -3}, {-3, -1, 3}, {3, -1, 3}};
+    floor.normals.assign(4, glm::vec3(0, 1, 0));
+    floor.indices = {0, 2, 1, 1, 2, 3};
+    floor.material = 2;
+    Mesh ball = sphereMesh();
+    Mesh glossy = ball;
+    glossy.material = 1;
+    s.meshes = {ball, glossy, floor};
+    glm::mat4 left(0.8f), right(0.8f);
+    left[3] = glm::vec4(-0.9f, -0.2f, 0.0f, 1.0f);
+    right[3] = glm::vec4(0.9f, -0.2f, 0.0f, 1.0f);
+    s.instances = {{0, left}, {1, right}, {2, glm::mat4(1.0f)}};
+    Material metal;
+    metal.baseColorFactor = glm::vec4(0.95f, 0.64f, 0.54f, 1.0f);
+    metal.metallicFactor = 1.0f;
+    metal.roughnessFactor = 0.8f;
+    Material dielectric;
+    dielectric.baseColorFactor = glm::vec4(0.1f, 0.3f, 0.7f, 1.0f);
+    dielectric.roughnessFactor = 0.6f;
+    s.materials = {metal, dielectric, lambert(glm::vec3(0.6f))};
+    Camera c;
+    c.position = {0.0f, 0.8f, 4.0f};
+    c.target = {0.0f, -0.3f, 0.0f};
+    c.yFov = 0.8f;
+    s.cameras = {c};
+    s.environment = load->environment;
+    s.environment.rotationDegrees = 40.0f;
+    Light sun;
+    sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, -0.4f));
+    sun.intensity = 1.5f;
+    s.lights = {sun};
+    return s;
+}
+
+// Pixel channels whose means differ significantly between two renders of n samples each (a
+// two-sample Z-test, Sidak-corrected, alpha 0.01), and the worst |z|.
+size_t differingChannels(const RenderOutput& a, const RenderOutput& b, uint32_t n, double& worst) {
+    const double tests = double(a.mean.pixelCount() * 3);
+    const double perTest = 1.0 - std::pow(1.0 - 0.01, 1.0 / tests);
+    size_t failed = 0;
+    worst = 0.0;
+    for (size_t i = 0; i < a.mean.pixels.size(); ++i) {
+        if (i % 4 == 3) continue;
+        const double d = double(a.mean.pixels[i]) - double(b.mean.pixels[i]);
+        const double var = (double(a.variance.pixels[i]) + double(b.variance.pixels[i])) / n;
+        if (var < 1e-12) {
+            failed += std::fabs(d) > 1e-4;
+            continue;
+        }
+        const double z = std::fabs(d) / std::sqrt(var);
+        worst = std::max(worst, z);
+        failed += std::erfc(z / std::sqrt(2.0)) < perTest;
+    }
+    return failed;
+}
+
 class PathTrace : public test::GpuTest {};
 
 } // namespace
@@ -133,41 +196,7 @@ TEST_F(PathTrace, SamplingStrategiesAgree) {
     // two-sample Z-test (Sidak-corrected, alpha 0.01). The lobes are rough on purpose: on a
     // glossy lobe light samples alone rarely land in it, and at 64 samples their mean and
     // variance are a heavy tail's (mostly too low), which no Z-test can judge.
-    auto load = loadLatLongMap(PENUMBRA_TEST_DATA_DIR "/env/OrientationLatLong.exr");
-    ASSERT_TRUE(load) << load.error().message;
-    Scene s;
-    Mesh floor;
-    floor.positions = {{-3, -1, -3}, {3, -1, -3}, {-3, -1, 3}, {3, -1, 3}};
-    floor.normals.assign(4, glm::vec3(0, 1, 0));
-    floor.indices = {0, 2, 1, 1, 2, 3};
-    floor.material = 2;
-    Mesh ball = sphereMesh();
-    Mesh glossy = ball;
-    glossy.material = 1;
-    s.meshes = {ball, glossy, floor};
-    glm::mat4 left(0.8f), right(0.8f);
-    left[3] = glm::vec4(-0.9f, -0.2f, 0.0f, 1.0f);
-    right[3] = glm::vec4(0.9f, -0.2f, 0.0f, 1.0f);
-    s.instances = {{0, left}, {1, right}, {2, glm::mat4(1.0f)}};
-    Material metal;
-    metal.baseColorFactor = glm::vec4(0.95f, 0.64f, 0.54f, 1.0f);
-    metal.metallicFactor = 1.0f;
-    metal.roughnessFactor = 0.8f;
-    Material dielectric;
-    dielectric.baseColorFactor = glm::vec4(0.1f, 0.3f, 0.7f, 1.0f);
-    dielectric.roughnessFactor = 0.6f;
-    s.materials = {metal, dielectric, lambert(glm::vec3(0.6f))};
-    Camera c;
-    c.position = {0.0f, 0.8f, 4.0f};
-    c.target = {0.0f, -0.3f, 0.0f};
-    c.yFov = 0.8f;
-    s.cameras = {c};
-    s.environment = load->environment;
-    s.environment.rotationDegrees = 40.0f;
-    Light sun;
-    sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, -0.4f));
-    sun.intensity = 1.5f;
-    s.lights = {sun};
+    const Scene s = strategiesScene();
     std::vector<RenderOutput> outs;
     for (LightSampling sampling : {LightSampling::Mis, LightSampling::Brdf, LightSampling::Nee}) {
         RenderSettings settings = reference(64, 4, 3);
@@ -182,26 +211,53 @@ TEST_F(PathTrace, SamplingStrategiesAgree) {
         outs.push_back(std::move(*out));
     }
     const double tests = double(outs[0].mean.pixelCount() * 3);
-    const double perTest = 1.0 - std::pow(1.0 - 0.01, 1.0 / tests);
     for (size_t k : {1u, 2u}) {
-        size_t failed = 0;
         double worst = 0.0;
-        for (size_t i = 0; i < outs[0].mean.pixels.size(); ++i) {
-            if (i % 4 == 3) continue;
-            const double d = double(outs[0].mean.pixels[i]) - double(outs[k].mean.pixels[i]);
-            const double var = (double(outs[0].variance.pixels[i]) + double(outs[k].variance.pixels[i])) / 64.0;
-            if (var < 1e-12) {
-                failed += std::fabs(d) > 1e-4;
-                continue;
-            }
-            const double z = std::fabs(d) / std::sqrt(var);
-            worst = std::max(worst, z);
-            failed += std::erfc(z / std::sqrt(2.0)) < perTest;
-        }
+        const size_t failed = differingChannels(outs[0], outs[k], 64, worst);
         std::printf("mis vs %s: %zu of %.0f pixel channels differ significantly (worst |z| %.2f)\n",
                     k == 1 ? "brdf" : "nee", failed, tests, worst);
         EXPECT_LE(double(failed), 0.0025 * tests) << (k == 1 ? "brdf" : "nee");
     }
+}
+
+TEST_F(PathTrace, HybridAgreesWithReference) {
+    // Paths from the G-buffer's first hits against paths from camera rays: the same image.
+    const Scene s = strategiesScene();
+    std::vector<RenderOutput> outs;
+    for (Quality q : {Quality::Reference, Quality::Hybrid}) {
+        RenderSettings settings = reference(64, 4, 3);
+        settings.width = 48;
+        settings.height = 36;
+        settings.quality = q;
+        settings.seed = uint64_t(q) + 7;
+        auto out = test::renderer().render(s, settings);
+        ASSERT_TRUE(out) << out.error().message;
+        (void)writePng(test::scratchPath("path_trace", "quality_" + std::string(toString(q)) + ".png"), out->display);
+        ASSERT_TRUE(out->timings.passes.size() >= 1);
+        outs.push_back(std::move(*out));
+    }
+    bool rasterised = false;
+    for (const PassTiming& p : outs[1].timings.passes)
+        rasterised |= p.name == "gbuffer";
+    EXPECT_TRUE(rasterised) << "hybrid quality starts from the G-buffer";
+    double worst = 0.0;
+    const size_t failed = differingChannels(outs[0], outs[1], 64, worst);
+    const double tests = double(outs[0].mean.pixelCount() * 3);
+    std::printf("reference vs hybrid: %zu of %.0f pixel channels differ significantly (worst |z| %.2f)\n", failed,
+                tests, worst);
+    EXPECT_LE(double(failed), 0.0025 * tests);
+}
+
+TEST_F(PathTrace, HybridWithAnApertureTracesCameraRays) {
+    // The demo's camera has a lens: hybrid quality then traces its camera rays, as reference does.
+    RenderSettings settings = reference(2, 3, 3);
+    settings.width = 32;
+    settings.height = 18;
+    auto ref = test::renderer().render(makeDemoScene(), settings);
+    settings.quality = Quality::Hybrid;
+    auto hybrid = test::renderer().render(makeDemoScene(), settings);
+    ASSERT_TRUE(ref && hybrid);
+    EXPECT_EQ(ref->mean.pixels, hybrid->mean.pixels);
 }
 
 TEST_F(PathTrace, DepthLimitGivesTheGeometricSeries) {

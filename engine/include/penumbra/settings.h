@@ -55,6 +55,7 @@ std::optional<NormalStrategy> parseNormalStrategy(std::string_view s);
 enum class Quality {
     Raster,    // the G-buffer shaded by punctual lights and the prefiltered environment, no shadows:
                // fast and approximate
+    Hybrid,    // path tracing from the raster G-buffer's first hits (with an aperture: as Reference)
     Reference, // path tracing from the camera through the BVH (thin lens, shadows, indirect light)
 };
 

@@ -156,8 +156,8 @@ void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gpu
     vkCmdDispatch(cmd, (params.size.x + t - 1) / t, (params.size.y + t - 1) / t, 1);
 }
 
-Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLayout textures,
-                                            MaterialFeatures features) {
+Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLayout textures, PathVariant variant) {
+    const MaterialFeatures& features = variant.features;
     constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
     std::vector<vk::BindingDesc> bindings;
     GpuBvh::addBindings(bindings, gpu::kBindPathBvh, kStage);
@@ -174,9 +174,12 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
                      {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                      {gpu::kBindPathLightingTable, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathEmitters, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
-    const uint32_t constants[] = {features.baseColorClasses,         features.emissiveClasses, features.normalClasses,
-                                  features.metallicRoughnessClasses, features.anyAlphaMask,    features.anyPattern};
+                     {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                     {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage}});
+    const uint32_t constants[] = {
+        features.baseColorClasses, features.emissiveClasses, features.normalClasses, features.metallicRoughnessClasses,
+        features.anyAlphaMask,     features.anyPattern,      variant.brdf,           variant.normalStrategy,
+        variant.fromGBuffer}; // path_trace.comp, lib/textures.glsl, lib/materials.glsl
     const VkDescriptorSetLayout sets[] = {textures};
     PathTracePass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,
@@ -187,7 +190,8 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
 }
 
 void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GpuBvh& bvh,
-                           const vk::Buffer& mean, const vk::Buffer& m2, const gpu::PathTraceParams& params) const {
+                           const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2,
+                           const gpu::PathTraceParams& params) const {
     vk::bindWithParams(cmd, m_pipeline, params);
     vk::PushDescriptors d;
     bvh.push(d, gpu::kBindPathBvh);
@@ -204,6 +208,7 @@ void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gp
         .uniformTexelBuffer(gpu::kBindPathLightingTable, scene.lightingTableTexels.handle())
         .uniformTexelBuffer(gpu::kBindPathEmitters, scene.emitterTableTexels.handle())
         .uniformTexelBuffer(gpu::kBindPathEmitterProbability, scene.emitterProbabilityTexels.handle())
+        .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit].view())
         .push(ctx, cmd, m_pipeline);
     const VkDescriptorSet textures = scene.textures.set();
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipeline.layout(), gpu::kTextureSet, 1, &textures, 0,

@@ -14,6 +14,7 @@
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
 #include "shared/gbuffer.h"
+#include "shared/normal_mapping.h"
 #include "shared/path_trace.h"
 #include "shared/raster.h"
 #include "shared/textures.h"
@@ -68,13 +69,24 @@ private:
     vk::Pipeline m_pipeline;
 };
 
-// Reads the scene (BVH, vertices, materials, textures, lights, environments); reads and
-// writes `mean` and `m2` (storage buffers, one vec4 per pixel): one path per pixel.
+// What decides the path-tracing pipeline's code (its specialisation constants).
+struct PathVariant {
+    MaterialFeatures features;
+    uint32_t brdf = gpu::kBrdfGgx;
+    uint32_t normalStrategy = gpu::kNormalStrategyKeller;
+    bool fromGBuffer = false; // hybrid: paths start at the G-buffer's hits
+    auto operator<=>(const PathVariant&) const = default;
+};
+
+// Reads the scene (BVH, vertices, materials, textures, lights, environments) and, for the
+// hybrid variant, the G-buffer's hit channel (GENERAL); reads and writes `mean` and `m2`
+// (storage buffers, one vec4 per pixel): one path per pixel.
 class PathTracePass {
 public:
-    static Result<PathTracePass> create(vk::Context& ctx, VkDescriptorSetLayout textures, MaterialFeatures features);
+    static Result<PathTracePass> create(vk::Context& ctx, VkDescriptorSetLayout textures, PathVariant variant);
     void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GpuBvh& bvh,
-                const vk::Buffer& mean, const vk::Buffer& m2, const gpu::PathTraceParams& params) const;
+                const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2,
+                const gpu::PathTraceParams& params) const;
 
 private:
     vk::Pipeline m_pipeline;

@@ -101,13 +101,14 @@ std::optional<Tonemap> parseTonemap(std::string_view s) {
 std::string_view toString(Quality q) {
     switch (q) {
     case Quality::Raster: return "raster";
+    case Quality::Hybrid: return "hybrid";
     case Quality::Reference: return "reference";
     }
     return "?";
 }
 
 std::optional<Quality> parseQuality(std::string_view s) {
-    return parseNamed(s, {Quality::Raster, Quality::Reference});
+    return parseNamed(s, {Quality::Raster, Quality::Hybrid, Quality::Reference});
 }
 
 std::string_view toString(LightSampling l) {
@@ -194,6 +195,16 @@ Result<void> validateSettings(const RenderSettings& s) {
     return {};
 }
 
+uint32_t normalStrategyOf(const RenderSettings& s) {
+    return s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
+           : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
+                                                      : gpu::kNormalStrategyKeller;
+}
+
+uint32_t brdfOf(const RenderSettings& s) {
+    return s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+}
+
 // The cube face size that gives about one texel per pixel at the camera's field of view
 // (a face spans 90 degrees), as a power of two in 16..1024.
 uint32_t automaticCubeSize(const Camera& camera, uint32_t height) {
@@ -252,7 +263,7 @@ struct Renderer::Impl {
     // Pipelines whose code depends on the scene or the settings, made when first needed.
     std::map<render::MaterialFeatures, render::GBufferPass> gbufferPasses;
     std::map<render::DeferredVariant, render::DeferredPass> deferredPasses;
-    std::map<render::MaterialFeatures, render::PathTracePass> pathPasses;
+    std::map<render::PathVariant, render::PathTracePass> pathPasses;
     render::EnvCubePass envCube;
     render::PrefilterPass prefilter;
     std::map<VkFormat, render::EncodePass> encoders;
@@ -266,7 +277,7 @@ struct Renderer::Impl {
     Result<const render::EncodePass*> encoder(VkFormat format);
     Result<const render::GBufferPass*> gbufferPass(render::MaterialFeatures features);
     Result<const render::DeferredPass*> deferredPass(render::DeferredVariant variant);
-    Result<const render::PathTracePass*> pathPass(render::MaterialFeatures features);
+    Result<const render::PathTracePass*> pathPass(render::PathVariant variant);
     Result<void> buildBvh(PreparedScene::Impl& scene);
     Result<void> buildLighting(const Scene& scene, render::GpuScene& gpuScene);
     Result<void> buildSkybox(PreparedScene::Impl& scene, uint32_t face);
@@ -274,8 +285,8 @@ struct Renderer::Impl {
                                    const render::GBufferPass& gbufferPass, const render::DeferredPass& deferred,
                                    FrameTargets& t, FrameTimings& timings);
     Result<uint32_t> tracePaths(const Camera& camera, const render::GpuScene& gpuScene, const render::GpuBvh& bvh,
-                                const RenderSettings& s, const render::PathTracePass& pass, FrameTargets& t,
-                                FrameTimings& timings);
+                                const RenderSettings& s, const render::PathTracePass& pass,
+                                const render::GBufferPass* gbuffer, FrameTargets& t, FrameTimings& timings);
     template <typename F>
     Result<uint32_t> sampleBatches(const RenderSettings& s, FrameTargets& t, FrameTimings& timings, F&& perSample);
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
@@ -365,11 +376,11 @@ Result<const render::GBufferPass*> Renderer::Impl::gbufferPass(render::MaterialF
     return &gbufferPasses.emplace(features, std::move(*pass)).first->second;
 }
 
-Result<const render::PathTracePass*> Renderer::Impl::pathPass(render::MaterialFeatures features) {
-    if (auto it = pathPasses.find(features); it != pathPasses.end()) return &it->second;
-    auto pass = render::PathTracePass::create(*ctx, textureLayout.handle(), features);
+Result<const render::PathTracePass*> Renderer::Impl::pathPass(render::PathVariant variant) {
+    if (auto it = pathPasses.find(variant); it != pathPasses.end()) return &it->second;
+    auto pass = render::PathTracePass::create(*ctx, textureLayout.handle(), variant);
     PENUMBRA_TRY(pass);
-    return &pathPasses.emplace(features, std::move(*pass)).first->second;
+    return &pathPasses.emplace(variant, std::move(*pass)).first->second;
 }
 
 // The BVH over the scene's world triangles, made when a render first traces rays.
@@ -455,14 +466,12 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
     gpu::RasterParams params{};
     params.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
     params.eye = camera.position;
-    params.normalStrategy = s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
-                            : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
-                                                                       : gpu::kNormalStrategyKeller;
+    params.normalStrategy = normalStrategyOf(s);
     gpu::DeferredParams shade{};
     // The background needs directions only: the inverse without the camera's translation.
     shade.worldFromClip = glm::inverse(params.clipFromWorld * glm::translate(glm::mat4(1.0f), camera.position));
     shade.eye = camera.position;
-    shade.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+    shade.brdf = brdfOf(s);
     shade.invSize = 1.0f / glm::vec2(float(s.width), float(s.height));
     shade.size = {s.width, s.height};
     shade.view = uint32_t(s.debugView);
@@ -496,7 +505,8 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
 // Per sample: one path per pixel, folded into mean and M2.
 Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::GpuScene& gpuScene,
                                             const render::GpuBvh& bvh, const RenderSettings& s,
-                                            const render::PathTracePass& pass, FrameTargets& t, FrameTimings& timings) {
+                                            const render::PathTracePass& pass, const render::GBufferPass* gbuffer,
+                                            FrameTargets& t, FrameTimings& timings) {
     gpu::PathTraceParams params{};
     gpu::LensCameraGpu& c = params.camera;
     c.position = camera.position;
@@ -516,19 +526,34 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
     params.sampling = s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
                       : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
                                                          : gpu::kSamplingMis;
-    params.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
-    params.normalStrategy = s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
-                            : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
-                                                                       : gpu::kNormalStrategyKeller;
+    gpu::RasterParams raster{}; // hybrid: the G-buffer each path starts from
+    raster.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
+    raster.eye = camera.position;
+    raster.normalStrategy = normalStrategyOf(s);
+    const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     return sampleBatches(s, t, timings, [&](VkCommandBuffer cmd, uint32_t i, vk::TimestampQueries& timestamps) {
         params.sampleIndex = i;
-        // The previous sample read and wrote mean and M2.
-        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+        if (gbuffer) {
+            raster.jitterNdc = params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
+            // The previous path pass read the G-buffer (write after read).
+            vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+            timestamps.begin(cmd, "gbuffer");
+            gbuffer->record(*ctx, cmd, gpuScene, t.gbuffer, raster);
+            timestamps.end(cmd);
+        }
+        // The G-buffer is read, and mean and M2 read and written, by this path pass and the next.
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                              VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamps.begin(cmd, "path");
-        pass.record(*ctx, cmd, gpuScene, bvh, t.mean, t.m2, params);
+        pass.record(*ctx, cmd, gpuScene, bvh, t.gbuffer, t.mean, t.m2, params);
         timestamps.end(cmd);
     });
 }
@@ -670,17 +695,26 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     auto targets = targetsFor(s, displayFormat);
     PENUMBRA_TRY(targets);
     Result<uint32_t> batches = 0u;
-    if (s.quality == Quality::Reference) {
+    if (s.quality != Quality::Raster) {
         PENUMBRA_TRY(buildBvh(scene));
-        auto path = pathPass(gpuScene->features);
+        // Hybrid paths start at the G-buffer, a pinhole's view: with an aperture the path
+        // pass traces the camera rays itself, as in reference quality.
+        const bool hybrid = s.quality == Quality::Hybrid && camera.apertureRadius == 0.0f;
+        auto path = pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid});
         PENUMBRA_TRY(path);
-        batches = tracePaths(camera, *gpuScene, *scene.bvh, s, **path, **targets, out.timings);
+        const render::GBufferPass* gbuffer = nullptr;
+        if (hybrid) {
+            auto g = gbufferPass(gpuScene->features);
+            PENUMBRA_TRY(g);
+            gbuffer = *g;
+        }
+        batches = tracePaths(camera, *gpuScene, *scene.bvh, s, **path, gbuffer, **targets, out.timings);
     } else {
         auto gbuffer = gbufferPass(gpuScene->features);
         PENUMBRA_TRY(gbuffer);
         render::DeferredVariant variant;
         variant.view = uint32_t(s.debugView);
-        variant.brdf = s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+        variant.brdf = brdfOf(s);
         variant.environmentLit = gpuScene->environmentLit;
         auto deferred = deferredPass(variant);
         PENUMBRA_TRY(deferred);
