@@ -1,6 +1,6 @@
 # penumbra-bench: benchmarks, not tests. `penumbra-bench bvh` measures the BVH (build, SAH
 # cost, size, traversal on the Vulkan device) against Embree 3 on the CPU; `passes` the raster
-# frame per pass; `load` a glTF file's path to a BVH. Embree is a
+# frame per pass; `pt` path tracing; `load` a glTF file's path to a BVH. Embree is a
 # bench-only dependency (libembree-dev): without it the bench is skipped, nothing else is.
 find_package(embree 3 QUIET)
 if(NOT embree_FOUND)
@@ -11,7 +11,8 @@ message(STATUS "penumbra-bench: Embree ${EMBREE_VERSION}")
 
 # The bench times the same ray-buffer kernel the BVH tests check.
 penumbra_add_shaders(penumbra_bench_shaders ${PROJECT_SOURCE_DIR}/tests/shaders/bvh_trace.comp)
-add_executable(penumbra-bench main.cpp bvh_bench.cpp bench_scene.cpp embree_reference.cpp load_bench.cpp passes_bench.cpp)
+add_executable(penumbra-bench main.cpp bvh_bench.cpp bench_scene.cpp embree_reference.cpp load_bench.cpp passes_bench.cpp
+                              pt_bench.cpp)
 target_link_libraries(penumbra-bench PRIVATE penumbra_internal penumbra_bench_shaders embree Threads::Threads
                                              penumbra_executable_defaults)
 target_compile_options(penumbra-bench PRIVATE ${PENUMBRA_WARNINGS})

@@ -2,6 +2,7 @@
 //   bvh [--sizes 10k,100k,1m,4m] [--rays WxH] [--repeat N] [--threads N] [--device NAME|INDEX]
 //   load FILE.gltf|.glb   load, world triangles, BVH build and GPU layout: times and peak memory
 //   passes [--frames N] [--device NAME|INDEX]   the demo's raster frame, per pass, at 640x360 and 1280x720
+//   pt [--frames N] [--no-converge] [--device NAME|INDEX]   path tracing: frame time, time to relMSE 1e-2
 // Exit codes as penumbra-render: 0 ok, 1 failure, 2 usage.
 #include <cstdio>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include "bvh_bench.h"
 #include "load_bench.h"
 #include "passes_bench.h"
+#include "pt_bench.h"
 
 namespace {
 
@@ -18,7 +20,8 @@ void usage() {
     std::fprintf(stderr, "usage: penumbra-bench bvh [--sizes 10k,100k,1m,4m] [--rays 512x512] [--repeat 3] "
                          "[--threads N] [--device NAME|INDEX]\n"
                          "       penumbra-bench load FILE.gltf|.glb\n"
-                         "       penumbra-bench passes [--frames 5] [--device NAME|INDEX]\n");
+                         "       penumbra-bench passes [--frames 5] [--device NAME|INDEX]\n"
+                         "       penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n");
 }
 
 // "10k" -> 10000, "4m" -> 4000000; 0 for anything else.
@@ -96,6 +99,29 @@ int main(int argc, char** argv) {
             }
         }
         auto r = penumbra::bench::runPassesBench(o);
+        if (!r) std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
+        return r ? 0 : (r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1);
+    }
+    if (argc >= 2 && std::strcmp(argv[1], "pt") == 0) {
+        penumbra::bench::PtBenchOptions o;
+        for (int i = 2; i < argc; ++i) {
+            const std::string_view a = argv[i];
+            if (a == "--frames" && i + 1 < argc) {
+                o.frames = parseCount(argv[++i]);
+                if (o.frames == 0 || o.frames > 1000) {
+                    usage();
+                    return 2;
+                }
+            } else if (a == "--no-converge") {
+                o.converge = false;
+            } else if (a == "--device" && i + 1 < argc) {
+                o.device = argv[++i];
+            } else {
+                usage();
+                return 2;
+            }
+        }
+        auto r = penumbra::bench::runPtBench(o);
         if (!r) std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
         return r ? 0 : (r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1);
     }

@@ -1,0 +1,115 @@
+// penumbra-bench pt (see pt_bench.h).
+#include "pt_bench.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "penumbra/image_io.h"
+#include "penumbra/renderer.h"
+
+namespace penumbra::bench {
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double passMs(const FrameTimings& t, const char* name) {
+    for (const PassTiming& p : t.passes)
+        if (p.name == name) return p.gpuMs;
+    return 0.0;
+}
+
+} // namespace
+
+Result<void> runPtBench(const PtBenchOptions& o) {
+    auto renderer = Renderer::create({false, o.device});
+    PENUMBRA_TRY(renderer);
+    Scene lens = makeDemoScene(), pinhole = makeDemoScene();
+    for (Camera& c : pinhole.cameras)
+        c.apertureRadius = 0.0f;
+    auto lensScene = renderer->prepare(lens);
+    PENUMBRA_TRY(lensScene);
+    auto pinholeScene = renderer->prepare(pinhole);
+    PENUMBRA_TRY(pinholeScene);
+    std::printf("penumbra-bench pt: device %s, the demo scene, 640x360, 1 sample per pixel, depth 4, MIS; fastest "
+                "of %u frames\n\n",
+                renderer->device().name.c_str(), o.frames);
+    std::printf("  %-34s %10s %10s %10s %14s\n", "quality", "frame ms", "gbuffer", "path", "samples/s");
+    const struct {
+        const char* name;
+        Quality quality;
+        const PreparedScene* scene;
+    } runs[] = {{"hybrid (pinhole: from the G-buffer)", Quality::Hybrid, &*pinholeScene},
+                {"reference (the demo's lens)", Quality::Reference, &*lensScene}};
+    double hybridMs = 0.0;
+    for (const auto& run : runs) {
+        RenderSettings s;
+        s.width = 640;
+        s.height = 360;
+        s.spp = 1;
+        s.maxDepth = 4;
+        s.quality = run.quality;
+        s.readBackRadiance = false;
+        double best = 1e30;
+        FrameTimings bestTimings;
+        for (uint32_t f = 0; f < o.frames; ++f) {
+            s.seed = f;
+            auto out = renderer->render(*run.scene, s);
+            PENUMBRA_TRY(out);
+            const double ms = out->timings.renderMs + out->timings.readbackMs;
+            if (ms < best) best = ms, bestTimings = out->timings;
+        }
+        if (run.quality == Quality::Hybrid) hybridMs = best;
+        std::printf("  %-34s %10.1f %10.1f %10.1f %14.0f\n", run.name, best, passMs(bestTimings, "gbuffer"),
+                    passMs(bestTimings, "path"), 640.0 * 360.0 / (best / 1000.0));
+    }
+    std::printf("\nTarget: hybrid 1 spp at 640x360 in at most 200 ms: %.1f ms (%s).\n", hybridMs,
+                hybridMs <= 200.0 ? "met" : "not met");
+    if (!o.converge) return {};
+
+    // Convergence at 160x90 against a 1024-sample reference-quality image.
+    RenderSettings r;
+    r.width = 160;
+    r.height = 90;
+    r.maxDepth = 4;
+    r.quality = Quality::Reference;
+    r.spp = 1024;
+    r.seed = 12345;
+    auto t0 = std::chrono::steady_clock::now();
+    auto ref = renderer->render(*pinholeScene, r);
+    PENUMBRA_TRY(ref);
+    std::printf("\nTime to relMSE < 1e-2 at 160x90, depth 4 (reference: 1024 spp, reference quality, %.1f s):\n",
+                msSince(t0) / 1000.0);
+    std::printf("  %-32s %6s %10s %12s\n", "strategy", "spp", "relMSE", "wall ms");
+    const struct {
+        const char* name;
+        Quality quality;
+        LightSampling sampling;
+    } strategies[] = {{"hybrid, MIS", Quality::Hybrid, LightSampling::Mis},
+                      {"reference, MIS", Quality::Reference, LightSampling::Mis},
+                      {"reference, material samples only", Quality::Reference, LightSampling::Brdf},
+                      {"reference, light samples only", Quality::Reference, LightSampling::Nee}};
+    for (const auto& st : strategies) {
+        RenderSettings s = r;
+        s.quality = st.quality;
+        s.sampling = st.sampling;
+        double rel = 1e30, ms = 0.0;
+        for (s.spp = 1; s.spp <= 512; s.spp *= 2) {
+            const auto t1 = std::chrono::steady_clock::now();
+            auto out = renderer->render(*pinholeScene, s);
+            PENUMBRA_TRY(out);
+            ms = msSince(t1);
+            auto m = computeMetrics(out->mean, ref->mean);
+            PENUMBRA_TRY(m);
+            rel = m->relMse;
+            if (rel < 1e-2) break;
+        }
+        std::printf("  %-32s %6u %10.4f %12.1f%s\n", st.name, std::min(s.spp, 512u), rel, ms,
+                    rel < 1e-2 ? "" : "  (not reached by 512 spp)");
+    }
+    return {};
+}
+
+} // namespace penumbra::bench
