@@ -227,6 +227,29 @@ const std::vector<Option>& options() {
              o.settings.sampling = *l;
              return Result<void>();
          }},
+        {"--aperture", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto x = parseFloat("--aperture", v, 0.0f, 1e4f);
+             PENUMBRA_TRY(x);
+             o.settings.apertureRadius = *x;
+             return Result<void>();
+         }},
+        {"--focus-distance", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto x = parseFloat("--focus-distance", v, 1e-4f, 1e7f);
+             PENUMBRA_TRY(x);
+             o.settings.focusDistance = *x;
+             return Result<void>();
+         }},
+        {"--aperture-blades", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto n = parseInteger<uint32_t>("--aperture-blades", v, 0, 64);
+             PENUMBRA_TRY(n);
+             if (*n == 1 || *n == 2)
+                 return badInput("--aperture-blades: expected 0 (a disc) or 3..64, got '" + std::string(v) + "'");
+             o.settings.apertureBlades = *n;
+             return Result<void>();
+         }},
         {"--debug-view", true,
          [](CliOptions& o, std::string_view v) {
              auto d = parseDebugView(v);
@@ -309,6 +332,10 @@ usage: penumbra-render [options]
                          tracing from the G-buffer's first hits; reference: path tracing from
                          the camera (thin lens, shadows, indirect light)
   --max-depth N          path tracing: surface interactions per path at most (default 5)
+  --aperture R           path tracing: the lens aperture's radius in metres (0: a pinhole),
+                         overriding the camera's
+  --focus-distance D     path tracing: the focal plane's distance along the view axis, metres
+  --aperture-blades N    path tracing: 0 (default) a round aperture, 3..64 a regular n-gon
   --sampling S           path tracing, how the environment is found: mis (default: light and
                          material samples, power heuristic), brdf (material samples only) or
                          nee (light samples only)

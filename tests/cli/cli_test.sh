@@ -66,7 +66,8 @@ case $case in
     expect_one_line_error 2 "--debug-view" "$dir/x.png" ;;
   bad-quality) "$bin" --quality best --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--quality" "$dir/x.png" ;;
-  reference) "$bin" --quality reference --max-depth 3 --sampling nee --width 32 --height 24 --spp 2 --stats --out "$dir/x.png" \
+  reference) "$bin" --quality reference --max-depth 3 --sampling nee --aperture 0.1 --focus-distance 6 \
+      --aperture-blades 6 --width 32 --height 24 --spp 2 --stats --out "$dir/x.png" \
       >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     grep -q '"path"' "$out" || fail "stats lack the path pass"
@@ -76,6 +77,8 @@ case $case in
  hybrid) "$bin" --quality hybrid --width 32 --height 24 --spp 2 --env-sky --stats --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     grep -q '"path"' "$out" || fail "stats lack the path pass"; echo ok ;;
+  bad-blades) "$bin" --quality reference --aperture-blades 2 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--aperture-blades" "$dir/x.png" ;;
   bad-sampling) "$bin" --quality reference --sampling light --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--sampling" "$dir/x.png" ;;
   *) echo "unknown case $case"; exit 2 ;;

@@ -323,6 +323,29 @@ TEST_F(PathTrace, RussianRouletteStaysUnbiased) {
     EXPECT_LT(std::fabs(mean - expected), 4.0 * standardError + 1e-6);
 }
 
+TEST_F(PathTrace, ApertureZeroIsThePinholeToTheBit) {
+    // The demo's camera has a lens. With the aperture set to 0 every lens sample (disc or
+    // hexagon) gives the pinhole's rays, so the images match a camera without a lens to the bit.
+    Scene pinhole = makeDemoScene();
+    pinhole.cameras[0].apertureRadius = 0.0f;
+    RenderSettings settings = reference(2, 3, 3);
+    settings.width = 32;
+    settings.height = 18;
+    auto expected = test::renderer().render(pinhole, settings);
+    ASSERT_TRUE(expected) << expected.error().message;
+    settings.apertureRadius = 0.0f;
+    for (uint32_t blades : {0u, 6u}) {
+        settings.apertureBlades = blades;
+        auto out = test::renderer().render(makeDemoScene(), settings);
+        ASSERT_TRUE(out) << out.error().message;
+        EXPECT_EQ(out->mean.pixels, expected->mean.pixels) << blades << " blades";
+    }
+    settings.apertureRadius = 0.05f; // and a real aperture does change the image
+    auto blurred = test::renderer().render(makeDemoScene(), settings);
+    ASSERT_TRUE(blurred);
+    EXPECT_NE(blurred->mean.pixels, expected->mean.pixels);
+}
+
 TEST_F(PathTrace, TheDemoHasNoNanOrInf) {
     RenderSettings s = reference(2, 5, 3);
     s.width = 96;

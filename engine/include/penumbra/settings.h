@@ -119,6 +119,12 @@ struct RenderSettings {
     uint32_t maxDepth = 5;
     uint32_t rouletteDepth = 3;
     LightSampling sampling = LightSampling::Mis;
+    // Thin lens (path tracing), overriding the camera's: the aperture radius in metres (0 is a
+    // pinhole), the focus distance along the view axis in metres, and the aperture's shape
+    // (0: a disc; n >= 3: a regular n-gon, whose corners the bokeh shows).
+    std::optional<float> apertureRadius;
+    std::optional<float> focusDistance;
+    uint32_t apertureBlades = 0;
     DebugView debugView = DebugView::None;
     // Copy the mean radiance and the variance into RenderOutput (false: the display image only,
     // what an interactive frame needs; saves two float images' copies).

@@ -188,6 +188,12 @@ Result<void> validateSettings(const RenderSettings& s) {
         return badInput("max depth " + std::to_string(s.maxDepth) + " is outside 1.." +
                         std::to_string(RenderSettings::kMaxDepth));
     if (s.rouletteDepth == 0) return badInput("Russian roulette depth must be at least 1");
+    if (s.apertureRadius && !(*s.apertureRadius >= 0.0f && *s.apertureRadius < 1e4f))
+        return badInput("aperture radius must be a number of metres in 0..1e4");
+    if (s.focusDistance && !(*s.focusDistance > 0.0f && *s.focusDistance < 1e7f))
+        return badInput("focus distance must be a number of metres in (0, 1e7)");
+    if (s.apertureBlades == 1 || s.apertureBlades == 2 || s.apertureBlades > 64)
+        return badInput("aperture blades " + std::to_string(s.apertureBlades) + " is not 0 (a disc) or 3..64");
     const uint32_t c = s.environmentCubeSize;
     if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
         return badInput("environment cube size " + std::to_string(c) +
@@ -513,8 +519,9 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
     c.forward = glm::normalize(camera.target - camera.position);
     c.right = glm::normalize(glm::cross(c.forward, camera.up));
     c.up = glm::cross(c.right, c.forward);
-    c.apertureRadius = camera.apertureRadius;
-    c.focusDistance = camera.focusDistance;
+    c.apertureRadius = s.apertureRadius.value_or(camera.apertureRadius);
+    c.focusDistance = s.focusDistance.value_or(camera.focusDistance);
+    c.blades = s.apertureBlades;
     c.tanHalfFovY = std::tan(0.5f * camera.yFov);
     c.aspect = float(s.width) / float(s.height);
     params.size = {s.width, s.height};
@@ -699,7 +706,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         PENUMBRA_TRY(buildBvh(scene));
         // Hybrid paths start at the G-buffer, a pinhole's view: with an aperture the path
         // pass traces the camera rays itself, as in reference quality.
-        const bool hybrid = s.quality == Quality::Hybrid && camera.apertureRadius == 0.0f;
+        const bool hybrid = s.quality == Quality::Hybrid && s.apertureRadius.value_or(camera.apertureRadius) == 0.0f;
         auto path = pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid});
         PENUMBRA_TRY(path);
         const render::GBufferPass* gbuffer = nullptr;
