@@ -180,21 +180,21 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
          &g.emitterProbability},
     };
     PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
-    auto materialView = vk::BufferView::create(ctx.device(), g.materials, VK_FORMAT_R32G32B32A32_UINT);
-    PENUMBRA_TRY(materialView);
-    g.materialTexels = std::move(*materialView);
-    auto tableView = vk::BufferView::create(ctx.device(), g.lightingTable, VK_FORMAT_R32G32B32A32_UINT);
-    PENUMBRA_TRY(tableView);
-    g.lightingTableTexels = std::move(*tableView);
-    auto emitterView = vk::BufferView::create(ctx.device(), g.emitterTable, VK_FORMAT_R32G32B32A32_UINT);
-    PENUMBRA_TRY(emitterView);
-    g.emitterTableTexels = std::move(*emitterView);
-    auto probabilityView = vk::BufferView::create(ctx.device(), g.emitterProbability, VK_FORMAT_R32_SFLOAT);
-    PENUMBRA_TRY(probabilityView);
-    g.emitterProbabilityTexels = std::move(*probabilityView);
-    auto lightView = vk::BufferView::create(ctx.device(), g.lights, VK_FORMAT_R32G32B32A32_UINT);
-    PENUMBRA_TRY(lightView);
-    g.lightTexels = std::move(*lightView);
+    // The texel-buffer views the shaders read these buffers through.
+    const struct {
+        const vk::Buffer* buffer;
+        VkFormat format;
+        vk::BufferView* view;
+    } views[] = {{&g.materials, VK_FORMAT_R32G32B32A32_UINT, &g.materialTexels},
+                 {&g.lights, VK_FORMAT_R32G32B32A32_UINT, &g.lightTexels},
+                 {&g.lightingTable, VK_FORMAT_R32G32B32A32_UINT, &g.lightingTableTexels},
+                 {&g.emitterTable, VK_FORMAT_R32G32B32A32_UINT, &g.emitterTableTexels},
+                 {&g.emitterProbability, VK_FORMAT_R32_SFLOAT, &g.emitterProbabilityTexels}};
+    for (const auto& v : views) {
+        auto view = vk::BufferView::create(ctx.device(), *v.buffer, v.format);
+        PENUMBRA_TRY(view);
+        *v.view = std::move(*view);
+    }
     auto textures = TextureSet::upload(ctx, alloc, submitter, textureLayout, prepared);
     PENUMBRA_TRY(textures);
     g.textures = std::move(*textures);
