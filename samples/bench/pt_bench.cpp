@@ -36,7 +36,8 @@ Result<void> runPtBench(const PtBenchOptions& o) {
     std::printf("penumbra-bench pt: device %s, the demo scene, 640x360, 1 sample per pixel, depth 4, MIS; fastest "
                 "of %u frames\n\n",
                 renderer->device().name.c_str(), o.frames);
-    std::printf("  %-34s %10s %10s %10s %14s\n", "quality", "frame ms", "gbuffer", "path", "samples/s");
+    std::printf("  %-34s %9s %8s %8s %11s %11s %9s %8s\n", "quality", "frame ms", "gbuffer", "path", "samples/s",
+                "rays/s", "visits/ray", "length");
     const struct {
         const char* name;
         Quality quality;
@@ -54,16 +55,20 @@ Result<void> runPtBench(const PtBenchOptions& o) {
         s.readBackRadiance = false;
         double best = 1e30;
         FrameTimings bestTimings;
+        PathStats bestPaths;
         for (uint32_t f = 0; f < o.frames; ++f) {
             s.seed = f;
             auto out = renderer->render(*run.scene, s);
             PENUMBRA_TRY(out);
             const double ms = out->timings.renderMs + out->timings.readbackMs;
-            if (ms < best) best = ms, bestTimings = out->timings;
+            if (ms < best) best = ms, bestTimings = out->timings, bestPaths = out->paths;
         }
         if (run.quality == Quality::Hybrid) hybridMs = best;
-        std::printf("  %-34s %10.1f %10.1f %10.1f %14.0f\n", run.name, best, passMs(bestTimings, "gbuffer"),
-                    passMs(bestTimings, "path"), 640.0 * 360.0 / (best / 1000.0));
+        const double paths = double(bestPaths.paths);
+        std::printf("  %-34s %9.1f %8.1f %8.1f %11.0f %11.0f %9.1f %8.2f\n", run.name, best,
+                    passMs(bestTimings, "gbuffer"), passMs(bestTimings, "path"), paths / (best / 1000.0),
+                    double(bestPaths.rays) / (best / 1000.0), double(bestPaths.nodeVisits) / double(bestPaths.rays),
+                    double(bestPaths.interactions) / paths);
     }
     std::printf("\nTarget: hybrid 1 spp at 640x360 in at most 200 ms: %.1f ms (%s).\n", hybridMs,
                 hybridMs <= 200.0 ? "met" : "not met");

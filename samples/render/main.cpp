@@ -88,6 +88,13 @@ void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput&
         std::printf("%s\n    {\"name\": %s, \"gpu_ms\": %.3f, \"count\": %u}", i ? "," : "",
                     jsonString(t.passes[i].name).c_str(), t.passes[i].gpuMs, t.passes[i].count);
     std::printf("\n  ],\n  \"gpu_total_ms\": %.3f,\n", t.gpuTotalMs);
+    const PathStats& p = out.paths;
+    if (p.paths)
+        std::printf("  \"paths\": {\"count\": %llu, \"rays\": %llu, \"node_visits\": %llu, \"mean_length\": %.3f, "
+                    "\"rejected\": %llu},\n",
+                    static_cast<unsigned long long>(p.paths), static_cast<unsigned long long>(p.rays),
+                    static_cast<unsigned long long>(p.nodeVisits), double(p.interactions) / double(p.paths),
+                    static_cast<unsigned long long>(p.rejected));
     std::printf("  \"cpu_ms\": {\"upload\": %.3f, \"render\": %.3f, \"readback\": %.3f, \"total\": %.3f}\n}\n",
                 t.uploadMs, t.renderMs, t.readbackMs, totalMs);
 }

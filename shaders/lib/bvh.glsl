@@ -9,6 +9,8 @@
 // hit is known.
 // PENUMBRA_BVH_STACK_SIZE (default kBvhStackSize) exists so a test can shrink the stack
 // and see overflows reported; with the default the builder's depth bound rules them out.
+// With PENUMBRA_BVH_COUNT_VISITS defined, every node read adds 1 to the invocation's
+// bvhNodeVisits (the path tracer's counters).
 #ifndef PENUMBRA_LIB_BVH_GLSL
 #define PENUMBRA_LIB_BVH_GLSL
 
@@ -25,7 +27,14 @@
 layout(set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindNodes) uniform usamplerBuffer bvhNodeTexels;
 layout(set = 0, binding = PENUMBRA_BVH_BINDING + kBvhBindTriangles) uniform usamplerBuffer bvhTriangleTexels;
 
+#ifdef PENUMBRA_BVH_COUNT_VISITS
+uint bvhNodeVisits = 0u;
+#endif
+
 BvhNodeGpu bvhLoadNode(uint index) {
+#ifdef PENUMBRA_BVH_COUNT_VISITS
+    ++bvhNodeVisits;
+#endif
     int base = int(index * kBvhNodeTexels);
     uvec4 t0 = texelFetch(bvhNodeTexels, base);
     return BvhNodeGpu(uintBitsToFloat(t0.xyz), t0.w, texelFetch(bvhNodeTexels, base + 1),

@@ -33,6 +33,7 @@ layout(constant_id = 7) const uint kNormalStrategy = kNormalStrategyKeller;
 layout(constant_id = 8) const bool kFromGBuffer = false;
 
 #define PENUMBRA_BVH_BINDING kBindPathBvh
+#define PENUMBRA_BVH_COUNT_VISITS
 #include "lib/bvh.glsl"
 
 layout(local_size_x = kPathTile, local_size_y = kPathTile) in;
@@ -50,6 +51,9 @@ layout(set = 0, binding = kBindPathLightingTable) uniform usamplerBuffer lightin
 layout(set = 0, binding = kBindPathEmitters) uniform usamplerBuffer emitterTable;
 layout(set = 0, binding = kBindPathEmitterProbability) uniform samplerBuffer emitterProbability;
 layout(set = 0, binding = kBindPathGBufferHit, rgba32ui) uniform readonly uimage2D gbufferHit;
+layout(scalar, set = 0, binding = kBindPathCounters) buffer Counters { PathCountersGpu counters[]; };
+
+uint raysTraced = 0u;
 layout(scalar, push_constant) uniform Push { PathTraceParams params; };
 #include "lib/accumulate.glsl"
 #include "lib/environment.glsl"
@@ -95,6 +99,7 @@ vec3 offsetAlong(vec3 p, vec3 ng) {
 }
 
 bool visible(vec3 from, vec3 dir, float distance) {
+    ++raysTraced;
     BvhHitGpu h = bvhAnyHit(BvhRayGpu(from, 0.0, dir, distance * (1.0 - 1e-4)));
     return h.triangle == kBvhNoHit;
 }
@@ -175,6 +180,7 @@ void main() {
     uvec4 first = kFromGBuffer ? imageLoad(gbufferHit, pixel) : uvec4(0u);
     vec3 radiance = vec3(0.0), throughput = vec3(1.0);
     bool envLight = params.envTableSize.x > 0u;
+    uint interactions = 0u;
     float lastPdf = 0.0; // of the material sample that made the current ray
     UvGradients noFootprint = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0)); // level 0
     // Interactions 0 .. maxDepth - 1; the ray leaving the last one is traced too, for the
@@ -188,6 +194,7 @@ void main() {
             hit = BvhHitGpu(first.x == kGBufferNoHit ? kBvhNoHit : first.x, 0.0, uintBitsToFloat(first.yz), 0u);
         } else {
             hit = bvhClosestHit(BvhRayGpu(origin, 0.0, dir, kBvhInfinity));
+            ++raysTraced;
         }
         if (hit.triangle == kBvhNoHit) {
             if (depth == 0u) {
@@ -201,6 +208,7 @@ void main() {
             break;
         }
         if (depth == params.maxDepth) break;
+        ++interactions;
         VertexGpu a = vertices[indices[3u * hit.triangle]];
         VertexGpu b = vertices[indices[3u * hit.triangle + 1u]];
         VertexGpu c = vertices[indices[3u * hit.triangle + 2u]];
@@ -298,5 +306,16 @@ void main() {
         origin = from;
         dir = l;
     }
-    accumulateSample(uint(pixel.y) * params.size.x + uint(pixel.x), params.sampleIndex, vec4(radiance, 1.0));
+    uint index = uint(pixel.y) * params.size.x + uint(pixel.x);
+    // A non-finite sample would poison the pixel's mean for good: it is dropped, and counted.
+    bool finite = !any(isnan(radiance)) && !any(isinf(radiance));
+    uvec4 sums = uvec4(raysTraced, bvhNodeVisits, interactions, finite ? 0u : 1u);
+    if (params.sampleIndex != 0u) // the first sample starts the sums
+        sums += uvec4(counters[index].rays, counters[index].nodeVisits, counters[index].interactions,
+                      counters[index].rejected);
+    counters[index].rays = sums.x;
+    counters[index].nodeVisits = sums.y;
+    counters[index].interactions = sums.z;
+    counters[index].rejected = sums.w;
+    accumulateSample(index, params.sampleIndex, vec4(finite ? radiance : vec3(0.0), 1.0));
 }

@@ -24,6 +24,7 @@ const uint kBindPathEmitters = 13;      // uniform texel buffer R32G32B32A32_UIN
 const uint kBindPathEmitterProbability = 14; // uniform texel buffer R32_SFLOAT: per world triangle, its
                                              // probability of being chosen (0: does not emit)
 const uint kBindPathGBufferHit = 15;         // storage image rgba32ui: the G-buffer's hit channel (hybrid)
+const uint kBindPathCounters = 16;           // storage buffer PathCountersGpu[], one per pixel, accumulated
 const uint kPathTile = 8;                    // 8x8 threads per workgroup
 
 // How paths find the environment and emissive triangles; punctual lights are always
@@ -46,6 +47,16 @@ struct PathTraceParams {
     uint emitterCount;  // emissive triangles; 0: none to sample
 };
 PENUMBRA_GPU_SIZE(PathTraceParams, 128);
+
+// What a pixel's paths cost, summed over its samples (each pixel's own invocation adds to it,
+// so no atomics). 16 bytes.
+struct PathCountersGpu {
+    uint rays;         // traced: camera, continuation and shadow rays
+    uint nodeVisits;   // BVH nodes read
+    uint interactions; // surface interactions (path vertices after the camera)
+    uint rejected;     // samples whose radiance was not finite, counted and dropped
+};
+PENUMBRA_GPU_SIZE(PathCountersGpu, 16);
 
 PENUMBRA_GPU_END
 #endif

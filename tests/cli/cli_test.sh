@@ -71,6 +71,7 @@ case $case in
       >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     grep -q '"path"' "$out" || fail "stats lack the path pass"
+    grep -q '"node_visits"' "$out" || fail "stats lack the path counters"
     head -c 8 "$dir/x.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "x.png is not a PNG"; echo ok ;;
   bad-max-depth) "$bin" --quality reference --max-depth 0 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--max-depth" "$dir/x.png" ;;

@@ -182,6 +182,16 @@ TEST_F(PathTrace, WhiteFurnace) {
         const double mean = sum / double(out->mean.pixelCount() * 3);
         std::printf("white furnace, %s: image mean %.5f, worst pixel |L - 1| = %.2e\n",
                     std::string(toString(sampling)).c_str(), mean, worst);
+        const PathStats& p = out->paths;
+        EXPECT_EQ(p.paths, uint64_t(32 * 32) * settings.spp);
+        EXPECT_EQ(p.rejected, 0u);
+        EXPECT_GE(p.nodeVisits, p.rays) << "every ray reads the root";
+        if (sampling == LightSampling::Brdf) {
+            // No lights to sample: a camera ray per path and one more per interaction (the
+            // sphere is convex: every bounce escapes).
+            EXPECT_EQ(p.rays, p.paths + p.interactions);
+            EXPECT_GT(p.interactions, p.paths / 4) << "the sphere covers part of the image";
+        }
         EXPECT_NEAR(mean, 1.0, 0.025) << toString(sampling);
         if (sampling == LightSampling::Brdf) {
             EXPECT_LT(worst, 1e-4);
@@ -360,5 +370,10 @@ TEST_F(PathTrace, TheDemoHasNoNanOrInf) {
         sum += v;
     }
     EXPECT_EQ(bad, 0u);
+    EXPECT_EQ(out->paths.rejected, 0u) << "no sample of the demo had a non-finite radiance";
+    std::printf("demo, reference: %llu paths, %.2f rays and %.2f interactions a path, %.1f node visits a ray\n",
+                static_cast<unsigned long long>(out->paths.paths), double(out->paths.rays) / double(out->paths.paths),
+                double(out->paths.interactions) / double(out->paths.paths),
+                double(out->paths.nodeVisits) / double(out->paths.rays));
     EXPECT_GT(sum / double(out->mean.pixels.size()), 0.1) << "the demo must be lit";
 }

@@ -46,6 +46,15 @@ struct GBufferOutput {
     ImageU32 emission; // emitted radiance, roughness (float bits)
 };
 
+// What path tracing cost, summed over the frame (zero in raster quality).
+struct PathStats {
+    uint64_t paths = 0;        // pixels x samples
+    uint64_t rays = 0;         // traced: camera, continuation and shadow rays
+    uint64_t nodeVisits = 0;   // BVH nodes read
+    uint64_t interactions = 0; // surface interactions; over `paths`, the mean path length
+    uint64_t rejected = 0;     // samples with a non-finite radiance, dropped (0 in a healthy render)
+};
+
 struct RenderOutput {
     Image8 display; // display-encoded per RenderSettings::encoding, alpha 255
     // Both empty unless RenderSettings::readBackRadiance.
@@ -54,6 +63,7 @@ struct RenderOutput {
     uint32_t spp = 0;
     FrameTimings timings;
     GBufferOutput gbuffer; // empty unless RenderSettings::readBackGBuffer
+    PathStats paths;
 };
 
 class Renderer;

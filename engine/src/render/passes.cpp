@@ -175,7 +175,8 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
                      {gpu::kBindPathLightingTable, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathEmitters, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage}});
+                     {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
+                     {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
     const uint32_t constants[] = {
         features.baseColorClasses, features.emissiveClasses, features.normalClasses, features.metallicRoughnessClasses,
         features.anyAlphaMask,     features.anyPattern,      variant.brdf,           variant.normalStrategy,
@@ -191,7 +192,7 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
 
 void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GpuBvh& bvh,
                            const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2,
-                           const gpu::PathTraceParams& params) const {
+                           const vk::Buffer& counters, const gpu::PathTraceParams& params) const {
     vk::bindWithParams(cmd, m_pipeline, params);
     vk::PushDescriptors d;
     bvh.push(d, gpu::kBindPathBvh);
@@ -209,6 +210,7 @@ void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gp
         .uniformTexelBuffer(gpu::kBindPathEmitters, scene.emitterTableTexels.handle())
         .uniformTexelBuffer(gpu::kBindPathEmitterProbability, scene.emitterProbabilityTexels.handle())
         .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit].view())
+        .storageBuffer(gpu::kBindPathCounters, counters.handle())
         .push(ctx, cmd, m_pipeline);
     const VkDescriptorSet textures = scene.textures.set();
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipeline.layout(), gpu::kTextureSet, 1, &textures, 0,

@@ -80,12 +80,13 @@ struct PathVariant {
 
 // Reads the scene (BVH, vertices, materials, textures, lights, environments) and, for the
 // hybrid variant, the G-buffer's hit channel (GENERAL); reads and writes `mean` and `m2`
-// (storage buffers, one vec4 per pixel): one path per pixel.
+// (storage buffers, one vec4 per pixel) and `counters` (gpu::PathCountersGpu per pixel):
+// one path per pixel.
 class PathTracePass {
 public:
     static Result<PathTracePass> create(vk::Context& ctx, VkDescriptorSetLayout textures, PathVariant variant);
     void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GpuBvh& bvh,
-                const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2,
+                const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2, const vk::Buffer& counters,
                 const gpu::PathTraceParams& params) const;
 
 private:

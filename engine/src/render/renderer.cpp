@@ -230,6 +230,7 @@ struct FrameTargets {
     vk::Buffer mean, m2;
     vk::Buffer meanReadback, m2Readback, displayReadback;
     std::array<vk::Buffer, gpu::kGBufferAttachments> gbufferReadback; // RenderSettings::readBackGBuffer
+    vk::Buffer pathCounters, pathCountersReadback;                    // gpu::PathCountersGpu per pixel (path tracing)
 };
 
 // Sub-pixel offset of sample i, in pixels: the centre for a single sample, otherwise
@@ -351,6 +352,8 @@ Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFor
     const VkBufferUsageFlags accum = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
     std::vector<BufferSpec> buffers = {
         {&t.mean, floatBytes, accum, vk::MemoryUsage::GpuOnly},
+        {&t.pathCounters, floatBytes, accum, vk::MemoryUsage::GpuOnly},
+        {&t.pathCountersReadback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
         {&t.m2, floatBytes, accum, vk::MemoryUsage::GpuOnly},
         {&t.displayReadback, byteBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
     };
@@ -560,7 +563,7 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamps.begin(cmd, "path");
-        pass.record(*ctx, cmd, gpuScene, bvh, t.gbuffer, t.mean, t.m2, params);
+        pass.record(*ctx, cmd, gpuScene, bvh, t.gbuffer, t.mean, t.m2, t.pathCounters, params);
         timestamps.end(cmd);
     });
 }
@@ -630,6 +633,8 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
         vkCmdCopyBuffer(*cmd, t.mean.handle(), t.meanReadback.handle(), 1, &whole);
         vkCmdCopyBuffer(*cmd, t.m2.handle(), t.m2Readback.handle(), 1, &whole);
     }
+    if (s.quality != Quality::Raster)
+        vkCmdCopyBuffer(*cmd, t.pathCounters.handle(), t.pathCountersReadback.handle(), 1, &whole);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {s.width, s.height, 1};
@@ -747,6 +752,17 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         const float toVariance = s.spp > 1 ? 1.0f / float(s.spp - 1) : 0.0f; // unbiased sample variance
         for (size_t i = 0; i < out.variance.pixels.size(); ++i)
             out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
+    }
+    if (s.quality != Quality::Raster) {
+        const auto* c = static_cast<const gpu::PathCountersGpu*>(t.pathCountersReadback.mapped());
+        PathStats& p = out.paths;
+        p.paths = uint64_t(s.width) * s.height * s.spp;
+        for (size_t i = 0; i < size_t(s.width) * s.height; ++i) {
+            p.rays += c[i].rays;
+            p.nodeVisits += c[i].nodeVisits;
+            p.interactions += c[i].interactions;
+            p.rejected += c[i].rejected;
+        }
     }
     if (s.readBackGBuffer) {
         ImageU32* channels[] = {&out.gbuffer.hit, &out.gbuffer.surface, &out.gbuffer.albedo, &out.gbuffer.emission};

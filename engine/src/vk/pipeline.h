@@ -90,7 +90,7 @@ public:
     void push(const Context& ctx, VkCommandBuffer cmd, const Pipeline& pipeline) const;
 
 private:
-    static constexpr size_t kMax = 16;
+    static constexpr size_t kMax = 32; // every push-descriptor device binds at least 32
     VkWriteDescriptorSet& next(uint32_t binding, VkDescriptorType type);
     std::array<VkWriteDescriptorSet, kMax> m_writes{};
     std::array<VkDescriptorBufferInfo, kMax> m_buffers{};
