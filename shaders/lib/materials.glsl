@@ -7,6 +7,7 @@
 #ifndef PENUMBRA_LIB_MATERIALS_GLSL
 #define PENUMBRA_LIB_MATERIALS_GLSL
 #include "lib/textures.glsl"
+#include "shared/normal_mapping.h"
 #include "shared/scene_gpu.h"
 
 layout(constant_id = 4) const bool kAnyAlphaMask = true;
@@ -39,6 +40,27 @@ vec4 baseColorAt(MaterialGpu m, vec3 p, vec4 color, vec2 uv0, vec2 uv1, UvGradie
         if (((cell.x + cell.y + cell.z) & 1) != 0) base.rgb = m.patternColor;
     }
     return base * sampleSlot(m.baseColorTexture, uv0, uv1, g, vec4(1.0), kBaseColorClasses, true);
+}
+
+// What shading needs of the material at a point beyond its base colour, after textures.
+struct MaterialPoint {
+    vec3 n; // the shading normal: the normal map in the tangent frame, then the normal strategy
+    float metallic;
+    float roughness;
+    vec3 emitted;
+};
+
+// n and tangent are the interpolated ones, already turned over on a back face; ng is the
+// geometric normal on the viewer's side, v the unit direction toward the viewer.
+MaterialPoint materialPoint(MaterialGpu m, vec3 n, vec4 tangent, vec3 ng, vec3 v, vec2 uv0, vec2 uv1, UvGradients g,
+                            uint normalStrategy) {
+    if (m.normalTexture.location != kNoTexture) {
+        vec3 texel = sampleSlot(m.normalTexture, uv0, uv1, g, vec4(0.5, 0.5, 1.0, 1.0), kNormalClasses, false).rgb;
+        n = applyTangentSpace(n, tangent, tangentSpaceNormal(texel, m.normalScale));
+    }
+    vec4 mr = sampleSlot(m.metallicRoughnessTexture, uv0, uv1, g, vec4(1.0), kMetallicRoughnessClasses, false);
+    vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, g, vec4(1.0), kEmissiveClasses, true).rgb;
+    return MaterialPoint(shadingNormal(normalStrategy, n, ng, v), m.metallic * mr.b, m.roughness * mr.g, emitted);
 }
 
 #endif

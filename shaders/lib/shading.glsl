@@ -1,5 +1,4 @@
-// Direct shading: the punctual lights (KHR_lights_punctual, glTF units and falloff) through
-// shared/brdf.h, and the light from all around, diffuse and specular: the environment
+// Direct shading: the punctual lights (lib/lights.glsl) through shared/brdf.h, and the light from all around, diffuse and specular: the environment
 // (shared/env_lighting.h) where there is one, else the hemispherical ambient term. The
 // including shader declares `lightTexels` (usamplerBuffer of LightGpu), `scene` (SceneUniforms), `irradianceSh`
 // (IrradianceGpu), `prefilteredEnvironment` (samplerCube) and `dfgTable` (vec2[]).
@@ -7,49 +6,16 @@
 #define PENUMBRA_LIB_SHADING_GLSL
 #include "shared/brdf.h"
 #include "shared/env_lighting.h"
+#include "lib/lights.glsl"
 #include "shared/scene_gpu.h"
-
-// Radiance-to-irradiance factor of light `k` at p and the direction toward it: what
-// arrives on a surface facing the light, per unit of the light's intensity.
-//   point, spot: 1 / d^2, windowed to 0 at `range` by glTF's (1 - (d / range)^4)^2;
-//   spot: times t^2, t = clamp(cos x spotScale + spotOffset, 0, 1);
-//   directional: 1 (intensity is lux).
-vec3 lightIncident(LightGpu light, vec3 p, out vec3 toLight) {
-    if (light.type == kLightDirectional) {
-        toLight = -light.direction;
-        return light.intensity;
-    }
-    vec3 d = light.position - p;
-    float dist2 = max(dot(d, d), 1e-8);
-    toLight = d * inversesqrt(dist2);
-    float falloff = 1.0 / dist2;
-    if (light.range > 0.0) {
-        float r = dist2 / (light.range * light.range);
-        float w = clamp(1.0 - r * r, 0.0, 1.0);
-        falloff *= w * w;
-    }
-    if (light.type == kLightSpot) {
-        float t = clamp(dot(-toLight, light.direction) * light.spotScale + light.spotOffset, 0.0, 1.0);
-        falloff *= t * t;
-    }
-    return light.intensity * falloff;
-}
-
-// Light k from its four texels (the offsets in shared/scene_gpu.h).
-LightGpu loadLight(uint k) {
-    int t = int(k * kLightTexels);
-    uvec4 a = texelFetch(lightTexels, t), b = texelFetch(lightTexels, t + 1);
-    uvec4 c = texelFetch(lightTexels, t + 2), d = texelFetch(lightTexels, t + 3);
-    return LightGpu(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), uintBitsToFloat(b.w), uintBitsToFloat(c.xyz),
-                    uintBitsToFloat(c.w), uintBitsToFloat(d.x), 0u, 0u, 0u);
-}
 
 // Reflected radiance toward v from every punctual light (no shadows).
 vec3 shadePunctual(BrdfSurface s, vec3 p, vec3 n, vec3 v) {
     vec3 sum = vec3(0.0);
     for (uint k = 0u; k < scene.lightCount; ++k) {
         vec3 l;
-        vec3 e = lightIncident(loadLight(k), p, l);
+        float distance;
+        vec3 e = lightIncident(loadLight(k), p, l, distance);
         float nl = dot(n, l);
         if (nl > 0.0) sum += materialBrdf(s, n, v, l) * e * nl;
     }

@@ -8,7 +8,6 @@
 #include "shared/gbuffer.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
-#include "shared/normal_mapping.h"
 
 layout(set = 0, binding = kBindRasterMaterials) uniform usamplerBuffer materialTexels;
 #include "lib/materials.glsl"
@@ -45,15 +44,9 @@ void main() {
     float faceLength = length(faceNormal);
     vec3 ng = faceLength > 0.0 ? faceNormal / faceLength : n;
     if (dot(ng, v) < 0.0) ng = -ng; // the geometric normal on the viewer's side
-    if (m.normalTexture.location != kNoTexture) {
-        vec3 texel = sampleSlot(m.normalTexture, inUv.xy, inUv.zw, g, vec4(0.5, 0.5, 1.0, 1.0), kNormalClasses, false).rgb;
-        n = applyTangentSpace(n, tangent, tangentSpaceNormal(texel, m.normalScale));
-    }
-    n = shadingNormal(params.normalStrategy, n, ng, v);
-    vec4 mr = sampleSlot(m.metallicRoughnessTexture, inUv.xy, inUv.zw, g, vec4(1.0), kMetallicRoughnessClasses, false);
-    vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, inUv.xy, inUv.zw, g, vec4(1.0), kEmissiveClasses, true).rgb;
+    MaterialPoint mp = materialPoint(m, n, tangent, ng, v, inUv.xy, inUv.zw, g, params.normalStrategy);
     outHit = uvec4(inIds.x, floatBitsToUint(inBarycentrics), packSnorm2x16(octEncode(ng)));
-    outSurface = uvec4(floatBitsToUint(vec3(distance, octEncode(n))), inIds.y);
-    outAlbedo = floatBitsToUint(vec4(base.rgb, m.metallic * mr.b));
-    outEmission = floatBitsToUint(vec4(emitted, m.roughness * mr.g));
+    outSurface = uvec4(floatBitsToUint(vec3(distance, octEncode(mp.n))), inIds.y);
+    outAlbedo = floatBitsToUint(vec4(base.rgb, mp.metallic));
+    outEmission = floatBitsToUint(vec4(mp.emitted, mp.roughness));
 }

@@ -57,38 +57,17 @@ uint raysTraced = 0u;
 layout(scalar, push_constant) uniform Push { PathTraceParams params; };
 #include "lib/accumulate.glsl"
 #include "lib/environment.glsl"
+#include "lib/lights.glsl"
 #include "lib/materials.glsl"
 
-// lightIncident from lib/shading.glsl, which needs the raster's bindings: the same formulas.
-vec3 punctualIncident(LightGpu light, vec3 p, out vec3 toLight, out float distance) {
-    if (light.type == kLightDirectional) {
-        toLight = -light.direction;
-        distance = kBvhInfinity;
-        return light.intensity;
-    }
-    vec3 d = light.position - p;
-    float dist2 = max(dot(d, d), 1e-8);
-    distance = sqrt(dist2);
-    toLight = d / distance;
-    float falloff = 1.0 / dist2;
-    if (light.range > 0.0) {
-        float r = dist2 / (light.range * light.range);
-        float w = clamp(1.0 - r * r, 0.0, 1.0);
-        falloff *= w * w;
-    }
-    if (light.type == kLightSpot) {
-        float t = clamp(dot(-toLight, light.direction) * light.spotScale + light.spotOffset, 0.0, 1.0);
-        falloff *= t * t;
-    }
-    return light.intensity * falloff;
-}
+// Texture lookups at level 0: a path's hits have no pixel footprint.
+const UvGradients kNoFootprint = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0));
 
-LightGpu loadLight(uint k) {
-    int t = int(k * kLightTexels);
-    uvec4 a = texelFetch(lightTexels, t), b = texelFetch(lightTexels, t + 1);
-    uvec4 c = texelFetch(lightTexels, t + 2), d = texelFetch(lightTexels, t + 3);
-    return LightGpu(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), uintBitsToFloat(b.w), uintBitsToFloat(c.xyz),
-                    uintBitsToFloat(c.w), uintBitsToFloat(d.x), 0u, 0u, 0u);
+// The three corners of world triangle `tri`.
+void loadCorners(uint tri, out VertexGpu a, out VertexGpu b, out VertexGpu c) {
+    a = vertices[indices[3u * tri]];
+    b = vertices[indices[3u * tri + 1u]];
+    c = vertices[indices[3u * tri + 2u]];
 }
 
 // A point just off the surface along the geometric normal, scaled to the coordinates'
@@ -104,8 +83,9 @@ bool visible(vec3 from, vec3 dir, float distance) {
     return h.triangle == kBvhNoHit;
 }
 
-AliasEntry loadAlias(uint i) {
-    uvec4 t = texelFetch(lightingTable, int(i));
+// Entry i of an alias table read as texels (shared/alias_table.h).
+AliasEntry loadAlias(usamplerBuffer table, uint i) {
+    uvec4 t = texelFetch(table, int(i));
     return AliasEntry(uintBitsToFloat(t.x), t.y, uintBitsToFloat(t.z), t.w);
 }
 
@@ -115,7 +95,7 @@ float lightingPdf(vec3 d) {
     vec3 m = rotateAboutY(d, lighting.cosRotation, -lighting.sinRotation); // world -> map
     float sinTheta;
     uint texel = envTexelOf(m, size.x, size.y, sinTheta);
-    return envSolidAnglePdf(loadAlias(texel).pdf, size.x, size.y, sinTheta);
+    return envSolidAnglePdf(loadAlias(lightingTable, texel).pdf, size.x, size.y, sinTheta);
 }
 
 // A world direction toward the lighting environment, by its table, and its pdf.
@@ -123,7 +103,7 @@ vec3 sampleLighting(vec3 u, out float pdf) {
     uvec2 size = params.envTableSize;
     float fraction;
     uint slot = aliasSlot(u.x, size.x * size.y, fraction);
-    uint texel = aliasPick(slot, loadAlias(slot), fraction);
+    uint texel = aliasPick(slot, loadAlias(lightingTable, slot), fraction);
     vec3 m = envTexelDirection(texel, size.x, size.y, u.yz);
     vec3 d = rotateAboutY(m, lighting.cosRotation, lighting.sinRotation); // map -> world
     pdf = lightingPdf(d);
@@ -143,12 +123,9 @@ vec3 sampleEmitter(vec3 u, vec3 from, out vec3 toLight, out float distance, out 
     pdf = 0.0;
     float fraction;
     uint slot = aliasSlot(u.x, params.emitterCount, fraction);
-    uvec4 e = texelFetch(emitterTable, int(slot));
-    uint chosen = fraction < uintBitsToFloat(e.x) ? slot : e.y;
-    uint tri = texelFetch(emitterTable, int(chosen)).w;
-    VertexGpu a = vertices[indices[3u * tri]];
-    VertexGpu b = vertices[indices[3u * tri + 1u]];
-    VertexGpu c = vertices[indices[3u * tri + 2u]];
+    uint tri = loadAlias(emitterTable, aliasPick(slot, loadAlias(emitterTable, slot), fraction)).pad0;
+    VertexGpu a, b, c;
+    loadCorners(tri, a, b, c);
     float su = sqrt(u.y); // uniform on the triangle
     vec3 w = vec3(1.0 - su, su * (1.0 - u.z), su * u.z);
     vec3 p = w.x * a.position + w.y * b.position + w.z * c.position;
@@ -162,8 +139,7 @@ vec3 sampleEmitter(vec3 u, vec3 from, out vec3 toLight, out float distance, out 
     pdf = emitterPdf(tri, 0.5 * twiceArea, distance, cosLight);
     MaterialGpu m = loadMaterial(a.material);
     vec2 uv0 = w.x * a.uv0 + w.y * b.uv0 + w.z * c.uv0, uv1 = w.x * a.uv1 + w.y * b.uv1 + w.z * c.uv1;
-    UvGradients none = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0));
-    return m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, none, vec4(1.0), kEmissiveClasses, true).rgb;
+    return m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, kNoFootprint, vec4(1.0), kEmissiveClasses, true).rgb;
 }
 
 void main() {
@@ -182,7 +158,6 @@ void main() {
     bool envLight = params.envTableSize.x > 0u;
     uint interactions = 0u;
     float lastPdf = 0.0; // of the material sample that made the current ray
-    UvGradients noFootprint = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0)); // level 0
     // Interactions 0 .. maxDepth - 1; the ray leaving the last one is traced too, for the
     // environment it may escape to (not a surface interaction, and its light samples were
     // taken there), but what it hits is beyond the limit. So every strategy counts the same
@@ -209,9 +184,8 @@ void main() {
         }
         if (depth == params.maxDepth) break;
         ++interactions;
-        VertexGpu a = vertices[indices[3u * hit.triangle]];
-        VertexGpu b = vertices[indices[3u * hit.triangle + 1u]];
-        VertexGpu c = vertices[indices[3u * hit.triangle + 2u]];
+        VertexGpu a, b, c;
+        loadCorners(hit.triangle, a, b, c);
         vec3 w = vec3(1.0 - hit.barycentrics.x - hit.barycentrics.y, hit.barycentrics);
         // On the triangle, from its corners: exact on axis-aligned planes, where origin + t dir
         // would wander by rounding (and flip a procedural checker's cells).
@@ -221,7 +195,9 @@ void main() {
             dir = (position - origin) / hit.t;
         }
         vec3 v = -dir;
-        vec3 ngWinding = normalize(cross(b.position - a.position, c.position - a.position));
+        vec3 cr = cross(b.position - a.position, c.position - a.position);
+        float twiceArea = length(cr);
+        vec3 ngWinding = cr / twiceArea;
         bool front = dot(ngWinding, v) >= 0.0;
         vec3 ng = front ? ngWinding : -ngWinding; // on the side the ray came from
         vec3 n = normalize(w.x * a.normal + w.y * b.normal + w.z * c.normal);
@@ -234,36 +210,26 @@ void main() {
         vec2 uv0 = w.x * a.uv0 + w.y * b.uv0 + w.z * c.uv0, uv1 = w.x * a.uv1 + w.y * b.uv1 + w.z * c.uv1;
         vec4 color = w.x * a.color + w.y * b.color + w.z * c.color;
         MaterialGpu m = loadMaterial(a.material);
-        vec4 base = baseColorAt(m, position, color, uv0, uv1, noFootprint);
+        vec4 base = baseColorAt(m, position, color, uv0, uv1, kNoFootprint);
         if (kAnyAlphaMask && (m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) {
             origin = offsetAlong(position, -ng); // cut out: the path goes on through
             continue;
         }
-        if (m.normalTexture.location != kNoTexture) {
-            vec3 texel = sampleSlot(m.normalTexture, uv0, uv1, noFootprint, vec4(0.5, 0.5, 1.0, 1.0), kNormalClasses,
-                                    false).rgb;
-            n = applyTangentSpace(n, tangent, tangentSpaceNormal(texel, m.normalScale));
-        }
-        n = shadingNormal(kNormalStrategy, n, ng, v);
-        vec4 mr = sampleSlot(m.metallicRoughnessTexture, uv0, uv1, noFootprint, vec4(1.0), kMetallicRoughnessClasses,
-                             false);
-        vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, noFootprint, vec4(1.0), kEmissiveClasses,
-                                               true).rgb;
+        MaterialPoint mp = materialPoint(m, n, tangent, ng, v, uv0, uv1, kNoFootprint, kNormalStrategy);
+        n = mp.n;
         float emitWeight = 1.0; // camera rays see emitters as they are
         if (depth > 0u && params.emitterCount > 0u && params.sampling != kSamplingBrdf) {
-            float twiceArea = length(cross(b.position - a.position, c.position - a.position));
             float lightPdf = emitterPdf(hit.triangle, 0.5 * twiceArea, hit.t, abs(dot(ngWinding, dir)));
             emitWeight = params.sampling == kSamplingNee ? (lightPdf > 0.0 ? 0.0 : 1.0)
                                                          : powerHeuristic(lastPdf, lightPdf);
         }
-        radiance += throughput * emitted * emitWeight;
-        BrdfSurface s = BrdfSurface(base.rgb, m.metallic * mr.b, m.specularColor, m.roughness * mr.g,
-                                    m.specularFactor, kBrdfModel);
+        radiance += throughput * mp.emitted * emitWeight;
+        BrdfSurface s = BrdfSurface(base.rgb, mp.metallic, m.specularColor, mp.roughness, m.specularFactor, kBrdfModel);
         vec3 from = offsetAlong(position, ng);
         for (uint k = 0u; k < scene.lightCount; ++k) {
             vec3 l;
             float distance;
-            vec3 e = punctualIncident(loadLight(k), position, l, distance);
+            vec3 e = lightIncident(loadLight(k), position, l, distance);
             float nl = dot(n, l);
             if (nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance))
                 radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
