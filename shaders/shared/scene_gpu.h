@@ -110,7 +110,7 @@ struct SceneUniforms {
     vec3 ambientSky;     // radiance of the upper hemisphere
     uint lightCount;     // LightGpu entries
     vec3 ambientGround;  // radiance of the lower hemisphere
-    uint environmentLit; // 1: the environment lights the scene (shared/env_lighting.h); 0: the ambient term does
+    uint pad0;
 };
 PENUMBRA_GPU_SIZE(SceneUniforms, 32);
 

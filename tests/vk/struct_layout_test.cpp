@@ -80,7 +80,7 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(VertexGpu, uv1), MEMBER(VertexGpu, color), MEMBER(VertexGpu, material)}},
         {"SceneUniforms",
          {MEMBER(SceneUniforms, ambientSky), MEMBER(SceneUniforms, lightCount), MEMBER(SceneUniforms, ambientGround),
-          MEMBER(SceneUniforms, environmentLit)}},
+          MEMBER(SceneUniforms, pad0)}},
         {"RasterParams",
          {MEMBER(RasterParams, clipFromWorld), MEMBER(RasterParams, jitterNdc), MEMBER(RasterParams, eye),
           MEMBER(RasterParams, normalStrategy)}},

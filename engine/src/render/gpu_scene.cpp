@@ -106,15 +106,13 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
                                   const TextureSetLayout& textureLayout, const Scene& scene,
                                   const WorldTriangles& world) {
     const PreparedTextures prepared = prepareTextures(scene);
-    // Instances are flattened into world space: one vertex and one index buffer for all.
+    // Instances are flattened into world space: one vertex buffer for all, in the order of
+    // `world`, whose indices (the BVH's triangle order) index it as they index its positions.
     std::vector<gpu::VertexGpu> vertices;
-    std::vector<uint32_t> indices;
-    for (const Instance& inst : scene.instances) {
-        const Mesh& m = scene.meshes[inst.mesh];
-        const uint32_t base = uint32_t(vertices.size());
-        appendVertices(m, inst.worldFromLocal, vertices);
-        appendInstanceIndices(m, mirrors(inst.worldFromLocal), base, indices);
-    }
+    vertices.reserve(world.positions.size());
+    for (const Instance& inst : scene.instances)
+        appendVertices(scene.meshes[inst.mesh], inst.worldFromLocal, vertices);
+    const std::vector<uint32_t>& indices = world.indices;
     std::vector<gpu::MaterialGpu> materials;
     for (const Material& m : scene.materials)
         materials.push_back(materialFor(scene, prepared, m));
@@ -122,17 +120,13 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     const uint32_t lightCount = uint32_t(lights.size());
     if (lights.empty()) lights.push_back({}); // a texel buffer view needs texels; SceneUniforms counts none
     const gpu::EnvironmentGpu environment = environmentUniforms(scene.environment);
-    // What lights the scene: the environment without a sun that a directional light stands for.
-    gpu::EnvironmentGpu lighting = environment;
-    if (scene.environment.kind == EnvironmentKind::Sky && scene.environment.sky.sunIsLight)
-        lighting.sky.sunRadiance = glm::vec3(0.0f);
-    const uint32_t environmentLit = environment.kind != gpu::kEnvironmentNone ? 1u : 0u;
-    const gpu::SceneUniforms uniforms{scene.ambient.sky, lightCount, scene.ambient.ground, environmentLit};
-
-    // The environment as a light: without a sun that a directional light stands for.
+    // What lights the scene: the environment without a sun that a directional light stands
+    // for; the shaders' uniforms and the sampling table are both made from it.
     Environment lightingEnvironment = scene.environment;
     if (lightingEnvironment.kind == EnvironmentKind::Sky && lightingEnvironment.sky.sunIsLight)
         lightingEnvironment.sky.sunIrradiance = 0.0f;
+    const gpu::EnvironmentGpu lighting = environmentUniforms(lightingEnvironment);
+    const gpu::SceneUniforms uniforms{scene.ambient.sky, lightCount, scene.ambient.ground, 0u};
     EnvironmentDistribution lightingDistribution = buildLightingDistribution(lightingEnvironment);
     if (lightingDistribution.table.empty()) lightingDistribution.table.push_back({}); // a view needs texels
 
@@ -149,7 +143,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     g.indexCount = uint32_t(indices.size());
     g.emitterCount = uint32_t(emitters.triangles.size());
     g.lightingTableSize = {lightingDistribution.width, lightingDistribution.height};
-    g.environmentLit = environmentLit != 0;
+    g.environmentLit = environment.kind != gpu::kEnvironmentNone;
     auto classOf = [](const gpu::TextureSlotGpu& t) {
         return t.location == gpu::kNoTexture ? 0u : 1u << (t.location >> 16);
     };

@@ -52,9 +52,7 @@ struct DeferredVariant {
     uint32_t view = gpu::kViewShaded;
     uint32_t brdf = gpu::kBrdfGgx;
     bool environmentLit = false;
-    bool operator<(const DeferredVariant& o) const {
-        return view != o.view ? view < o.view : brdf != o.brdf ? brdf < o.brdf : environmentLit < o.environmentLit;
-    }
+    auto operator<=>(const DeferredVariant&) const = default;
 };
 
 // Reads `gbuffer` (storage images, GENERAL) and the scene's lights and environment; reads and
