@@ -36,6 +36,13 @@ VkRenderingAttachmentInfo attachment(const vk::Image& image, VkAttachmentLoadOp 
     return a;
 }
 
+// Specialisation constants 0..5 of every shader that reads materials (lib/textures.glsl,
+// lib/materials.glsl), for this scene's materials.
+std::vector<uint32_t> materialConstants(const MaterialFeatures& f) {
+    return {f.baseColorClasses,         f.emissiveClasses, f.normalClasses,
+            f.metallicRoughnessClasses, f.anyAlphaMask,    f.anyPattern};
+}
+
 } // namespace
 
 Result<GBuffer> GBuffer::create(VkDevice device, vk::MemoryAllocator& alloc, uint32_t width, uint32_t height) {
@@ -69,8 +76,7 @@ Result<GBufferPass> GBufferPass::create(vk::Context& ctx, VkDescriptorSetLayout 
     d.extraSets = {textures};
     d.pushConstantBytes = sizeof(gpu::RasterParams);
     d.pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    d.fragmentConstants = {features.baseColorClasses,         features.emissiveClasses, features.normalClasses,
-                           features.metallicRoughnessClasses, features.anyAlphaMask,    features.anyPattern};
+    d.fragmentConstants = materialConstants(features);
     GBufferPass p;
     auto pipeline = vk::Pipeline::graphics(ctx, d);
     PENUMBRA_TRY(pipeline);
@@ -157,7 +163,6 @@ void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gpu
 }
 
 Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLayout textures, PathVariant variant) {
-    const MaterialFeatures& features = variant.features;
     constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
     std::vector<vk::BindingDesc> bindings;
     GpuBvh::addBindings(bindings, gpu::kBindPathBvh, kStage);
@@ -177,10 +182,8 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
                      {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
                      {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
-    const uint32_t constants[] = {
-        features.baseColorClasses, features.emissiveClasses, features.normalClasses, features.metallicRoughnessClasses,
-        features.anyAlphaMask,     features.anyPattern,      variant.brdf,           variant.normalStrategy,
-        variant.fromGBuffer}; // path_trace.comp, lib/textures.glsl, lib/materials.glsl
+    std::vector<uint32_t> constants = materialConstants(variant.features); // then path_trace.comp's 6..8
+    constants.insert(constants.end(), {variant.brdf, variant.normalStrategy, uint32_t(variant.fromGBuffer)});
     const VkDescriptorSetLayout sets[] = {textures};
     PathTracePass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <initializer_list>
 #include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -34,118 +33,96 @@
 
 namespace penumbra {
 
-std::string_view toString(OutputEncoding e) {
-    switch (e) {
-    case OutputEncoding::SrgbFramebuffer: return "srgb-framebuffer";
-    case OutputEncoding::SrgbExact: return "srgb-exact";
-    case OutputEncoding::Pow22: return "pow22";
-    case OutputEncoding::Linear: return "linear";
-    }
+namespace {
+
+// Each settings enum's values and their names, once: toString and the parse functions both
+// read these tables.
+template <typename E> struct Named {
+    E value;
+    std::string_view name;
+};
+
+constexpr Named<OutputEncoding> kEncodings[] = {{OutputEncoding::SrgbFramebuffer, "srgb-framebuffer"},
+                                                {OutputEncoding::SrgbExact, "srgb-exact"},
+                                                {OutputEncoding::Pow22, "pow22"},
+                                                {OutputEncoding::Linear, "linear"}};
+constexpr Named<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"}, {BrdfModel::BlinnPhong, "blinn-phong"}};
+constexpr Named<NormalStrategy> kNormalStrategies[] = {
+    {NormalStrategy::None, "none"}, {NormalStrategy::Flip, "flip"}, {NormalStrategy::Keller, "keller"}};
+constexpr Named<Tonemap> kTonemaps[] = {
+    {Tonemap::None, "none"}, {Tonemap::Reinhard, "reinhard"}, {Tonemap::Aces, "aces"}};
+constexpr Named<Quality> kQualities[] = {
+    {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
+constexpr Named<LightSampling> kLightSamplings[] = {
+    {LightSampling::Mis, "mis"}, {LightSampling::Brdf, "brdf"}, {LightSampling::Nee, "nee"}};
+constexpr Named<DebugView> kDebugViews[] = {{DebugView::None, "none"},
+                                            {DebugView::Depth, "depth"},
+                                            {DebugView::ShadingNormal, "shading-normal"},
+                                            {DebugView::GeometricNormal, "geometric-normal"},
+                                            {DebugView::BaseColor, "base-color"},
+                                            {DebugView::Metallic, "metallic"},
+                                            {DebugView::Roughness, "roughness"},
+                                            {DebugView::Specular, "specular"},
+                                            {DebugView::Emission, "emission"},
+                                            {DebugView::MaterialId, "material-id"},
+                                            {DebugView::TriangleId, "triangle-id"},
+                                            {DebugView::Barycentrics, "barycentrics"}};
+
+template <typename E, size_t N> std::string_view nameIn(const Named<E> (&table)[N], E v) {
+    for (const Named<E>& n : table)
+        if (n.value == v) return n.name;
     return "?";
 }
 
-namespace {
-
-// The value among `values` whose toString is s.
-template <typename E> std::optional<E> parseNamed(std::string_view s, std::initializer_list<E> values) {
-    for (E v : values)
-        if (s == toString(v)) return v;
+template <typename E, size_t N> std::optional<E> valueIn(const Named<E> (&table)[N], std::string_view s) {
+    for (const Named<E>& n : table)
+        if (n.name == s) return n.value;
     return std::nullopt;
 }
 
 } // namespace
 
+std::string_view toString(OutputEncoding e) {
+    return nameIn(kEncodings, e);
+}
 std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
-    return parseNamed(
-        s, {OutputEncoding::SrgbFramebuffer, OutputEncoding::SrgbExact, OutputEncoding::Pow22, OutputEncoding::Linear});
+    return valueIn(kEncodings, s);
 }
-
 std::string_view toString(BrdfModel m) {
-    switch (m) {
-    case BrdfModel::Ggx: return "ggx";
-    case BrdfModel::BlinnPhong: return "blinn-phong";
-    }
-    return "?";
+    return nameIn(kBrdfModels, m);
 }
-
 std::optional<BrdfModel> parseBrdfModel(std::string_view s) {
-    return parseNamed(s, {BrdfModel::Ggx, BrdfModel::BlinnPhong});
+    return valueIn(kBrdfModels, s);
 }
-
 std::string_view toString(NormalStrategy n) {
-    switch (n) {
-    case NormalStrategy::None: return "none";
-    case NormalStrategy::Flip: return "flip";
-    case NormalStrategy::Keller: return "keller";
-    }
-    return "?";
+    return nameIn(kNormalStrategies, n);
 }
-
 std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
-    return parseNamed(s, {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Keller});
+    return valueIn(kNormalStrategies, s);
 }
-
 std::string_view toString(Tonemap t) {
-    switch (t) {
-    case Tonemap::None: return "none";
-    case Tonemap::Reinhard: return "reinhard";
-    case Tonemap::Aces: return "aces";
-    }
-    return "?";
+    return nameIn(kTonemaps, t);
 }
-
 std::optional<Tonemap> parseTonemap(std::string_view s) {
-    return parseNamed(s, {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces});
+    return valueIn(kTonemaps, s);
 }
-
 std::string_view toString(Quality q) {
-    switch (q) {
-    case Quality::Raster: return "raster";
-    case Quality::Hybrid: return "hybrid";
-    case Quality::Reference: return "reference";
-    }
-    return "?";
+    return nameIn(kQualities, q);
 }
-
 std::optional<Quality> parseQuality(std::string_view s) {
-    return parseNamed(s, {Quality::Raster, Quality::Hybrid, Quality::Reference});
+    return valueIn(kQualities, s);
 }
-
 std::string_view toString(LightSampling l) {
-    switch (l) {
-    case LightSampling::Mis: return "mis";
-    case LightSampling::Brdf: return "brdf";
-    case LightSampling::Nee: return "nee";
-    }
-    return "?";
+    return nameIn(kLightSamplings, l);
 }
-
 std::optional<LightSampling> parseLightSampling(std::string_view s) {
-    return parseNamed(s, {LightSampling::Mis, LightSampling::Brdf, LightSampling::Nee});
+    return valueIn(kLightSamplings, s);
 }
-
 std::string_view toString(DebugView v) {
-    switch (v) {
-    case DebugView::None: return "none";
-    case DebugView::Depth: return "depth";
-    case DebugView::ShadingNormal: return "shading-normal";
-    case DebugView::GeometricNormal: return "geometric-normal";
-    case DebugView::BaseColor: return "base-color";
-    case DebugView::Metallic: return "metallic";
-    case DebugView::Roughness: return "roughness";
-    case DebugView::Specular: return "specular";
-    case DebugView::Emission: return "emission";
-    case DebugView::MaterialId: return "material-id";
-    case DebugView::TriangleId: return "triangle-id";
-    case DebugView::Barycentrics: return "barycentrics";
-    }
-    return "?";
+    return nameIn(kDebugViews, v);
 }
-
 std::optional<DebugView> parseDebugView(std::string_view s) {
-    return parseNamed(s, {DebugView::None, DebugView::Depth, DebugView::ShadingNormal, DebugView::GeometricNormal,
-                          DebugView::BaseColor, DebugView::Metallic, DebugView::Roughness, DebugView::Specular,
-                          DebugView::Emission, DebugView::MaterialId, DebugView::TriangleId, DebugView::Barycentrics});
+    return valueIn(kDebugViews, s);
 }
 
 bool isDataView(DebugView v) {
@@ -209,6 +186,15 @@ uint32_t normalStrategyOf(const RenderSettings& s) {
 
 uint32_t brdfOf(const RenderSettings& s) {
     return s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+}
+
+// The G-buffer pass's parameters for this camera (the jitter is set per sample).
+gpu::RasterParams rasterParams(const Camera& camera, const RenderSettings& s) {
+    gpu::RasterParams p{};
+    p.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
+    p.eye = camera.position;
+    p.normalStrategy = normalStrategyOf(s);
+    return p;
 }
 
 // The cube face size that gives about one texel per pixel at the camera's field of view
@@ -279,6 +265,7 @@ struct Renderer::Impl {
     DeviceReport device;
 
     Result<void> checkDeviceLimits(const RenderSettings& s) const;
+    Result<void> check(const RenderSettings& s, size_t cameraCount) const;
     Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat, bool readBackRadiance,
                                        bool readBackGBuffer);
     Result<const render::EncodePass*> encoder(VkFormat format);
@@ -294,6 +281,9 @@ struct Renderer::Impl {
     Result<uint32_t> tracePaths(const Camera& camera, const render::GpuScene& gpuScene, const render::GpuBvh& bvh,
                                 const RenderSettings& s, const render::PathTracePass& pass,
                                 const render::GBufferPass* gbuffer, FrameTargets& t, FrameTimings& timings);
+    void recordGBuffer(VkCommandBuffer cmd, const render::GBufferPass& pass, const render::GpuScene& scene,
+                       const render::GBuffer& gbuffer, const gpu::RasterParams& params,
+                       vk::TimestampQueries& timestamps) const;
     template <typename F>
     Result<uint32_t> sampleBatches(const RenderSettings& s, FrameTargets& t, FrameTimings& timings, F&& perSample);
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
@@ -472,10 +462,7 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
                                                const RenderSettings& s, const render::GBufferPass& gbufferPass,
                                                const render::DeferredPass& deferred, FrameTargets& t,
                                                FrameTimings& timings) {
-    gpu::RasterParams params{};
-    params.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
-    params.eye = camera.position;
-    params.normalStrategy = normalStrategyOf(s);
+    gpu::RasterParams params = rasterParams(camera, s);
     gpu::DeferredParams shade{};
     // The background needs directions only: the inverse without the camera's translation.
     shade.worldFromClip = glm::inverse(params.clipFromWorld * glm::translate(glm::mat4(1.0f), camera.position));
@@ -490,16 +477,7 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
         params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
         shade.jitterNdc = params.jitterNdc;
         shade.sampleIndex = i;
-        // The previous deferred pass read the G-buffer (write after read); depth is cleared again.
-        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
-                              VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                              VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                              VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-        timestamps.begin(cmd, "gbuffer");
-        gbufferPass.record(*ctx, cmd, gpuScene, t.gbuffer, params);
-        timestamps.end(cmd);
+        recordGBuffer(cmd, gbufferPass, gpuScene, t.gbuffer, params, timestamps);
         // The G-buffer is read, and mean/M2 are read and written, by this deferred pass and the next.
         vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                           VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
@@ -536,25 +514,13 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
     params.sampling = s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
                       : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
                                                          : gpu::kSamplingMis;
-    gpu::RasterParams raster{}; // hybrid: the G-buffer each path starts from
-    raster.clipFromWorld = clipFromWorld(camera, float(s.width) / float(s.height));
-    raster.eye = camera.position;
-    raster.normalStrategy = normalStrategyOf(s);
+    gpu::RasterParams raster = rasterParams(camera, s); // hybrid: the G-buffer each path starts from
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     return sampleBatches(s, t, timings, [&](VkCommandBuffer cmd, uint32_t i, vk::TimestampQueries& timestamps) {
         params.sampleIndex = i;
         if (gbuffer) {
             raster.jitterNdc = params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
-            // The previous path pass read the G-buffer (write after read).
-            vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
-                                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-            timestamps.begin(cmd, "gbuffer");
-            gbuffer->record(*ctx, cmd, gpuScene, t.gbuffer, raster);
-            timestamps.end(cmd);
+            recordGBuffer(cmd, *gbuffer, gpuScene, t.gbuffer, raster, timestamps);
         }
         // The G-buffer is read, and mean and M2 read and written, by this path pass and the next.
         vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -566,6 +532,21 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
         pass.record(*ctx, cmd, gpuScene, bvh, t.gbuffer, t.mean, t.m2, t.pathCounters, params);
         timestamps.end(cmd);
     });
+}
+
+// One sample's G-buffer. The previous sample's shading or path pass read it (write after
+// read); depth is cleared again.
+void Renderer::Impl::recordGBuffer(VkCommandBuffer cmd, const render::GBufferPass& pass, const render::GpuScene& scene,
+                                   const render::GBuffer& gbuffer, const gpu::RasterParams& params,
+                                   vk::TimestampQueries& timestamps) const {
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                          VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    timestamps.begin(cmd, "gbuffer");
+    pass.record(*ctx, cmd, scene, gbuffer, params);
+    timestamps.end(cmd);
 }
 
 // Records perSample(cmd, i, timestamps) for every sample i, kSamplesPerSubmit per command
@@ -681,12 +662,18 @@ Result<FrameTargets*> Renderer::Impl::targetsFor(const RenderSettings& s, VkForm
     return &*lastTargets;
 }
 
-Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const RenderSettings& s) {
+// The settings, against the device and a scene with `cameraCount` cameras.
+Result<void> Renderer::Impl::check(const RenderSettings& s, size_t cameraCount) const {
     PENUMBRA_TRY(validateSettings(s));
     PENUMBRA_TRY(checkDeviceLimits(s));
-    if (s.camera >= scene.cameras.size())
+    if (s.camera >= cameraCount)
         return badInput("camera " + std::to_string(s.camera) + " does not exist: the scene has " +
-                        std::to_string(scene.cameras.size()) + " camera(s), numbered from 0");
+                        std::to_string(cameraCount) + " camera(s), numbered from 0");
+    return {};
+}
+
+Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const RenderSettings& s) {
+    PENUMBRA_TRY(check(s, scene.cameras.size()));
     const Camera& camera = scene.cameras[s.camera];
     RenderOutput out;
     out.spp = s.spp;
@@ -824,11 +811,7 @@ Result<std::vector<DeviceReport>> Renderer::listDevices() {
 }
 
 Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& settings) {
-    PENUMBRA_TRY(validateSettings(settings)); // before the upload
-    PENUMBRA_TRY(m_impl->checkDeviceLimits(settings));
-    if (settings.camera >= scene.cameras.size())
-        return badInput("camera " + std::to_string(settings.camera) + " does not exist: the scene has " +
-                        std::to_string(scene.cameras.size()) + " camera(s), numbered from 0");
+    PENUMBRA_TRY(m_impl->check(settings, scene.cameras.size())); // before the upload
     auto prepared = m_impl->prepare(scene);
     PENUMBRA_TRY(prepared);
     auto out = m_impl->render(*prepared, settings);
