@@ -73,57 +73,50 @@ bool parseOptions(int argc, char** argv, penumbra::bench::BvhBenchOptions& o) {
     return true;
 }
 
+// The options of `passes` and `pt` after the subcommand: --frames N (1..1000), --device
+// NAME|INDEX and, where `converge` is given, --no-converge. False on anything else.
+bool parseFrameOptions(int argc, char** argv, uint32_t& frames, std::string& device, bool* converge) {
+    for (int i = 2; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        if (a == "--frames" && i + 1 < argc) {
+            frames = parseCount(argv[++i]);
+            if (frames == 0 || frames > 1000) return false;
+        } else if (a == "--device" && i + 1 < argc) {
+            device = argv[++i];
+        } else if (a == "--no-converge" && converge) {
+            *converge = false;
+        } else {
+            return false;
+        }
+    }
+    return true;
+}
+
+// A bench's result as the exit code: 0, 2 for bad input (with its message), 1 otherwise.
+int exitCode(const penumbra::Result<void>& r) {
+    if (!r) std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
+    return r ? 0 : (r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
-    if (argc == 3 && std::strcmp(argv[1], "load") == 0) {
-        auto r = penumbra::bench::runLoadBench(argv[2]);
-        if (!r) std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
-        return r ? 0 : (r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1);
-    }
+    if (argc == 3 && std::strcmp(argv[1], "load") == 0) return exitCode(penumbra::bench::runLoadBench(argv[2]));
     if (argc >= 2 && std::strcmp(argv[1], "passes") == 0) {
         penumbra::bench::PassesBenchOptions o;
-        for (int i = 2; i < argc; ++i) {
-            const std::string_view a = argv[i];
-            if (a == "--frames" && i + 1 < argc) {
-                o.frames = parseCount(argv[++i]);
-                if (o.frames == 0 || o.frames > 1000) {
-                    usage();
-                    return 2;
-                }
-            } else if (a == "--device" && i + 1 < argc) {
-                o.device = argv[++i];
-            } else {
-                usage();
-                return 2;
-            }
+        if (!parseFrameOptions(argc, argv, o.frames, o.device, nullptr)) {
+            usage();
+            return 2;
         }
-        auto r = penumbra::bench::runPassesBench(o);
-        if (!r) std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
-        return r ? 0 : (r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1);
+        return exitCode(penumbra::bench::runPassesBench(o));
     }
     if (argc >= 2 && std::strcmp(argv[1], "pt") == 0) {
         penumbra::bench::PtBenchOptions o;
-        for (int i = 2; i < argc; ++i) {
-            const std::string_view a = argv[i];
-            if (a == "--frames" && i + 1 < argc) {
-                o.frames = parseCount(argv[++i]);
-                if (o.frames == 0 || o.frames > 1000) {
-                    usage();
-                    return 2;
-                }
-            } else if (a == "--no-converge") {
-                o.converge = false;
-            } else if (a == "--device" && i + 1 < argc) {
-                o.device = argv[++i];
-            } else {
-                usage();
-                return 2;
-            }
+        if (!parseFrameOptions(argc, argv, o.frames, o.device, &o.converge)) {
+            usage();
+            return 2;
         }
-        auto r = penumbra::bench::runPtBench(o);
-        if (!r) std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
-        return r ? 0 : (r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1);
+        return exitCode(penumbra::bench::runPtBench(o));
     }
     if (argc < 2 || std::strcmp(argv[1], "bvh") != 0) {
         usage();
@@ -134,10 +127,5 @@ int main(int argc, char** argv) {
         usage();
         return 2;
     }
-    auto r = penumbra::bench::runBvhBench(options);
-    if (!r) {
-        std::fprintf(stderr, "penumbra-bench: %s\n", r.error().message.c_str());
-        return r.error().kind == penumbra::ErrorKind::BadInput ? 2 : 1;
-    }
-    return 0;
+    return exitCode(penumbra::bench::runBvhBench(options));
 }
