@@ -35,6 +35,7 @@ add_library(penumbra STATIC
   src/render/emitters.cpp
   src/render/dfg_table.cpp
   src/render/env_distribution.cpp
+  src/render/env_sphere.cpp
   src/render/gpu_scene.cpp
   src/render/passes.cpp
   src/render/renderer.cpp

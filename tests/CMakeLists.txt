@@ -40,7 +40,7 @@ penumbra_test(penumbra_unit_tests SOURCES
   unit/texture_prep_test.cpp unit/gltf_test.cpp unit/gltf_bad_input_test.cpp unit/environment_test.cpp
   unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/brdf_test.cpp
   unit/tangents_test.cpp unit/normal_mapping_test.cpp unit/cubemap_test.cpp unit/lens_test.cpp
-  unit/env_sampling_test.cpp unit/brdf_sampling_test.cpp unit/emitters_test.cpp
+  unit/env_sampling_test.cpp unit/env_sphere_test.cpp unit/brdf_sampling_test.cpp unit/emitters_test.cpp
   unit/random_test.cpp)
 # The unit tests write EXR files of every layout with OpenEXR itself.
 target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
@@ -48,11 +48,11 @@ target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
 # trace (also timed by penumbra-bench) and its small-stack twin, and the BRDF evaluator.
 penumbra_add_shaders(penumbra_test_shaders shaders/environment_check.comp shaders/bvh_trace.comp
                      shaders/bvh_trace_stack4.comp shaders/brdf_check.comp
-                     shaders/lens_check.comp shaders/env_sampling_check.comp
+                     shaders/lens_check.comp shaders/env_sampling_check.comp shaders/env_sphere_check.comp
                      shaders/brdf_sampling_check.comp shaders/random_check.comp)
 penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp
   vk/bvh_trace_test.cpp vk/brdf_gpu_test.cpp vk/env_cube_test.cpp vk/lens_gpu_test.cpp
-  vk/env_sampling_gpu_test.cpp)
+  vk/env_sampling_gpu_test.cpp vk/env_sphere_gpu_test.cpp)
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
               render/normal_map_test.cpp render/raster_test.cpp render/encoding_test.cpp

@@ -14,6 +14,7 @@
 #include "../shaders/brdf_check.h"
 #include "../shaders/brdf_sampling_check.h"
 #include "../shaders/env_sampling_check.h"
+#include "../shaders/env_sphere_check.h"
 #include "../shaders/lens_check.h"
 #include "../shaders/random_check.h"
 #include "brdf_check.comp.spv.h"
@@ -25,6 +26,7 @@
 #include "env_cube.comp.spv.h"
 #include "env_prefilter.comp.spv.h"
 #include "env_sampling_check.comp.spv.h"
+#include "env_sphere_check.comp.spv.h"
 #include "environment_check.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "gbuffer.frag.spv.h"
@@ -127,6 +129,10 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"EnvSamplingCase",
          {MEMBER(EnvSamplingCase, u), MEMBER(EnvSamplingCase, width), MEMBER(EnvSamplingCase, height),
           MEMBER(EnvSamplingCase, direction), MEMBER(EnvSamplingCase, pdf)}},
+        {"EnvSphereCase",
+         {MEMBER(EnvSphereCase, u), MEMBER(EnvSphereCase, subdivisions), MEMBER(EnvSphereCase, probe),
+          MEMBER(EnvSphereCase, probeTriangle), MEMBER(EnvSphereCase, direction), MEMBER(EnvSphereCase, pdf),
+          MEMBER(EnvSphereCase, probePdf)}},
         {"PathTraceParams",
          {MEMBER(PathTraceParams, camera), MEMBER(PathTraceParams, size), MEMBER(PathTraceParams, sampleIndex),
           MEMBER(PathTraceParams, seed), MEMBER(PathTraceParams, maxDepth), MEMBER(PathTraceParams, rouletteDepth),
@@ -171,6 +177,7 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_env_prefilter_comp),
                            SPIRV(kSpirv_lens_check_comp),
                            SPIRV(kSpirv_env_sampling_check_comp),
+                           SPIRV(kSpirv_env_sphere_check_comp),
                            SPIRV(kSpirv_brdf_sampling_check_comp),
                            SPIRV(kSpirv_random_check_comp),
                            SPIRV(kSpirv_path_trace_comp)};

@@ -2,6 +2,7 @@
 #include "render/alias_table.h"
 
 #include <cmath>
+#include <vector>
 
 namespace penumbra::render {
 
@@ -41,6 +42,23 @@ uint32_t sampleAlias(std::span<const gpu::AliasEntry> table, float u) {
     float fraction = 0.0f;
     const uint32_t slot = gpu::aliasSlot(u, uint32_t(table.size()), fraction);
     return gpu::aliasPick(slot, table[slot], fraction);
+}
+
+void realiseAliasPdfs(std::span<gpu::AliasEntry> table) {
+    constexpr uint32_t kUniforms = 1u << 24;
+    const uint32_t n = uint32_t(table.size());
+    std::vector<uint32_t> picked(n, 0), kept(n, 0);
+    for (uint32_t k = 0; k < kUniforms; ++k) {
+        float fraction = 0.0f;
+        const uint32_t slot = gpu::aliasSlot(float(k) * (1.0f / float(kUniforms)), n, fraction);
+        const uint32_t item = gpu::aliasPick(slot, table[slot], fraction);
+        ++picked[item];
+        kept[slot] += item == slot;
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+        if (kept[i] == 0 && table[i].alias != i) table[i].threshold = 0.0f;
+        table[i].pdf = float(double(picked[i]) / kUniforms);
+    }
 }
 
 } // namespace penumbra::render

@@ -32,26 +32,30 @@ EnvironmentDistribution buildEnvironmentDistribution(const ImageF& map) {
     return d;
 }
 
+ImageF boxAveragedLightingMap(const ImageF& map) {
+    uint32_t factor = 1;
+    while (map.width / factor > kMaxLightingWidth && map.height / (2 * factor) >= 1)
+        factor *= 2;
+    ImageF out(std::max(map.width / factor, 1u), std::max(map.height / factor, 1u));
+    for (uint32_t y = 0; y < out.height; ++y)
+        for (uint32_t x = 0; x < out.width; ++x) {
+            float* texel = out.at(x, y);
+            uint32_t n = 0;
+            for (uint32_t j = y * factor; j < std::min((y + 1) * factor, map.height); ++j)
+                for (uint32_t i = x * factor; i < std::min((x + 1) * factor, map.width); ++i, ++n)
+                    for (int c = 0; c < 3; ++c)
+                        texel[c] += map.at(i, j)[c];
+            for (int c = 0; c < 3; ++c)
+                texel[c] = n ? texel[c] / float(n) : 0.0f;
+        }
+    return out;
+}
+
 EnvironmentDistribution buildLightingDistribution(const Environment& env) {
     if (env.kind == EnvironmentKind::None) return {};
     ImageF importance;
     if (env.kind == EnvironmentKind::LatLong && env.map) {
-        const ImageF& map = *env.map;
-        uint32_t factor = 1;
-        while (map.width / factor > kMaxLightingWidth && map.height / (2 * factor) >= 1)
-            factor *= 2;
-        importance = ImageF(std::max(map.width / factor, 1u), std::max(map.height / factor, 1u));
-        for (uint32_t y = 0; y < importance.height; ++y)
-            for (uint32_t x = 0; x < importance.width; ++x) {
-                float* out = importance.at(x, y);
-                uint32_t n = 0;
-                for (uint32_t j = y * factor; j < std::min((y + 1) * factor, map.height); ++j)
-                    for (uint32_t i = x * factor; i < std::min((x + 1) * factor, map.width); ++i, ++n)
-                        for (int c = 0; c < 3; ++c)
-                            out[c] += map.at(i, j)[c];
-                for (int c = 0; c < 3; ++c)
-                    out[c] = n ? out[c] / float(n) : 0.0f;
-            }
+        importance = boxAveragedLightingMap(*env.map);
     } else {
         Environment unrotated = env;
         unrotated.rotationDegrees = 0.0f;

@@ -39,4 +39,8 @@ EnvironmentDistribution buildEnvironmentDistribution(const ImageF& map);
 constexpr uint32_t kMaxLightingWidth = 1024, kProceduralWidth = 256;
 EnvironmentDistribution buildLightingDistribution(const Environment& env);
 
+// A lat-long map box-averaged by a power of two down to at most kMaxLightingWidth across (the
+// map itself, copied, when it is that small already): what the lighting distributions steer by.
+ImageF boxAveragedLightingMap(const ImageF& map);
+
 } // namespace penumbra::render
