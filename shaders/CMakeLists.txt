@@ -4,6 +4,7 @@ penumbra_add_shaders(penumbra_shaders
   passes/gbuffer.frag
   passes/deferred.comp
   passes/path_trace.comp
+  passes/dof_gather.comp
   passes/fullscreen.vert
   passes/encode.frag
   passes/env_cube.comp

@@ -21,6 +21,79 @@ double passMs(const FrameTimings& t, const char* name) {
     return 0.0;
 }
 
+// For each strategy, the smallest power-of-two spp whose image is within relMSE 1e-2 of `ref`.
+template <typename Strategies>
+Result<void> convergeStrategies(Renderer& renderer, const PreparedScene& scene, const RenderSettings& r,
+                                const ImageF& refMean, const Strategies& strategies) {
+    for (const auto& st : strategies) {
+        RenderSettings s = r;
+        s.quality = st.quality;
+        s.sampling = st.sampling;
+        double rel = 1e30, ms = 0.0;
+        for (s.spp = 1; s.spp <= 512; s.spp *= 2) {
+            const auto t1 = std::chrono::steady_clock::now();
+            auto out = renderer.render(scene, s);
+            PENUMBRA_TRY(out);
+            ms = msSince(t1);
+            auto m = computeMetrics(out->mean, refMean);
+            PENUMBRA_TRY(m);
+            rel = m->relMse;
+            if (rel < 1e-2) break;
+        }
+        std::printf("  %-32s %6u %10.4f %12.1f%s\n", st.name, std::min(s.spp, 512u), rel, ms,
+                    rel < 1e-2 ? "" : "  (not reached by 512 spp)");
+    }
+    return {};
+}
+
+// Depth of field both ways at 320x180: the thin lens traced (reference quality) and the
+// gather on a pinhole hybrid image, each against a 512-sample thin-lens image, with their
+// frame times: what the approximation saves and what it gets wrong.
+Result<void> depthOfField(Renderer& renderer, const PreparedScene& scene) {
+    RenderSettings r;
+    r.width = 320;
+    r.height = 180;
+    r.maxDepth = 4;
+    r.quality = Quality::Reference;
+    r.apertureRadius = 0.2f;
+    r.focusAt = glm::uvec2(100, 113); // the blue sphere, as in make demo
+    r.spp = 512;
+    r.seed = 777;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto ref = renderer.render(scene, r);
+    PENUMBRA_TRY(ref);
+    std::printf("\nDepth of field at 320x180, aperture 0.2 m focused on the blue sphere, depth 4 (against 512 spp "
+                "of the thin lens, %.1f s):\n",
+                msSince(t0) / 1000.0);
+    std::printf("  %-40s %5s %10s %10s %9s\n", "method", "spp", "relMSE", "wall ms", "dof ms");
+    const struct {
+        const char* name;
+        Quality quality;
+        DepthOfField dof;
+    } methods[] = {{"thin lens (reference quality)", Quality::Reference, DepthOfField::ThinLens},
+                   {"gather on hybrid (pinhole from G-buffer)", Quality::Hybrid, DepthOfField::Gather},
+                   {"gather on raster", Quality::Raster, DepthOfField::Gather}};
+    for (const auto& m : methods) {
+        for (uint32_t spp : {1u, 4u, 16u, 64u}) {
+            if (m.quality == Quality::Raster && spp > 4) break;
+            RenderSettings s = r;
+            s.quality = m.quality;
+            s.depthOfField = m.dof;
+            s.spp = spp;
+            s.seed = 1;
+            const auto t1 = std::chrono::steady_clock::now();
+            auto out = renderer.render(scene, s);
+            PENUMBRA_TRY(out);
+            const double ms = msSince(t1);
+            auto metrics = computeMetrics(out->mean, ref->mean);
+            PENUMBRA_TRY(metrics);
+            std::printf("  %-40s %5u %10.4f %10.1f %9.1f\n", m.name, spp, metrics->relMse, ms,
+                        passMs(out->timings, "dof"));
+        }
+    }
+    return {};
+}
+
 } // namespace
 
 Result<void> runPtBench(const PtBenchOptions& o) {
@@ -96,25 +169,8 @@ Result<void> runPtBench(const PtBenchOptions& o) {
                       {"reference, MIS", Quality::Reference, LightSampling::Mis},
                       {"reference, material samples only", Quality::Reference, LightSampling::Brdf},
                       {"reference, light samples only", Quality::Reference, LightSampling::Nee}};
-    for (const auto& st : strategies) {
-        RenderSettings s = r;
-        s.quality = st.quality;
-        s.sampling = st.sampling;
-        double rel = 1e30, ms = 0.0;
-        for (s.spp = 1; s.spp <= 512; s.spp *= 2) {
-            const auto t1 = std::chrono::steady_clock::now();
-            auto out = renderer->render(*pinholeScene, s);
-            PENUMBRA_TRY(out);
-            ms = msSince(t1);
-            auto m = computeMetrics(out->mean, ref->mean);
-            PENUMBRA_TRY(m);
-            rel = m->relMse;
-            if (rel < 1e-2) break;
-        }
-        std::printf("  %-32s %6u %10.4f %12.1f%s\n", st.name, std::min(s.spp, 512u), rel, ms,
-                    rel < 1e-2 ? "" : "  (not reached by 512 spp)");
-    }
-    return {};
+    PENUMBRA_TRY(convergeStrategies(*renderer, *pinholeScene, r, ref->mean, strategies));
+    return depthOfField(*renderer, *lensScene);
 }
 
 } // namespace penumbra::bench

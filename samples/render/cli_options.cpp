@@ -250,6 +250,25 @@ const std::vector<Option>& options() {
              o.settings.apertureBlades = *n;
              return Result<void>();
          }},
+        {"--focus-at", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             const size_t comma = v.find(',');
+             auto x = parseInteger<uint32_t>("--focus-at", v.substr(0, comma), 0, kMaxDim - 1);
+             auto y = comma == std::string_view::npos
+                          ? Result<uint32_t>(badInput(""))
+                          : parseInteger<uint32_t>("--focus-at", v.substr(comma + 1), 0, kMaxDim - 1);
+             if (!x || !y)
+                 return badInput("--focus-at: expected a pixel X,Y (integers from 0), got '" + std::string(v) + "'");
+             o.settings.focusAt = glm::uvec2(*x, *y);
+             return Result<void>();
+         }},
+        {"--dof", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto d = parseDepthOfField(v);
+             if (!d) return badInput("--dof: expected thin-lens or gather, got '" + std::string(v) + "'");
+             o.settings.depthOfField = *d;
+             return Result<void>();
+         }},
         {"--debug-view", true,
          [](CliOptions& o, std::string_view v) {
              auto d = parseDebugView(v);
@@ -336,6 +355,11 @@ usage: penumbra-render [options]
                          overriding the camera's
   --focus-distance D     path tracing: the focal plane's distance along the view axis, metres
   --aperture-blades N    path tracing: 0 (default) a round aperture, 3..64 a regular n-gon
+  --focus-at X,Y         focus on the surface under pixel (X, Y), counted from the top left
+                         (overrides --focus-distance)
+  --dof D                how an open aperture blurs: thin-lens (default: path tracing traces
+                         the lens; raster quality stays sharp) or gather (any quality: a
+                         post-process on the pinhole image from its depth, fast, approximate)
   --sampling S           path tracing, how the environment is found: mis (default: light and
                          material samples, power heuristic), brdf (material samples only) or
                          nee (light samples only)

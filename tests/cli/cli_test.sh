@@ -82,5 +82,16 @@ case $case in
     expect_one_line_error 2 "--aperture-blades" "$dir/x.png" ;;
   bad-sampling) "$bin" --quality reference --sampling light --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--sampling" "$dir/x.png" ;;
+  dof-gather) "$bin" --quality hybrid --dof gather --aperture 0.2 --focus-at 16,20 --width 32 --height 24 --spp 2 \
+      --stats --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"
+    grep -q '"dof"' "$out" || fail "stats lack the dof pass"; echo ok ;;
+  bad-focus-at) "$bin" --quality reference --focus-at 12 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--focus-at" "$dir/x.png" ;;
+  focus-at-sky) "$bin" --quality reference --focus-at 10,0 --width 32 --height 24 --out "$dir/x.png" \
+      >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "no surface" "$dir/x.png" ;;
+  bad-dof) "$bin" --dof blur --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--dof" "$dir/x.png" ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac

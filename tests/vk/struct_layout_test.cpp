@@ -22,6 +22,7 @@
 #include "bvh_trace.comp.spv.h"
 #include "cube_downsample.comp.spv.h"
 #include "deferred.comp.spv.h"
+#include "dof_gather.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "env_cube.comp.spv.h"
 #include "env_prefilter.comp.spv.h"
@@ -37,6 +38,7 @@
 #include "shared/bvh_trace.h"
 #include "shared/cubemap.h"
 #include "shared/deferred.h"
+#include "shared/dof.h"
 #include "shared/encode.h"
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
@@ -138,6 +140,8 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(PathTraceParams, seed), MEMBER(PathTraceParams, maxDepth), MEMBER(PathTraceParams, rouletteDepth),
           MEMBER(PathTraceParams, jitterNdc), MEMBER(PathTraceParams, envTableSize), MEMBER(PathTraceParams, sampling),
           MEMBER(PathTraceParams, emitterCount)}},
+        {"DofParams",
+         {MEMBER(DofParams, camera), MEMBER(DofParams, size), MEMBER(DofParams, phase), MEMBER(DofParams, scale)}},
         {"PathCountersGpu",
          {MEMBER(PathCountersGpu, rays), MEMBER(PathCountersGpu, nodeVisits), MEMBER(PathCountersGpu, interactions),
           MEMBER(PathCountersGpu, rejected)}},
@@ -180,7 +184,8 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_env_sphere_check_comp),
                            SPIRV(kSpirv_brdf_sampling_check_comp),
                            SPIRV(kSpirv_random_check_comp),
-                           SPIRV(kSpirv_path_trace_comp)};
+                           SPIRV(kSpirv_path_trace_comp),
+                           SPIRV(kSpirv_dof_gather_comp)};
 #undef SPIRV
 
 } // namespace

@@ -46,7 +46,7 @@ struct GBufferOutput {
     ImageU32 emission; // emitted radiance, roughness (float bits)
 };
 
-// What path tracing cost, summed over the frame (zero in raster quality).
+// What path tracing cost, summed over the samples in the mean (zero in raster quality).
 struct PathStats {
     uint64_t paths = 0;        // pixels x samples
     uint64_t rays = 0;         // traced: camera, continuation and shadow rays
@@ -58,9 +58,9 @@ struct PathStats {
 struct RenderOutput {
     Image8 display; // display-encoded per RenderSettings::encoding, alpha 255
     // Both empty unless RenderSettings::readBackRadiance.
-    ImageF mean;     // linear radiance, the per-pixel mean over all samples (before exposure)
-    ImageF variance; // per-pixel sample variance of one sample (zero when spp == 1)
-    uint32_t spp = 0;
+    ImageF mean;      // linear radiance, the per-pixel mean over all samples (before exposure)
+    ImageF variance;  // per-pixel sample variance of one sample (zero when spp == 1)
+    uint32_t spp = 0; // samples per pixel in the mean: this frame's and those accumulated before
     FrameTimings timings;
     GBufferOutput gbuffer; // empty unless RenderSettings::readBackGBuffer
     PathStats paths;

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <optional>
+
+#include <glm/glm.hpp>
 #include <string>
 #include <string_view>
 
@@ -73,6 +75,16 @@ enum class LightSampling {
 std::string_view toString(LightSampling l);
 std::optional<LightSampling> parseLightSampling(std::string_view s);
 
+// How an open aperture's depth of field is made.
+enum class DepthOfField {
+    ThinLens, // camera rays from points on the lens (path tracing; raster quality has none)
+    Gather,   // a post-process on the pinhole image: each pixel gathers the neighbours whose
+              // circle of confusion (from G-buffer depth) covers it
+};
+
+std::string_view toString(DepthOfField d);
+std::optional<DepthOfField> parseDepthOfField(std::string_view s);
+
 // What the image shows: the shaded scene, or one G-buffer channel to look at
 // (shaders/shared/gbuffer.h). Data views (all but base-color, specular and emission) are
 // written as they are: no exposure, tone mapping or output encoding.
@@ -125,13 +137,30 @@ struct RenderSettings {
     std::optional<float> apertureRadius;
     std::optional<float> focusDistance;
     uint32_t apertureBlades = 0;
+    // Focus on the surface under this pixel (x, y from the image's top-left, pixels): the focus
+    // distance becomes the axial depth of what the pinhole ray through the pixel's centre
+    // hits first (an error when it hits nothing). Overrides focusDistance.
+    std::optional<glm::uvec2> focusAt;
+    // How depth of field is made when the aperture is open: traced through the thin lens
+    // (path tracing), or approximated from a pinhole image and its G-buffer depth by a
+    // circle-of-confusion gather (any quality: fast, but wrong at occlusion boundaries and
+    // always round). With a pinhole both are the pinhole image.
+    DepthOfField depthOfField = DepthOfField::ThinLens;
     DebugView debugView = DebugView::None;
+    // Progressive rendering: fold this frame's samples into the previous frame's running mean
+    // when it was made from the same PreparedScene with the same settings (all but spp), so a
+    // viewer's frames converge; anything else starts again. The image after frames of n1, n2,
+    // ... samples is the one a single frame of n1 + n2 + ... samples gives, to the bit. Every
+    // sample is then jittered in its pixel, the first one too.
+    bool accumulate = false;
     // Copy the mean radiance and the variance into RenderOutput (false: the display image only,
     // what an interactive frame needs; saves two float images' copies).
     bool readBackRadiance = true;
     // Copy the last sample's G-buffer into RenderOutput::gbuffer (for tests and hosts that
     // continue from it).
     bool readBackGBuffer = false;
+
+    bool operator==(const RenderSettings&) const = default;
 
     static constexpr uint32_t kMaxDimension = 16384;
     static constexpr uint32_t kMaxSpp = 1u << 20;

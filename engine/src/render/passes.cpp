@@ -5,6 +5,7 @@
 
 #include "cube_downsample.comp.spv.h"
 #include "deferred.comp.spv.h"
+#include "dof_gather.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "env_cube.comp.spv.h"
 #include "env_prefilter.comp.spv.h"
@@ -160,6 +161,46 @@ void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gpu
         .push(ctx, cmd, m_pipeline);
     const uint32_t t = gpu::kDeferredTile;
     vkCmdDispatch(cmd, (params.size.x + t - 1) / t, (params.size.y + t - 1) / t, 1);
+}
+
+Result<DofGatherPass> DofGatherPass::create(vk::Context& ctx) {
+    constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
+    const vk::BindingDesc bindings[] = {{gpu::kBindDofRadiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                        {gpu::kBindDofSurface, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
+                                        {gpu::kBindDofCoc, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                        {gpu::kBindDofOut, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                        {gpu::kBindDofTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}};
+    DofGatherPass p;
+    auto pipeline =
+        vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_dof_gather_comp), bindings, sizeof(gpu::DofParams), {});
+    PENUMBRA_TRY(pipeline);
+    p.m_pipeline = std::move(*pipeline);
+    return p;
+}
+
+void DofGatherPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance,
+                           const GBuffer& gbuffer, const vk::Buffer& cocs, const vk::Buffer& tiles,
+                           const vk::Buffer& out, gpu::DofParams params) const {
+    vkCmdFillBuffer(cmd, tiles.handle(), 0, VK_WHOLE_SIZE, 0); // each tile's largest radius starts at 0
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    vk::PushDescriptors d;
+    d.storageBuffer(gpu::kBindDofRadiance, radiance.handle())
+        .storageImage(gpu::kBindDofSurface, gbuffer.channels[gpu::kGBufferSurface].view())
+        .storageBuffer(gpu::kBindDofCoc, cocs.handle())
+        .storageBuffer(gpu::kBindDofOut, out.handle())
+        .storageBuffer(gpu::kBindDofTiles, tiles.handle());
+    const uint32_t t = gpu::kDofTile;
+    for (uint32_t phase = 0; phase < 2; ++phase) {
+        params.phase = phase;
+        vk::bindWithParams(cmd, m_pipeline, params);
+        d.push(ctx, cmd, m_pipeline);
+        vkCmdDispatch(cmd, (params.size.x + t - 1) / t, (params.size.y + t - 1) / t, 1);
+        if (phase == 0) // the radii and their maximum, read by every gather
+            vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    }
 }
 
 Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLayout textures, PathVariant variant) {

@@ -10,6 +10,7 @@
 #include "shared/brdf.h"
 #include "shared/cubemap.h"
 #include "shared/deferred.h"
+#include "shared/dof.h"
 #include "shared/encode.h"
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
@@ -86,6 +87,21 @@ public:
     void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GpuBvh& bvh,
                 const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2, const vk::Buffer& counters,
                 const gpu::PathTraceParams& params) const;
+
+private:
+    vk::Pipeline m_pipeline;
+};
+
+// Depth of field from the pinhole image `radiance` and the G-buffer's surface channel
+// (GENERAL): writes `out` (storage buffers, one vec4 per pixel) through `cocs` (8 bytes a
+// pixel) and `tiles` (4 bytes per kDofTile^2 tile, cleared here). Records both phases with
+// the barriers between them; the caller orders the reads of `radiance` and the G-buffer after
+// their writes.
+class DofGatherPass {
+public:
+    static Result<DofGatherPass> create(vk::Context& ctx);
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, const GBuffer& gbuffer,
+                const vk::Buffer& cocs, const vk::Buffer& tiles, const vk::Buffer& out, gpu::DofParams params) const;
 
 private:
     vk::Pipeline m_pipeline;

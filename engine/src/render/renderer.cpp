@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -23,6 +24,7 @@
 #include "shared/brdf.h"
 #include "shared/normal_mapping.h"
 #include "shared/random.h"
+#include "shared/ray_triangle.h"
 #include "shared/tonemap.h"
 #include "vk/check.h"
 #include "vk/commands.h"
@@ -55,6 +57,8 @@ constexpr Named<Quality> kQualities[] = {
     {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
 constexpr Named<LightSampling> kLightSamplings[] = {
     {LightSampling::Mis, "mis"}, {LightSampling::Brdf, "brdf"}, {LightSampling::Nee, "nee"}};
+constexpr Named<DepthOfField> kDepthOfFields[] = {{DepthOfField::ThinLens, "thin-lens"},
+                                                  {DepthOfField::Gather, "gather"}};
 constexpr Named<DebugView> kDebugViews[] = {{DebugView::None, "none"},
                                             {DebugView::Depth, "depth"},
                                             {DebugView::ShadingNormal, "shading-normal"},
@@ -118,6 +122,12 @@ std::string_view toString(LightSampling l) {
 std::optional<LightSampling> parseLightSampling(std::string_view s) {
     return valueIn(kLightSamplings, s);
 }
+std::string_view toString(DepthOfField d) {
+    return nameIn(kDepthOfFields, d);
+}
+std::optional<DepthOfField> parseDepthOfField(std::string_view s) {
+    return valueIn(kDepthOfFields, s);
+}
 std::string_view toString(DebugView v) {
     return nameIn(kDebugViews, v);
 }
@@ -171,6 +181,9 @@ Result<void> validateSettings(const RenderSettings& s) {
         return badInput("focus distance must be a number of metres in (0, 1e7)");
     if (s.apertureBlades == 1 || s.apertureBlades == 2 || s.apertureBlades > 64)
         return badInput("aperture blades " + std::to_string(s.apertureBlades) + " is not 0 (a disc) or 3..64");
+    if (s.focusAt && (s.focusAt->x >= s.width || s.focusAt->y >= s.height))
+        return badInput("focus-at pixel (" + std::to_string(s.focusAt->x) + ", " + std::to_string(s.focusAt->y) +
+                        ") is outside the " + std::to_string(s.width) + "x" + std::to_string(s.height) + " image");
     const uint32_t c = s.environmentCubeSize;
     if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
         return badInput("environment cube size " + std::to_string(c) +
@@ -217,12 +230,47 @@ struct FrameTargets {
     vk::Buffer meanReadback, m2Readback, displayReadback;
     std::array<vk::Buffer, gpu::kGBufferAttachments> gbufferReadback; // RenderSettings::readBackGBuffer
     vk::Buffer pathCounters, pathCountersReadback;                    // gpu::PathCountersGpu per pixel (path tracing)
+    vk::Buffer dofCocs, dofTiles, dofImage; // DepthOfField::Gather's radii and result, made when first needed
 };
 
-// Sub-pixel offset of sample i, in pixels: the centre for a single sample, otherwise
-// uniform in the pixel (an unbiased box-filter estimate).
-glm::vec2 jitter(uint64_t seed, uint32_t i, uint32_t spp) {
-    if (spp == 1) return glm::vec2(0.0f);
+// The thin lens the camera and settings describe, focused at `focus` metres.
+gpu::LensCameraGpu lensCamera(const Camera& camera, const RenderSettings& s, float focus) {
+    gpu::LensCameraGpu c{};
+    c.position = camera.position;
+    c.forward = glm::normalize(camera.target - camera.position);
+    c.right = glm::normalize(glm::cross(c.forward, camera.up));
+    c.up = glm::cross(c.right, c.forward);
+    c.apertureRadius = s.apertureRadius.value_or(camera.apertureRadius);
+    c.focusDistance = focus;
+    c.blades = s.apertureBlades;
+    c.tanHalfFovY = std::tan(0.5f * camera.yFov);
+    c.aspect = float(s.width) / float(s.height);
+    return c;
+}
+
+// The axial depth of the first surface the pinhole ray through pixel's centre meets (every
+// triangle tested: one ray, no BVH needed), or nothing.
+std::optional<float> depthUnderPixel(const WorldTriangles& world, const gpu::LensCameraGpu& lens, glm::uvec2 pixel,
+                                     glm::uvec2 size) {
+    const glm::vec2 ndc = (glm::vec2(pixel) + 0.5f) / glm::vec2(size) * 2.0f - 1.0f;
+    const glm::vec3 offset = gpu::focalOffset(lens, ndc);
+    const glm::vec3 dir = glm::normalize(offset);
+    const gpu::RayShear shear = gpu::rayShear(dir);
+    float nearest = std::numeric_limits<float>::infinity();
+    for (size_t i = 0; i + 2 < world.indices.size(); i += 3) {
+        const gpu::TriangleHit h = gpu::intersectTriangle(lens.position, shear, world.positions[world.indices[i]],
+                                                          world.positions[world.indices[i + 1]],
+                                                          world.positions[world.indices[i + 2]], 0.0f, nearest);
+        if (h.hit) nearest = h.t;
+    }
+    if (!std::isfinite(nearest)) return std::nullopt;
+    return nearest * glm::dot(dir, lens.forward);
+}
+
+// Sub-pixel offset of sample i, in pixels: the centre for a single sample (not accumulated),
+// otherwise uniform in the pixel (an unbiased box-filter estimate).
+glm::vec2 jitter(uint64_t seed, uint32_t i, const RenderSettings& s) {
+    if (s.spp == 1 && !s.accumulate) return glm::vec2(0.0f);
     const uint64_t key = splitMix64(seed ^ splitMix64(i));
     return glm::vec2(uniformFloat(key), uniformFloat(splitMix64(key))) - 0.5f;
 }
@@ -230,8 +278,9 @@ glm::vec2 jitter(uint64_t seed, uint32_t i, uint32_t spp) {
 } // namespace
 
 struct PreparedScene::Impl {
+    uint64_t serial = 0;  // unique per renderer: what progressive accumulation continues
     render::GpuScene gpu; // its environmentCube is the skybox at skyboxFace
-    WorldTriangles world; // until the BVH is made from it
+    WorldTriangles world; // the BVH's source, and what focus-at picks from
     std::optional<render::GpuBvh> bvh;
     std::vector<Camera> cameras;
     Environment environment;
@@ -260,6 +309,7 @@ struct Renderer::Impl {
     render::EnvCubePass envCube;
     render::PrefilterPass prefilter;
     std::map<VkFormat, render::EncodePass> encoders;
+    std::optional<render::DofGatherPass> dofGather;
     // One timestamp pool per command buffer in flight: batch b uses timers[b % 2].
     std::array<vk::TimestampQueries, 2> timers;
     DeviceReport device;
@@ -277,17 +327,26 @@ struct Renderer::Impl {
     Result<void> buildSkybox(PreparedScene::Impl& scene, uint32_t face);
     Result<uint32_t> renderSamples(const Camera& camera, const render::GpuScene& gpuScene, const RenderSettings& s,
                                    const render::GBufferPass& gbufferPass, const render::DeferredPass& deferred,
-                                   FrameTargets& t, FrameTimings& timings);
+                                   FrameTargets& t, uint32_t firstSample, FrameTimings& timings);
     Result<uint32_t> tracePaths(const Camera& camera, const render::GpuScene& gpuScene, const render::GpuBvh& bvh,
-                                const RenderSettings& s, const render::PathTracePass& pass,
-                                const render::GBufferPass* gbuffer, FrameTargets& t, FrameTimings& timings);
+                                const RenderSettings& s, const gpu::LensCameraGpu& lens,
+                                const render::PathTracePass& pass, const render::GBufferPass* gbuffer, FrameTargets& t,
+                                uint32_t firstSample, FrameTimings& timings);
     void recordGBuffer(VkCommandBuffer cmd, const render::GBufferPass& pass, const render::GpuScene& scene,
                        const render::GBuffer& gbuffer, const gpu::RasterParams& params,
                        vk::TimestampQueries& timestamps) const;
     template <typename F>
-    Result<uint32_t> sampleBatches(const RenderSettings& s, FrameTargets& t, FrameTimings& timings, F&& perSample);
+    Result<uint32_t> sampleBatches(const RenderSettings& s, FrameTargets& t, uint32_t firstSample,
+                                   FrameTimings& timings, F&& perSample);
+    // Depth of field by DepthOfField::Gather: the pinhole G-buffer it reads, then the pass.
+    struct GatherJob {
+        const render::GBufferPass* gbuffer = nullptr;
+        const render::GpuScene* scene = nullptr;
+        gpu::RasterParams raster{};
+        gpu::DofParams params{};
+    };
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
-                         vk::TimestampQueries& timer);
+                         vk::TimestampQueries& timer, const GatherJob* gather);
     Result<PreparedScene::Impl> prepare(const Scene& scene);
     Result<RenderOutput> render(PreparedScene::Impl& scene, const RenderSettings& s);
     Result<FrameTargets*> targetsFor(const RenderSettings& s, VkFormat displayFormat);
@@ -301,6 +360,16 @@ struct Renderer::Impl {
     };
     std::optional<FrameTargets> lastTargets;
     TargetKey lastTargetKey;
+    bool targetsAreNew = false; // made by the last targetsFor: nothing accumulated in them
+
+    // What the running mean in lastTargets holds (RenderSettings::accumulate).
+    struct Accumulated {
+        uint64_t scene = 0;
+        RenderSettings settings; // spp aside
+        uint32_t samples = 0;
+    };
+    std::optional<Accumulated> accumulated;
+    uint64_t nextSceneSerial = 1;
 };
 
 // What this device can bind and render, checked before anything is allocated.
@@ -392,7 +461,6 @@ Result<void> Renderer::Impl::buildBvh(PreparedScene::Impl& p) {
     auto gpu = render::GpuBvh::upload(*ctx, *alloc, submitter, *flat);
     PENUMBRA_TRY(gpu);
     p.bvh = std::move(*gpu);
-    p.world = {}; // the BVH holds what tracing needs
     return {};
 }
 
@@ -461,7 +529,7 @@ Result<void> Renderer::Impl::buildSkybox(PreparedScene::Impl& p, uint32_t face) 
 Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const render::GpuScene& gpuScene,
                                                const RenderSettings& s, const render::GBufferPass& gbufferPass,
                                                const render::DeferredPass& deferred, FrameTargets& t,
-                                               FrameTimings& timings) {
+                                               uint32_t firstSample, FrameTimings& timings) {
     gpu::RasterParams params = rasterParams(camera, s);
     gpu::DeferredParams shade{};
     // The background needs directions only: the inverse without the camera's translation.
@@ -473,38 +541,32 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
     shade.view = uint32_t(s.debugView);
     shade.focusDistance = std::max(glm::length(camera.target - camera.position), 1e-6f);
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
-    return sampleBatches(s, t, timings, [&](VkCommandBuffer cmd, uint32_t i, vk::TimestampQueries& timestamps) {
-        params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
-        shade.jitterNdc = params.jitterNdc;
-        shade.sampleIndex = i;
-        recordGBuffer(cmd, gbufferPass, gpuScene, t.gbuffer, params, timestamps);
-        // The G-buffer is read, and mean/M2 are read and written, by this deferred pass and the next.
-        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-        timestamps.begin(cmd, "deferred");
-        deferred.record(*ctx, cmd, gpuScene, t.gbuffer, t.mean, t.m2, shade);
-        timestamps.end(cmd);
-    });
+    return sampleBatches(
+        s, t, firstSample, timings, [&](VkCommandBuffer cmd, uint32_t i, vk::TimestampQueries& timestamps) {
+            params.jitterNdc = jitter(s.seed, i, s) * pixelToNdc;
+            shade.jitterNdc = params.jitterNdc;
+            shade.sampleIndex = i;
+            recordGBuffer(cmd, gbufferPass, gpuScene, t.gbuffer, params, timestamps);
+            // The G-buffer is read, and mean/M2 are read and written, by this deferred pass and the next.
+            vk::memoryBarrier(cmd,
+                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            timestamps.begin(cmd, "deferred");
+            deferred.record(*ctx, cmd, gpuScene, t.gbuffer, t.mean, t.m2, shade);
+            timestamps.end(cmd);
+        });
 }
 
 // Per sample: one path per pixel, folded into mean and M2.
 Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::GpuScene& gpuScene,
                                             const render::GpuBvh& bvh, const RenderSettings& s,
-                                            const render::PathTracePass& pass, const render::GBufferPass* gbuffer,
-                                            FrameTargets& t, FrameTimings& timings) {
+                                            const gpu::LensCameraGpu& lens, const render::PathTracePass& pass,
+                                            const render::GBufferPass* gbuffer, FrameTargets& t, uint32_t firstSample,
+                                            FrameTimings& timings) {
     gpu::PathTraceParams params{};
-    gpu::LensCameraGpu& c = params.camera;
-    c.position = camera.position;
-    c.forward = glm::normalize(camera.target - camera.position);
-    c.right = glm::normalize(glm::cross(c.forward, camera.up));
-    c.up = glm::cross(c.right, c.forward);
-    c.apertureRadius = s.apertureRadius.value_or(camera.apertureRadius);
-    c.focusDistance = s.focusDistance.value_or(camera.focusDistance);
-    c.blades = s.apertureBlades;
-    c.tanHalfFovY = std::tan(0.5f * camera.yFov);
-    c.aspect = float(s.width) / float(s.height);
+    params.camera = lens;
     params.size = {s.width, s.height};
     params.seed = gpu::foldSeed(s.seed);
     params.maxDepth = s.maxDepth;
@@ -516,22 +578,24 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
                                                          : gpu::kSamplingMis;
     gpu::RasterParams raster = rasterParams(camera, s); // hybrid: the G-buffer each path starts from
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
-    return sampleBatches(s, t, timings, [&](VkCommandBuffer cmd, uint32_t i, vk::TimestampQueries& timestamps) {
-        params.sampleIndex = i;
-        if (gbuffer) {
-            raster.jitterNdc = params.jitterNdc = jitter(s.seed, i, s.spp) * pixelToNdc;
-            recordGBuffer(cmd, *gbuffer, gpuScene, t.gbuffer, raster, timestamps);
-        }
-        // The G-buffer is read, and mean and M2 read and written, by this path pass and the next.
-        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                              VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-        timestamps.begin(cmd, "path");
-        pass.record(*ctx, cmd, gpuScene, bvh, t.gbuffer, t.mean, t.m2, t.pathCounters, params);
-        timestamps.end(cmd);
-    });
+    return sampleBatches(
+        s, t, firstSample, timings, [&](VkCommandBuffer cmd, uint32_t i, vk::TimestampQueries& timestamps) {
+            params.sampleIndex = i;
+            if (gbuffer) {
+                raster.jitterNdc = params.jitterNdc = jitter(s.seed, i, s) * pixelToNdc;
+                recordGBuffer(cmd, *gbuffer, gpuScene, t.gbuffer, raster, timestamps);
+            }
+            // The G-buffer is read, and mean and M2 read and written, by this path pass and the next.
+            vk::memoryBarrier(cmd,
+                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                              VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                              VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            timestamps.begin(cmd, "path");
+            pass.record(*ctx, cmd, gpuScene, bvh, t.gbuffer, t.mean, t.m2, t.pathCounters, params);
+            timestamps.end(cmd);
+        });
 }
 
 // One sample's G-buffer. The previous sample's shading or path pass read it (write after
@@ -553,8 +617,8 @@ void Renderer::Impl::recordGBuffer(VkCommandBuffer cmd, const render::GBufferPas
 // buffer, at most two in flight; the first also moves the targets to GENERAL. Returns the
 // batch count.
 template <typename F>
-Result<uint32_t> Renderer::Impl::sampleBatches(const RenderSettings& s, FrameTargets& t, FrameTimings& timings,
-                                               F&& perSample) {
+Result<uint32_t> Renderer::Impl::sampleBatches(const RenderSettings& s, FrameTargets& t, uint32_t firstSample,
+                                               FrameTimings& timings, F&& perSample) {
     uint64_t previous = 0;
     uint32_t batch = 0;
     for (uint32_t first = 0; first < s.spp; first += kSamplesPerSubmit, ++batch) {
@@ -571,7 +635,7 @@ Result<uint32_t> Renderer::Impl::sampleBatches(const RenderSettings& s, FrameTar
             vk::toGeneral(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT);
         }
         for (uint32_t i = first; i < std::min(s.spp, first + kSamplesPerSubmit); ++i)
-            perSample(*cmd, i, timestamps);
+            perSample(*cmd, firstSample + i, timestamps);
         auto value = submitter.submit(*cmd);
         PENUMBRA_TRY(value);
         PENUMBRA_TRY(submitter.wait(previous));
@@ -582,10 +646,26 @@ Result<uint32_t> Renderer::Impl::sampleBatches(const RenderSettings& s, FrameTar
 
 // Encode the mean for display, then copy mean, M2 and the display image to the host.
 Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
-                                     vk::TimestampQueries& timestamps) {
+                                     vk::TimestampQueries& timestamps, const GatherJob* gather) {
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
     timestamps.reset(*cmd);
+    const vk::Buffer* radiance = &t.mean;
+    if (gather) {
+        // The pinhole's own G-buffer at the pixel centres (the samples' were jittered, or were
+        // never made), then the gather from the mean into dofImage.
+        recordGBuffer(*cmd, *gather->gbuffer, *gather->scene, t.gbuffer, gather->raster, timestamps);
+        vk::memoryBarrier(*cmd,
+                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
+                              VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        timestamps.begin(*cmd, "dof");
+        dofGather->record(*ctx, *cmd, t.mean, t.gbuffer, t.dofCocs, t.dofTiles, t.dofImage, gather->params);
+        timestamps.end(*cmd);
+        radiance = &t.dofImage;
+    }
     vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
@@ -603,7 +683,7 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                                                                                : gpu::kEncodeSrgbExact;
     gpu::EncodeParams params{std::exp2(s.exposure), mode, s.width, tonemap};
     if (isDataView(s.debugView)) params.exposureScale = 1.0f, params.tonemap = gpu::kTonemapNone; // shown as they are
-    encode.record(*ctx, *cmd, t.mean, t.display, params);
+    encode.record(*ctx, *cmd, *radiance, t.display, params);
     timestamps.end(*cmd);
     vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
                    {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -611,7 +691,7 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                    {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
     const VkBufferCopy whole{0, 0, t.mean.size()};
     if (s.readBackRadiance) {
-        vkCmdCopyBuffer(*cmd, t.mean.handle(), t.meanReadback.handle(), 1, &whole);
+        vkCmdCopyBuffer(*cmd, radiance->handle(), t.meanReadback.handle(), 1, &whole);
         vkCmdCopyBuffer(*cmd, t.m2.handle(), t.m2Readback.handle(), 1, &whole);
     }
     if (s.quality != Quality::Raster)
@@ -648,6 +728,7 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
     p.cameras = scene.cameras;
     p.environment = scene.environment;
     p.prepareMs = msSince(t0);
+    p.serial = nextSceneSerial++;
     return p;
 }
 
@@ -655,6 +736,7 @@ Result<FrameTargets*> Renderer::Impl::targetsFor(const RenderSettings& s, VkForm
     const TargetKey key{s.width, s.height, displayFormat, s.readBackRadiance, s.readBackGBuffer};
     if (lastTargets && lastTargetKey == key) return &*lastTargets;
     lastTargets.reset(); // free the old ones first
+    accumulated.reset();
     auto targets = createTargets(s.width, s.height, displayFormat, s.readBackRadiance, s.readBackGBuffer);
     PENUMBRA_TRY(targets);
     lastTargets = std::move(*targets);
@@ -676,7 +758,18 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     PENUMBRA_TRY(check(s, scene.cameras.size()));
     const Camera& camera = scene.cameras[s.camera];
     RenderOutput out;
-    out.spp = s.spp;
+
+    float focus = s.focusDistance.value_or(camera.focusDistance);
+    if (s.focusAt) {
+        const std::optional<float> depth =
+            depthUnderPixel(scene.world, lensCamera(camera, s, focus), *s.focusAt, {s.width, s.height});
+        if (!depth)
+            return badInput("focus-at pixel (" + std::to_string(s.focusAt->x) + ", " + std::to_string(s.focusAt->y) +
+                            ") shows no surface to focus on");
+        focus = std::max(*depth, 1e-4f);
+    }
+    const gpu::LensCameraGpu lens = lensCamera(camera, s, focus);
+    const bool gather = s.depthOfField == DepthOfField::Gather && lens.apertureRadius > 0.0f;
 
     auto t0 = std::chrono::steady_clock::now();
     PENUMBRA_TRY(
@@ -693,12 +786,60 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     PENUMBRA_TRY(encode);
     auto targets = targetsFor(s, displayFormat);
     PENUMBRA_TRY(targets);
+    FrameTargets& t = **targets;
+
+    // Progressive: go on from the last frame's samples when nothing but spp has changed.
+    RenderSettings key = s;
+    key.spp = 0;
+    uint32_t firstSample = 0;
+    if (s.accumulate && accumulated && accumulated->scene == scene.serial && accumulated->settings == key &&
+        accumulated->samples <= UINT32_MAX - s.spp)
+        firstSample = accumulated->samples;
+    accumulated.reset(); // until this frame has finished
+    out.spp = firstSample + s.spp;
+
+    GatherJob gatherJob;
+    if (gather) {
+        if (!dofGather) {
+            auto pass = render::DofGatherPass::create(*ctx);
+            PENUMBRA_TRY(pass);
+            dofGather = std::move(*pass);
+        }
+        if (!t.dofImage.handle()) {
+            const VkDeviceSize pixels = VkDeviceSize(s.width) * s.height;
+            const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                                             VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+            auto cocs = vk::Buffer::create(ctx->device(), *alloc, 8 * pixels, usage, vk::MemoryUsage::GpuOnly);
+            PENUMBRA_TRY(cocs);
+            const VkDeviceSize tiles = VkDeviceSize((s.width + gpu::kDofTile - 1) / gpu::kDofTile) *
+                                       ((s.height + gpu::kDofTile - 1) / gpu::kDofTile);
+            auto tileReach = vk::Buffer::create(ctx->device(), *alloc, 4 * tiles, usage, vk::MemoryUsage::GpuOnly);
+            PENUMBRA_TRY(tileReach);
+            t.dofTiles = std::move(*tileReach);
+            auto image = vk::Buffer::create(ctx->device(), *alloc, 16 * pixels, usage, vk::MemoryUsage::GpuOnly);
+            PENUMBRA_TRY(image);
+            t.dofCocs = std::move(*cocs);
+            t.dofImage = std::move(*image);
+        }
+        auto g = gbufferPass(gpuScene->features);
+        PENUMBRA_TRY(g);
+        gatherJob.gbuffer = *g;
+        gatherJob.scene = gpuScene;
+        gatherJob.raster = rasterParams(camera, s);
+        gatherJob.params.camera = lens;
+        gatherJob.params.size = {s.width, s.height};
+        gatherJob.params.scale = float(s.height) / (2.0f * focus * lens.tanHalfFovY);
+    }
+
     Result<uint32_t> batches = 0u;
     if (s.quality != Quality::Raster) {
         PENUMBRA_TRY(buildBvh(scene));
+        // The gather blurs a pinhole image.
+        gpu::LensCameraGpu traced = lens;
+        if (gather) traced.apertureRadius = 0.0f;
         // Hybrid paths start at the G-buffer, a pinhole's view: with an aperture the path
         // pass traces the camera rays itself, as in reference quality.
-        const bool hybrid = s.quality == Quality::Hybrid && s.apertureRadius.value_or(camera.apertureRadius) == 0.0f;
+        const bool hybrid = s.quality == Quality::Hybrid && traced.apertureRadius == 0.0f;
         auto path = pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid});
         PENUMBRA_TRY(path);
         const render::GBufferPass* gbuffer = nullptr;
@@ -707,7 +848,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
             PENUMBRA_TRY(g);
             gbuffer = *g;
         }
-        batches = tracePaths(camera, *gpuScene, *scene.bvh, s, **path, gbuffer, **targets, out.timings);
+        batches = tracePaths(camera, *gpuScene, *scene.bvh, s, traced, **path, gbuffer, t, firstSample, out.timings);
     } else {
         auto gbuffer = gbufferPass(gpuScene->features);
         PENUMBRA_TRY(gbuffer);
@@ -717,18 +858,19 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         variant.environmentLit = gpuScene->environmentLit;
         auto deferred = deferredPass(variant);
         PENUMBRA_TRY(deferred);
-        batches = renderSamples(camera, *gpuScene, s, **gbuffer, **deferred, **targets, out.timings);
+        batches = renderSamples(camera, *gpuScene, s, **gbuffer, **deferred, t, firstSample, out.timings);
     }
     PENUMBRA_TRY(batches);
     vk::TimestampQueries& resolveTimer = timers[*batches % 2]; // its last batch has finished
     PENUMBRA_TRY(resolveTimer.drain(out.timings));
-    PENUMBRA_TRY(resolve(s, **encode, **targets, resolveTimer));
+    PENUMBRA_TRY(resolve(s, **encode, t, resolveTimer, gather ? &gatherJob : nullptr));
     out.timings.renderMs = msSince(t0);
     for (auto& timer : timers)
         PENUMBRA_TRY(timer.drain(out.timings)); // everything has finished
 
+    if (s.accumulate) accumulated = Accumulated{scene.serial, key, out.spp};
+
     t0 = std::chrono::steady_clock::now();
-    const FrameTargets& t = **targets;
     out.display = Image8(s.width, s.height);
     std::memcpy(out.display.pixels.data(), t.displayReadback.mapped(), out.display.pixels.size());
     if (s.readBackRadiance) {
@@ -736,14 +878,14 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         out.variance = ImageF(s.width, s.height);
         std::memcpy(out.mean.pixels.data(), t.meanReadback.mapped(), out.mean.pixels.size() * sizeof(float));
         const float* m2 = static_cast<const float*>(t.m2Readback.mapped());
-        const float toVariance = s.spp > 1 ? 1.0f / float(s.spp - 1) : 0.0f; // unbiased sample variance
+        const float toVariance = out.spp > 1 ? 1.0f / float(out.spp - 1) : 0.0f; // unbiased sample variance
         for (size_t i = 0; i < out.variance.pixels.size(); ++i)
             out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
     }
     if (s.quality != Quality::Raster) {
         const auto* c = static_cast<const gpu::PathCountersGpu*>(t.pathCountersReadback.mapped());
         PathStats& p = out.paths;
-        p.paths = uint64_t(s.width) * s.height * s.spp;
+        p.paths = uint64_t(s.width) * s.height * out.spp;
         for (size_t i = 0; i < size_t(s.width) * s.height; ++i) {
             p.rays += c[i].rays;
             p.nodeVisits += c[i].nodeVisits;
