@@ -29,6 +29,7 @@ Result<void> convergeStrategies(Renderer& renderer, const PreparedScene& scene, 
         RenderSettings s = r;
         s.quality = st.quality;
         s.sampling = st.sampling;
+        s.environmentSampling = st.environment;
         double rel = 1e30, ms = 0.0;
         for (s.spp = 1; s.spp <= 512; s.spp *= 2) {
             const auto t1 = std::chrono::steady_clock::now();
@@ -165,10 +166,14 @@ Result<void> runPtBench(const PtBenchOptions& o) {
         const char* name;
         Quality quality;
         LightSampling sampling;
-    } strategies[] = {{"hybrid, MIS", Quality::Hybrid, LightSampling::Mis},
-                      {"reference, MIS", Quality::Reference, LightSampling::Mis},
-                      {"reference, material samples only", Quality::Reference, LightSampling::Brdf},
-                      {"reference, light samples only", Quality::Reference, LightSampling::Nee}};
+        EnvironmentSampling environment;
+    } strategies[] = {
+        {"hybrid, MIS", Quality::Hybrid, LightSampling::Mis, EnvironmentSampling::Table},
+        {"reference, MIS", Quality::Reference, LightSampling::Mis, EnvironmentSampling::Table},
+        {"reference, MIS, sphere", Quality::Reference, LightSampling::Mis, EnvironmentSampling::Sphere},
+        {"reference, material samples only", Quality::Reference, LightSampling::Brdf, EnvironmentSampling::Table},
+        {"reference, light samples only", Quality::Reference, LightSampling::Nee, EnvironmentSampling::Table},
+        {"reference, light samples, sphere", Quality::Reference, LightSampling::Nee, EnvironmentSampling::Sphere}};
     PENUMBRA_TRY(convergeStrategies(*renderer, *pinholeScene, r, ref->mean, strategies));
     return depthOfField(*renderer, *lensScene);
 }

@@ -250,6 +250,13 @@ const std::vector<Option>& options() {
              o.settings.apertureBlades = *n;
              return Result<void>();
          }},
+        {"--env-sampling", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto e = parseEnvironmentSampling(v);
+             if (!e) return badInput("--env-sampling: expected table or sphere, got '" + std::string(v) + "'");
+             o.settings.environmentSampling = *e;
+             return Result<void>();
+         }},
         {"--focus-at", true,
          [](CliOptions& o, std::string_view v) -> Result<void> {
              const size_t comma = v.find(',');
@@ -355,6 +362,9 @@ usage: penumbra-render [options]
                          overriding the camera's
   --focus-distance D     path tracing: the focal plane's distance along the view axis, metres
   --aperture-blades N    path tracing: 0 (default) a round aperture, 3..64 a regular n-gon
+  --env-sampling S       path tracing, how light samples pick environment directions: table
+                         (default: texels by luminance x sin theta) or sphere (the triangles of
+                         a tessellated sphere by their luminance)
   --focus-at X,Y         focus on the surface under pixel (X, Y), counted from the top left
                          (overrides --focus-distance)
   --dof D                how an open aperture blurs: thin-lens (default: path tracing traces

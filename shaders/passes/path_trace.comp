@@ -19,6 +19,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/brdf_sampling.h"
 #include "shared/env_sampling.h"
+#include "shared/env_sphere.h"
 #include "shared/environment_gpu.h"
 #include "shared/mis.h"
 #include "shared/normal_mapping.h"
@@ -31,6 +32,8 @@
 layout(constant_id = 6) const uint kBrdfModel = kBrdfGgx;
 layout(constant_id = 7) const uint kNormalStrategy = kNormalStrategyKeller;
 layout(constant_id = 8) const bool kFromGBuffer = false;
+layout(constant_id = 9) const uint kEnvSampling = kEnvSamplingTable;
+layout(constant_id = 10) const uint kEnvSphereN = 32u;
 
 #define PENUMBRA_BVH_BINDING kBindPathBvh
 #define PENUMBRA_BVH_COUNT_VISITS
@@ -93,6 +96,12 @@ AliasEntry loadAlias(usamplerBuffer table, uint i) {
 float lightingPdf(vec3 d) {
     uvec2 size = params.envTableSize;
     vec3 m = rotateAboutY(d, lighting.cosRotation, -lighting.sinRotation); // world -> map
+    if (kEnvSampling == kEnvSamplingSphere) {
+        uint tri = envSphereLocate(m, kEnvSphereN);
+        vec3 a, b, c;
+        envSphereTriangle(tri, kEnvSphereN, a, b, c);
+        return envSpherePdf(loadAlias(lightingTable, tri).pdf, a, b, c, m);
+    }
     float sinTheta;
     uint texel = envTexelOf(m, size.x, size.y, sinTheta);
     return envSolidAnglePdf(loadAlias(lightingTable, texel).pdf, size.x, size.y, sinTheta);
@@ -102,6 +111,15 @@ float lightingPdf(vec3 d) {
 vec3 sampleLighting(vec3 u, out float pdf) {
     uvec2 size = params.envTableSize;
     float fraction;
+    if (kEnvSampling == kEnvSamplingSphere) { // a triangle by power, a point uniform in it
+        uint slot = aliasSlot(u.x, envSphereTriangleCount(kEnvSphereN), fraction);
+        uint tri = aliasPick(slot, loadAlias(lightingTable, slot), fraction);
+        vec3 a, b, c;
+        envSphereTriangle(tri, kEnvSphereN, a, b, c);
+        vec3 m = normalize(envSpherePoint(a, b, c, u.yz));
+        pdf = envSpherePdf(loadAlias(lightingTable, tri).pdf, a, b, c, m);
+        return rotateAboutY(m, lighting.cosRotation, lighting.sinRotation); // map -> world
+    }
     uint slot = aliasSlot(u.x, size.x * size.y, fraction);
     uint texel = aliasPick(slot, loadAlias(lightingTable, slot), fraction);
     vec3 m = envTexelDirection(texel, size.x, size.y, u.yz);

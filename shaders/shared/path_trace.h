@@ -18,7 +18,8 @@ const uint kBindPathEnvironmentMap = 9; // combined image sampler: the lat-long 
 const uint kBindPathMean = 10;          // storage buffer vec4[], read-write: running mean
 const uint kBindPathM2 = 11;            // storage buffer vec4[], read-write: sum of squared deviations
 const uint kBindPathLightingTable = 12; // uniform texel buffer R32G32B32A32_UINT: the lighting environment's
-                                        // AliasEntry[] (shared/env_sampling.h), envTableSize texels
+                                        // AliasEntry[]: by texel (shared/env_sampling.h), envTableSize
+                                        // texels; or by sphere triangle (shared/env_sphere.h)
 const uint kBindPathEmitters = 13;      // uniform texel buffer R32G32B32A32_UINT: AliasEntry[emitterCount] by power,
                                         // pad0 the emitter's world triangle (render/emitters.h)
 const uint kBindPathEmitterProbability = 14; // uniform texel buffer R32_SFLOAT: per world triangle, its
@@ -33,6 +34,11 @@ const uint kSamplingMis = 0;  // light samples and material samples, weighted by
 const uint kSamplingBrdf = 1; // material samples only: a path finds a light by hitting it
 const uint kSamplingNee = 2;  // light samples only: light that material samples hit is not counted
 
+// How light samples find the environment (specialisation constant 9; 10 is the sphere's
+// subdivision count).
+const uint kEnvSamplingTable = 0;  // texels by luminance x sin(theta), through an alias table
+const uint kEnvSamplingSphere = 1; // triangles of a tessellated sphere by their luminance integral
+
 // 128 bytes (the most every Vulkan device offers).
 struct PathTraceParams {
     LensCameraGpu camera;
@@ -42,7 +48,7 @@ struct PathTraceParams {
     uint maxDepth;      // surface interactions per path at most
     uint rouletteDepth; // Russian roulette from this interaction on
     vec2 jitterNdc;     // hybrid: this sample's G-buffer jitter, for the rays of pixels it missed
-    uvec2 envTableSize; // the lighting table's map size; 0 x 0: no environment to sample
+    uvec2 envTableSize; // the lighting texel table's map size; 0 x 0: no environment to sample
     uint sampling;      // kSampling*
     uint emitterCount;  // emissive triangles; 0: none to sample
 };

@@ -91,6 +91,11 @@ case $case in
   focus-at-sky) "$bin" --quality reference --focus-at 10,0 --width 32 --height 24 --out "$dir/x.png" \
       >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "no surface" "$dir/x.png" ;;
+  env-sphere) "$bin" --quality reference --env-sampling sphere --sampling nee --env-sky --width 32 --height 24 --spp 2 \
+      --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; echo ok ;;
+  bad-env-sampling) "$bin" --quality reference --env-sampling cdf --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--env-sampling" "$dir/x.png" ;;
   bad-dof) "$bin" --dof blur --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--dof" "$dir/x.png" ;;
   *) echo "unknown case $case"; exit 2 ;;

@@ -5,10 +5,12 @@
 // has no NaN or Inf.
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include <gtest/gtest.h>
 
 #include "gpu_test.h"
+#include "image_compare.h"
 #include "penumbra/environment.h"
 #include "penumbra/image_io.h"
 #include "penumbra/renderer.h"
@@ -230,6 +232,49 @@ TEST_F(PathTrace, SamplingStrategiesAgree) {
     }
 }
 
+TEST_F(PathTrace, EnvironmentStrategiesAgree) {
+    // Light samples from the texel table and from the tessellated sphere: two proposals for
+    // the same integral (the radiance is the map's either way), so with light samples only and
+    // with MIS the images must agree pixel by pixel (the Z-test above); and the sphere keeps
+    // the white furnace at 1.
+    const Scene s = strategiesScene();
+    for (LightSampling sampling : {LightSampling::Nee, LightSampling::Mis}) {
+        std::vector<RenderOutput> outs;
+        for (EnvironmentSampling env : {EnvironmentSampling::Table, EnvironmentSampling::Sphere}) {
+            RenderSettings settings = reference(64, 4, 3);
+            settings.width = 48;
+            settings.height = 36;
+            settings.sampling = sampling;
+            settings.environmentSampling = env;
+            settings.seed = 10 + uint64_t(env); // independent estimates
+            auto out = test::renderer().render(s, settings);
+            ASSERT_TRUE(out) << out.error().message;
+            (void)writePng(test::scratchPath("path_trace", "environment_" + std::string(toString(env)) + "_" +
+                                                               std::string(toString(sampling)) + ".png"),
+                           out->display);
+            outs.push_back(std::move(*out));
+        }
+        double worst = 0.0;
+        const double tests = double(outs[0].mean.pixelCount() * 3);
+        const size_t failed = differingChannels(outs[0], outs[1], 64, worst);
+        std::printf("%s, table vs sphere: %zu of %.0f pixel channels differ significantly (worst |z| %.2f)\n",
+                    std::string(toString(sampling)).c_str(), failed, tests, worst);
+        EXPECT_LE(double(failed), 0.0025 * tests) << toString(sampling);
+    }
+    RenderSettings settings = reference(32, 5, 3);
+    settings.sampling = LightSampling::Nee;
+    settings.environmentSampling = EnvironmentSampling::Sphere;
+    auto out = test::renderer().render(furnace(), settings);
+    ASSERT_TRUE(out) << out.error().message;
+    double sum = 0.0;
+    for (size_t i = 0; i < out->mean.pixels.size(); ++i)
+        if (i % 4 != 3) sum += out->mean.pixels[i];
+    const double mean = sum / double(out->mean.pixelCount() * 3);
+    std::printf("white furnace, light samples from the sphere: image mean %.5f\n", mean);
+    EXPECT_NEAR(mean, 1.0, 0.025);
+    EXPECT_EQ(out->paths.rejected, 0u);
+}
+
 TEST_F(PathTrace, HybridAgreesWithReference) {
     // Paths from the G-buffer's first hits against paths from camera rays: the same image.
     const Scene s = strategiesScene();
@@ -376,4 +421,49 @@ TEST_F(PathTrace, TheDemoHasNoNanOrInf) {
                 double(out->paths.interactions) / double(out->paths.paths),
                 double(out->paths.nodeVisits) / double(out->paths.rays));
     EXPECT_GT(sum / double(out->mean.pixels.size()), 0.1) << "the demo must be lit";
+}
+
+namespace {
+
+// The demo at 128x72 and 4 seeded samples, in hybrid quality (a pinhole, so paths start at the
+// G-buffer) or reference quality (the camera's thin lens), against its golden.
+void expectDemoGolden(Quality quality, const char* name) {
+    RenderSettings s = reference(4, 4, 3);
+    s.width = 128;
+    s.height = 72;
+    s.seed = 11;
+    s.quality = quality;
+    s.encoding = OutputEncoding::SrgbFramebuffer;
+    if (quality == Quality::Hybrid) s.apertureRadius = 0.0f;
+    auto out = test::renderer().render(makeDemoScene(), s);
+    ASSERT_TRUE(out) << out.error().message;
+    // Guard against a golden of nothing: a lit image of many colours.
+    std::set<uint32_t> colours;
+    double luminance = 0;
+    for (size_t p = 0; p < out->display.pixelCount(); ++p) {
+        const uint8_t* px = &out->display.pixels[p * 4];
+        colours.insert(uint32_t(px[0]) << 16 | uint32_t(px[1]) << 8 | px[2]);
+        luminance += (0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2]) / 255.0 / double(out->display.pixelCount());
+    }
+    std::printf("%s: %zu distinct colours, mean display luminance %.3f\n", name, colours.size(), luminance);
+    EXPECT_GT(colours.size(), 1000u);
+    EXPECT_GT(luminance, 0.3);
+    EXPECT_LT(luminance, 0.9);
+    EXPECT_EQ(out->paths.rejected, 0u);
+    // Same driver: the same bits but for rounding at a few edges. Another driver rounds
+    // differently, and a path that turns the other way at one bounce lands elsewhere: noise
+    // moves, so the stated bound there is loose (64 levels on 5% of the pixels).
+    test::GoldenOptions options;
+    options.otherDriver = {64, 0.05};
+    EXPECT_TRUE(test::matchesGolden(name, out->display, options));
+}
+
+} // namespace
+
+TEST_F(PathTrace, DemoHybridMatchesGolden) {
+    expectDemoGolden(Quality::Hybrid, "demo_hybrid_128x72");
+}
+
+TEST_F(PathTrace, DemoReferenceMatchesGolden) {
+    expectDemoGolden(Quality::Reference, "demo_reference_128x72");
 }

@@ -75,6 +75,17 @@ enum class LightSampling {
 std::string_view toString(LightSampling l);
 std::optional<LightSampling> parseLightSampling(std::string_view s);
 
+// How light samples choose environment directions (both unbiased: the radiance is always the
+// environment's own in the chosen direction; they differ in how well the choice follows it).
+enum class EnvironmentSampling {
+    Table,  // texels by luminance x sin(theta) through an alias table (shared/env_sampling.h)
+    Sphere, // the triangles of a tessellated sphere by their luminance integral, then a point
+            // uniform in the triangle (shared/env_sphere.h)
+};
+
+std::string_view toString(EnvironmentSampling e);
+std::optional<EnvironmentSampling> parseEnvironmentSampling(std::string_view s);
+
 // How an open aperture's depth of field is made.
 enum class DepthOfField {
     ThinLens, // camera rays from points on the lens (path tracing; raster quality has none)
@@ -131,6 +142,7 @@ struct RenderSettings {
     uint32_t maxDepth = 5;
     uint32_t rouletteDepth = 3;
     LightSampling sampling = LightSampling::Mis;
+    EnvironmentSampling environmentSampling = EnvironmentSampling::Table;
     // Thin lens (path tracing), overriding the camera's: the aperture radius in metres (0 is a
     // pinhole), the focus distance along the view axis in metres, and the aperture's shape
     // (0: a disc; n >= 3: a regular n-gon, whose corners the bokeh shows).

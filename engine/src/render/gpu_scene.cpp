@@ -120,11 +120,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     const uint32_t lightCount = uint32_t(lights.size());
     if (lights.empty()) lights.push_back({}); // a texel buffer view needs texels; SceneUniforms counts none
     const gpu::EnvironmentGpu environment = environmentUniforms(scene.environment);
-    // What lights the scene: the environment without a sun that a directional light stands
-    // for; the shaders' uniforms and the sampling table are both made from it.
-    Environment lightingEnvironment = scene.environment;
-    if (lightingEnvironment.kind == EnvironmentKind::Sky && lightingEnvironment.sky.sunIsLight)
-        lightingEnvironment.sky.sunIrradiance = 0.0f;
+    const Environment lightingEnvironment = lightingEnvironmentOf(scene.environment);
     const gpu::EnvironmentGpu lighting = environmentUniforms(lightingEnvironment);
     const gpu::SceneUniforms uniforms{scene.ambient.sky, lightCount, scene.ambient.ground, 0u};
     EnvironmentDistribution lightingDistribution = buildLightingDistribution(lightingEnvironment);
@@ -196,6 +192,12 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     PENUMBRA_TRY(environmentMap);
     g.environmentMap = std::move(*environmentMap);
     return g;
+}
+
+Environment lightingEnvironmentOf(const Environment& env) {
+    Environment lighting = env;
+    if (lighting.kind == EnvironmentKind::Sky && lighting.sky.sunIsLight) lighting.sky.sunIrradiance = 0.0f;
+    return lighting;
 }
 
 } // namespace penumbra::render

@@ -50,6 +50,10 @@ struct GpuScene {
     vk::Buffer lightingTable;
     vk::BufferView lightingTableTexels;
     glm::uvec2 lightingTableSize{0, 0};
+    // The same environment as a tessellated sphere (env_sphere.h): AliasEntry per triangle,
+    // made by the renderer when a render first samples it that way.
+    vk::Buffer lightingSphere;
+    vk::BufferView lightingSphereTexels;
     // The emissive triangles (emitters.h): an alias table by power whose entries carry their
     // world triangle id in pad0, and each world triangle's probability of being chosen (0 for
     // those that do not emit), both read as texel buffers; emitterCount 0 without emitters.
@@ -64,5 +68,9 @@ struct GpuScene {
                                    const TextureSetLayout& textureLayout, const Scene& scene,
                                    const WorldTriangles& world);
 };
+
+// What lights a scene: its environment without the sun a directional light stands for
+// (SkyDescription::sunIsLight). The lighting uniforms and every sampling table come from it.
+Environment lightingEnvironmentOf(const Environment& env);
 
 } // namespace penumbra::render

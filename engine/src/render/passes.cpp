@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "render/env_sphere.h"
+
 #include "cube_downsample.comp.spv.h"
 #include "deferred.comp.spv.h"
 #include "dof_gather.comp.spv.h"
@@ -224,12 +226,14 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
                      {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
                      {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
     std::vector<uint32_t> constants = materialConstants(variant.features); // then path_trace.comp's 6..8
-    constants.insert(constants.end(), {variant.brdf, variant.normalStrategy, uint32_t(variant.fromGBuffer)});
+    constants.insert(constants.end(), {variant.brdf, variant.normalStrategy, uint32_t(variant.fromGBuffer),
+                                       variant.envSampling, render::kEnvSphereSubdivisions});
     const VkDescriptorSetLayout sets[] = {textures};
     PathTracePass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,
                                           sizeof(gpu::PathTraceParams), constants, sets);
     PENUMBRA_TRY(pipeline);
+    p.m_sphere = variant.envSampling == gpu::kEnvSamplingSphere;
     p.m_pipeline = std::move(*pipeline);
     return p;
 }
@@ -250,7 +254,8 @@ void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gp
         .sampledImage(gpu::kBindPathEnvironmentMap, scene.environmentMap.view(), scene.environmentMap.sampler())
         .storageBuffer(gpu::kBindPathMean, mean.handle())
         .storageBuffer(gpu::kBindPathM2, m2.handle())
-        .uniformTexelBuffer(gpu::kBindPathLightingTable, scene.lightingTableTexels.handle())
+        .uniformTexelBuffer(gpu::kBindPathLightingTable,
+                            m_sphere ? scene.lightingSphereTexels.handle() : scene.lightingTableTexels.handle())
         .uniformTexelBuffer(gpu::kBindPathEmitters, scene.emitterTableTexels.handle())
         .uniformTexelBuffer(gpu::kBindPathEmitterProbability, scene.emitterProbabilityTexels.handle())
         .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit].view())

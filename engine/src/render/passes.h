@@ -73,7 +73,8 @@ struct PathVariant {
     MaterialFeatures features;
     uint32_t brdf = gpu::kBrdfGgx;
     uint32_t normalStrategy = gpu::kNormalStrategyKeller;
-    bool fromGBuffer = false; // hybrid: paths start at the G-buffer's hits
+    bool fromGBuffer = false;                      // hybrid: paths start at the G-buffer's hits
+    uint32_t envSampling = gpu::kEnvSamplingTable; // kEnvSamplingSphere binds GpuScene::lightingSphere
     auto operator<=>(const PathVariant&) const = default;
 };
 
@@ -90,6 +91,7 @@ public:
 
 private:
     vk::Pipeline m_pipeline;
+    bool m_sphere = false; // reads the sphere table
 };
 
 // Depth of field from the pinhole image `radiance` and the G-buffer's surface channel

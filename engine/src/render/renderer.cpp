@@ -17,6 +17,7 @@
 #include "accel/bvh.h"
 #include "accel/bvh_flatten.h"
 #include "core/random.h"
+#include "render/env_sphere.h"
 #include "render/gpu_bvh.h"
 #include "render/gpu_scene.h"
 #include "render/passes.h"
@@ -57,6 +58,8 @@ constexpr Named<Quality> kQualities[] = {
     {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
 constexpr Named<LightSampling> kLightSamplings[] = {
     {LightSampling::Mis, "mis"}, {LightSampling::Brdf, "brdf"}, {LightSampling::Nee, "nee"}};
+constexpr Named<EnvironmentSampling> kEnvironmentSamplings[] = {{EnvironmentSampling::Table, "table"},
+                                                                {EnvironmentSampling::Sphere, "sphere"}};
 constexpr Named<DepthOfField> kDepthOfFields[] = {{DepthOfField::ThinLens, "thin-lens"},
                                                   {DepthOfField::Gather, "gather"}};
 constexpr Named<DebugView> kDebugViews[] = {{DebugView::None, "none"},
@@ -121,6 +124,12 @@ std::string_view toString(LightSampling l) {
 }
 std::optional<LightSampling> parseLightSampling(std::string_view s) {
     return valueIn(kLightSamplings, s);
+}
+std::string_view toString(EnvironmentSampling e) {
+    return nameIn(kEnvironmentSamplings, e);
+}
+std::optional<EnvironmentSampling> parseEnvironmentSampling(std::string_view s) {
+    return valueIn(kEnvironmentSamplings, s);
 }
 std::string_view toString(DepthOfField d) {
     return nameIn(kDepthOfFields, d);
@@ -323,6 +332,7 @@ struct Renderer::Impl {
     Result<const render::DeferredPass*> deferredPass(render::DeferredVariant variant);
     Result<const render::PathTracePass*> pathPass(render::PathVariant variant);
     Result<void> buildBvh(PreparedScene::Impl& scene);
+    Result<void> buildLightingSphere(PreparedScene::Impl& scene);
     Result<void> buildLighting(const Scene& scene, render::GpuScene& gpuScene);
     Result<void> buildSkybox(PreparedScene::Impl& scene, uint32_t face);
     Result<uint32_t> renderSamples(const Camera& camera, const render::GpuScene& gpuScene, const RenderSettings& s,
@@ -461,6 +471,21 @@ Result<void> Renderer::Impl::buildBvh(PreparedScene::Impl& p) {
     auto gpu = render::GpuBvh::upload(*ctx, *alloc, submitter, *flat);
     PENUMBRA_TRY(gpu);
     p.bvh = std::move(*gpu);
+    return {};
+}
+
+// The lighting environment as a tessellated sphere's alias table, made when a render first
+// samples it that way.
+Result<void> Renderer::Impl::buildLightingSphere(PreparedScene::Impl& p) {
+    if (p.gpu.lightingSphere.handle()) return {};
+    render::EnvironmentSphere sphere = render::buildLightingSphere(render::lightingEnvironmentOf(p.environment));
+    if (sphere.table.empty()) sphere.table.push_back({}); // a view needs texels (nothing samples it)
+    const vk::BufferUpload parts[] = {{sphere.table.data(), sphere.table.size() * sizeof(gpu::AliasEntry),
+                                       VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &p.gpu.lightingSphere}};
+    PENUMBRA_TRY(vk::uploadBuffers(*ctx, *alloc, submitter, parts));
+    auto view = vk::BufferView::create(ctx->device(), p.gpu.lightingSphere, VK_FORMAT_R32G32B32A32_UINT);
+    PENUMBRA_TRY(view);
+    p.gpu.lightingSphereTexels = std::move(*view);
     return {};
 }
 
@@ -840,7 +865,10 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         // Hybrid paths start at the G-buffer, a pinhole's view: with an aperture the path
         // pass traces the camera rays itself, as in reference quality.
         const bool hybrid = s.quality == Quality::Hybrid && traced.apertureRadius == 0.0f;
-        auto path = pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid});
+        const bool sphere = s.environmentSampling == EnvironmentSampling::Sphere;
+        if (sphere) PENUMBRA_TRY(buildLightingSphere(scene));
+        auto path = pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid,
+                              sphere ? gpu::kEnvSamplingSphere : gpu::kEnvSamplingTable});
         PENUMBRA_TRY(path);
         const render::GBufferPass* gbuffer = nullptr;
         if (hybrid) {
