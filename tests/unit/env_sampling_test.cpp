@@ -9,6 +9,7 @@
 
 #include "chi_square.h"
 #include "penumbra/environment.h"
+#include "render/alias_table.h"
 #include "render/env_distribution.h"
 #include "test_util.h"
 
@@ -115,8 +116,11 @@ TEST(EnvSampling, ThePdfIntegratesToOne) {
 TEST(EnvSampling, TexelSharesFollowLuminanceTimesSine) {
     // The alias table's own probabilities (each slot's kept share plus what it lends) must
     // reproduce the texel shares; a bright texel's share is its luminance x sin(theta) share.
+    // The pdfs are the ones the 2^24 uniforms realise (render::realiseAliasPdfs): each slot's
+    // split is rounded to its 2^24 / n fractions, so they are within n / 2^24 of the ideal.
     const ImageF map = oneBrightTexel(16, 8, 5, 3);
     const EnvironmentDistribution d = render::buildEnvironmentDistribution(map);
+    const double quantum = double(d.table.size()) / 16777216.0;
     std::vector<double> fromAlias(d.table.size(), 0.0);
     for (size_t i = 0; i < d.table.size(); ++i) {
         fromAlias[i] += d.table[i].threshold / double(d.table.size());
@@ -127,14 +131,15 @@ TEST(EnvSampling, TexelSharesFollowLuminanceTimesSine) {
         worst = std::max(worst, std::fabs(fromAlias[i] - d.table[i].pdf));
         sum += d.table[i].pdf;
     }
-    EXPECT_LT(worst, 1e-6);
+    std::printf("alias shares against realised pdfs: worst %.2e (bound %.2e)\n", worst, quantum);
+    EXPECT_LE(worst, quantum);
     EXPECT_NEAR(sum, 1.0, 1e-6);
     const double sin3 = std::sin(M_PI * 3.5 / 8.0), weightBright = 1000.0 * sin3;
     double weightAll = 0.0;
     for (uint32_t y = 0; y < 8; ++y)
         weightAll += 16 * 0.01 * std::sin(M_PI * (y + 0.5) / 8.0);
     weightAll += (1000.0 - 0.01) * sin3;
-    EXPECT_NEAR(d.table[3 * 16 + 5].pdf, weightBright / weightAll, 1e-6);
+    EXPECT_NEAR(d.table[3 * 16 + 5].pdf, weightBright / weightAll, quantum);
 }
 
 TEST(EnvSampling, SamplesFollowThePdf) {
@@ -187,4 +192,30 @@ TEST(EnvSampling, ThePolesGiveNoInfOrNan) {
                 }
             }
     std::printf("%zu of 48 edge samples landed on a pole (pdf 0: the caller drops them)\n", zero);
+}
+
+TEST(AliasTable, RealisedPdfsAreWhatTheUniformsPick) {
+    // A power-of-two table takes the O(n) count; it must give what counting every one of the
+    // 2^24 uniforms through the shared functions gives, and so must any other size.
+    test::TestRng rng{5};
+    for (uint32_t n : {1024u, 1000u}) {
+        std::vector<double> weights(n);
+        for (double& w : weights)
+            w = rng.uniform() < 0.2 ? 1e-7 * rng.uniform() : rng.uniform() * rng.uniform();
+        std::vector<gpu::AliasEntry> table = render::buildAliasTable(weights);
+        render::realiseAliasPdfs(table);
+        std::vector<uint32_t> count(n, 0);
+        for (uint32_t k = 0; k < (1u << 24); ++k)
+            ++count[render::sampleAlias(table, float(k) * (1.0f / 16777216.0f))];
+        double worst = 0.0, sum = 0.0;
+        for (uint32_t i = 0; i < n; ++i) {
+            const double expected = count[i] / 16777216.0;
+            worst = std::max(worst, std::fabs(double(table[i].pdf) - expected) / std::max(expected, 1.0 / 16777216.0));
+            sum += table[i].pdf;
+        }
+        std::printf("%u slots: realised pdfs sum to %.7f, worst relative difference from the count %.2e\n", n, sum,
+                    worst);
+        EXPECT_LT(worst, 1e-6) << n;
+        EXPECT_NEAR(sum, 1.0, 1e-5);
+    }
 }

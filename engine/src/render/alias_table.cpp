@@ -1,6 +1,7 @@
 // Vose's alias method (see alias_table.h).
 #include "render/alias_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -48,13 +49,25 @@ void realiseAliasPdfs(std::span<gpu::AliasEntry> table) {
     constexpr uint32_t kUniforms = 1u << 24;
     const uint32_t n = uint32_t(table.size());
     std::vector<uint32_t> picked(n, 0), kept(n, 0);
-    for (uint32_t k = 0; k < kUniforms; ++k) {
-        float fraction = 0.0f;
-        const uint32_t slot = gpu::aliasSlot(float(k) * (1.0f / float(kUniforms)), n, fraction);
-        const uint32_t item = gpu::aliasPick(slot, table[slot], fraction);
-        ++picked[item];
-        kept[slot] += item == slot;
-    }
+    if (n > 0 && n <= kUniforms && (n & (n - 1)) == 0) {
+        // A power of two: u0 n is exact, so slot i sees the fractions j / m, j = 0 .. m - 1,
+        // and keeps its item for the ceil(threshold m) of them below the threshold (exact in
+        // double). The same counts as the loop below, in O(n).
+        const uint32_t m = kUniforms / n;
+        for (uint32_t i = 0; i < n; ++i) {
+            const double limit = std::ceil(double(table[i].threshold) * m);
+            kept[i] = uint32_t(std::clamp(limit, 0.0, double(m)));
+            picked[i] += kept[i];
+            picked[table[i].alias] += m - kept[i];
+        }
+    } else
+        for (uint32_t k = 0; k < kUniforms; ++k) {
+            float fraction = 0.0f;
+            const uint32_t slot = gpu::aliasSlot(float(k) * (1.0f / float(kUniforms)), n, fraction);
+            const uint32_t item = gpu::aliasPick(slot, table[slot], fraction);
+            ++picked[item];
+            kept[slot] += item == slot;
+        }
     for (uint32_t i = 0; i < n; ++i) {
         if (kept[i] == 0 && table[i].alias != i) table[i].threshold = 0.0f;
         table[i].pdf = float(double(picked[i]) / kUniforms);

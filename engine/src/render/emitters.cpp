@@ -30,7 +30,10 @@ EmitterList buildEmitterList(const Scene& scene, const WorldTriangles& world) {
             }
         triangle += count;
     }
-    if (!power.empty()) list.table = buildAliasTable(power);
+    if (!power.empty()) {
+        list.table = buildAliasTable(power);
+        realiseAliasPdfs(list.table); // the pdf the shaders divide by is what their uniforms pick
+    }
     return list;
 }
 

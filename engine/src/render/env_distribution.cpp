@@ -29,6 +29,7 @@ EnvironmentDistribution buildEnvironmentDistribution(const ImageF& map) {
             for (uint32_t x = 0; x < map.width; ++x)
                 weight[size_t(y) * map.width + x] = std::sin(M_PI * (y + 0.5) / map.height);
     d.table = buildAliasTable(weight);
+    realiseAliasPdfs(d.table); // the pdf the shaders divide by is what their uniforms pick
     return d;
 }
 
