@@ -62,7 +62,8 @@ penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/te
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene env-map env-damaged env-conflict env-bad-color help list-devices stats exr
              debug-view bad-debug-view bad-quality reference hybrid bad-max-depth bad-sampling bad-blades
-             dof-gather bad-focus-at focus-at-sky bad-dof env-sphere bad-env-sampling)
+             dof-gather bad-focus-at focus-at-sky bad-dof env-sphere bad-env-sampling
+             bad-clamp)
   add_test(NAME cli.${case}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:penumbra-render> ${case}
             ${PENUMBRA_TEST_OUTPUT_DIR}/cli)

@@ -30,6 +30,7 @@ Result<void> convergeStrategies(Renderer& renderer, const PreparedScene& scene, 
         s.quality = st.quality;
         s.sampling = st.sampling;
         s.environmentSampling = st.environment;
+        s.seed = r.seed + 1; // independent of the reference's samples
         double rel = 1e30, ms = 0.0;
         for (s.spp = 1; s.spp <= 512; s.spp *= 2) {
             const auto t1 = std::chrono::steady_clock::now();

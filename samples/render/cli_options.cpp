@@ -250,6 +250,13 @@ const std::vector<Option>& options() {
              o.settings.apertureBlades = *n;
              return Result<void>();
          }},
+        {"--clamp", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto x = parseFloat("--clamp", v, 0.0f, 1e30f);
+             PENUMBRA_TRY(x);
+             o.settings.radianceClamp = *x;
+             return Result<void>();
+         }},
         {"--env-sampling", true,
          [](CliOptions& o, std::string_view v) -> Result<void> {
              auto e = parseEnvironmentSampling(v);
@@ -362,6 +369,8 @@ usage: penumbra-render [options]
                          overriding the camera's
   --focus-distance D     path tracing: the focal plane's distance along the view axis, metres
   --aperture-blades N    path tracing: 0 (default) a round aperture, 3..64 a regular n-gon
+  --clamp X              path tracing: scale each path's radiance down to a largest component
+                         of X (fewer fireflies, but biased); 0 (default): off
   --env-sampling S       path tracing, how light samples pick environment directions: table
                          (default: texels by luminance x sin theta) or sphere (the triangles of
                          a tessellated sphere by their luminance)

@@ -6,15 +6,18 @@
 // (shared/brdf_sampling.h). Paths that escape see the environment: the full one for camera
 // rays, the lighting one after a bounce (a sun that a directional light stands for is not
 // counted twice). Environment and emitter light found both ways is weighted by the power
-// heuristic (shared/mis.h), or comes one way only (params.sampling). Emitters shine from both
+// heuristic (shared/mis.h), or comes one way only (kSampling). Emitters shine from both
 // sides, as a hit on either side counts their emission. Russian roulette from rouletteDepth
 // on, survivors divided by their survival probability. The result is folded into the
 // running mean and M2.
 // Hybrid quality (kFromGBuffer) starts each path at the G-buffer's hit for this sample
 // (shared/gbuffer.h: the triangle and its barycentrics) instead of tracing the camera ray:
 // the rest of the path is the same code.
-// The BRDF model, the normal strategy and the hybrid start are specialisation constants 6..8
-// (0..5 are lib/textures.glsl's and lib/materials.glsl's).
+// The BRDF model, the normal strategy, the hybrid start, the environment strategy (and its
+// sphere's size) and the light sampling mode are specialisation constants 6..11 (0..5 are
+// lib/textures.glsl's and lib/materials.glsl's). A positive params.radianceClamp scales a
+// path's radiance down to that largest component: fewer fireflies, but biased (off by
+// default).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/brdf_sampling.h"
@@ -34,6 +37,7 @@ layout(constant_id = 7) const uint kNormalStrategy = kNormalStrategyKeller;
 layout(constant_id = 8) const bool kFromGBuffer = false;
 layout(constant_id = 9) const uint kEnvSampling = kEnvSamplingTable;
 layout(constant_id = 10) const uint kEnvSphereN = 32u;
+layout(constant_id = 11) const uint kSampling = kSamplingMis;
 
 #define PENUMBRA_BVH_BINDING kBindPathBvh
 #define PENUMBRA_BVH_COUNT_VISITS
@@ -194,8 +198,8 @@ void main() {
                 radiance += environmentRadianceOf(environment, dir);
             } else {
                 float weight = 1.0;
-                if (envLight && params.sampling == kSamplingNee) weight = 0.0;
-                if (envLight && params.sampling == kSamplingMis) weight = powerHeuristic(lastPdf, lightingPdf(dir));
+                if (envLight && kSampling == kSamplingNee) weight = 0.0;
+                if (envLight && kSampling == kSamplingMis) weight = powerHeuristic(lastPdf, lightingPdf(dir));
                 radiance += throughput * environmentRadianceOf(lighting, dir) * weight;
             }
             break;
@@ -236,9 +240,9 @@ void main() {
         MaterialPoint mp = materialPoint(m, n, tangent, ng, v, uv0, uv1, kNoFootprint, kNormalStrategy);
         n = mp.n;
         float emitWeight = 1.0; // camera rays see emitters as they are
-        if (depth > 0u && params.emitterCount > 0u && params.sampling != kSamplingBrdf) {
+        if (depth > 0u && params.emitterCount > 0u && kSampling != kSamplingBrdf) {
             float lightPdf = emitterPdf(hit.triangle, 0.5 * twiceArea, hit.t, abs(dot(ngWinding, dir)));
-            emitWeight = params.sampling == kSamplingNee ? (lightPdf > 0.0 ? 0.0 : 1.0)
+            emitWeight = kSampling == kSamplingNee ? (lightPdf > 0.0 ? 0.0 : 1.0)
                                                          : powerHeuristic(lastPdf, lightPdf);
         }
         radiance += throughput * mp.emitted * emitWeight;
@@ -252,19 +256,19 @@ void main() {
             if (nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance))
                 radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
         }
-        if (envLight && params.sampling != kSamplingBrdf) {
+        if (envLight && kSampling != kSamplingBrdf) {
             vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 2u);
             float pdfLight;
             vec3 l = sampleLighting(ue.xyz, pdfLight);
             float nl = dot(n, l);
             if (pdfLight > 0.0 && nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, kBvhInfinity)) {
                 float weight =
-                    params.sampling == kSamplingMis ? powerHeuristic(pdfLight, materialPdf(s, n, v, l)) : 1.0;
+                    kSampling == kSamplingMis ? powerHeuristic(pdfLight, materialPdf(s, n, v, l)) : 1.0;
                 radiance += throughput * materialBrdf(s, n, v, l) * environmentRadianceOf(lighting, l) * nl *
                             (weight / pdfLight);
             }
         }
-        if (params.emitterCount > 0u && params.sampling != kSamplingBrdf && depth + 1u < params.maxDepth) {
+        if (params.emitterCount > 0u && kSampling != kSamplingBrdf && depth + 1u < params.maxDepth) {
             vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 3u);
             vec3 l;
             float distance, pdfLight;
@@ -272,7 +276,7 @@ void main() {
             float nl = dot(n, l);
             if (pdfLight > 0.0 && nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance)) {
                 float weight =
-                    params.sampling == kSamplingMis ? powerHeuristic(pdfLight, materialPdf(s, n, v, l)) : 1.0;
+                    kSampling == kSamplingMis ? powerHeuristic(pdfLight, materialPdf(s, n, v, l)) : 1.0;
                 radiance += throughput * materialBrdf(s, n, v, l) * le * nl * (weight / pdfLight);
             }
         }
@@ -293,6 +297,9 @@ void main() {
     uint index = uint(pixel.y) * params.size.x + uint(pixel.x);
     // A non-finite sample would poison the pixel's mean for good: it is dropped, and counted.
     bool finite = !any(isnan(radiance)) && !any(isinf(radiance));
+    float largest = max(radiance.r, max(radiance.g, radiance.b));
+    if (finite && params.radianceClamp > 0.0 && largest > params.radianceClamp)
+        radiance *= params.radianceClamp / largest;
     uvec4 sums = uvec4(raysTraced, bvhNodeVisits, interactions, finite ? 0u : 1u);
     if (params.sampleIndex != 0u) // the first sample starts the sums
         sums += uvec4(counters[index].rays, counters[index].nodeVisits, counters[index].interactions,

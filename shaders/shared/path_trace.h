@@ -28,8 +28,8 @@ const uint kBindPathGBufferHit = 15;         // storage image rgba32ui: the G-bu
 const uint kBindPathCounters = 16;           // storage buffer PathCountersGpu[], one per pixel, accumulated
 const uint kPathTile = 8;                    // 8x8 threads per workgroup
 
-// How paths find the environment and emissive triangles; punctual lights are always
-// sampled, since no direction from the material can hit them.
+// How paths find the environment and emissive triangles (specialisation constant 11);
+// punctual lights are always sampled, since no direction from the material can hit them.
 const uint kSamplingMis = 0;  // light samples and material samples, weighted by the power heuristic
 const uint kSamplingBrdf = 1; // material samples only: a path finds a light by hitting it
 const uint kSamplingNee = 2;  // light samples only: light that material samples hit is not counted
@@ -49,7 +49,7 @@ struct PathTraceParams {
     uint rouletteDepth; // Russian roulette from this interaction on
     vec2 jitterNdc;     // hybrid: this sample's G-buffer jitter, for the rays of pixels it missed
     uvec2 envTableSize; // the lighting texel table's map size; 0 x 0: no environment to sample
-    uint sampling;      // kSampling*
+    float radianceClamp; // > 0: a path's radiance is scaled down to this largest component (bias)
     uint emitterCount;  // emissive triangles; 0: none to sample
 };
 PENUMBRA_GPU_SIZE(PathTraceParams, 128);

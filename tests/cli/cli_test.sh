@@ -96,6 +96,8 @@ case $case in
     [ $rc -eq 0 ] || fail "exit $rc"; echo ok ;;
   bad-env-sampling) "$bin" --quality reference --env-sampling cdf --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--env-sampling" "$dir/x.png" ;;
+  bad-clamp) "$bin" --quality reference --clamp -2 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--clamp" "$dir/x.png" ;;
   bad-dof) "$bin" --dof blur --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--dof" "$dir/x.png" ;;
   *) echo "unknown case $case"; exit 2 ;;

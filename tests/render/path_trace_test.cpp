@@ -401,6 +401,33 @@ TEST_F(PathTrace, ApertureZeroIsThePinholeToTheBit) {
     EXPECT_NE(blurred->mean.pixels, expected->mean.pixels);
 }
 
+TEST_F(PathTrace, RadianceClampBoundsEverySample) {
+    // One sample per pixel, so each pixel is one path: with the clamp none exceeds it, and
+    // without it some do (the sun's caustics), so the bound is the clamp's doing. Off by
+    // default, as it is bias.
+    RenderSettings s = reference(1, 4, 3);
+    s.width = 96;
+    s.height = 54;
+    EXPECT_EQ(s.radianceClamp, 0.0f);
+    auto largest = [](const ImageF& img) {
+        float m = 0.0f;
+        for (size_t i = 0; i < img.pixels.size(); ++i)
+            if (i % 4 != 3) m = std::max(m, img.pixels[i]);
+        return m;
+    };
+    auto unclamped = test::renderer().render(makeDemoScene(), s);
+    ASSERT_TRUE(unclamped) << unclamped.error().message;
+    s.radianceClamp = 1.5f;
+    auto clamped = test::renderer().render(makeDemoScene(), s);
+    ASSERT_TRUE(clamped) << clamped.error().message;
+    std::printf("largest component: %.2f unclamped, %.4f clamped at 1.5\n", largest(unclamped->mean),
+                largest(clamped->mean));
+    EXPECT_GT(largest(unclamped->mean), 1.5f);
+    EXPECT_LE(largest(clamped->mean), 1.5f * (1.0f + 1e-6f));
+    s.radianceClamp = -1.0f;
+    EXPECT_FALSE(test::renderer().render(makeDemoScene(), s));
+}
+
 TEST_F(PathTrace, TheDemoHasNoNanOrInf) {
     RenderSettings s = reference(2, 5, 3);
     s.width = 96;

@@ -142,6 +142,9 @@ struct RenderSettings {
     uint32_t maxDepth = 5;
     uint32_t rouletteDepth = 3;
     LightSampling sampling = LightSampling::Mis;
+    // Path tracing: scale each path's radiance down to at most this largest component, which
+    // tames fireflies at the price of bias (energy is lost). 0: off, the default.
+    float radianceClamp = 0.0f;
     EnvironmentSampling environmentSampling = EnvironmentSampling::Table;
     // Thin lens (path tracing), overriding the camera's: the aperture radius in metres (0 is a
     // pinhole), the focus distance along the view axis in metres, and the aperture's shape

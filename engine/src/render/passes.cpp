@@ -227,7 +227,7 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
                      {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
     std::vector<uint32_t> constants = materialConstants(variant.features); // then path_trace.comp's 6..8
     constants.insert(constants.end(), {variant.brdf, variant.normalStrategy, uint32_t(variant.fromGBuffer),
-                                       variant.envSampling, render::kEnvSphereSubdivisions});
+                                       variant.envSampling, kEnvSphereSubdivisions, variant.sampling});
     const VkDescriptorSetLayout sets[] = {textures};
     PathTracePass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,

@@ -75,6 +75,7 @@ struct PathVariant {
     uint32_t normalStrategy = gpu::kNormalStrategyKeller;
     bool fromGBuffer = false;                      // hybrid: paths start at the G-buffer's hits
     uint32_t envSampling = gpu::kEnvSamplingTable; // kEnvSamplingSphere binds GpuScene::lightingSphere
+    uint32_t sampling = gpu::kSamplingMis;
     auto operator<=>(const PathVariant&) const = default;
 };
 

@@ -184,6 +184,8 @@ Result<void> validateSettings(const RenderSettings& s) {
         return badInput("max depth " + std::to_string(s.maxDepth) + " is outside 1.." +
                         std::to_string(RenderSettings::kMaxDepth));
     if (s.rouletteDepth == 0) return badInput("Russian roulette depth must be at least 1");
+    if (!(s.radianceClamp >= 0.0f) || std::isinf(s.radianceClamp))
+        return badInput("radiance clamp must be a finite number >= 0 (0: off)");
     if (s.apertureRadius && !(*s.apertureRadius >= 0.0f && *s.apertureRadius < 1e4f))
         return badInput("aperture radius must be a number of metres in 0..1e4");
     if (s.focusDistance && !(*s.focusDistance > 0.0f && *s.focusDistance < 1e7f))
@@ -204,6 +206,12 @@ uint32_t normalStrategyOf(const RenderSettings& s) {
     return s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
            : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
                                                       : gpu::kNormalStrategyKeller;
+}
+
+uint32_t samplingOf(const RenderSettings& s) {
+    return s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
+           : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
+                                              : gpu::kSamplingMis;
 }
 
 uint32_t brdfOf(const RenderSettings& s) {
@@ -598,9 +606,7 @@ Result<uint32_t> Renderer::Impl::tracePaths(const Camera& camera, const render::
     params.rouletteDepth = s.rouletteDepth;
     params.envTableSize = gpuScene.lightingTableSize;
     params.emitterCount = gpuScene.emitterCount;
-    params.sampling = s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
-                      : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
-                                                         : gpu::kSamplingMis;
+    params.radianceClamp = s.radianceClamp;
     gpu::RasterParams raster = rasterParams(camera, s); // hybrid: the G-buffer each path starts from
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     return sampleBatches(
@@ -868,7 +874,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         const bool sphere = s.environmentSampling == EnvironmentSampling::Sphere;
         if (sphere) PENUMBRA_TRY(buildLightingSphere(scene));
         auto path = pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid,
-                              sphere ? gpu::kEnvSamplingSphere : gpu::kEnvSamplingTable});
+                              sphere ? gpu::kEnvSamplingSphere : gpu::kEnvSamplingTable, samplingOf(s)});
         PENUMBRA_TRY(path);
         const render::GBufferPass* gbuffer = nullptr;
         if (hybrid) {
