@@ -11,6 +11,8 @@ namespace penumbra::bench {
 
 namespace {
 
+constexpr uint32_t kMaxConvergeSpp = 1024;
+
 double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -32,7 +34,7 @@ Result<void> convergeStrategies(Renderer& renderer, const PreparedScene& scene, 
         s.environmentSampling = st.environment;
         s.seed = r.seed + 1; // independent of the reference's samples
         double rel = 1e30, ms = 0.0;
-        for (s.spp = 1; s.spp <= 512; s.spp *= 2) {
+        for (s.spp = 1; s.spp <= kMaxConvergeSpp; s.spp *= 2) {
             const auto t1 = std::chrono::steady_clock::now();
             auto out = renderer.render(scene, s);
             PENUMBRA_TRY(out);
@@ -42,8 +44,8 @@ Result<void> convergeStrategies(Renderer& renderer, const PreparedScene& scene, 
             rel = m->relMse;
             if (rel < 1e-2) break;
         }
-        std::printf("  %-32s %6u %10.4f %12.1f%s\n", st.name, std::min(s.spp, 512u), rel, ms,
-                    rel < 1e-2 ? "" : "  (not reached by 512 spp)");
+        std::printf("  %-32s %6u %10.4f %12.1f%s\n", st.name, std::min(s.spp, kMaxConvergeSpp), rel, ms,
+                    rel < 1e-2 ? "" : "  (not reached)");
     }
     return {};
 }
@@ -149,19 +151,21 @@ Result<void> runPtBench(const PtBenchOptions& o) {
                 hybridMs <= 200.0 ? "met" : "not met");
     if (!o.converge) return {};
 
-    // Convergence at 160x90 against a 1024-sample reference-quality image.
+    // Convergence at 160x90 against a 4096-sample reference-quality image: its own error
+    // (relMSE of about 7 / spp here, the sun's caustics) must stay well below 1e-2.
     RenderSettings r;
     r.width = 160;
     r.height = 90;
     r.maxDepth = 4;
     r.quality = Quality::Reference;
-    r.spp = 1024;
+    r.spp = 4096;
     r.seed = 12345;
     auto t0 = std::chrono::steady_clock::now();
     auto ref = renderer->render(*pinholeScene, r);
     PENUMBRA_TRY(ref);
-    std::printf("\nTime to relMSE < 1e-2 at 160x90, depth 4 (reference: 1024 spp, reference quality, %.1f s):\n",
-                msSince(t0) / 1000.0);
+    std::printf("\nTime to relMSE < 1e-2 at 160x90, depth 4 (reference: 4096 spp, reference quality, %.1f s; at most "
+                "%u spp):\n",
+                msSince(t0) / 1000.0, kMaxConvergeSpp);
     std::printf("  %-32s %6s %10s %12s\n", "strategy", "spp", "relMSE", "wall ms");
     const struct {
         const char* name;
