@@ -20,7 +20,7 @@ build: configure
 
 demo: build
 	@mkdir -p out
-	$(RENDER) --width 960 --height 540 --spp 16 --out out/demo.png
+	$(RENDER) --width 960 --height 540 --spp 24 --quality hybrid --aperture 0.2 --focus-at 300,340 --out out/demo.png
 	@echo "wrote out/demo.png"
 
 test: build
