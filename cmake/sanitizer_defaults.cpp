@@ -15,6 +15,11 @@
 extern "C" const char* __asan_default_options() {
     return "detect_leaks=1";
 }
+// The suppression summary LeakSanitizer prints at exit would be a second line on stderr after
+// an error's one line (tests/cli/cli_test.sh holds every error to one line).
+extern "C" const char* __lsan_default_options() {
+    return "print_suppressions=0";
+}
 extern "C" const char* __ubsan_default_options() {
     return "print_stacktrace=1:halt_on_error=1";
 }
