@@ -28,6 +28,7 @@
 #include "shared/normal_mapping.h"
 #include "shared/path_trace.h"
 #include "shared/random.h"
+#include "shared/ray_offset.h"
 #include "shared/scene_gpu.h"
 
 #include "shared/gbuffer.h"
@@ -75,13 +76,6 @@ void loadCorners(uint tri, out VertexGpu a, out VertexGpu b, out VertexGpu c) {
     a = vertices[indices[3u * tri]];
     b = vertices[indices[3u * tri + 1u]];
     c = vertices[indices[3u * tri + 2u]];
-}
-
-// A point just off the surface along the geometric normal, scaled to the coordinates'
-// magnitude so that float rounding cannot put it back under the surface.
-vec3 offsetAlong(vec3 p, vec3 ng) {
-    float scale = max(max(abs(p.x), abs(p.y)), max(abs(p.z), 1.0));
-    return p + ng * (scale * 2e-5);
 }
 
 bool visible(vec3 from, vec3 dir, float distance) {
@@ -140,7 +134,8 @@ float emitterPdf(uint tri, float area, float distance, float cosLight) {
 }
 
 // A point on an emissive triangle chosen by power (uniform on it), seen from `from`: the unit
-// direction and distance to it, its emitted radiance and the solid-angle pdf.
+// direction to it, the distance a shadow ray may go, its emitted radiance and the solid-angle
+// pdf.
 vec3 sampleEmitter(vec3 u, vec3 from, out vec3 toLight, out float distance, out float pdf) {
     pdf = 0.0;
     float fraction;
@@ -154,11 +149,16 @@ vec3 sampleEmitter(vec3 u, vec3 from, out vec3 toLight, out float distance, out 
     vec3 cr = cross(b.position - a.position, c.position - a.position);
     float twiceArea = length(cr);
     vec3 d = p - from;
-    distance = length(d);
-    if (!(distance > 0.0) || !(twiceArea > 0.0)) return vec3(0.0);
-    toLight = d / distance;
+    float exact = length(d);
+    if (!(exact > 0.0) || !(twiceArea > 0.0)) return vec3(0.0);
+    toLight = d / exact;
     float cosLight = abs(dot(cr, toLight)) / twiceArea;
-    pdf = emitterPdf(tri, 0.5 * twiceArea, distance, cosLight);
+    pdf = emitterPdf(tri, 0.5 * twiceArea, exact, cosLight);
+    // The shadow ray stops at the point moved off the emitter toward `from` by its rounding
+    // bound (shared/ray_offset.h): the point as computed may lie just behind the emitter's
+    // own surface, which would then shadow it.
+    vec3 q = offsetRayOrigin(p, barycentricPointError(w, a.position, b.position, c.position), cr / twiceArea, -d);
+    distance = min(length(q - from), exact);
     MaterialGpu m = loadMaterial(a.material);
     vec2 uv0 = w.x * a.uv0 + w.y * b.uv0 + w.z * c.uv0, uv1 = w.x * a.uv1 + w.y * b.uv1 + w.z * c.uv1;
     return m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, kNoFootprint, vec4(1.0), kEmissiveClasses, true).rgb;
@@ -212,6 +212,7 @@ void main() {
         // On the triangle, from its corners: exact on axis-aligned planes, where origin + t dir
         // would wander by rounding (and flip a procedural checker's cells).
         vec3 position = w.x * a.position + w.y * b.position + w.z * c.position;
+        vec3 positionError = barycentricPointError(w, a.position, b.position, c.position);
         if (kFromGBuffer && depth == 0u) { // the ray toward the rasterised point, and its length
             hit.t = length(position - origin);
             dir = (position - origin) / hit.t;
@@ -234,7 +235,7 @@ void main() {
         MaterialGpu m = loadMaterial(a.material);
         vec4 base = baseColorAt(m, position, color, uv0, uv1, kNoFootprint);
         if (kAnyAlphaMask && (m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff) {
-            origin = offsetAlong(position, -ng); // cut out: the path goes on through
+            origin = offsetRayOrigin(position, positionError, ng, -ng); // cut out: the path goes on through
             continue;
         }
         MaterialPoint mp = materialPoint(m, n, tangent, ng, v, uv0, uv1, kNoFootprint, kNormalStrategy);
@@ -247,7 +248,7 @@ void main() {
         }
         radiance += throughput * mp.emitted * emitWeight;
         BrdfSurface s = BrdfSurface(base.rgb, mp.metallic, m.specularColor, mp.roughness, m.specularFactor, kBrdfModel);
-        vec3 from = offsetAlong(position, ng);
+        vec3 from = offsetRayOrigin(position, positionError, ng, ng); // shared/ray_offset.h
         for (uint k = 0u; k < scene.lightCount; ++k) {
             vec3 l;
             float distance;

@@ -69,6 +69,21 @@ PENUMBRA_FN TriangleHit intersectTriangle(vec3 origin, RayShear r, vec3 p0, vec3
     PENUMBRA_PRECISE float t =
         (u * (r.shear.z * a[r.k.z]) + v * (r.shear.z * b[r.k.z]) + w * (r.shear.z * c[r.k.z])) / det;
     if (!(t > tMin && t < tMax)) return miss;
+    // A hit nearer than t's rounding bound may be the surface the ray starts on: it counts
+    // only beyond the bound (Pharr, Jakob, Humphreys, pbrt-v4 section 6.8.7; gamma(n) =
+    // n u / (1 - n u), u = 2^-24). With shared/ray_offset.h's origins, no ray leaving a
+    // surface meets it again, however thin the triangle.
+    float az = abs(r.shear.z * a[r.k.z]), bz = abs(r.shear.z * b[r.k.z]), cz = abs(r.shear.z * c[r.k.z]);
+    float maxZ = max(az, max(bz, cz));
+    float maxX = max(abs(ax), max(abs(bx), abs(cx)));
+    float maxY = max(abs(ay), max(abs(by), abs(cy)));
+    float maxE = max(abs(u), max(abs(v), abs(w)));
+    float deltaZ = 1.7881396e-7f * maxZ;           // gamma(3)
+    float deltaX = 2.9802326e-7f * (maxX + maxZ); // gamma(5)
+    float deltaY = 2.9802326e-7f * (maxY + maxZ);
+    float deltaE = 2.0f * (1.1920930e-7f * maxX * maxY + deltaY * maxX + deltaX * maxY); // gamma(2)
+    float deltaT = 3.0f * (1.7881396e-7f * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) / abs(det);
+    if (!(t > deltaT)) return miss;
     return TriangleHit(t, vec2(v / det, w / det), 1u);
 }
 

@@ -401,6 +401,86 @@ TEST_F(PathTrace, ApertureZeroIsThePinholeToTheBit) {
     EXPECT_NE(blurred->mean.pixels, expected->mean.pixels);
 }
 
+namespace {
+
+// A closed room 4 x 3 x 4 m lit by an emitting panel 30 cm under its ceiling (at 1e5 a float
+// steps by 2^-7 m and ray origins move by up to 6 cm: features must be larger; the panel's
+// corners are multiples of 2^-7, so its area is the same there), a sphere on its floor,
+// the camera inside; everything moved by `offset`.
+Scene room(glm::vec3 offset) {
+    Scene s;
+    Mesh box;
+    auto quad = [&](glm::vec3 o, glm::vec3 u, glm::vec3 v) { // faces along cross(u, v)
+        const uint32_t base = uint32_t(box.positions.size());
+        const glm::vec3 n = glm::normalize(glm::cross(u, v));
+        for (glm::vec3 p : {o, o + u, o + v, o + u + v}) {
+            box.positions.push_back(p + offset);
+            box.normals.push_back(n);
+        }
+        box.indices.insert(box.indices.end(), {base, base + 1, base + 2, base + 1, base + 3, base + 2});
+    };
+    quad({-2, 0, -2}, {0, 0, 4}, {4, 0, 0}); // floor, up
+    quad({-2, 3, -2}, {4, 0, 0}, {0, 0, 4}); // ceiling, down
+    quad({-2, 0, -2}, {4, 0, 0}, {0, 3, 0}); // back wall
+    quad({-2, 0, 2}, {0, 3, 0}, {4, 0, 0});  // front wall
+    quad({-2, 0, -2}, {0, 3, 0}, {0, 0, 4}); // left wall
+    quad({2, 0, -2}, {0, 0, 4}, {0, 3, 0});  // right wall
+    Mesh panel;
+    for (glm::vec3 p : {glm::vec3(-0.625f, 2.6875f, -0.625f), glm::vec3(0.625f, 2.6875f, -0.625f),
+                        glm::vec3(-0.625f, 2.6875f, 0.625f), glm::vec3(0.625f, 2.6875f, 0.625f)}) {
+        panel.positions.push_back(p + offset);
+        panel.normals.push_back({0, -1, 0});
+    }
+    panel.indices = {0, 1, 2, 1, 3, 2};
+    panel.material = 1;
+    Mesh ball = sphereMesh(12, 24);
+    for (glm::vec3& p : ball.positions)
+        p = p * 0.6f + glm::vec3(0.3f, 0.6f, -0.4f) + offset;
+    ball.material = 2;
+    s.meshes = {box, panel, ball};
+    s.instances = {{0, glm::mat4(1.0f)}, {1, glm::mat4(1.0f)}, {2, glm::mat4(1.0f)}};
+    Material light = lambert(glm::vec3(0.0f));
+    light.emissiveFactor = glm::vec3(4.0f);
+    s.materials = {lambert(glm::vec3(0.7f)), light, lambert(glm::vec3(0.8f, 0.4f, 0.2f))};
+    Camera c;
+    c.position = glm::vec3(-1.2f, 1.6f, 1.8f) + offset;
+    c.target = glm::vec3(0.2f, 0.8f, -0.6f) + offset;
+    c.yFov = 1.0f;
+    s.cameras = {c};
+    return s;
+}
+
+} // namespace
+
+TEST_F(PathTrace, AClosedRoomFarFromTheOriginRendersTheSame) {
+    // Rays leave surfaces from error-bounded origins (shared/ray_offset.h): at 1e5, where a
+    // float's step is 8 mm, the room must render as it does at the origin: no light leaking
+    // in, no surface shadowing itself. A two-sample Z-test per pixel channel, and the means.
+    std::vector<RenderOutput> outs;
+    for (float at : {0.0f, 1e5f}) {
+        RenderSettings settings = reference(64, 4, 3);
+        settings.width = 48;
+        settings.height = 36;
+        settings.seed = at == 0.0f ? 21 : 22;
+        auto out = test::renderer().render(room(glm::vec3(at)), settings);
+        ASSERT_TRUE(out) << out.error().message;
+        (void)writePng(test::scratchPath("path_trace", at == 0.0f ? "room_origin.png" : "room_1e5.png"), out->display);
+        outs.push_back(std::move(*out));
+    }
+    double worst = 0.0, means[2] = {0.0, 0.0};
+    const size_t failed = differingChannels(outs[0], outs[1], 64, worst);
+    for (int k = 0; k < 2; ++k)
+        for (size_t i = 0; i < outs[k].mean.pixels.size(); ++i)
+            if (i % 4 != 3) means[k] += outs[k].mean.pixels[i] / double(outs[k].mean.pixelCount() * 3);
+    const double tests = double(outs[0].mean.pixelCount() * 3);
+    std::printf("room at the origin vs at 1e5: %zu of %.0f pixel channels differ significantly (worst |z| %.2f); "
+                "image means %.4f and %.4f\n",
+                failed, tests, worst, means[0], means[1]);
+    EXPECT_GT(means[0], 0.05) << "the room must be lit";
+    EXPECT_LE(double(failed), 0.0025 * tests);
+    EXPECT_NEAR(means[1] / means[0], 1.0, 0.02);
+}
+
 TEST_F(PathTrace, RadianceClampBoundsEverySample) {
     // One sample per pixel, so each pixel is one path: with the clamp none exceeds it, and
     // without it some do (the sun's caustics), so the bound is the clamp's doing. Off by
