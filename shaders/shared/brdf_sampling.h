@@ -109,6 +109,11 @@ PENUMBRA_FN float materialPdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
 // is below it).
 PENUMBRA_FN vec3 sampleMaterial(BrdfSurface s, vec3 n, vec3 v, vec3 u, PENUMBRA_OUT(float) pdf) {
     pdf = 0.0f;
+    // v should be unit length; one that is zero, denormal or a little long still gives a
+    // finite answer (a denormal v would otherwise reach the visible-normal frame as 0 / 0).
+    float vv = dot(v, v);
+    if (!(vv > 1e-30f)) return n;
+    v = v * (1.0f / sqrt(vv));
     float nv = dot(n, v);
     if (nv <= 0.0f) return n;
     vec3 t, b;

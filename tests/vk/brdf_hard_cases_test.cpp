@@ -1,0 +1,172 @@
+// Issue 6's hard cases for the BRDFs, run on the SPIR-V that renders (tests/shaders/
+// brdf_check.comp and brdf_sampling_check.comp compile shared/brdf.h and
+// shared/brdf_sampling.h as the passes do): evaluation and sampling stay finite and
+// non-negative over sweeps of grazing cosines, roughness down to 0, opposite view and light,
+// zero-length, denormal and slightly-too-long vectors; and a white metal's directional albedo
+// never exceeds 1.01, with the energy that single scattering loses printed against roughness.
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../shaders/brdf_check.h"
+#include "../shaders/brdf_sampling_check.h"
+#include "brdf_check.comp.spv.h"
+#include "brdf_sampling_check.comp.spv.h"
+#include "compute_device.h"
+#include "test_util.h"
+
+using namespace penumbra;
+using glm::vec3;
+
+namespace {
+
+constexpr float kCosines[] = {0.0f, 1e-7f, 1e-5f, 1e-3f, 0.1f, 0.5f, 0.9f, 1.0f};
+constexpr float kRoughnesses[] = {0.0f, 1e-6f, 1e-3f, 0.01f, 0.1f, 0.5f, 1.0f};
+
+vec3 atCosine(float c, float phi) {
+    const float s = std::sqrt(std::max(0.0f, 1.0f - c * c));
+    return {s * std::cos(phi), s * std::sin(phi), c};
+}
+
+// The awkward vectors beside the cosine sweep: zero, denormal, a bit too long, v = -l.
+std::vector<std::pair<vec3, vec3>> oddPairs() {
+    const vec3 up(0, 0, 1), tilted = glm::normalize(vec3(0.3f, 0.1f, 0.9f));
+    return {{vec3(0.0f), up},
+            {up, vec3(0.0f)},
+            {vec3(1e-40f, 0.0f, 1e-40f), up},
+            {up, vec3(0.0f, 1e-40f, 1e-40f)},
+            {up * (1.0f + 1e-6f), up * (1.0f + 1e-6f)},
+            {tilted * (1.0f + 1e-6f), up},
+            {tilted, -tilted},
+            {up, -up},
+            {vec3(1e-20f, 0.0f, 1.0f), vec3(-1e-20f, 0.0f, 1.0f)}};
+}
+
+bool finiteNonNegative(vec3 f) {
+    return std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z) && f.x >= 0.0f && f.y >= 0.0f && f.z >= 0.0f;
+}
+
+gpu::BrdfSurface surface(uint32_t model, float roughness, float metallic) {
+    return {vec3(0.9f, 0.6f, 0.3f), metallic, vec3(1.0f), roughness, 1.0f, model};
+}
+
+} // namespace
+
+TEST(BrdfHardCases, EvaluationAndSamplingStayFinite) {
+    auto d = test::ComputeDevice::create();
+    ASSERT_TRUE(d);
+    const size_t before = d->ctx->validationLog().count();
+    std::vector<gpu::BrdfCheckCase> evals;
+    std::vector<gpu::BrdfSamplingCase> samples;
+    const vec3 n(0, 0, 1);
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+        for (float roughness : kRoughnesses)
+            for (float metallic : {0.0f, 1.0f}) {
+                const gpu::BrdfSurface s = surface(model, roughness, metallic);
+                std::vector<std::pair<vec3, vec3>> pairs = oddPairs();
+                for (float cv : kCosines)
+                    for (float cl : kCosines)
+                        for (float phi : {0.0f, 1.5707964f, 3.1415927f})
+                            pairs.push_back({atCosine(cv, 0.0f), atCosine(cl, phi)});
+                for (const auto& [v, l] : pairs) {
+                    evals.push_back({s, n, v, l, vec3(0.0f)});
+                    for (float u0 : {0.0f, 1e-7f, 0.3f, 0.99999994f})
+                        for (float u1 : {0.0f, 0.5f, 0.99999994f})
+                            samples.push_back({s, n, v, vec3(u0, u1, 0.7f), vec3(0.0f), 0.0f});
+                }
+            }
+    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), evals);
+    ASSERT_TRUE(ran) << ran.error().message;
+    ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_sampling_check_comp), samples);
+    ASSERT_TRUE(ran) << ran.error().message;
+    size_t badEvals = 0, badSamples = 0, unitless = 0;
+    for (const gpu::BrdfCheckCase& c : evals)
+        badEvals += !finiteNonNegative(c.f);
+    for (const gpu::BrdfSamplingCase& c : samples) {
+        const bool finite = std::isfinite(c.l.x) && std::isfinite(c.l.y) && std::isfinite(c.l.z);
+        const bool bad = !finite || !std::isfinite(c.pdf) || c.pdf < 0.0f;
+        if (bad && badSamples < 4) // name the first few
+            std::printf("  bad sample: model %u, roughness %g, v (%g %g %g), u (%g %g) -> l (%g %g %g), pdf %g\n",
+                        c.surface.model, double(c.surface.roughness), double(c.v.x), double(c.v.y), double(c.v.z),
+                        double(c.u.x), double(c.u.y), double(c.l.x), double(c.l.y), double(c.l.z), double(c.pdf));
+        badSamples += bad;
+        if (finite && c.pdf > 0.0f) unitless += std::fabs(glm::length(c.l) - 1.0f) > 1e-4f;
+    }
+    std::printf("%zu evaluations: %zu non-finite or negative; %zu samples: %zu non-finite or negative pdfs, %zu "
+                "directions with a pdf that are not unit length\n",
+                evals.size(), badEvals, samples.size(), badSamples, unitless);
+    EXPECT_EQ(badEvals, 0u);
+    EXPECT_EQ(badSamples, 0u);
+    EXPECT_EQ(unitless, 0u);
+    EXPECT_EQ(d->ctx->validationLog().count(), before);
+}
+
+TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
+    // Directional albedo E(mu) = integral of f cos over the hemisphere, estimated as the mean
+    // of f cos / pdf over a stratified grid of the material's own samples: sampled on the
+    // device, evaluated on the device. At most 1.01 for every model, roughness and angle; the
+    // loss of single scattering (no energy compensation yet) is printed as the hemispherical
+    // average 2 integral E(mu) mu dmu against roughness.
+    auto d = test::ComputeDevice::create();
+    ASSERT_TRUE(d);
+    const size_t before = d->ctx->validationLog().count();
+    constexpr int kGrid = 64; // 64 x 64 stratified samples per (model, roughness, angle)
+    constexpr int kAngles = 16;
+    const float roughnesses[] = {0.05f, 0.25f, 0.5f, 0.75f, 1.0f};
+    const vec3 n(0, 0, 1);
+    std::vector<gpu::BrdfSamplingCase> samples;
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+        for (float roughness : roughnesses)
+            for (int a = 0; a < kAngles; ++a) {
+                const vec3 v = atCosine((float(a) + 0.5f) / kAngles, 0.0f);
+                for (int i = 0; i < kGrid; ++i)
+                    for (int j = 0; j < kGrid; ++j)
+                        samples.push_back({{vec3(1.0f), 1.0f, vec3(1.0f), roughness, 1.0f, model},
+                                           n,
+                                           v,
+                                           vec3((float(i) + 0.5f) / kGrid, (float(j) + 0.5f) / kGrid, 0.5f),
+                                           vec3(0.0f),
+                                           0.0f});
+            }
+    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_sampling_check_comp), samples);
+    ASSERT_TRUE(ran) << ran.error().message;
+    std::vector<gpu::BrdfCheckCase> evals;
+    evals.reserve(samples.size());
+    for (const gpu::BrdfSamplingCase& c : samples)
+        evals.push_back({c.surface, c.n, c.v, c.pdf > 0.0f ? c.l : vec3(0, 0, 1), vec3(0.0f)});
+    ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), evals);
+    ASSERT_TRUE(ran) << ran.error().message;
+    size_t k = 0;
+    double worst = 0.0;
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong}) {
+        std::printf("%s white metal, hemispherical average albedo by roughness:",
+                    model == gpu::kBrdfGgx ? "GGX" : "Blinn-Phong");
+        for (float roughness : roughnesses) {
+            double average = 0.0;
+            for (int a = 0; a < kAngles; ++a) {
+                double sum = 0.0;
+                for (int s = 0; s < kGrid * kGrid; ++s, ++k) {
+                    const gpu::BrdfSamplingCase& c = samples[k];
+                    if (!(c.pdf > 0.0f)) continue;
+                    sum += double(evals[k].f.y) * double(glm::dot(c.n, c.l)) / double(c.pdf);
+                }
+                const double albedo = sum / (kGrid * kGrid), mu = (a + 0.5) / kAngles;
+                worst = std::max(worst, albedo);
+                average += 2.0 * albedo * mu / kAngles;
+            }
+            std::printf(" %.2f: %.3f", double(roughness), average);
+            if (model == gpu::kBrdfGgx && roughness == 1.0f) {
+                // Single scattering at alpha = 1 keeps well under half: the energy compensation
+                // of issue 6 is there to restore it.
+                EXPECT_GT(average, 0.3);
+                EXPECT_LT(average, 0.6);
+            }
+        }
+        std::printf("\n");
+    }
+    std::printf("largest directional albedo over every case: %.4f\n", worst);
+    EXPECT_LE(worst, 1.01);
+    EXPECT_EQ(d->ctx->validationLog().count(), before);
+}
