@@ -173,7 +173,9 @@ const std::vector<Option>& options() {
         {"--brdf", true,
          [](CliOptions& o, std::string_view v) {
              auto m = parseBrdfModel(v);
-             if (!m) return Result<void>(badInput("--brdf: expected ggx or blinn-phong, got '" + std::string(v) + "'"));
+             if (!m)
+                 return Result<void>(badInput("--brdf: expected ggx, ggx-correlated, beckmann or blinn-phong, got '" +
+                                              std::string(v) + "'"));
              o.settings.brdf = *m;
              return Result<void>();
          }},
@@ -356,8 +358,9 @@ usage: penumbra-render [options]
                          16..4096, or 0 (default) for about one texel per pixel
   --tonemap T            none (default: clamp), reinhard (x / (1 + x)) or aces (filmic), after
                          the exposure and before the encoding; EXR output is never tone mapped
-  --brdf MODEL           ggx (default: GGX D, Smith G, Schlick F, as glTF) or blinn-phong (the
-                         lecture's Blinn-Phong D, Cook-Torrance G, Schlick F)
+  --brdf MODEL           ggx (default: GGX D, separable Smith G, Schlick F, as glTF),
+                         ggx-correlated (height-correlated Smith G), beckmann (Beckmann D,
+                         Smith G) or blinn-phong (the lecture's Blinn-Phong D, Cook-Torrance G)
   --normal-strategy S    shading normals whose view reflection would dip below the surface:
                          keller (default: bent to keep it above), flip, or none
   --quality Q            raster (default): the G-buffer shaded by the punctual lights and the

@@ -29,7 +29,7 @@ vec2 specularAlbedo(uint model, float roughness, float nv) {
     vec2 p = vec2(clamp(nv, 0.0, 1.0), clamp(roughness, 0.0, 1.0)) * n1;
     uvec2 i = min(uvec2(p), uvec2(kDfgSize - 2u));
     vec2 f = p - vec2(i);
-    uint m = model == kBrdfBlinnPhong ? kBrdfBlinnPhong : kBrdfGgx;
+    uint m = min(model, kBrdfModelCount - 1u);
     vec2 a = mix(dfgTable[dfgIndex(m, i.y, i.x)], dfgTable[dfgIndex(m, i.y, i.x + 1u)], f.x);
     vec2 b = mix(dfgTable[dfgIndex(m, i.y + 1u, i.x)], dfgTable[dfgIndex(m, i.y + 1u, i.x + 1u)], f.x);
     return mix(a, b, f.y);

@@ -7,6 +7,11 @@
 //   kBrdfBlinnPhong: the lecture's Blinn-Phong D, (e + 2) / (2 pi) (N.H)^e, with the
 //                    exponent matched to the same roughness, e = 2 / alpha^2 - 2 (Walter
 //                    et al. 2007), the Cook-Torrance G, Schlick F.
+//   kBrdfBeckmann:   Beckmann D, exp(-tan^2 / alpha^2) / (pi alpha^2 cos^4), with Smith's
+//                    separable G for Beckmann (Walter et al.'s rational fit), Schlick F.
+//   kBrdfGgxCorrelated: GGX D with the height-correlated Smith G, 1 / (1 + Lambda(v) +
+//                    Lambda(l)) (Heitz 2014): the separable form counts the masking of v and
+//                    the shadowing of l as independent, and so darkens rough lobes twice.
 // All cosines are clamped from below, so grazing and back-facing arguments give 0 or a
 // finite value, never NaN or infinity.
 #ifndef PENUMBRA_SHARED_BRDF_H
@@ -18,6 +23,9 @@ PENUMBRA_GPU_BEGIN
 
 const uint kBrdfGgx = 0u;
 const uint kBrdfBlinnPhong = 1u;
+const uint kBrdfBeckmann = 2u;
+const uint kBrdfGgxCorrelated = 3u;
+const uint kBrdfModelCount = 4u;
 
 const float kBrdfPi = 3.14159265358979f;
 // The smallest alpha (roughness^2) the models evaluate: at 0 the distribution is a delta
@@ -48,6 +56,33 @@ PENUMBRA_FN float ggxSmithG1(float nx, float alpha) {
     float a2 = alpha * alpha;
     float c = max(nx, kBrdfMinCosine);
     return 2.0f * c / (c + sqrt(a2 + (1.0f - a2) * c * c));
+}
+
+// GGX's height-correlated Smith term from the one-direction terms: with G1 = 1 / (1 + Lambda),
+// 1 / (1 + Lambda(v) + Lambda(l)) = 1 / (1 / G1(v) + 1 / G1(l) - 1).
+PENUMBRA_FN float ggxSmithCorrelated(float nv, float nl, float alpha) {
+    return 1.0f / (1.0f / ggxSmithG1(nv, alpha) + 1.0f / ggxSmithG1(nl, alpha) - 1.0f);
+}
+
+// Beckmann's distribution, exp(-tan^2 / alpha^2) / (pi alpha^2 cos^4), from N.H and
+// sin2 = |N x H|^2; 0 where the exponential underflows (far from the peak, or N.H <= 0),
+// before cos^4 could.
+PENUMBRA_FN float beckmannD(float nh, float sin2, float alpha) {
+    if (nh <= 0.0f) return 0.0f;
+    float c2 = nh * nh;
+    float a2 = alpha * alpha;
+    float x = max(sin2, 0.0f) / (c2 * a2); // tan^2 / alpha^2
+    return x < 80.0f ? exp(-x) / (kBrdfPi * a2 * c2 * c2) : 0.0f;
+}
+
+// Smith masking for Beckmann along one direction with cosine nx (Walter et al. 2007's
+// rational fit of the exact erf form, within 0.35%): a = nx / (alpha sin).
+PENUMBRA_FN float beckmannSmithG1(float nx, float alpha) {
+    float c = clamp(nx, kBrdfMinCosine, 1.0f);
+    float s = sqrt(max(1.0f - c * c, 0.0f));
+    if (s * 1.6f * alpha <= c) return 1.0f; // a >= 1.6 (including s = 0)
+    float a = c / (alpha * s);
+    return (3.535f * a + 2.181f * a * a) / (1.0f + 2.276f * a + 2.577f * a * a);
 }
 
 // The Blinn-Phong exponent whose distribution matches GGX's width at this alpha.
@@ -88,6 +123,12 @@ PENUMBRA_FN float microfacetLobe(uint model, float alpha, float nh, float sin2, 
     if (model == kBrdfBlinnPhong) {
         d = blinnPhongD(nh, sin2, blinnPhongExponent(alpha));
         g = cookTorranceG(nh, nv, nl, vh);
+    } else if (model == kBrdfBeckmann) {
+        d = beckmannD(nh, sin2, alpha);
+        g = beckmannSmithG1(nv, alpha) * beckmannSmithG1(nl, alpha);
+    } else if (model == kBrdfGgxCorrelated) {
+        d = ggxD(nh, sin2, alpha);
+        g = ggxSmithCorrelated(nv, nl, alpha);
     } else {
         d = ggxD(nh, sin2, alpha);
         g = ggxSmithG1(nv, alpha) * ggxSmithG1(nl, alpha);

@@ -65,6 +65,16 @@ PENUMBRA_FN vec3 blinnPhongHalfVector(float e, vec2 u) {
     return vec3(sinH * cos(phi), sinH * sin(phi), cosH);
 }
 
+// A Beckmann half vector about +z, pdf D (N.H), from u in [0, 1)^2: tan^2 = -alpha^2 ln(1 - u.x)
+// (Walter et al. 2007), its cosine and sine without cancellation.
+PENUMBRA_FN vec3 beckmannHalfVector(float alpha, vec2 u) {
+    float tan2 = -alpha * alpha * log(max(1.0f - u.x, 1e-30f));
+    float cosH = 1.0f / sqrt(1.0f + tan2);
+    float sinH = sqrt(tan2) * cosH;
+    float phi = 2.0f * kBrdfPi * u.y;
+    return vec3(sinH * cos(phi), sinH * sin(phi), cosH);
+}
+
 // The probability with which sampleMaterial picks the specular lobe: the lobe's estimated
 // share (at normal incidence) of what the surface reflects.
 PENUMBRA_FN float specularLobeProbability(BrdfSurface s) {
@@ -83,7 +93,8 @@ PENUMBRA_FN float specularLobeProbability(BrdfSurface s) {
 PENUMBRA_FN float specularLobePdf(uint model, float alpha, float nh, float sin2, float nv, float vh) {
     if (nh <= 0.0f || nv <= 0.0f || vh <= 0.0f) return 0.0f;
     if (model == kBrdfBlinnPhong) return blinnPhongD(nh, sin2, blinnPhongExponent(alpha)) * nh / (4.0f * vh);
-    return ggxD(nh, sin2, alpha) * ggxSmithG1(nv, alpha) / (4.0f * nv);
+    if (model == kBrdfBeckmann) return beckmannD(nh, sin2, alpha) * nh / (4.0f * vh);
+    return ggxD(nh, sin2, alpha) * ggxSmithG1(nv, alpha) / (4.0f * nv); // visible normals, both GGX forms
 }
 
 // The pdf with which sampleMaterial returns l (solid angle), for l above the surface; 0 below.
@@ -124,6 +135,7 @@ PENUMBRA_FN vec3 sampleMaterial(BrdfSurface s, vec3 n, vec3 v, vec3 u, PENUMBRA_
         float alpha = brdfAlpha(s.roughness);
         vec3 vLocal = vec3(dot(v, t), dot(v, b), nv);
         vec3 h = s.model == kBrdfBlinnPhong ? blinnPhongHalfVector(blinnPhongExponent(alpha), vec2(u.y, u.z))
+                 : s.model == kBrdfBeckmann ? beckmannHalfVector(alpha, vec2(u.y, u.z))
                                             : ggxVisibleNormal(vLocal, alpha, vec2(u.y, u.z));
         vec3 hw = h.x * t + h.y * b + h.z * n;
         l = 2.0f * dot(v, hw) * hw - v;

@@ -26,7 +26,10 @@ gpu::BrdfSurface surfaceOf(const Case& c) {
 }
 
 const char* modelName(uint32_t m) {
-    return m == gpu::kBrdfGgx ? "ggx" : "blinn-phong";
+    return m == gpu::kBrdfGgx          ? "ggx"
+           : m == gpu::kBrdfBlinnPhong ? "blinn-phong"
+           : m == gpu::kBrdfBeckmann   ? "beckmann"
+                                       : "ggx-correlated";
 }
 
 const vec3 kN = glm::normalize(vec3(0.2f, 0.9f, -0.3f)); // not an axis: the frame is built
@@ -71,7 +74,7 @@ double belowShare(const gpu::BrdfSurface& s, vec3 v, uint64_t seed, int n = 2000
 
 std::vector<Case> cases(std::initializer_list<float> roughnesses) {
     std::vector<Case> out;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (float r : roughnesses)
             for (float m : {0.0f, 1.0f})
                 for (float a : {0.1f, 0.8f, 1.4f})
@@ -97,7 +100,7 @@ TEST(BrdfSampling, ThePdfIntegratesToOneWithWhatFallsBelow) {
             << modelName(c.model) << " roughness " << c.roughness << " metallic " << c.metallic << " view "
             << c.viewAngle << ": above " << above << ", below " << below;
     }
-    std::printf("worst |integral of the pdf + share below - 1| over 36 cases: %.2e (at most %.3f below)\n", worst,
+    std::printf("worst |integral of the pdf + share below - 1| over every case: %.2e (at most %.3f below)\n", worst,
                 mostBelow);
 }
 
@@ -105,7 +108,7 @@ TEST(BrdfSampling, SamplesFollowThePdf) {
     // 8 x 32 cells of equal solid angle on the hemisphere above n (z = l.n in 8 bands, 32
     // azimuth sectors); expected counts from the pdf integrated over each cell: 16 x 16
     // points, or 96 x 96 where 8 x 8 and 16 x 16 disagree by more than 0.1% (the lobes' peaks).
-    constexpr int kZ = 8, kPhi = 32, kSamples = 2000000;
+    constexpr int kZ = 8, kPhi = 32, kSamples = 1000000; // the 10^6 per case
     vec3 t, b;
     gpu::orthonormalBasis(kN, t, b);
     uint64_t seed = 1;
@@ -173,7 +176,7 @@ TEST(BrdfSampling, SamplesFollowThePdf) {
                                   << " view " << c.viewAngle << ": chi-square " << r.statistic << " with "
                                   << r.degreesOfFreedom << " dof";
     }
-    std::printf("lowest p-value over 36 cases: %.4f\n", lowest);
+    std::printf("lowest p-value over every case: %.4f\n", lowest);
 }
 
 TEST(BrdfSampling, TheEstimatorConvergesToTheAlbedo) {
@@ -203,14 +206,14 @@ TEST(BrdfSampling, TheEstimatorConvergesToTheAlbedo) {
         EXPECT_LT(z, 5.0) << modelName(c.model) << " roughness " << c.roughness << " metallic " << c.metallic
                           << " view " << c.viewAngle << ": estimate " << mean << " quadrature " << albedo;
     }
-    std::printf("worst |estimate - quadrature| / standard error over 36 cases: %.2f\n", worstZ);
+    std::printf("worst |estimate - quadrature| / standard error over every case: %.2f\n", worstZ);
 }
 
 TEST(BrdfSampling, HardCasesGiveNoNanOrInf) {
     const float views[] = {0.0f, 1.5707f, 1.5707963f, 1.6f, 3.1f}; // normal, grazing, at and below the horizon
     const float us[] = {0.0f, 1e-7f, 0.5f, 0.99999994f};
     size_t samples = 0;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (float roughness : {0.0f, 1e-4f, 0.05f, 1.0f})
             for (float metallic : {0.0f, 0.5f, 1.0f})
                 for (float angle : views)

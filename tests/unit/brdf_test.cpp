@@ -67,6 +67,31 @@ TEST(Brdf, GgxDistributionIsNormalised) {
     EXPECT_FLOAT_EQ(gpu::ggxD(1.0f, 0.0f, 0.5f), 1.0f / (float(kPi) * 0.25f));
 }
 
+TEST(Brdf, BeckmannDistributionIsNormalised) {
+    for (float roughness : {0.1f, 0.3f, 0.5f, 0.7f, 1.0f}) {
+        const float alpha = gpu::brdfAlpha(roughness);
+        const double integral = hemisphereIntegral(
+            [&](double u) { return double(gpu::beckmannD(float(u), float(1.0 - u * u), alpha)) * u; });
+        EXPECT_NEAR(integral, 1.0, 2e-3) << "roughness " << roughness;
+    }
+    EXPECT_FLOAT_EQ(gpu::beckmannD(1.0f, 0.0f, 0.5f), 1.0f / (float(kPi) * 0.25f));
+    // Smith's masking for Beckmann: 1 at normal incidence, falling toward grazing.
+    EXPECT_FLOAT_EQ(gpu::beckmannSmithG1(1.0f, 0.5f), 1.0f);
+    EXPECT_LT(gpu::beckmannSmithG1(0.05f, 0.5f), 0.5f);
+}
+
+TEST(Brdf, CorrelatedSmithIsAtLeastTheSeparableProduct) {
+    // 1 / (1 + Lambda_v + Lambda_l) >= 1 / ((1 + Lambda_v)(1 + Lambda_l)), equal when either
+    // direction is unmasked.
+    for (float alpha : {0.05f, 0.3f, 1.0f})
+        for (float nv : {0.05f, 0.3f, 0.7f, 1.0f})
+            for (float nl : {0.05f, 0.5f, 1.0f}) {
+                const float separable = gpu::ggxSmithG1(nv, alpha) * gpu::ggxSmithG1(nl, alpha);
+                EXPECT_GE(gpu::ggxSmithCorrelated(nv, nl, alpha), separable * (1.0f - 1e-6f));
+            }
+    EXPECT_NEAR(gpu::ggxSmithCorrelated(1.0f, 0.4f, 0.5f), gpu::ggxSmithG1(0.4f, 0.5f), 1e-6f);
+}
+
 TEST(Brdf, LectureBlinnPhongDistributionIsNormalised) {
     for (float e : {1.0f, 10.0f, 50.0f, 500.0f}) { // the lecture's exponents
         const double integral =
@@ -108,7 +133,7 @@ TEST(Brdf, SpecularWeightZeroIsExactlyLambert) {
 TEST(Brdf, ReciprocalInBothModels) {
     test::TestRng rng(7);
     const vec3 n(0, 0, 1);
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (int i = 0; i < 2000; ++i) {
             const vec3 v = direction(rng.uniform() * 1.55f, rng.uniform() * 6.28f);
             const vec3 l = direction(rng.uniform() * 1.55f, rng.uniform() * 6.28f);
@@ -127,7 +152,7 @@ TEST(Brdf, ReciprocalInBothModels) {
 TEST(Brdf, WhiteMetalReflectsAtMostWhatArrives) {
     // Directional albedo of a white metal: at most 1 (the microfacet models lose energy to
     // single scattering, never gain it), and near 1 for smooth GGX seen head-on.
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (float roughness : {0.2f, 0.5f, 1.0f})
             for (float theta : {0.0f, 0.8f, 1.4f}) {
                 const vec3 a = albedo(metal(vec3(1.0f), roughness, model), direction(theta, 0.0f));
@@ -145,7 +170,7 @@ TEST(Brdf, HardArgumentsStayFinite) {
     const vec3 n(0, 0, 1);
     const vec3 dirs[] = {{0, 0, 1},  glm::normalize(vec3(1, 0, 1e-7f)), glm::normalize(vec3(0, 1, 1e-3f)), {1, 0, 0},
                          {0, 0, -1}, glm::normalize(vec3(1, 1, -1e-6f))};
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (float roughness : {0.0f, 1e-6f, 0.01f, 1.0f})
             for (const vec3& v : dirs)
                 for (const vec3& l : dirs) {

@@ -46,6 +46,19 @@ TEST(CliOptions, ParsesValuesInBothForms) {
     EXPECT_EQ(o->settings.tonemap, penumbra::Tonemap::Aces);
 }
 
+TEST(CliOptions, EveryBrdfModelAndDepthOfFieldOptionParses) {
+    for (const char* name : {"ggx", "ggx-correlated", "beckmann", "blinn-phong"}) {
+        auto m = penumbra::parseBrdfModel(name);
+        ASSERT_TRUE(m) << name;
+        EXPECT_EQ(penumbra::toString(*m), name);
+    }
+    EXPECT_FALSE(penumbra::parseBrdfModel("cook-torrance"));
+    for (const char* name : {"thin-lens", "gather"})
+        EXPECT_EQ(penumbra::toString(*penumbra::parseDepthOfField(name)), name);
+    for (const char* name : {"table", "sphere"})
+        EXPECT_EQ(penumbra::toString(*penumbra::parseEnvironmentSampling(name)), name);
+}
+
 TEST(CliOptions, BadValuesGiveOneClearLine) {
     struct Case {
         std::vector<const char*> args;
@@ -63,7 +76,7 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
          "--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
          "linear, got 'srgb'"},
         {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
-        {{"r", "--brdf", "phong"}, "--brdf: expected ggx or blinn-phong, got 'phong'"},
+        {{"r", "--brdf", "phong"}, "--brdf: expected ggx, ggx-correlated, beckmann or blinn-phong, got 'phong'"},
         {{"r", "--tonemap", "filmic"}, "--tonemap: expected none, reinhard or aces, got 'filmic'"},
         {{"r", "--normal-strategy", "bend"}, "--normal-strategy: expected none, flip or keller, got 'bend'"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},

@@ -24,7 +24,7 @@ std::vector<gpu::BrdfCheckCase> gridCases() {
     std::vector<gpu::BrdfCheckCase> cases;
     const vec3 n(0, 0, 1);
     const vec3 colors[] = {{0.95f, 0.64f, 0.54f}, {0.56f, 0.57f, 0.58f}, {0.8f, 0.2f, 0.1f}};
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (float roughness : {0.0f, 0.05f, 0.15f, 0.3f, 0.55f, 0.8f, 1.0f})
             for (float metallic : {0.0f, 1.0f})
                 for (int tv = 0; tv < 8; ++tv)
@@ -78,7 +78,7 @@ TEST(BrdfGpu, SamplingAgreesWithCpp) {
     const size_t before = d->ctx->validationLog().count();
     test::TestRng rng{8};
     std::vector<gpu::BrdfSamplingCase> cases;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (float roughness : {0.05f, 0.3f, 0.7f, 1.0f})
             for (float metallic : {0.0f, 1.0f})
                 for (int i = 0; i < 128; ++i) {

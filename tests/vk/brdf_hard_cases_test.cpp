@@ -61,7 +61,7 @@ TEST(BrdfHardCases, EvaluationAndSamplingStayFinite) {
     std::vector<gpu::BrdfCheckCase> evals;
     std::vector<gpu::BrdfSamplingCase> samples;
     const vec3 n(0, 0, 1);
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (float roughness : kRoughnesses)
             for (float metallic : {0.0f, 1.0f}) {
                 const gpu::BrdfSurface s = surface(model, roughness, metallic);
@@ -117,7 +117,7 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
     const float roughnesses[] = {0.05f, 0.25f, 0.5f, 0.75f, 1.0f};
     const vec3 n(0, 0, 1);
     std::vector<gpu::BrdfSamplingCase> samples;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
         for (float roughness : roughnesses)
             for (int a = 0; a < kAngles; ++a) {
                 const vec3 v = atCosine((float(a) + 0.5f) / kAngles, 0.0f);
@@ -140,9 +140,9 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
     ASSERT_TRUE(ran) << ran.error().message;
     size_t k = 0;
     double worst = 0.0;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong}) {
-        std::printf("%s white metal, hemispherical average albedo by roughness:",
-                    model == gpu::kBrdfGgx ? "GGX" : "Blinn-Phong");
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated}) {
+        const char* names[] = {"GGX", "Blinn-Phong", "Beckmann", "GGX, correlated Smith"};
+        std::printf("%s white metal, hemispherical average albedo by roughness:", names[model]);
         for (float roughness : roughnesses) {
             double average = 0.0;
             for (int a = 0; a < kAngles; ++a) {

@@ -35,8 +35,10 @@ std::optional<Tonemap> parseTonemap(std::string_view s);
 
 // The microfacet model every material's specular lobe uses (shared/brdf.h).
 enum class BrdfModel {
-    Ggx,        // GGX D, Smith G, Schlick F: glTF's model (alpha = roughness^2)
-    BlinnPhong, // the lecture's Blinn-Phong D, Cook-Torrance G, Schlick F, width matched to GGX
+    Ggx,           // GGX D, Smith G, Schlick F: glTF's model (alpha = roughness^2)
+    BlinnPhong,    // the lecture's Blinn-Phong D, Cook-Torrance G, Schlick F, width matched to GGX
+    Beckmann,      // Beckmann D, Smith G for Beckmann, Schlick F
+    GgxCorrelated, // GGX D, the height-correlated Smith G (less darkening when rough), Schlick F
 };
 
 std::string_view toString(BrdfModel m);

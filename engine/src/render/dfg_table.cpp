@@ -43,8 +43,8 @@ glm::vec2 integrate(uint32_t model, float roughness, float nv) {
 const std::vector<glm::vec2>& dfgTable() {
     static const std::vector<glm::vec2> table = [] {
         constexpr uint32_t n = gpu::kDfgSize;
-        std::vector<glm::vec2> t(size_t(2) * n * n);
-        for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong})
+        std::vector<glm::vec2> t(size_t(gpu::kBrdfModelCount) * n * n);
+        for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
             for (uint32_t r = 0; r < n; ++r)
                 for (uint32_t c = 0; c < n; ++c)
                     t[gpu::dfgIndex(model, r, c)] =

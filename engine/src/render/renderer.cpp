@@ -49,7 +49,10 @@ constexpr Named<OutputEncoding> kEncodings[] = {{OutputEncoding::SrgbFramebuffer
                                                 {OutputEncoding::SrgbExact, "srgb-exact"},
                                                 {OutputEncoding::Pow22, "pow22"},
                                                 {OutputEncoding::Linear, "linear"}};
-constexpr Named<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"}, {BrdfModel::BlinnPhong, "blinn-phong"}};
+constexpr Named<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"},
+                                            {BrdfModel::BlinnPhong, "blinn-phong"},
+                                            {BrdfModel::Beckmann, "beckmann"},
+                                            {BrdfModel::GgxCorrelated, "ggx-correlated"}};
 constexpr Named<NormalStrategy> kNormalStrategies[] = {
     {NormalStrategy::None, "none"}, {NormalStrategy::Flip, "flip"}, {NormalStrategy::Keller, "keller"}};
 constexpr Named<Tonemap> kTonemaps[] = {
@@ -215,7 +218,13 @@ uint32_t samplingOf(const RenderSettings& s) {
 }
 
 uint32_t brdfOf(const RenderSettings& s) {
-    return s.brdf == BrdfModel::BlinnPhong ? gpu::kBrdfBlinnPhong : gpu::kBrdfGgx;
+    switch (s.brdf) {
+    case BrdfModel::BlinnPhong: return gpu::kBrdfBlinnPhong;
+    case BrdfModel::Beckmann: return gpu::kBrdfBeckmann;
+    case BrdfModel::GgxCorrelated: return gpu::kBrdfGgxCorrelated;
+    case BrdfModel::Ggx: break;
+    }
+    return gpu::kBrdfGgx;
 }
 
 // The G-buffer pass's parameters for this camera (the jitter is set per sample).
