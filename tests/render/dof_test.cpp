@@ -48,17 +48,22 @@ Material black() {
 constexpr float kYFov = 0.8f;
 constexpr float kPlaneDepth = 4.0f;
 
+// At the origin, looking down -z.
+Camera cameraAtTheOrigin() {
+    Camera c;
+    c.position = {0, 0, 0};
+    c.target = {0, 0, -1};
+    c.yFov = kYFov;
+    return c;
+}
+
 // A plane at depth 4 facing the camera: emitting left of x = 0, black right of it.
 Scene edgeScene() {
     Scene s;
     s.meshes = {quad({-20, -20}, {0, 20}, -kPlaneDepth, 0), quad({0, -20}, {20, 20}, -kPlaneDepth, 1)};
     s.instances = {{0, glm::mat4(1.0f)}, {1, glm::mat4(1.0f)}};
     s.materials = {emitter(), black()};
-    Camera c;
-    c.position = {0, 0, 0};
-    c.target = {0, 0, -1};
-    c.yFov = kYFov;
-    s.cameras = {c};
+    s.cameras = {cameraAtTheOrigin()};
     return s;
 }
 
@@ -226,11 +231,7 @@ Scene bokehScene() {
     s.instances = {{0, glm::mat4(1.0f)}};
     s.materials = {emitter()};
     s.materials[0].emissiveFactor = glm::vec3(15.0f); // bright enough to see in the PNG
-    Camera c;
-    c.position = {0, 0, 0};
-    c.target = {0, 0, -1};
-    c.yFov = kYFov;
-    s.cameras = {c};
+    s.cameras = {cameraAtTheOrigin()};
     return s;
 }
 

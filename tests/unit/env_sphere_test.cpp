@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "chi_square.h"
+#include "env_test_maps.h"
 #include "penumbra/environment.h"
 #include "render/alias_table.h"
 #include "render/env_sphere.h"
@@ -21,43 +22,13 @@ using render::EnvironmentSphere;
 
 namespace {
 
-ImageF constantMap(uint32_t w, uint32_t h, float value) {
-    ImageF m(w, h);
-    for (size_t i = 0; i < m.pixels.size(); ++i)
-        m.pixels[i] = i % 4 == 3 ? 1.0f : value;
-    return m;
-}
-
-// `background` everywhere, one texel at 1000.
-ImageF oneBrightTexel(uint32_t w, uint32_t h, uint32_t x, uint32_t y, float background = 0.01f) {
-    ImageF m = constantMap(w, h, background);
-    for (int c = 0; c < 3; ++c)
-        m.at(x, y)[c] = 1000.0f;
-    return m;
-}
-
-ImageF randomMap(uint32_t w, uint32_t h, uint64_t seed) {
-    ImageF m(w, h);
-    test::TestRng rng{seed};
-    for (size_t i = 0; i < m.pixels.size(); ++i)
-        m.pixels[i] = i % 4 == 3 ? 1.0f : 5.0f * rng.uniform() * rng.uniform();
-    return m;
-}
-
-struct NamedMap {
-    const char* name;
-    ImageF map;
-};
+using test::constantMap;
+using test::NamedMap;
+using test::oneBrightTexel;
+using test::randomMap;
 
 std::vector<NamedMap> maps() {
-    std::vector<NamedMap> out = {{"constant 32x16", constantMap(32, 16, 1.0f)},
-                                 {"one bright texel 16x8", oneBrightTexel(16, 8, 5, 3)},
-                                 {"bright texel in the top row 16x8", oneBrightTexel(16, 8, 11, 0)},
-                                 {"random 3x2", randomMap(3, 2, 9)}};
-    auto load = loadLatLongMap(PENUMBRA_TEST_DATA_DIR "/env/OrientationLatLong.exr");
-    EXPECT_TRUE(load) << load.error().message;
-    if (load) out.push_back({"OrientationLatLong.exr", *load->environment.map});
-    return out;
+    return test::testMaps();
 }
 
 struct Triangle {
