@@ -35,7 +35,9 @@ void main() {
     vec3 toEye = params.eye - inWorldPos;
     float distance = length(toEye);
     vec3 v = toEye / distance;
-    vec3 n = normalize(inNormal);
+    // Corner normals that cancel (or are zero) leave the geometric one (below).
+    bool noNormal = !(dot(inNormal, inNormal) > 1e-30);
+    vec3 n = noNormal ? vec3(0.0, 0.0, 1.0) : normalize(inNormal);
     vec4 tangent = inTangent;
     if (!gl_FrontFacing) { // the back of a double-sided surface: its whole frame turns over
         n = -n;
@@ -44,6 +46,7 @@ void main() {
     float faceLength = length(faceNormal);
     vec3 ng = faceLength > 0.0 ? faceNormal / faceLength : n;
     if (dot(ng, v) < 0.0) ng = -ng; // the geometric normal on the viewer's side
+    if (noNormal) n = ng;
     MaterialPoint mp = materialPoint(m, n, tangent, ng, v, inUv.xy, inUv.zw, g, params.normalStrategy);
     outHit = uvec4(inIds.x, floatBitsToUint(inBarycentrics), packSnorm2x16(octEncode(ng)));
     outSurface = uvec4(floatBitsToUint(vec3(distance, octEncode(mp.n))), inIds.y);

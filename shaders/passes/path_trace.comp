@@ -223,7 +223,9 @@ void main() {
         vec3 ngWinding = cr / twiceArea;
         bool front = dot(ngWinding, v) >= 0.0;
         vec3 ng = front ? ngWinding : -ngWinding; // on the side the ray came from
-        vec3 n = normalize(w.x * a.normal + w.y * b.normal + w.z * c.normal);
+        vec3 ni = w.x * a.normal + w.y * b.normal + w.z * c.normal;
+        // Corner normals that cancel (or are zero) leave the geometric one.
+        vec3 n = dot(ni, ni) > 1e-30 ? normalize(ni) : ngWinding;
         vec4 tangent = w.x * a.tangent + w.y * b.tangent + w.z * c.tangent;
         tangent.w = a.tangent.w;
         if (!front) { // the back of a double-sided surface: its whole frame turns over

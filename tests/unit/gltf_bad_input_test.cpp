@@ -229,6 +229,14 @@ TEST(GltfBadInput, BrokenSparseAccessors) {
                 "buffer view 9 does not exist");
 }
 
+TEST(GltfBadInput, NonFinitePositionsNameTheVertex) {
+    Doc d;
+    d.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, std::nanf(""), 0}, kF32, "VEC3", 3);
+    expectError("nan_position.gltf",
+                d.json(std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode),
+                "POSITION 2 is not finite");
+}
+
 TEST(GltfBadInput, GarbageImage) {
     expectError("garbage_image.gltf",
                 triangleDoc("", ",\"images\":[{\"uri\":\"data:image/png;base64," + base64("not a png at all") + "\"}]"),

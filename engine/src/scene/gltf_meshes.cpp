@@ -97,8 +97,13 @@ Result<void> readAttributes(const Context& ctx, const tinygltf::Primitive& p, co
     const size_t n = pos->count;
     if (n > size_t(UINT32_MAX)) return ctx.fail(where + ": " + std::to_string(n) + " vertices exceed 2^32-1");
     mesh.positions.resize(n);
-    for (size_t i = 0; i < n; ++i)
+    for (size_t i = 0; i < n; ++i) {
         mesh.positions[i] = glm::vec3(readFloat4(*pos, i));
+        // A NaN or infinite corner would poison the BVH's boxes and every ray near it.
+        const glm::vec3& q = mesh.positions[i];
+        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+            return ctx.fail(where + ": POSITION " + std::to_string(i) + " is not finite");
+    }
     auto nrm = attribute(ctx, p, "NORMAL", kNormal, where, n);
     auto tan = attribute(ctx, p, "TANGENT", kTangent, where, n);
     auto uv0 = attribute(ctx, p, "TEXCOORD_0", kTexcoord, where, n);
@@ -110,10 +115,12 @@ Result<void> readAttributes(const Context& ctx, const tinygltf::Primitive& p, co
         mesh.normals.push_back(glm::vec3(readFloat4(*nrm, i)));
     for (size_t i = 0; tan->count && i < n; ++i)
         mesh.tangents.push_back(readFloat4(*tan, i));
+    // Texture coordinates that are not finite sample nothing: they become 0.
+    auto finite2 = [](glm::vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y) ? v : glm::vec2(0.0f); };
     for (size_t i = 0; uv0->count && i < n; ++i)
-        mesh.uv0.push_back(glm::vec2(readFloat4(*uv0, i)));
+        mesh.uv0.push_back(finite2(glm::vec2(readFloat4(*uv0, i))));
     for (size_t i = 0; uv1->count && i < n; ++i)
-        mesh.uv1.push_back(glm::vec2(readFloat4(*uv1, i)));
+        mesh.uv1.push_back(finite2(glm::vec2(readFloat4(*uv1, i))));
     for (size_t i = 0; col->count && i < n; ++i) {
         glm::vec4 c = readFloat4(*col, i);
         if (col->components == 3) c.a = 1.0f; // VEC3 colours are opaque

@@ -69,6 +69,11 @@ Result<void> checkMesh(const Scene& scene, const Mesh& m) {
     if (m.indices.size() % 3) return badInput(where + ": index count is not a multiple of 3");
     for (uint32_t i : m.indices)
         if (i >= m.positions.size()) return badInput(where + ": index " + std::to_string(i) + " out of range");
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        const glm::vec3& p = m.positions[i];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            return badInput(where + ": position " + std::to_string(i) + " is not finite");
+    }
     if (m.material >= scene.materials.size()) return badInput(where + ": material index out of range");
     return {};
 }
