@@ -170,3 +170,74 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
     EXPECT_LE(worst, 1.01);
     EXPECT_EQ(d->ctx->validationLog().count(), before);
 }
+
+TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
+    // A white metal seen 30 degrees off the normal: as roughness falls, the sampled directions
+    // gather at the mirror direction and each sample's weight f cos / pdf tends to the
+    // Fresnel factor (1 for white); roughness 0 exactly (alpha clamped to 1e-3) is as good a
+    // mirror, with nothing non-finite. Blinn-Phong at the lecture's sharpest exponent, 500
+    // (roughness 0.251), is a narrow lobe a few degrees wide.
+    auto d = test::ComputeDevice::create();
+    ASSERT_TRUE(d);
+    const size_t before = d->ctx->validationLog().count();
+    const vec3 n(0, 0, 1), v = atCosine(std::cos(0.5236f), 0.0f), mirror = 2.0f * glm::dot(n, v) * n - v;
+    struct Limit {
+        uint32_t model;
+        float roughness;
+        float degrees; // this share of the samples falls within `degrees` of the mirror
+        double share;
+        double tolerance; // the mean weight's distance from 1
+    };
+    // GGX keeps long tails even at alpha = 1e-3 (5% of its reflections lie beyond 0.5 degrees,
+    // 1% beyond 1.1), Beckmann and Blinn-Phong do not. Roughness 0.03 is alpha 9e-4, clamped to
+    // 1e-3 like roughness 0. At exponent 500 Blinn-Phong is a glossy lobe that keeps 97% of the
+    // energy at this angle, not yet a mirror.
+    const Limit limits[] = {
+        {gpu::kBrdfGgx, 0.0f, 2.0f, 0.99, 0.02},           {gpu::kBrdfGgx, 0.03f, 2.0f, 0.99, 0.02},
+        {gpu::kBrdfGgxCorrelated, 0.0f, 2.0f, 0.99, 0.02}, {gpu::kBrdfBeckmann, 0.0f, 0.5f, 0.99, 0.02},
+        {gpu::kBrdfBeckmann, 0.03f, 0.5f, 0.99, 0.02},     {gpu::kBrdfBlinnPhong, 0.0f, 0.5f, 0.99, 0.02},
+        {gpu::kBrdfBlinnPhong, 0.251f, 15.0f, 0.97, 0.05}};
+    constexpr int kGrid = 48;
+    std::vector<gpu::BrdfSamplingCase> samples;
+    for (const Limit& lim : limits)
+        for (int i = 0; i < kGrid; ++i)
+            for (int j = 0; j < kGrid; ++j)
+                samples.push_back({{vec3(1.0f), 1.0f, vec3(1.0f), lim.roughness, 1.0f, lim.model},
+                                   n,
+                                   v,
+                                   vec3((float(i) + 0.5f) / kGrid, (float(j) + 0.5f) / kGrid, 0.5f),
+                                   vec3(0.0f),
+                                   0.0f});
+    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_sampling_check_comp), samples);
+    ASSERT_TRUE(ran) << ran.error().message;
+    std::vector<gpu::BrdfCheckCase> evals;
+    for (const gpu::BrdfSamplingCase& c : samples)
+        evals.push_back({c.surface, c.n, c.v, c.pdf > 0.0f ? c.l : n, vec3(0.0f)});
+    ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), evals);
+    ASSERT_TRUE(ran) << ran.error().message;
+    const char* names[] = {"ggx", "blinn-phong", "beckmann", "ggx-correlated"};
+    for (size_t k = 0; k < std::size(limits); ++k) {
+        size_t within = 0, nonFinite = 0;
+        double weight = 0.0, worstAngle = 0.0;
+        for (int s = 0; s < kGrid * kGrid; ++s) {
+            const size_t i = k * kGrid * kGrid + size_t(s);
+            const gpu::BrdfSamplingCase& c = samples[i];
+            const float w = c.pdf > 0.0f ? evals[i].f.y * glm::dot(n, c.l) / c.pdf : 0.0f;
+            nonFinite += !std::isfinite(c.pdf) || !std::isfinite(w);
+            const double angle =
+                std::acos(std::clamp(double(glm::dot(glm::normalize(c.l), mirror)), -1.0, 1.0)) * 180.0 / M_PI;
+            worstAngle = std::max(worstAngle, angle);
+            within += angle <= limits[k].degrees;
+            weight += w / (kGrid * kGrid);
+        }
+        const double share = double(within) / (kGrid * kGrid);
+        std::printf("%s, roughness %.3f: %.1f%% of samples within %.1f degrees of the mirror (farthest %.2f), mean "
+                    "weight %.4f, %zu non-finite\n",
+                    names[limits[k].model], double(limits[k].roughness), 100.0 * share, double(limits[k].degrees),
+                    worstAngle, weight, nonFinite);
+        EXPECT_EQ(nonFinite, 0u);
+        EXPECT_GE(share, limits[k].share) << names[limits[k].model] << " roughness " << limits[k].roughness;
+        EXPECT_NEAR(weight, 1.0, limits[k].tolerance) << names[limits[k].model] << " roughness " << limits[k].roughness;
+    }
+    EXPECT_EQ(d->ctx->validationLog().count(), before);
+}
