@@ -52,6 +52,29 @@ gpu::BrdfSurface surface(uint32_t model, float roughness, float metallic) {
     return {vec3(0.9f, 0.6f, 0.3f), metallic, vec3(1.0f), roughness, 1.0f, model};
 }
 
+// A white metal's sampling case for stratum (i, j) of a grid x grid layout.
+gpu::BrdfSamplingCase whiteMetalSample(uint32_t model, float roughness, vec3 n, vec3 v, int i, int j, int grid) {
+    return {{vec3(1.0f), 1.0f, vec3(1.0f), roughness, 1.0f, model},
+            n,
+            v,
+            vec3((float(i) + 0.5f) / float(grid), (float(j) + 0.5f) / float(grid), 0.5f),
+            vec3(0.0f),
+            0.0f};
+}
+
+// Samples every case on the device, then evaluates the BRDF there at each sampled direction
+// (the normal where the sample has no pdf): f for f cos / pdf.
+Result<std::vector<gpu::BrdfCheckCase>> sampleThenEvaluate(test::ComputeDevice& d,
+                                                           std::vector<gpu::BrdfSamplingCase>& samples) {
+    PENUMBRA_TRY(d.runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_sampling_check_comp), samples));
+    std::vector<gpu::BrdfCheckCase> evals;
+    evals.reserve(samples.size());
+    for (const gpu::BrdfSamplingCase& c : samples)
+        evals.push_back({c.surface, c.n, c.v, c.pdf > 0.0f ? c.l : c.n, vec3(0.0f)});
+    PENUMBRA_TRY(d.runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), evals));
+    return evals;
+}
+
 } // namespace
 
 TEST(BrdfHardCases, EvaluationAndSamplingStayFinite) {
@@ -123,21 +146,11 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
                 const vec3 v = atCosine((float(a) + 0.5f) / kAngles, 0.0f);
                 for (int i = 0; i < kGrid; ++i)
                     for (int j = 0; j < kGrid; ++j)
-                        samples.push_back({{vec3(1.0f), 1.0f, vec3(1.0f), roughness, 1.0f, model},
-                                           n,
-                                           v,
-                                           vec3((float(i) + 0.5f) / kGrid, (float(j) + 0.5f) / kGrid, 0.5f),
-                                           vec3(0.0f),
-                                           0.0f});
+                        samples.push_back(whiteMetalSample(model, roughness, n, v, i, j, kGrid));
             }
-    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_sampling_check_comp), samples);
+    auto ran = sampleThenEvaluate(*d, samples);
     ASSERT_TRUE(ran) << ran.error().message;
-    std::vector<gpu::BrdfCheckCase> evals;
-    evals.reserve(samples.size());
-    for (const gpu::BrdfSamplingCase& c : samples)
-        evals.push_back({c.surface, c.n, c.v, c.pdf > 0.0f ? c.l : vec3(0, 0, 1), vec3(0.0f)});
-    ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), evals);
-    ASSERT_TRUE(ran) << ran.error().message;
+    const std::vector<gpu::BrdfCheckCase>& evals = *ran;
     size_t k = 0;
     double worst = 0.0;
     for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated}) {
@@ -202,19 +215,10 @@ TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
     for (const Limit& lim : limits)
         for (int i = 0; i < kGrid; ++i)
             for (int j = 0; j < kGrid; ++j)
-                samples.push_back({{vec3(1.0f), 1.0f, vec3(1.0f), lim.roughness, 1.0f, lim.model},
-                                   n,
-                                   v,
-                                   vec3((float(i) + 0.5f) / kGrid, (float(j) + 0.5f) / kGrid, 0.5f),
-                                   vec3(0.0f),
-                                   0.0f});
-    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_sampling_check_comp), samples);
+                samples.push_back(whiteMetalSample(lim.model, lim.roughness, n, v, i, j, kGrid));
+    auto ran = sampleThenEvaluate(*d, samples);
     ASSERT_TRUE(ran) << ran.error().message;
-    std::vector<gpu::BrdfCheckCase> evals;
-    for (const gpu::BrdfSamplingCase& c : samples)
-        evals.push_back({c.surface, c.n, c.v, c.pdf > 0.0f ? c.l : n, vec3(0.0f)});
-    ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), evals);
-    ASSERT_TRUE(ran) << ran.error().message;
+    const std::vector<gpu::BrdfCheckCase>& evals = *ran;
     const char* names[] = {"ggx", "blinn-phong", "beckmann", "ggx-correlated"};
     for (size_t k = 0; k < std::size(limits); ++k) {
         size_t within = 0, nonFinite = 0;
