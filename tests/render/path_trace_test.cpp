@@ -146,6 +146,14 @@ size_t differingChannels(const RenderOutput& a, const RenderOutput& b, uint32_t 
     return failed;
 }
 
+// The mean of an image's colour channels (alpha left out).
+double colourMean(const ImageF& img) {
+    double sum = 0.0;
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        if (i % 4 != 3) sum += img.pixels[i];
+    return sum / double(img.pixelCount() * 3);
+}
+
 class PathTrace : public test::GpuTest {};
 
 } // namespace
@@ -266,10 +274,7 @@ TEST_F(PathTrace, EnvironmentStrategiesAgree) {
     settings.environmentSampling = EnvironmentSampling::Sphere;
     auto out = test::renderer().render(furnace(), settings);
     ASSERT_TRUE(out) << out.error().message;
-    double sum = 0.0;
-    for (size_t i = 0; i < out->mean.pixels.size(); ++i)
-        if (i % 4 != 3) sum += out->mean.pixels[i];
-    const double mean = sum / double(out->mean.pixelCount() * 3);
+    const double mean = colourMean(out->mean);
     std::printf("white furnace, light samples from the sphere: image mean %.5f\n", mean);
     EXPECT_NEAR(mean, 1.0, 0.025);
     EXPECT_EQ(out->paths.rejected, 0u);
@@ -467,11 +472,9 @@ TEST_F(PathTrace, AClosedRoomFarFromTheOriginRendersTheSame) {
         (void)writePng(test::scratchPath("path_trace", at == 0.0f ? "room_origin.png" : "room_1e5.png"), out->display);
         outs.push_back(std::move(*out));
     }
-    double worst = 0.0, means[2] = {0.0, 0.0};
+    double worst = 0.0;
     const size_t failed = differingChannels(outs[0], outs[1], 64, worst);
-    for (int k = 0; k < 2; ++k)
-        for (size_t i = 0; i < outs[k].mean.pixels.size(); ++i)
-            if (i % 4 != 3) means[k] += outs[k].mean.pixels[i] / double(outs[k].mean.pixelCount() * 3);
+    const double means[2] = {colourMean(outs[0].mean), colourMean(outs[1].mean)};
     const double tests = double(outs[0].mean.pixelCount() * 3);
     std::printf("room at the origin vs at 1e5: %zu of %.0f pixel channels differ significantly (worst |z| %.2f); "
                 "image means %.4f and %.4f\n",

@@ -377,6 +377,7 @@ struct Renderer::Impl {
     Result<PreparedScene::Impl> prepare(const Scene& scene);
     Result<RenderOutput> render(PreparedScene::Impl& scene, const RenderSettings& s);
     Result<FrameTargets*> targetsFor(const RenderSettings& s, VkFormat displayFormat);
+    Result<void> addGatherTargets(FrameTargets& t, uint32_t width, uint32_t height);
 
     // The last frame's targets, reused by the next frame of the same size and kind.
     struct TargetKey {
@@ -387,7 +388,6 @@ struct Renderer::Impl {
     };
     std::optional<FrameTargets> lastTargets;
     TargetKey lastTargetKey;
-    bool targetsAreNew = false; // made by the last targetsFor: nothing accumulated in them
 
     // What the running mean in lastTargets holds (RenderSettings::accumulate).
     struct Accumulated {
@@ -784,6 +784,23 @@ Result<FrameTargets*> Renderer::Impl::targetsFor(const RenderSettings& s, VkForm
     return &*lastTargets;
 }
 
+// DepthOfField::Gather's buffers, made the first time a frame of these targets needs them.
+Result<void> Renderer::Impl::addGatherTargets(FrameTargets& t, uint32_t width, uint32_t height) {
+    const VkDeviceSize pixels = VkDeviceSize(width) * height;
+    const VkDeviceSize tiles =
+        VkDeviceSize((width + gpu::kDofTile - 1) / gpu::kDofTile) * ((height + gpu::kDofTile - 1) / gpu::kDofTile);
+    const VkBufferUsageFlags usage =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    const std::pair<vk::Buffer*, VkDeviceSize> buffers[] = {
+        {&t.dofCocs, 8 * pixels}, {&t.dofTiles, 4 * tiles}, {&t.dofImage, 16 * pixels}};
+    for (const auto& [buffer, bytes] : buffers) {
+        auto b = vk::Buffer::create(ctx->device(), *alloc, bytes, usage, vk::MemoryUsage::GpuOnly);
+        PENUMBRA_TRY(b);
+        *buffer = std::move(*b);
+    }
+    return {};
+}
+
 // The settings, against the device and a scene with `cameraCount` cameras.
 Result<void> Renderer::Impl::check(const RenderSettings& s, size_t cameraCount) const {
     PENUMBRA_TRY(validateSettings(s));
@@ -845,22 +862,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
             PENUMBRA_TRY(pass);
             dofGather = std::move(*pass);
         }
-        if (!t.dofImage.handle()) {
-            const VkDeviceSize pixels = VkDeviceSize(s.width) * s.height;
-            const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-                                             VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-            auto cocs = vk::Buffer::create(ctx->device(), *alloc, 8 * pixels, usage, vk::MemoryUsage::GpuOnly);
-            PENUMBRA_TRY(cocs);
-            const VkDeviceSize tiles = VkDeviceSize((s.width + gpu::kDofTile - 1) / gpu::kDofTile) *
-                                       ((s.height + gpu::kDofTile - 1) / gpu::kDofTile);
-            auto tileReach = vk::Buffer::create(ctx->device(), *alloc, 4 * tiles, usage, vk::MemoryUsage::GpuOnly);
-            PENUMBRA_TRY(tileReach);
-            t.dofTiles = std::move(*tileReach);
-            auto image = vk::Buffer::create(ctx->device(), *alloc, 16 * pixels, usage, vk::MemoryUsage::GpuOnly);
-            PENUMBRA_TRY(image);
-            t.dofCocs = std::move(*cocs);
-            t.dofImage = std::move(*image);
-        }
+        if (!t.dofImage.handle()) PENUMBRA_TRY(addGatherTargets(t, s.width, s.height));
         auto g = gbufferPass(gpuScene->features);
         PENUMBRA_TRY(g);
         gatherJob.gbuffer = *g;
