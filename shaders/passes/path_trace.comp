@@ -179,7 +179,8 @@ void main() {
     vec3 radiance = vec3(0.0), throughput = vec3(1.0);
     bool envLight = params.envTableSize.x > 0u;
     uint interactions = 0u;
-    float lastPdf = 0.0; // of the material sample that made the current ray
+    float lastPdf = 0.0;     // of the material sample that made the current ray
+    bool lastDelta = false;  // that sample was a mirror's delta: no light sample could find it
     // Interactions 0 .. maxDepth - 1; the ray leaving the last one is traced too, for the
     // environment it may escape to (not a surface interaction, and its light samples were
     // taken there), but what it hits is beyond the limit. So every strategy counts the same
@@ -198,8 +199,9 @@ void main() {
                 radiance += environmentRadianceOf(environment, dir);
             } else {
                 float weight = 1.0;
-                if (envLight && kSampling == kSamplingNee) weight = 0.0;
-                if (envLight && kSampling == kSamplingMis) weight = powerHeuristic(lastPdf, lightingPdf(dir));
+                if (envLight && kSampling == kSamplingNee && !lastDelta) weight = 0.0;
+                if (envLight && kSampling == kSamplingMis && !lastDelta)
+                    weight = powerHeuristic(lastPdf, lightingPdf(dir));
                 radiance += throughput * environmentRadianceOf(lighting, dir) * weight;
             }
             break;
@@ -243,7 +245,7 @@ void main() {
         MaterialPoint mp = materialPoint(m, n, tangent, ng, v, uv0, uv1, kNoFootprint, kNormalStrategy);
         n = mp.n;
         float emitWeight = 1.0; // camera rays see emitters as they are
-        if (depth > 0u && params.emitterCount > 0u && kSampling != kSamplingBrdf) {
+        if (depth > 0u && params.emitterCount > 0u && kSampling != kSamplingBrdf && !lastDelta) {
             float lightPdf = emitterPdf(hit.triangle, 0.5 * twiceArea, hit.t, abs(dot(ngWinding, dir)));
             emitWeight = kSampling == kSamplingNee ? (lightPdf > 0.0 ? 0.0 : 1.0)
                                                          : powerHeuristic(lastPdf, lightPdf);
@@ -251,7 +253,9 @@ void main() {
         radiance += throughput * mp.emitted * emitWeight;
         BrdfSurface s = BrdfSurface(base.rgb, mp.metallic, m.specularColor, mp.roughness, m.specularFactor, kBrdfModel);
         vec3 from = offsetRayOrigin(position, positionError, ng, ng); // shared/ray_offset.h
-        for (uint k = 0u; k < scene.lightCount; ++k) {
+        // A metal mirror reflects nothing a light sample can find: no shadow rays for it.
+        bool deltaOnly = brdfIsMirror(s.roughness) && s.metallic >= 1.0;
+        for (uint k = 0u; k < scene.lightCount && !deltaOnly; ++k) {
             vec3 l;
             float distance;
             vec3 e = lightIncident(loadLight(k), position, l, distance);
@@ -259,7 +263,7 @@ void main() {
             if (nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance))
                 radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
         }
-        if (envLight && kSampling != kSamplingBrdf) {
+        if (envLight && kSampling != kSamplingBrdf && !deltaOnly) {
             vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 2u);
             float pdfLight;
             vec3 l = sampleLighting(ue.xyz, pdfLight);
@@ -271,7 +275,7 @@ void main() {
                             (weight / pdfLight);
             }
         }
-        if (params.emitterCount > 0u && kSampling != kSamplingBrdf && depth + 1u < params.maxDepth) {
+        if (params.emitterCount > 0u && kSampling != kSamplingBrdf && depth + 1u < params.maxDepth && !deltaOnly) {
             vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 3u);
             vec3 l;
             float distance, pdfLight;
@@ -284,11 +288,12 @@ void main() {
             }
         }
         vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 1u);
-        float pdf;
-        vec3 l = sampleMaterial(s, n, v, u.xyz, pdf);
-        if (!(pdf > 0.0) || dot(ng, l) <= 0.0) break; // below the surface: the path ends
-        throughput *= materialBrdf(s, n, v, l) * dot(n, l) / pdf;
-        lastPdf = pdf;
+        MaterialSample ms = sampleMaterialWeighted(s, n, v, u.xyz);
+        vec3 l = ms.l;
+        if (!(ms.pdf > 0.0) || dot(ng, l) <= 0.0) break; // below the surface: the path ends
+        throughput *= ms.weight;
+        lastPdf = ms.pdf;
+        lastDelta = ms.delta;
         if (depth + 1u >= params.rouletteDepth) {
             float survive = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
             if (!(u.w < survive)) break;

@@ -31,6 +31,12 @@ const float kBrdfPi = 3.14159265358979f;
 // The smallest alpha (roughness^2) the models evaluate: at 0 the distribution is a delta
 // that no point light or texel can resolve. 1e-3 keeps D below 1 / (pi 1e-6) = 3.2e5.
 const float kBrdfMinAlpha = 1e-3f;
+// Below this alpha (roughness below 0.0316) the specular lobe is an exact mirror: a delta
+// that materialBrdf leaves out (no finite direction set has it) and that the sampler
+// returns with its weight, for the integrator to follow as a delta (shared/brdf_sampling.h).
+// The raster's split sum reads its tables at this roughness, where the lobe of alpha 1e-3 is
+// already within 0.1 degree of the mirror.
+const float kBrdfMirrorAlpha = 1e-3f;
 // Cosines below this count as this: a light exactly at the horizon contributes nothing
 // (N.L is a factor of the rendering equation) without a division by zero in the BRDF.
 const float kBrdfMinCosine = 1e-6f;
@@ -38,6 +44,12 @@ const float kBrdfMinCosine = 1e-6f;
 PENUMBRA_FN float brdfAlpha(float roughness) {
     float r = clamp(roughness, 0.0f, 1.0f);
     return max(r * r, kBrdfMinAlpha);
+}
+
+// Whether the specular lobe at this roughness is the exact mirror (kBrdfMirrorAlpha).
+PENUMBRA_FN bool brdfIsMirror(float roughness) {
+    float r = clamp(roughness, 0.0f, 1.0f);
+    return r * r < kBrdfMirrorAlpha;
 }
 
 // GGX normal distribution: alpha^2 / (pi ((N.H)^2 (alpha^2 - 1) + 1)^2), written as
@@ -162,12 +174,21 @@ PENUMBRA_FN vec3 materialBrdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
     float nh = dot(n, h);
     vec3 nxh = cross(n, h);
     float vh = dot(v, h);
-    float lobe = microfacetLobe(s.model, brdfAlpha(s.roughness), nh, dot(nxh, nxh), nv, nl, vh);
+    float lobe = brdfIsMirror(s.roughness)
+                     ? 0.0f // a delta: sampled, never evaluated
+                     : microfacetLobe(s.model, brdfAlpha(s.roughness), nh, dot(nxh, nxh), nv, nl, vh);
     vec3 fd = schlickF(min(vec3(0.04f) * s.specularColor, vec3(1.0f)), vh) * s.specularWeight;
     float fdMax = max(fd.x, max(fd.y, fd.z));
     vec3 dielectric = (1.0f - fdMax) * s.baseColor / kBrdfPi + fd * lobe;
     vec3 metal = schlickF(s.baseColor, vh) * lobe;
     return mix(dielectric, metal, clamp(s.metallic, 0.0f, 1.0f));
+}
+
+// What the mirror lobe reflects of the light from the mirror direction, at N.V = nv (the
+// half vector is n): the weight of a mirror sample, the delta's integral over directions.
+PENUMBRA_FN vec3 mirrorReflectance(BrdfSurface s, float nv) {
+    vec3 fd = schlickF(min(vec3(0.04f) * s.specularColor, vec3(1.0f)), nv) * s.specularWeight;
+    return mix(fd, schlickF(s.baseColor, nv), clamp(s.metallic, 0.0f, 1.0f));
 }
 
 PENUMBRA_GPU_END

@@ -110,27 +110,49 @@ PENUMBRA_FN float materialPdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
     if (hl > 0.0f) {
         vec3 h = hs / hl;
         vec3 nxh = cross(n, h);
-        specular = specularLobePdf(s.model, brdfAlpha(s.roughness), dot(n, h), dot(nxh, nxh), nv, dot(v, h));
+        if (!brdfIsMirror(s.roughness)) // a mirror's delta has no density
+            specular = specularLobePdf(s.model, brdfAlpha(s.roughness), dot(n, h), dot(nxh, nxh), nv, dot(v, h));
     }
     return (1.0f - pSpecular) * diffuse + pSpecular * specular;
 }
 
-// A direction l from the material's lobes for view v, from u in [0, 1)^3 (u.x picks the
-// lobe), and its pdf (materialPdf's: 0 when l falls below the surface; 0 with l = n when v
-// is below it).
-PENUMBRA_FN vec3 sampleMaterial(BrdfSurface s, vec3 n, vec3 v, vec3 u, PENUMBRA_OUT(float) pdf) {
-    pdf = 0.0f;
+// A direction from the material's lobes and what it carries: the estimator's factor
+// f cos / pdf for a lobe with a density, the reflectance over the choice's probability for
+// the mirror's delta (delta true, pdf that probability: a discrete choice, not a density,
+// so MIS and light samples leave it alone).
+struct MaterialSample {
+    vec3 l;
+    float pdf; // materialPdf's, or the mirror's probability when delta; 0: no sample
+    vec3 weight;
+    bool delta;
+};
+
+// A sample for view v from u in [0, 1)^3 (u.x picks the lobe): l falls below the surface
+// with pdf 0 (and weight 0); v below the surface gives l = n, pdf 0.
+PENUMBRA_FN MaterialSample sampleMaterialWeighted(BrdfSurface s, vec3 n, vec3 v, vec3 u) {
+    MaterialSample r;
+    r.l = n;
+    r.pdf = 0.0f;
+    r.weight = vec3(0.0f);
+    r.delta = false;
     // v should be unit length; one that is zero, denormal or a little long still gives a
     // finite answer (a denormal v would otherwise reach the visible-normal frame as 0 / 0).
     float vv = dot(v, v);
-    if (!(vv > 1e-30f)) return n;
+    if (!(vv > 1e-30f)) return r;
     v = v * (1.0f / sqrt(vv));
     float nv = dot(n, v);
-    if (nv <= 0.0f) return n;
-    vec3 t, b;
-    orthonormalBasis(n, t, b);
+    if (nv <= 0.0f) return r;
     float pSpecular = specularLobeProbability(s);
     vec3 l;
+    if (u.x < pSpecular && brdfIsMirror(s.roughness)) {
+        r.l = normalize(2.0f * nv * n - v);
+        r.pdf = pSpecular;
+        r.weight = mirrorReflectance(s, nv) / pSpecular;
+        r.delta = true;
+        return r;
+    }
+    vec3 t, b;
+    orthonormalBasis(n, t, b);
     if (u.x < pSpecular) {
         float alpha = brdfAlpha(s.roughness);
         vec3 vLocal = vec3(dot(v, t), dot(v, b), nv);
@@ -143,9 +165,19 @@ PENUMBRA_FN vec3 sampleMaterial(BrdfSurface s, vec3 n, vec3 v, vec3 u, PENUMBRA_
         vec3 c = cosineHemisphere(vec2(u.y, u.z));
         l = c.x * t + c.y * b + c.z * n;
     }
-    l = normalize(l);
-    pdf = materialPdf(s, n, v, l);
-    return l;
+    r.l = normalize(l);
+    r.pdf = materialPdf(s, n, v, r.l);
+    if (r.pdf > 0.0f) r.weight = materialBrdf(s, n, v, r.l) * dot(n, r.l) / r.pdf;
+    return r;
+}
+
+// The direction alone and its pdf: materialPdf's, or 0 when v or l is below the surface
+// (l = n for v below) and for the mirror's delta, which has no density (its weight is
+// sampleMaterialWeighted's).
+PENUMBRA_FN vec3 sampleMaterial(BrdfSurface s, vec3 n, vec3 v, vec3 u, PENUMBRA_OUT(float) pdf) {
+    MaterialSample m = sampleMaterialWeighted(s, n, v, u);
+    pdf = m.delta ? 0.0f : m.pdf;
+    return m.l;
 }
 
 PENUMBRA_GPU_END

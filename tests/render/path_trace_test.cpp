@@ -209,6 +209,42 @@ TEST_F(PathTrace, WhiteFurnace) {
     }
 }
 
+TEST_F(PathTrace, AWhiteMirrorInTheFurnaceIsWhite) {
+    // Roughness 0 is the exact mirror, a delta: every path reflects off the sphere with
+    // weight exactly 1 (a white metal's Schlick factor) and escapes to the environment, which
+    // counts in full under every strategy (no light sample could have found a delta's
+    // direction). A metal mirror takes no light samples: a camera ray per path and one more
+    // per interaction, whatever the strategy.
+    Scene scene = furnace();
+    Material mirror;
+    mirror.baseColorFactor = glm::vec4(1.0f);
+    mirror.metallicFactor = 1.0f;
+    mirror.roughnessFactor = 0.0f;
+    scene.materials = {mirror};
+    for (Quality quality : {Quality::Reference, Quality::Hybrid})
+        for (LightSampling sampling : {LightSampling::Brdf, LightSampling::Nee, LightSampling::Mis}) {
+            RenderSettings settings = reference(4, 5, 3);
+            settings.quality = quality;
+            settings.sampling = sampling;
+            auto out = test::renderer().render(scene, settings);
+            ASSERT_TRUE(out) << out.error().message;
+            double worst = 0.0;
+            for (size_t i = 0; i < out->mean.pixels.size(); ++i)
+                if (i % 4 != 3) worst = std::max(worst, std::fabs(double(out->mean.pixels[i]) - 1.0));
+            const PathStats& p = out->paths;
+            std::printf("white mirror furnace, %s, %s: worst pixel |L - 1| = %.2e, %llu rays for %llu paths and %llu "
+                        "interactions\n",
+                        std::string(toString(quality)).c_str(), std::string(toString(sampling)).c_str(), worst,
+                        (unsigned long long)p.rays, (unsigned long long)p.paths, (unsigned long long)p.interactions);
+            EXPECT_LT(worst, 1e-5) << toString(sampling);
+            EXPECT_EQ(p.rejected, 0u);
+            EXPECT_GT(p.interactions, p.paths / 4) << "the sphere covers part of the image";
+            // Hybrid's first hit is the rasteriser's: no ray for it.
+            const uint64_t camera = quality == Quality::Hybrid ? 0u : p.paths;
+            EXPECT_EQ(p.rays, camera + p.interactions) << toString(sampling);
+        }
+}
+
 TEST_F(PathTrace, SamplingStrategiesAgree) {
     // Environment light found by material samples only, by light samples only, and by both
     // with MIS: three estimates of the same image (a lat-long map, a rough metal and a rough

@@ -12,9 +12,11 @@
 
 #include "../shaders/brdf_check.h"
 #include "../shaders/brdf_sampling_check.h"
+#include "../shaders/material_sample_check.h"
 #include "brdf_check.comp.spv.h"
 #include "brdf_sampling_check.comp.spv.h"
 #include "compute_device.h"
+#include "material_sample_check.comp.spv.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -185,11 +187,14 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
 }
 
 TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
-    // A white metal seen 30 degrees off the normal: as roughness falls, the sampled directions
-    // gather at the mirror direction and each sample's weight f cos / pdf tends to the
-    // Fresnel factor (1 for white); roughness 0 exactly (alpha clamped to 1e-3) is as good a
-    // mirror, with nothing non-finite. Blinn-Phong at the lecture's sharpest exponent, 500
-    // (roughness 0.251), is a narrow lobe a few degrees wide.
+    // A white metal seen 30 degrees off the normal, sampled on the device as the path tracer
+    // samples it (sampleMaterialWeighted). Below alpha 1e-3 (roughness 0 and 0.03) the lobe is
+    // the exact mirror: every sample is the delta, along the mirror direction, with weight
+    // exactly 1 (Schlick's factor of a white metal). Just above it (roughness 0.0317, alpha
+    // 1.005e-3, the narrowest lobe) the samples gather within a degree or two of the mirror and
+    // their weights f cos / pdf average 1: the lobe meets the mirror without a jump. Blinn-Phong
+    // at the lecture's sharpest exponent, 500 (roughness 0.251), is a narrow lobe a few degrees
+    // wide.
     auto d = test::ComputeDevice::create();
     ASSERT_TRUE(d);
     const size_t before = d->ctx->validationLog().count();
@@ -197,51 +202,68 @@ TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
     struct Limit {
         uint32_t model;
         float roughness;
+        bool delta;
         float degrees; // this share of the samples falls within `degrees` of the mirror
         double share;
         double tolerance; // the mean weight's distance from 1
     };
     // GGX keeps long tails even at alpha = 1e-3 (5% of its reflections lie beyond 0.5 degrees,
-    // 1% beyond 1.1), Beckmann and Blinn-Phong do not. Roughness 0.03 is alpha 9e-4, clamped to
-    // 1e-3 like roughness 0. At exponent 500 Blinn-Phong is a glossy lobe that keeps 97% of the
-    // energy at this angle, not yet a mirror.
-    const Limit limits[] = {
-        {gpu::kBrdfGgx, 0.0f, 2.0f, 0.99, 0.02},           {gpu::kBrdfGgx, 0.03f, 2.0f, 0.99, 0.02},
-        {gpu::kBrdfGgxCorrelated, 0.0f, 2.0f, 0.99, 0.02}, {gpu::kBrdfBeckmann, 0.0f, 0.5f, 0.99, 0.02},
-        {gpu::kBrdfBeckmann, 0.03f, 0.5f, 0.99, 0.02},     {gpu::kBrdfBlinnPhong, 0.0f, 0.5f, 0.99, 0.02},
-        {gpu::kBrdfBlinnPhong, 0.251f, 15.0f, 0.97, 0.05}};
+    // 1% beyond 1.1), Beckmann and Blinn-Phong do not. At exponent 500 Blinn-Phong is a glossy
+    // lobe that keeps 97% of the energy at this angle, not yet a mirror.
+    const Limit limits[] = {{gpu::kBrdfGgx, 0.0f, true, 1e-3f, 1.0, 1e-6},
+                            {gpu::kBrdfGgx, 0.03f, true, 1e-3f, 1.0, 1e-6},
+                            {gpu::kBrdfGgxCorrelated, 0.0f, true, 1e-3f, 1.0, 1e-6},
+                            {gpu::kBrdfBeckmann, 0.0f, true, 1e-3f, 1.0, 1e-6},
+                            {gpu::kBrdfBlinnPhong, 0.0f, true, 1e-3f, 1.0, 1e-6},
+                            {gpu::kBrdfGgx, 0.0317f, false, 2.0f, 0.99, 0.02},
+                            {gpu::kBrdfGgxCorrelated, 0.0317f, false, 2.0f, 0.99, 0.02},
+                            {gpu::kBrdfBeckmann, 0.0317f, false, 0.5f, 0.99, 0.02},
+                            {gpu::kBrdfBlinnPhong, 0.0317f, false, 0.5f, 0.99, 0.02},
+                            {gpu::kBrdfBlinnPhong, 0.251f, false, 15.0f, 0.97, 0.05}};
     constexpr int kGrid = 48;
-    std::vector<gpu::BrdfSamplingCase> samples;
+    std::vector<gpu::MaterialSampleCase> samples;
     for (const Limit& lim : limits)
         for (int i = 0; i < kGrid; ++i)
             for (int j = 0; j < kGrid; ++j)
-                samples.push_back(whiteMetalSample(lim.model, lim.roughness, n, v, i, j, kGrid));
-    auto ran = sampleThenEvaluate(*d, samples);
+                samples.push_back({{vec3(1.0f), 1.0f, vec3(1.0f), lim.roughness, 1.0f, lim.model},
+                                   n,
+                                   v,
+                                   vec3((float(i) + 0.5f) / float(kGrid), (float(j) + 0.5f) / float(kGrid), 0.5f),
+                                   vec3(0.0f),
+                                   0.0f,
+                                   vec3(0.0f),
+                                   0u});
+    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_material_sample_check_comp), samples);
     ASSERT_TRUE(ran) << ran.error().message;
-    const std::vector<gpu::BrdfCheckCase>& evals = *ran;
     const char* names[] = {"ggx", "blinn-phong", "beckmann", "ggx-correlated"};
     for (size_t k = 0; k < std::size(limits); ++k) {
-        size_t within = 0, nonFinite = 0;
-        double weight = 0.0, worstAngle = 0.0;
+        size_t within = 0, nonFinite = 0, deltas = 0;
+        double weight = 0.0, worstAngle = 0.0, worstWeight = 0.0;
         for (int s = 0; s < kGrid * kGrid; ++s) {
-            const size_t i = k * kGrid * kGrid + size_t(s);
-            const gpu::BrdfSamplingCase& c = samples[i];
-            const float w = c.pdf > 0.0f ? evals[i].f.y * glm::dot(n, c.l) / c.pdf : 0.0f;
+            const gpu::MaterialSampleCase& c = samples[k * kGrid * kGrid + size_t(s)];
+            const float w = c.weight.y;
             nonFinite += !std::isfinite(c.pdf) || !std::isfinite(w);
+            deltas += c.delta;
             const double angle =
                 std::acos(std::clamp(double(glm::dot(glm::normalize(c.l), mirror)), -1.0, 1.0)) * 180.0 / M_PI;
             worstAngle = std::max(worstAngle, angle);
+            worstWeight = std::max(worstWeight, std::fabs(double(w) - 1.0));
             within += angle <= limits[k].degrees;
             weight += w / (kGrid * kGrid);
         }
         const double share = double(within) / (kGrid * kGrid);
-        std::printf("%s, roughness %.3f: %.1f%% of samples within %.1f degrees of the mirror (farthest %.2f), mean "
-                    "weight %.4f, %zu non-finite\n",
-                    names[limits[k].model], double(limits[k].roughness), 100.0 * share, double(limits[k].degrees),
-                    worstAngle, weight, nonFinite);
+        std::printf(
+            "%s, roughness %.4f: %zu of %d samples the mirror's delta, %.1f%% within %.3g degrees of the mirror "
+            "(farthest %.4f), mean weight %.4f (farthest from 1 by %.2e), %zu non-finite\n",
+            names[limits[k].model], double(limits[k].roughness), deltas, kGrid * kGrid, 100.0 * share,
+            double(limits[k].degrees), worstAngle, weight, worstWeight, nonFinite);
         EXPECT_EQ(nonFinite, 0u);
+        EXPECT_EQ(deltas, limits[k].delta ? size_t(kGrid * kGrid) : 0u);
         EXPECT_GE(share, limits[k].share) << names[limits[k].model] << " roughness " << limits[k].roughness;
         EXPECT_NEAR(weight, 1.0, limits[k].tolerance) << names[limits[k].model] << " roughness " << limits[k].roughness;
+        if (limits[k].delta) {
+            EXPECT_EQ(worstWeight, 0.0) << "a white mirror reflects everything";
+        }
     }
     EXPECT_EQ(d->ctx->validationLog().count(), before);
 }
