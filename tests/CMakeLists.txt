@@ -56,7 +56,7 @@ penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_lay
   vk/env_sampling_gpu_test.cpp vk/env_sphere_gpu_test.cpp vk/brdf_hard_cases_test.cpp)
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
-              render/normal_map_test.cpp render/raster_test.cpp render/encoding_test.cpp
+              render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
               render/path_trace_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
               render/environment_render_test.cpp)
 

@@ -203,8 +203,8 @@ const std::vector<Option>& options() {
          [](CliOptions& o, std::string_view v) {
              auto n = parseNormalStrategy(v);
              if (!n)
-                 return Result<void>(
-                     badInput("--normal-strategy: expected none, flip or keller, got '" + std::string(v) + "'"));
+                 return Result<void>(badInput("--normal-strategy: expected none, flip, keller or switch, got '" +
+                                              std::string(v) + "'"));
              o.settings.normalStrategy = *n;
              return Result<void>();
          }},
@@ -362,7 +362,8 @@ usage: penumbra-render [options]
                          ggx-correlated (height-correlated Smith G), beckmann (Beckmann D,
                          Smith G) or blinn-phong (the lecture's Blinn-Phong D, Cook-Torrance G)
   --normal-strategy S    shading normals whose view reflection would dip below the surface:
-                         keller (default: bent to keep it above), flip, or none
+                         keller (default: bent to keep it above), flip (mirrored toward the
+                         viewer), switch (Lambert about the geometric normal there) or none
   --quality Q            raster (default): the G-buffer shaded by the punctual lights and the
                          prefiltered environment, no shadows or indirect light; hybrid: path
                          tracing from the G-buffer's first hits; reference: path tracing from

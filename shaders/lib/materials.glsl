@@ -48,6 +48,7 @@ struct MaterialPoint {
     float metallic;
     float roughness;
     vec3 emitted;
+    bool diffuse; // the switch strategy gave up the mapped normal: shade as Lambert about n (= ng)
 };
 
 // n and tangent are the interpolated ones, already turned over on a back face; ng is the
@@ -60,7 +61,11 @@ MaterialPoint materialPoint(MaterialGpu m, vec3 n, vec4 tangent, vec3 ng, vec3 v
     }
     vec4 mr = sampleSlot(m.metallicRoughnessTexture, uv0, uv1, g, vec4(1.0), kMetallicRoughnessClasses, false);
     vec3 emitted = m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, g, vec4(1.0), kEmissiveClasses, true).rgb;
-    return MaterialPoint(shadingNormal(normalStrategy, n, ng, v), m.metallic * mr.b, m.roughness * mr.g, emitted);
+    bool diffuse = normalStrategy == kNormalStrategySwitch && normalMapSwitchesToDiffuse(n, ng, v);
+    float roughness = m.roughness * mr.g;
+    vec3 ns = shadingNormal(normalStrategy, n, ng, v, roughness * roughness);
+    return MaterialPoint(ns, m.metallic * mr.b, roughness, emitted,
+                         diffuse);
 }
 
 #endif

@@ -71,7 +71,7 @@ vec3 channel(ivec2 p, Surface s) {
     if (kView == kViewDepth) return vec3(s.distance / (s.distance + params.focusDistance));
     if (kView == kViewShadingNormal) return s.n * 0.5 + 0.5;
     if (kView == kViewBaseColor) return s.baseColor;
-    if (kView == kViewMetallic) return vec3(s.metallic);
+    if (kView == kViewMetallic) return vec3(max(s.metallic, 0.0));
     if (kView == kViewRoughness) return vec3(s.roughness);
     if (kView == kViewSpecular) {
         vec4 f = specularOf(s.material);
@@ -92,6 +92,10 @@ vec3 shaded(Surface g, vec3 toEye) {
     vec3 position = params.eye - toEye * g.distance;
     vec4 specular = specularOf(g.material);
     BrdfSurface s = BrdfSurface(g.baseColor, g.metallic, specular.rgb, g.roughness, specular.w, kBrdfModel);
+    if (g.metallic == kGBufferDiffuseOnly) { // the switch strategy: Lambert of the base colour
+        s.metallic = 0.0;
+        s.specularWeight = 0.0;
+    }
     vec3 around = kEnvironmentLit != 0u ? shadeEnvironment(s, g.n, toEye) : shadeAmbient(s, g.n, toEye);
     return shadePunctual(s, position, g.n, toEye) + around + g.emission;
 }

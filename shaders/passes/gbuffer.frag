@@ -50,6 +50,6 @@ void main() {
     MaterialPoint mp = materialPoint(m, n, tangent, ng, v, inUv.xy, inUv.zw, g, params.normalStrategy);
     outHit = uvec4(inIds.x, floatBitsToUint(inBarycentrics), packSnorm2x16(octEncode(ng)));
     outSurface = uvec4(floatBitsToUint(vec3(distance, octEncode(mp.n))), inIds.y);
-    outAlbedo = floatBitsToUint(vec4(base.rgb, mp.metallic));
+    outAlbedo = floatBitsToUint(vec4(base.rgb, mp.diffuse ? kGBufferDiffuseOnly : mp.metallic));
     outEmission = floatBitsToUint(vec4(mp.emitted, mp.roughness));
 }

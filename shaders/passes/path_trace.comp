@@ -252,6 +252,10 @@ void main() {
         }
         radiance += throughput * mp.emitted * emitWeight;
         BrdfSurface s = BrdfSurface(base.rgb, mp.metallic, m.specularColor, mp.roughness, m.specularFactor, kBrdfModel);
+        if (mp.diffuse) { // the switch strategy: Lambert of the base colour (a metal's is its F0)
+            s.metallic = 0.0;
+            s.specularWeight = 0.0;
+        }
         vec3 from = offsetRayOrigin(position, positionError, ng, ng); // shared/ray_offset.h
         // A metal mirror reflects nothing a light sample can find: no shadow rays for it.
         bool deltaOnly = brdfIsMirror(s.roughness) && s.metallic >= 1.0;

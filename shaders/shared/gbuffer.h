@@ -8,7 +8,8 @@
 //                snorm16 x 2, on the viewer's side)
 //   1  surface   distance from the eye along the view ray (float), shading normal (octahedral,
 //                float x 2; after normal mapping and the normal strategy), material id
-//   2  albedo    base colour (linear, after textures and vertex colour), metallic (floats)
+//   2  albedo    base colour (linear, after textures and vertex colour), metallic (floats;
+//                kGBufferDiffuseOnly where the switch normal strategy shades as Lambert)
 //   3  emission  emitted radiance, roughness (floats)
 //   -  depth     D32_SFLOAT, the depth test's; not kept after the pass
 //
@@ -47,6 +48,9 @@ const uint kGBufferEmission = 3;
 const uint kGBufferAttachments = 4;
 
 const uint kGBufferNoHit = 0xFFFFFFFFu;
+// The metallic word where the switch normal strategy gave up the mapped normal: the pixel is
+// Lambert of its base colour about the (geometric) shading normal.
+const float kGBufferDiffuseOnly = -1.0f;
 
 // What the deferred pass writes: the shaded image, or one G-buffer channel to look at
 // (`--debug-view`). Data views write values in [0, 1] meant to be shown as they are (the

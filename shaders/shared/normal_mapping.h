@@ -12,6 +12,7 @@ PENUMBRA_GPU_BEGIN
 const uint kNormalStrategyNone = 0u;   // the mapped normal as it is, even facing away from the viewer
 const uint kNormalStrategyFlip = 1u;   // a mapped normal facing away from the viewer is mirrored to face it
 const uint kNormalStrategyKeller = 2u; // bent so the mirror direction stays above the surface (Keller et al. 2017)
+const uint kNormalStrategySwitch = 3u; // where the mapped normal fails, a Lambert lobe about the geometric normal
 
 // The smallest elevation (cosine to the geometric normal) the Keller bend leaves the
 // reflected view direction at.
@@ -39,12 +40,27 @@ PENUMBRA_FN vec3 applyTangentSpace(vec3 n, vec4 tangent, vec3 ts) {
     return ml > 1e-20f ? m / ml : n;
 }
 
+// Switch: whether the mapped normal ns fails for view v over ng, so that the surface is
+// shaded as Lambert about ng instead: v below ns, or v's mirror direction about ns below the
+// geometric surface (where a specular lobe about ns would reflect into the surface).
+PENUMBRA_FN bool normalMapSwitchesToDiffuse(vec3 ns, vec3 ng, vec3 v) {
+    float c = dot(ns, v);
+    return c <= 0.0f || dot(ng, 2.0f * c * ns - v) < 0.0f;
+}
+
 // The shading normal for view direction v (unit, toward the viewer) over geometric normal
 // ng (unit, on the viewer's side), from the mapped normal ns.
 //   Flip: if ns faces away from v, mirror it in the plane perpendicular to v.
 //   Keller: if the mirror direction of v about ns falls below the surface (or grazes it),
-//   lift it to kNormalKellerMinCosine above and take the half vector of v and it.
-PENUMBRA_FN vec3 shadingNormal(uint strategy, vec3 ns, vec3 ng, vec3 v) {
+//   lift it to a cosine of 2 alpha above it (the reflected lobe's half-width for the lobe's
+//   alpha, at least kNormalKellerMinCosine, at most 0.5) and take the half vector of v and
+//   it: a glossy lobe about the bent normal then stays mostly above the surface too. (Lifting
+//   only to the minimum left the issue-6 hard case, roughness 0.3, with pixels at 0.32; 2
+//   alpha raises its darkest to 0.78, tests/render/normal_strategy_test.cpp.)
+//   Switch: where the mapped normal fails (below), the geometric normal, and the caller shades
+//   Lambert.
+PENUMBRA_FN vec3 shadingNormal(uint strategy, vec3 ns, vec3 ng, vec3 v, float alpha) {
+    if (strategy == kNormalStrategySwitch) return normalMapSwitchesToDiffuse(ns, ng, v) ? ng : ns;
     if (strategy == kNormalStrategyFlip) {
         float c = dot(ns, v);
         return c < 0.0f ? normalize(ns - 2.0f * c * v) : ns;
@@ -52,7 +68,7 @@ PENUMBRA_FN vec3 shadingNormal(uint strategy, vec3 ns, vec3 ng, vec3 v) {
     if (strategy == kNormalStrategyKeller) {
         vec3 r = 2.0f * dot(ns, v) * ns - v; // v mirrored about ns
         float a = dot(ng, r);
-        float floorCos = min(kNormalKellerMinCosine, max(dot(ng, v), 0.0f));
+        float floorCos = min(clamp(2.0f * alpha, kNormalKellerMinCosine, 0.5f), max(dot(ng, v), 0.0f));
         if (a >= floorCos) return ns;
         vec3 lifted = normalize(r + (floorCos - a) * ng);
         vec3 h = v + lifted;

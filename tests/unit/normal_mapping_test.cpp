@@ -61,14 +61,14 @@ TEST(NormalMapping, StrategiesKeepTheirPromises) {
         v.z = std::abs(v.z) + 1e-3f; // the viewer is above the surface
         v = glm::normalize(v);
         const vec3 ns = randomUnit(rng); // any mapped normal, even below the surface
-        EXPECT_EQ(gpu::shadingNormal(gpu::kNormalStrategyNone, ns, ng, v), ns);
-        const vec3 f = gpu::shadingNormal(gpu::kNormalStrategyFlip, ns, ng, v);
+        EXPECT_EQ(gpu::shadingNormal(gpu::kNormalStrategyNone, ns, ng, v, 0.0f), ns);
+        const vec3 f = gpu::shadingNormal(gpu::kNormalStrategyFlip, ns, ng, v, 0.0f);
         ASSERT_GE(glm::dot(f, v), -1e-6f) << "flip: faces the viewer";
         ASSERT_NEAR(glm::length(f), 1.0f, 1e-5f);
         flipped += f != ns;
-        const vec3 k = gpu::shadingNormal(gpu::kNormalStrategyKeller, ns, ng, v);
+        const vec3 k = gpu::shadingNormal(gpu::kNormalStrategyKeller, ns, ng, v, 0.0f);
         ASSERT_NEAR(glm::length(k), 1.0f, 1e-5f);
-        const float floorCos = std::min(gpu::kNormalKellerMinCosine, glm::dot(ng, v));
+        const float floorCos = std::min(gpu::kNormalKellerMinCosine, glm::dot(ng, v)); // alpha 0: the smallest lift
         ASSERT_GE(glm::dot(ng, mirror(v, k)), floorCos - 1e-4f) << "keller: the reflection stays above";
         if (glm::dot(ng, mirror(v, ns)) >= floorCos) {
             ASSERT_EQ(k, ns) << "keller: a normal that already works is left alone";

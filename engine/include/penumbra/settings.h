@@ -50,6 +50,7 @@ enum class NormalStrategy {
     None,   // nothing: such pixels may go dark or leak light
     Flip,   // a shading normal facing away from the viewer is mirrored to face it
     Keller, // bent so the reflected view direction stays just above the surface (Keller et al. 2017)
+    Switch, // where the mapped normal fails (the view or its reflection below), Lambert about the geometric normal
 };
 
 std::string_view toString(NormalStrategy n);

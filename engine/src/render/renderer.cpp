@@ -53,8 +53,10 @@ constexpr Named<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"},
                                             {BrdfModel::BlinnPhong, "blinn-phong"},
                                             {BrdfModel::Beckmann, "beckmann"},
                                             {BrdfModel::GgxCorrelated, "ggx-correlated"}};
-constexpr Named<NormalStrategy> kNormalStrategies[] = {
-    {NormalStrategy::None, "none"}, {NormalStrategy::Flip, "flip"}, {NormalStrategy::Keller, "keller"}};
+constexpr Named<NormalStrategy> kNormalStrategies[] = {{NormalStrategy::None, "none"},
+                                                       {NormalStrategy::Flip, "flip"},
+                                                       {NormalStrategy::Keller, "keller"},
+                                                       {NormalStrategy::Switch, "switch"}};
 constexpr Named<Tonemap> kTonemaps[] = {
     {Tonemap::None, "none"}, {Tonemap::Reinhard, "reinhard"}, {Tonemap::Aces, "aces"}};
 constexpr Named<Quality> kQualities[] = {
@@ -206,9 +208,10 @@ Result<void> validateSettings(const RenderSettings& s) {
 }
 
 uint32_t normalStrategyOf(const RenderSettings& s) {
-    return s.normalStrategy == NormalStrategy::None   ? gpu::kNormalStrategyNone
-           : s.normalStrategy == NormalStrategy::Flip ? gpu::kNormalStrategyFlip
-                                                      : gpu::kNormalStrategyKeller;
+    return s.normalStrategy == NormalStrategy::None     ? gpu::kNormalStrategyNone
+           : s.normalStrategy == NormalStrategy::Flip   ? gpu::kNormalStrategyFlip
+           : s.normalStrategy == NormalStrategy::Switch ? gpu::kNormalStrategySwitch
+                                                        : gpu::kNormalStrategyKeller;
 }
 
 uint32_t samplingOf(const RenderSettings& s) {
