@@ -179,6 +179,11 @@ const std::vector<Option>& options() {
              o.settings.brdf = *m;
              return Result<void>();
          }},
+        {"--energy-compensation", false,
+         [](CliOptions& o, std::string_view) {
+             o.settings.energyCompensation = true;
+             return Result<void>();
+         }},
         {"--env-cube-size", true,
          [](CliOptions& o, std::string_view v) {
              uint32_t n = 0;
@@ -361,6 +366,8 @@ usage: penumbra-render [options]
   --brdf MODEL           ggx (default: GGX D, separable Smith G, Schlick F, as glTF),
                          ggx-correlated (height-correlated Smith G), beckmann (Beckmann D,
                          Smith G) or blinn-phong (the lecture's Blinn-Phong D, Cook-Torrance G)
+  --energy-compensation  rough lobes keep what single scattering among their facets loses
+                         (1 + F0 (1 / E - 1), E the lobe's directional albedo); off by default
   --normal-strategy S    shading normals whose view reflection would dip below the surface:
                          keller (default: bent to keep it above), flip (mirrored toward the
                          viewer), switch (Lambert about the geometric normal there) or none

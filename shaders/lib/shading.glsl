@@ -6,6 +6,7 @@
 #define PENUMBRA_LIB_SHADING_GLSL
 #include "shared/brdf.h"
 #include "shared/env_lighting.h"
+#include "lib/dfg.glsl"
 #include "lib/lights.glsl"
 #include "shared/scene_gpu.h"
 
@@ -22,19 +23,6 @@ vec3 shadePunctual(BrdfSurface s, vec3 p, vec3 n, vec3 v) {
     return sum;
 }
 
-// The split sum's scale and bias of the specular lobe's directional albedo, F0 a + b, for
-// this model, roughness and N.V: bilinear in the table (shared/env_lighting.h).
-vec2 specularAlbedo(uint model, float roughness, float nv) {
-    float n1 = float(kDfgSize - 1u);
-    vec2 p = vec2(clamp(nv, 0.0, 1.0), clamp(roughness, 0.0, 1.0)) * n1;
-    uvec2 i = min(uvec2(p), uvec2(kDfgSize - 2u));
-    vec2 f = p - vec2(i);
-    uint m = min(model, kBrdfModelCount - 1u);
-    vec2 a = mix(dfgTable[dfgIndex(m, i.y, i.x)], dfgTable[dfgIndex(m, i.y, i.x + 1u)], f.x);
-    vec2 b = mix(dfgTable[dfgIndex(m, i.y + 1u, i.x)], dfgTable[dfgIndex(m, i.y + 1u, i.x + 1u)], f.x);
-    return mix(a, b, f.y);
-}
-
 // What a surface reflects toward v of light from all around, given the radiance a white
 // Lambert surface would reflect (E / pi) and the radiance around the mirror direction as
 // the specular lobe of this roughness sees it. The lobe's directional albedo F0 a + b is the
@@ -44,8 +32,10 @@ vec3 aroundResponse(BrdfSurface s, float nv, vec3 diffuseIn, vec3 specularIn) {
     vec3 f0Dielectric = min(vec3(0.04) * s.specularColor, vec3(1.0)) * s.specularWeight;
     vec3 specDielectric = f0Dielectric * ab.x + ab.y * s.specularWeight;
     float specMax = max(specDielectric.x, max(specDielectric.y, specDielectric.z));
-    vec3 dielectric = (1.0 - specMax) * s.baseColor * diffuseIn + specDielectric * specularIn;
-    vec3 metal = (s.baseColor * ab.x + ab.y) * specularIn;
+    // Compensation (s.energyBoost, 0 when off) scales each lobe as materialBrdf does.
+    vec3 dielectric = (1.0 - specMax) * s.baseColor * diffuseIn +
+                      specDielectric * (vec3(1.0) + f0Dielectric * s.energyBoost) * specularIn;
+    vec3 metal = (s.baseColor * ab.x + ab.y) * (vec3(1.0) + s.baseColor * s.energyBoost) * specularIn;
     return mix(dielectric, metal, clamp(s.metallic, 0.0, 1.0));
 }
 

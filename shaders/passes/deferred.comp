@@ -16,6 +16,7 @@
 layout(constant_id = 0) const uint kView = kViewShaded;
 layout(constant_id = 1) const uint kBrdfModel = kBrdfGgx;
 layout(constant_id = 2) const uint kEnvironmentLit = 0u;
+layout(constant_id = 3) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
 
 layout(local_size_x = kDeferredTile, local_size_y = kDeferredTile) in;
 layout(set = 0, binding = kBindDeferredGBuffer + kGBufferHit, rgba32ui) uniform readonly uimage2D hitImage;
@@ -91,7 +92,8 @@ vec3 channel(ivec2 p, Surface s) {
 vec3 shaded(Surface g, vec3 toEye) {
     vec3 position = params.eye - toEye * g.distance;
     vec4 specular = specularOf(g.material);
-    BrdfSurface s = BrdfSurface(g.baseColor, g.metallic, specular.rgb, g.roughness, specular.w, kBrdfModel);
+    BrdfSurface s = BrdfSurface(g.baseColor, g.metallic, specular.rgb, g.roughness, specular.w, kBrdfModel, 0.0);
+    if (kEnergyCompensation) s.energyBoost = energyBoostAt(kBrdfModel, g.roughness, dot(g.n, toEye));
     if (g.metallic == kGBufferDiffuseOnly) { // the switch strategy: Lambert of the base colour
         s.metallic = 0.0;
         s.specularWeight = 0.0;

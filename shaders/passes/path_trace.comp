@@ -39,6 +39,7 @@ layout(constant_id = 8) const bool kFromGBuffer = false;
 layout(constant_id = 9) const uint kEnvSampling = kEnvSamplingTable;
 layout(constant_id = 10) const uint kEnvSphereN = 32u;
 layout(constant_id = 11) const uint kSampling = kSamplingMis;
+layout(constant_id = 12) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
 
 #define PENUMBRA_BVH_BINDING kBindPathBvh
 #define PENUMBRA_BVH_COUNT_VISITS
@@ -60,10 +61,12 @@ layout(set = 0, binding = kBindPathEmitters) uniform usamplerBuffer emitterTable
 layout(set = 0, binding = kBindPathEmitterProbability) uniform samplerBuffer emitterProbability;
 layout(set = 0, binding = kBindPathGBufferHit, rgba32ui) uniform readonly uimage2D gbufferHit;
 layout(scalar, set = 0, binding = kBindPathCounters) buffer Counters { PathCountersGpu counters[]; };
+layout(scalar, set = 0, binding = kBindPathDfg) readonly buffer Dfg { vec2 dfgTable[]; };
 
 uint raysTraced = 0u;
 layout(scalar, push_constant) uniform Push { PathTraceParams params; };
 #include "lib/accumulate.glsl"
+#include "lib/dfg.glsl"
 #include "lib/environment.glsl"
 #include "lib/lights.glsl"
 #include "lib/materials.glsl"
@@ -251,7 +254,9 @@ void main() {
                                                          : powerHeuristic(lastPdf, lightPdf);
         }
         radiance += throughput * mp.emitted * emitWeight;
-        BrdfSurface s = BrdfSurface(base.rgb, mp.metallic, m.specularColor, mp.roughness, m.specularFactor, kBrdfModel);
+        BrdfSurface s =
+            BrdfSurface(base.rgb, mp.metallic, m.specularColor, mp.roughness, m.specularFactor, kBrdfModel, 0.0);
+        if (kEnergyCompensation) s.energyBoost = energyBoostAt(kBrdfModel, s.roughness, dot(n, v));
         if (mp.diffuse) { // the switch strategy: Lambert of the base colour (a metal's is its F0)
             s.metallic = 0.0;
             s.specularWeight = 0.0;

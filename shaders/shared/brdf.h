@@ -148,7 +148,7 @@ PENUMBRA_FN float microfacetLobe(uint model, float alpha, float nh, float sin2, 
     return d * g / (4.0f * max(nl, kBrdfMinCosine) * max(nv, kBrdfMinCosine));
 }
 
-// A surface as the BRDF sees it, after textures. 40 bytes.
+// A surface as the BRDF sees it, after textures. 44 bytes.
 struct BrdfSurface {
     vec3 baseColor; // linear
     float metallic;
@@ -156,8 +156,20 @@ struct BrdfSurface {
     float roughness;
     float specularWeight; // KHR_materials_specular factor: 0 leaves Lambert alone
     uint model;           // kBrdf*
+    // Multiple-scattering compensation (off at 0): 1 / E - 1, with E the lobe's directional
+    // albedo for a white surface at this point's N.V (the split sum's table, a + b). The lobe
+    // is scaled by 1 + F0 (1 / E - 1) per channel (Fdez-Aguera 2019; Turquin 2019): the energy
+    // that single scattering loses among the facets, given back in the lobe's own shape. It
+    // depends on N.V only, so a compensated BRDF is not reciprocal.
+    float energyBoost;
 };
-PENUMBRA_GPU_SIZE(BrdfSurface, 40);
+PENUMBRA_GPU_SIZE(BrdfSurface, 44);
+
+// The compensation's 1 / E - 1 from E; E under 1e-3 (a grazing view of a rough lobe) counts
+// as 1e-3, where the boost of 999 is already beyond what any table resolves.
+PENUMBRA_FN float brdfEnergyBoost(float directionalAlbedo) {
+    return 1.0f / clamp(directionalAlbedo, 1e-3f, 1.0f) - 1.0f;
+}
 
 // glTF's metallic-roughness BRDF (Appendix B.3, dielectric IOR 1.5 so f0 = 0.04):
 //   dielectric = (1 - w max(F_d)) baseColor / pi + w F_d lobe,  F_d = Schlick(min(0.04 specularColor, 1))
@@ -177,10 +189,13 @@ PENUMBRA_FN vec3 materialBrdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
     float lobe = brdfIsMirror(s.roughness)
                      ? 0.0f // a delta: sampled, never evaluated
                      : microfacetLobe(s.model, brdfAlpha(s.roughness), nh, dot(nxh, nxh), nv, nl, vh);
-    vec3 fd = schlickF(min(vec3(0.04f) * s.specularColor, vec3(1.0f)), vh) * s.specularWeight;
+    vec3 f0d = min(vec3(0.04f) * s.specularColor, vec3(1.0f));
+    vec3 fd = schlickF(f0d, vh) * s.specularWeight;
     float fdMax = max(fd.x, max(fd.y, fd.z));
-    vec3 dielectric = (1.0f - fdMax) * s.baseColor / kBrdfPi + fd * lobe;
-    vec3 metal = schlickF(s.baseColor, vh) * lobe;
+    // (1 + F0 x 0 is exactly 1: compensation off changes no bit.)
+    vec3 dielectric =
+        (1.0f - fdMax) * s.baseColor / kBrdfPi + fd * lobe * (vec3(1.0f) + f0d * s.specularWeight * s.energyBoost);
+    vec3 metal = schlickF(s.baseColor, vh) * lobe * (vec3(1.0f) + s.baseColor * s.energyBoost);
     return mix(dielectric, metal, clamp(s.metallic, 0.0f, 1.0f));
 }
 

@@ -26,6 +26,7 @@ const uint kBindPathEmitterProbability = 14; // uniform texel buffer R32_SFLOAT:
                                              // probability of being chosen (0: does not emit)
 const uint kBindPathGBufferHit = 15;         // storage image rgba32ui: the G-buffer's hit channel (hybrid)
 const uint kBindPathCounters = 16;           // storage buffer PathCountersGpu[], one per pixel, accumulated
+const uint kBindPathDfg = 17;                // storage buffer vec2[]: the split sum's table (energy compensation)
 const uint kPathTile = 8;                    // 8x8 threads per workgroup
 
 // How paths find the environment and emissive triangles (specialisation constant 11);
@@ -42,15 +43,15 @@ const uint kEnvSamplingSphere = 1; // triangles of a tessellated sphere by their
 // 128 bytes (the most every Vulkan device offers).
 struct PathTraceParams {
     LensCameraGpu camera;
-    uvec2 size;         // image size, pixels
-    uint sampleIndex;   // 0 for the first sample
-    uint seed;          // foldSeed(RenderSettings::seed) (shared/random.h)
-    uint maxDepth;      // surface interactions per path at most
-    uint rouletteDepth; // Russian roulette from this interaction on
-    vec2 jitterNdc;     // hybrid: this sample's G-buffer jitter, for the rays of pixels it missed
-    uvec2 envTableSize; // the lighting texel table's map size; 0 x 0: no environment to sample
+    uvec2 size;          // image size, pixels
+    uint sampleIndex;    // 0 for the first sample
+    uint seed;           // foldSeed(RenderSettings::seed) (shared/random.h)
+    uint maxDepth;       // surface interactions per path at most
+    uint rouletteDepth;  // Russian roulette from this interaction on
+    vec2 jitterNdc;      // hybrid: this sample's G-buffer jitter, for the rays of pixels it missed
+    uvec2 envTableSize;  // the lighting texel table's map size; 0 x 0: no environment to sample
     float radianceClamp; // > 0: a path's radiance is scaled down to this largest component (bias)
-    uint emitterCount;  // emissive triangles; 0: none to sample
+    uint emitterCount;   // emissive triangles; 0: none to sample
 };
 PENUMBRA_GPU_SIZE(PathTraceParams, 128);
 

@@ -14,6 +14,7 @@
 #include "penumbra/environment.h"
 #include "penumbra/image_io.h"
 #include "penumbra/renderer.h"
+#include "shared/gbuffer.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -242,6 +243,49 @@ TEST_F(PathTrace, AWhiteMirrorInTheFurnaceIsWhite) {
             // Hybrid's first hit is the rasteriser's: no ray for it.
             const uint64_t camera = quality == Quality::Hybrid ? 0u : p.paths;
             EXPECT_EQ(p.rays, camera + p.interactions) << toString(sampling);
+        }
+}
+
+TEST_F(PathTrace, EnergyCompensationKeepsARoughWhiteMetalWhite) {
+    // A white metal sphere of roughness 1 in the furnace. Single scattering loses much of the
+    // light among its facets (the sphere is darker than the environment); with compensation
+    // every pixel of it is 1 within the noise, in both path-traced qualities and in raster
+    // (whose split sum is scaled by the same table: exactly 1 up to rounding).
+    Scene scene = furnace();
+    Material rough;
+    rough.baseColorFactor = glm::vec4(1.0f);
+    rough.metallicFactor = 1.0f;
+    rough.roughnessFactor = 1.0f;
+    scene.materials = {rough};
+    for (Quality quality : {Quality::Raster, Quality::Reference, Quality::Hybrid})
+        for (bool compensation : {false, true}) {
+            RenderSettings settings = reference(quality == Quality::Raster ? 1 : 64, 5, 5);
+            settings.quality = quality;
+            settings.energyCompensation = compensation;
+            settings.readBackGBuffer = true;
+            auto out = test::renderer().render(scene, settings);
+            ASSERT_TRUE(out) << out.error().message;
+            double sum = 0.0, lowest = INFINITY, highest = 0.0;
+            size_t pixels = 0;
+            for (size_t p = 0; p < out->mean.pixelCount(); ++p) {
+                if (out->gbuffer.hit.pixels[p * 4] == gpu::kGBufferNoHit) continue;
+                const double v = out->mean.pixels[p * 4 + 1];
+                sum += v;
+                lowest = std::min(lowest, v);
+                highest = std::max(highest, v);
+                ++pixels;
+            }
+            const double mean = sum / double(std::max<size_t>(pixels, 1));
+            std::printf("rough white metal in the furnace, %s, compensation %s: %zu sphere pixels, mean %.4f, "
+                        "range %.4f..%.4f\n",
+                        std::string(toString(quality)).c_str(), compensation ? "on" : "off", pixels, mean, lowest,
+                        highest);
+            ASSERT_GT(pixels, 200u);
+            if (compensation) {
+                EXPECT_NEAR(mean, 1.0, 0.01) << toString(quality);
+            } else {
+                EXPECT_LT(mean, 0.8) << toString(quality) << ": single scattering loses energy";
+            }
         }
 }
 

@@ -6,7 +6,7 @@
 
 PENUMBRA_GPU_BEGIN
 
-// 88 bytes.
+// 92 bytes.
 struct BrdfCheckCase {
     BrdfSurface surface;
     vec3 n;
@@ -14,7 +14,7 @@ struct BrdfCheckCase {
     vec3 l;
     vec3 f; // written by the kernel
 };
-PENUMBRA_GPU_SIZE(BrdfCheckCase, 88);
+PENUMBRA_GPU_SIZE(BrdfCheckCase, 92);
 
 PENUMBRA_GPU_END
 #endif

@@ -12,14 +12,14 @@ PENUMBRA_GPU_BEGIN
 // The samples of one case: invocation i draws sample i % this of case i / this.
 const uint kBrdfLobeSamplesPerCase = 1000000u;
 
-// 68 bytes. The kernel writes one vec4 per sample: l, then its pdf.
+// 72 bytes. The kernel writes one vec4 per sample: l, then its pdf.
 struct BrdfLobeSamplesCase {
     BrdfSurface surface;
     vec3 n;
     vec3 v;
     uint seed;
 };
-PENUMBRA_GPU_SIZE(BrdfLobeSamplesCase, 68);
+PENUMBRA_GPU_SIZE(BrdfLobeSamplesCase, 72);
 
 PENUMBRA_GPU_END
 #endif

@@ -7,7 +7,7 @@
 
 PENUMBRA_GPU_BEGIN
 
-// 92 bytes.
+// 96 bytes.
 struct BrdfSamplingCase {
     BrdfSurface surface;
     vec3 n;
@@ -16,7 +16,7 @@ struct BrdfSamplingCase {
     vec3 l;    // written by the kernel
     float pdf; // written by the kernel
 };
-PENUMBRA_GPU_SIZE(BrdfSamplingCase, 92);
+PENUMBRA_GPU_SIZE(BrdfSamplingCase, 96);
 
 PENUMBRA_GPU_END
 #endif

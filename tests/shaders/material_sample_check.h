@@ -8,7 +8,7 @@
 
 PENUMBRA_GPU_BEGIN
 
-// 108 bytes.
+// 112 bytes.
 struct MaterialSampleCase {
     BrdfSurface surface;
     vec3 n;
@@ -19,7 +19,7 @@ struct MaterialSampleCase {
     vec3 weight; // written by the kernel
     uint delta;  // written by the kernel: 1 for the mirror's delta
 };
-PENUMBRA_GPU_SIZE(MaterialSampleCase, 108);
+PENUMBRA_GPU_SIZE(MaterialSampleCase, 112);
 
 PENUMBRA_GPU_END
 #endif

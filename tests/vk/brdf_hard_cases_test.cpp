@@ -17,6 +17,7 @@
 #include "brdf_sampling_check.comp.spv.h"
 #include "compute_device.h"
 #include "material_sample_check.comp.spv.h"
+#include "render/dfg_table.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -59,7 +60,8 @@ gpu::BrdfSamplingCase whiteMetalSample(uint32_t model, float roughness, vec3 n, 
     return {{vec3(1.0f), 1.0f, vec3(1.0f), roughness, 1.0f, model},
             n,
             v,
-            vec3((float(i) + 0.5f) / float(grid), (float(j) + 0.5f) / float(grid), 0.5f),
+            vec3(0.5f, (float(i) + 0.5f) / float(grid),
+                 (float(j) + 0.5f) / float(grid)), // u.x picks the lobe (1 for a metal)
             vec3(0.0f),
             0.0f};
 }
@@ -131,57 +133,82 @@ TEST(BrdfHardCases, EvaluationAndSamplingStayFinite) {
 TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
     // Directional albedo E(mu) = integral of f cos over the hemisphere, estimated as the mean
     // of f cos / pdf over a stratified grid of the material's own samples: sampled on the
-    // device, evaluated on the device. At most 1.01 for every model, roughness and angle; the
-    // loss of single scattering (no energy compensation yet) is printed as the hemispherical
-    // average 2 integral E(mu) mu dmu against roughness.
+    // device, evaluated on the device. Single scattering: at most 1.01 for every model,
+    // roughness and angle, and its loss printed as the hemispherical average 2 integral
+    // E(mu) mu dmu against roughness. With multiple-scattering compensation (the boost 1 / E - 1
+    // from the directional-albedo table at each angle, as the passes compute it), the same
+    // average is within 1% of 1 for every model and roughness.
     auto d = test::ComputeDevice::create();
     ASSERT_TRUE(d);
     const size_t before = d->ctx->validationLog().count();
     constexpr int kGrid = 64; // 64 x 64 stratified samples per (model, roughness, angle)
     constexpr int kAngles = 16;
     const float roughnesses[] = {0.05f, 0.25f, 0.5f, 0.75f, 1.0f};
+    const uint32_t models[] = {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated};
     const vec3 n(0, 0, 1);
     std::vector<gpu::BrdfSamplingCase> samples;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
-        for (float roughness : roughnesses)
-            for (int a = 0; a < kAngles; ++a) {
-                const vec3 v = atCosine((float(a) + 0.5f) / kAngles, 0.0f);
-                for (int i = 0; i < kGrid; ++i)
-                    for (int j = 0; j < kGrid; ++j)
-                        samples.push_back(whiteMetalSample(model, roughness, n, v, i, j, kGrid));
-            }
+    for (bool compensated : {false, true})
+        for (uint32_t model : models)
+            for (float roughness : roughnesses)
+                for (int a = 0; a < kAngles; ++a) {
+                    const float mu = (float(a) + 0.5f) / kAngles;
+                    const vec3 v = atCosine(mu, 0.0f);
+                    const glm::vec2 ab = render::dfgLookup(model, roughness, mu);
+                    for (int i = 0; i < kGrid; ++i)
+                        for (int j = 0; j < kGrid; ++j) {
+                            samples.push_back(whiteMetalSample(model, roughness, n, v, i, j, kGrid));
+                            if (compensated) samples.back().surface.energyBoost = gpu::brdfEnergyBoost(ab.x + ab.y);
+                        }
+                }
+    // Two runs: one buffer of every case would pass the 128 MiB a storage buffer may span.
+    std::vector<gpu::BrdfSamplingCase> second(samples.begin() + std::ptrdiff_t(samples.size() / 2), samples.end());
+    samples.resize(samples.size() / 2);
     auto ran = sampleThenEvaluate(*d, samples);
     ASSERT_TRUE(ran) << ran.error().message;
-    const std::vector<gpu::BrdfCheckCase>& evals = *ran;
+    auto ranSecond = sampleThenEvaluate(*d, second);
+    ASSERT_TRUE(ranSecond) << ranSecond.error().message;
+    std::vector<gpu::BrdfCheckCase> evals = std::move(*ran);
+    evals.insert(evals.end(), ranSecond->begin(), ranSecond->end());
+    samples.insert(samples.end(), second.begin(), second.end());
     size_t k = 0;
-    double worst = 0.0;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated}) {
-        const char* names[] = {"GGX", "Blinn-Phong", "Beckmann", "GGX, correlated Smith"};
-        std::printf("%s white metal, hemispherical average albedo by roughness:", names[model]);
-        for (float roughness : roughnesses) {
-            double average = 0.0;
-            for (int a = 0; a < kAngles; ++a) {
-                double sum = 0.0;
-                for (int s = 0; s < kGrid * kGrid; ++s, ++k) {
-                    const gpu::BrdfSamplingCase& c = samples[k];
-                    if (!(c.pdf > 0.0f)) continue;
-                    sum += double(evals[k].f.y) * double(glm::dot(c.n, c.l)) / double(c.pdf);
+    double worst = 0.0, worstCompensated = 0.0, worstAverage = 0.0;
+    const char* names[] = {"GGX", "Blinn-Phong", "Beckmann", "GGX, correlated Smith"};
+    for (bool compensated : {false, true})
+        for (uint32_t model : models) {
+            std::printf("%s white metal%s, hemispherical average albedo by roughness:", names[model],
+                        compensated ? ", compensated" : "");
+            for (float roughness : roughnesses) {
+                double average = 0.0, lowest = 2.0, highest = 0.0;
+                for (int a = 0; a < kAngles; ++a) {
+                    double sum = 0.0;
+                    for (int s = 0; s < kGrid * kGrid; ++s, ++k) {
+                        const gpu::BrdfSamplingCase& c = samples[k];
+                        if (!(c.pdf > 0.0f)) continue;
+                        sum += double(evals[k].f.y) * double(glm::dot(c.n, c.l)) / double(c.pdf);
+                    }
+                    const double albedo = sum / (kGrid * kGrid), mu = (a + 0.5) / kAngles;
+                    (compensated ? worstCompensated : worst) = std::max(compensated ? worstCompensated : worst, albedo);
+                    lowest = std::min(lowest, albedo);
+                    highest = std::max(highest, albedo);
+                    average += 2.0 * albedo * mu / kAngles;
                 }
-                const double albedo = sum / (kGrid * kGrid), mu = (a + 0.5) / kAngles;
-                worst = std::max(worst, albedo);
-                average += 2.0 * albedo * mu / kAngles;
+                std::printf(" %.2f: %.3f", double(roughness), average);
+                if (compensated) {
+                    std::printf(" (%.3f..%.3f)", lowest, highest);
+                    worstAverage = std::max(worstAverage, std::fabs(average - 1.0));
+                    EXPECT_NEAR(average, 1.0, 0.01) << names[model] << " roughness " << roughness;
+                }
+                if (!compensated && model == gpu::kBrdfGgx && roughness == 1.0f) {
+                    // Single scattering at alpha = 1 keeps well under half.
+                    EXPECT_GT(average, 0.3);
+                    EXPECT_LT(average, 0.6);
+                }
             }
-            std::printf(" %.2f: %.3f", double(roughness), average);
-            if (model == gpu::kBrdfGgx && roughness == 1.0f) {
-                // Single scattering at alpha = 1 keeps well under half: the energy compensation
-                // of issue 6 is there to restore it.
-                EXPECT_GT(average, 0.3);
-                EXPECT_LT(average, 0.6);
-            }
+            std::printf("\n");
         }
-        std::printf("\n");
-    }
-    std::printf("largest directional albedo over every case: %.4f\n", worst);
+    std::printf("largest directional albedo: %.4f single scattering, %.4f compensated; compensated averages within "
+                "%.4f of 1\n",
+                worst, worstCompensated, worstAverage);
     EXPECT_LE(worst, 1.01);
     EXPECT_EQ(d->ctx->validationLog().count(), before);
 }
@@ -228,7 +255,7 @@ TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
                 samples.push_back({{vec3(1.0f), 1.0f, vec3(1.0f), lim.roughness, 1.0f, lim.model},
                                    n,
                                    v,
-                                   vec3((float(i) + 0.5f) / float(kGrid), (float(j) + 0.5f) / float(kGrid), 0.5f),
+                                   vec3(0.5f, (float(i) + 0.5f) / float(kGrid), (float(j) + 0.5f) / float(kGrid)),
                                    vec3(0.0f),
                                    0.0f,
                                    vec3(0.0f),

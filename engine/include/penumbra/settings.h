@@ -136,6 +136,11 @@ struct RenderSettings {
     Tonemap tonemap = Tonemap::None;
     BrdfModel brdf = BrdfModel::Ggx;
     NormalStrategy normalStrategy = NormalStrategy::Keller;
+    // Multiple-scattering compensation: rough lobes keep the energy that single scattering
+    // among their facets loses (a white GGX metal at roughness 1 reflects 38% of what arrives
+    // on average without it, 100% with it), the lobe scaled by 1 + F0 (1 / E - 1) from the
+    // directional-albedo table. Off by default: glTF's BRDF is the single-scattering one.
+    bool energyCompensation = false;
     // Face size of the environment cube (the skybox, later the prefiltered lighting): a power
     // of two in 16..4096, or 0 for about one texel per pixel at the camera's field of view.
     uint32_t environmentCubeSize = 0;

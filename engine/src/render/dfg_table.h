@@ -13,4 +13,7 @@ namespace penumbra::render {
 // (N.V of 0 taken as 1e-3).
 const std::vector<glm::vec2>& dfgTable();
 
+// The table bilinear in N.V and roughness, as lib/dfg.glsl's specularAlbedo reads it.
+glm::vec2 dfgLookup(uint32_t model, float roughness, float nv);
+
 } // namespace penumbra::render

@@ -136,7 +136,8 @@ Result<DeferredPass> DeferredPass::create(vk::Context& ctx, DeferredVariant vari
                                      {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                                      {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage}});
-    const uint32_t constants[] = {variant.view, variant.brdf, variant.environmentLit ? 1u : 0u};
+    const uint32_t constants[] = {variant.view, variant.brdf, variant.environmentLit ? 1u : 0u,
+                                  uint32_t(variant.energyCompensation)};
     DeferredPass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_deferred_comp), bindings,
                                           sizeof(gpu::DeferredParams), constants);
@@ -224,10 +225,12 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
                      {gpu::kBindPathEmitters, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
-                     {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
+                     {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindPathDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
     std::vector<uint32_t> constants = materialConstants(variant.features); // then path_trace.comp's 6..8
-    constants.insert(constants.end(), {variant.brdf, variant.normalStrategy, uint32_t(variant.fromGBuffer),
-                                       variant.envSampling, kEnvSphereSubdivisions, variant.sampling});
+    constants.insert(constants.end(),
+                     {variant.brdf, variant.normalStrategy, uint32_t(variant.fromGBuffer), variant.envSampling,
+                      kEnvSphereSubdivisions, variant.sampling, uint32_t(variant.energyCompensation)});
     const VkDescriptorSetLayout sets[] = {textures};
     PathTracePass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,
@@ -260,6 +263,7 @@ void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gp
         .uniformTexelBuffer(gpu::kBindPathEmitterProbability, scene.emitterProbabilityTexels.handle())
         .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit].view())
         .storageBuffer(gpu::kBindPathCounters, counters.handle())
+        .storageBuffer(gpu::kBindPathDfg, scene.dfg.handle())
         .push(ctx, cmd, m_pipeline);
     const VkDescriptorSet textures = scene.textures.set();
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipeline.layout(), gpu::kTextureSet, 1, &textures, 0,

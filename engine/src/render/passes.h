@@ -53,6 +53,7 @@ struct DeferredVariant {
     uint32_t view = gpu::kViewShaded;
     uint32_t brdf = gpu::kBrdfGgx;
     bool environmentLit = false;
+    bool energyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
     auto operator<=>(const DeferredVariant&) const = default;
 };
 
@@ -76,6 +77,7 @@ struct PathVariant {
     bool fromGBuffer = false;                      // hybrid: paths start at the G-buffer's hits
     uint32_t envSampling = gpu::kEnvSamplingTable; // kEnvSamplingSphere binds GpuScene::lightingSphere
     uint32_t sampling = gpu::kSamplingMis;
+    bool energyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
     auto operator<=>(const PathVariant&) const = default;
 };
 

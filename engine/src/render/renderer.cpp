@@ -887,8 +887,9 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         const bool hybrid = s.quality == Quality::Hybrid && traced.apertureRadius == 0.0f;
         const bool sphere = s.environmentSampling == EnvironmentSampling::Sphere;
         if (sphere) PENUMBRA_TRY(buildLightingSphere(scene));
-        auto path = pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid,
-                              sphere ? gpu::kEnvSamplingSphere : gpu::kEnvSamplingTable, samplingOf(s)});
+        auto path =
+            pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid,
+                      sphere ? gpu::kEnvSamplingSphere : gpu::kEnvSamplingTable, samplingOf(s), s.energyCompensation});
         PENUMBRA_TRY(path);
         const render::GBufferPass* gbuffer = nullptr;
         if (hybrid) {
@@ -904,6 +905,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         variant.view = uint32_t(s.debugView);
         variant.brdf = brdfOf(s);
         variant.environmentLit = gpuScene->environmentLit;
+        variant.energyCompensation = s.energyCompensation;
         auto deferred = deferredPass(variant);
         PENUMBRA_TRY(deferred);
         batches = renderSamples(camera, *gpuScene, s, **gbuffer, **deferred, t, firstSample, out.timings);
