@@ -208,8 +208,9 @@ const std::vector<Option>& options() {
          [](CliOptions& o, std::string_view v) {
              auto n = parseNormalStrategy(v);
              if (!n)
-                 return Result<void>(badInput("--normal-strategy: expected none, flip, keller or switch, got '" +
-                                              std::string(v) + "'"));
+                 return Result<void>(
+                     badInput("--normal-strategy: expected none, flip, keller, switch or microfacet, got '" +
+                              std::string(v) + "'"));
              o.settings.normalStrategy = *n;
              return Result<void>();
          }},
@@ -370,7 +371,9 @@ usage: penumbra-render [options]
                          (1 + F0 (1 / E - 1), E the lobe's directional albedo); off by default
   --normal-strategy S    shading normals whose view reflection would dip below the surface:
                          keller (default: bent to keep it above), flip (mirrored toward the
-                         viewer), switch (Lambert about the geometric normal there) or none
+                         viewer), switch (Lambert about the geometric normal there),
+                         microfacet (the mapped normal plus a tangent facet as one microsurface,
+                         Schuessler et al. 2017; raster shades it as keller) or none
   --quality Q            raster (default): the G-buffer shaded by the punctual lights and the
                          prefiltered environment, no shadows or indirect light; hybrid: path
                          tracing from the G-buffer's first hits; reference: path tracing from

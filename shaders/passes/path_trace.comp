@@ -24,6 +24,7 @@
 #include "shared/env_sampling.h"
 #include "shared/env_sphere.h"
 #include "shared/environment_gpu.h"
+#include "shared/microfacet_normal_mapping.h"
 #include "shared/mis.h"
 #include "shared/normal_mapping.h"
 #include "shared/path_trace.h"
@@ -40,6 +41,9 @@ layout(constant_id = 9) const uint kEnvSampling = kEnvSamplingTable;
 layout(constant_id = 10) const uint kEnvSphereN = 32u;
 layout(constant_id = 11) const uint kSampling = kSamplingMis;
 layout(constant_id = 12) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
+// Microfacet-based normal mapping (shared/microfacet_normal_mapping.h): the material is the
+// two-facet microsurface over ng, evaluated, sampled and weighted as one BRDF.
+const bool kMicrofacetNormals = kNormalStrategy == kNormalStrategyMicrofacet;
 
 #define PENUMBRA_BVH_BINDING kBindPathBvh
 #define PENUMBRA_BVH_COUNT_VISITS
@@ -245,8 +249,11 @@ void main() {
             origin = offsetRayOrigin(position, positionError, ng, -ng); // cut out: the path goes on through
             continue;
         }
-        MaterialPoint mp = materialPoint(m, n, tangent, ng, v, uv0, uv1, kNoFootprint, kNormalStrategy);
+        MaterialPoint mp = materialPoint(m, n, tangent, ng, v, uv0, uv1, kNoFootprint,
+                                         kMicrofacetNormals ? kNormalStrategyNone : kNormalStrategy);
         n = mp.n;
+        MicrofacetNormalFrame facets;
+        if (kMicrofacetNormals) facets = microfacetNormalFrame(n, ng);
         float emitWeight = 1.0; // camera rays see emitters as they are
         if (depth > 0u && params.emitterCount > 0u && kSampling != kSamplingBrdf && !lastDelta) {
             float lightPdf = emitterPdf(hit.triangle, 0.5 * twiceArea, hit.t, abs(dot(ngWinding, dir)));
@@ -269,19 +276,29 @@ void main() {
             float distance;
             vec3 e = lightIncident(loadLight(k), position, l, distance);
             float nl = dot(n, l);
-            if (nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance))
-                radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
+            if ((kMicrofacetNormals || nl > 0.0) && dot(ng, l) > 0.0 && visible(from, l, distance)) {
+                if (kMicrofacetNormals)
+                    radiance += throughput * microfacetNormalBrdfCos(s, facets, ng, v, l) * e;
+                else
+                    radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
+            }
         }
         if (envLight && kSampling != kSamplingBrdf && !deltaOnly) {
             vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 2u);
             float pdfLight;
             vec3 l = sampleLighting(ue.xyz, pdfLight);
             float nl = dot(n, l);
-            if (pdfLight > 0.0 && nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, kBvhInfinity)) {
-                float weight =
-                    kSampling == kSamplingMis ? powerHeuristic(pdfLight, materialPdf(s, n, v, l)) : 1.0;
-                radiance += throughput * materialBrdf(s, n, v, l) * environmentRadianceOf(lighting, l) * nl *
-                            (weight / pdfLight);
+            if (pdfLight > 0.0 && (kMicrofacetNormals || nl > 0.0) && dot(ng, l) > 0.0 &&
+                visible(from, l, kBvhInfinity)) {
+                float pdfMaterial =
+                    kMicrofacetNormals ? microfacetNormalPdf(s, facets, ng, v, l) : materialPdf(s, n, v, l);
+                float weight = kSampling == kSamplingMis ? powerHeuristic(pdfLight, pdfMaterial) : 1.0;
+                if (kMicrofacetNormals)
+                    radiance += throughput * microfacetNormalBrdfCos(s, facets, ng, v, l) *
+                                environmentRadianceOf(lighting, l) * (weight / pdfLight);
+                else
+                    radiance += throughput * materialBrdf(s, n, v, l) * environmentRadianceOf(lighting, l) * nl *
+                                (weight / pdfLight);
             }
         }
         if (params.emitterCount > 0u && kSampling != kSamplingBrdf && depth + 1u < params.maxDepth && !deltaOnly) {
@@ -290,14 +307,25 @@ void main() {
             float distance, pdfLight;
             vec3 le = sampleEmitter(ue.xyz, from, l, distance, pdfLight);
             float nl = dot(n, l);
-            if (pdfLight > 0.0 && nl > 0.0 && dot(ng, l) > 0.0 && visible(from, l, distance)) {
-                float weight =
-                    kSampling == kSamplingMis ? powerHeuristic(pdfLight, materialPdf(s, n, v, l)) : 1.0;
-                radiance += throughput * materialBrdf(s, n, v, l) * le * nl * (weight / pdfLight);
+            if (pdfLight > 0.0 && (kMicrofacetNormals || nl > 0.0) && dot(ng, l) > 0.0 &&
+                visible(from, l, distance)) {
+                float pdfMaterial =
+                    kMicrofacetNormals ? microfacetNormalPdf(s, facets, ng, v, l) : materialPdf(s, n, v, l);
+                float weight = kSampling == kSamplingMis ? powerHeuristic(pdfLight, pdfMaterial) : 1.0;
+                if (kMicrofacetNormals)
+                    radiance += throughput * microfacetNormalBrdfCos(s, facets, ng, v, l) * le * (weight / pdfLight);
+                else
+                    radiance += throughput * materialBrdf(s, n, v, l) * le * nl * (weight / pdfLight);
             }
         }
         vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 1u);
-        MaterialSample ms = sampleMaterialWeighted(s, n, v, u.xyz);
+        MaterialSample ms;
+        if (kMicrofacetNormals) { // a walk over the two facets
+            ms = sampleMicrofacetNormal(s, facets, ng, v, u.xyz, params.seed, uvec2(pixel), params.sampleIndex,
+                                        0x10000u + 2u * kMicrofacetMaxVisits * depth);
+        } else {
+            ms = sampleMaterialWeighted(s, n, v, u.xyz);
+        }
         vec3 l = ms.l;
         if (!(ms.pdf > 0.0) || dot(ng, l) <= 0.0) break; // below the surface: the path ends
         throughput *= ms.weight;

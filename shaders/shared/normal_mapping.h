@@ -13,6 +13,9 @@ const uint kNormalStrategyNone = 0u;   // the mapped normal as it is, even facin
 const uint kNormalStrategyFlip = 1u;   // a mapped normal facing away from the viewer is mirrored to face it
 const uint kNormalStrategyKeller = 2u; // bent so the mirror direction stays above the surface (Keller et al. 2017)
 const uint kNormalStrategySwitch = 3u; // where the mapped normal fails, a Lambert lobe about the geometric normal
+// Microfacet-based normal mapping (shared/microfacet_normal_mapping.h) in the path tracer;
+// the raster, whose split sum has no two-facet form, shades it as the Keller bend.
+const uint kNormalStrategyMicrofacet = 4u;
 
 // The smallest elevation (cosine to the geometric normal) the Keller bend leaves the
 // reflected view direction at.
@@ -65,7 +68,7 @@ PENUMBRA_FN vec3 shadingNormal(uint strategy, vec3 ns, vec3 ng, vec3 v, float al
         float c = dot(ns, v);
         return c < 0.0f ? normalize(ns - 2.0f * c * v) : ns;
     }
-    if (strategy == kNormalStrategyKeller) {
+    if (strategy == kNormalStrategyKeller || strategy == kNormalStrategyMicrofacet) {
         vec3 r = 2.0f * dot(ns, v) * ns - v; // v mirrored about ns
         float a = dot(ng, r);
         float floorCos = min(clamp(2.0f * alpha, kNormalKellerMinCosine, 0.5f), max(dot(ng, v), 0.0f));

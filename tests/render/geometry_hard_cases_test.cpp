@@ -81,8 +81,8 @@ class GeometryHardCases : public test::GpuTest {};
 TEST_F(GeometryHardCases, EveryQualityStaysFinite) {
     const Scene scene = hardGeometry();
     for (Quality q : {Quality::Raster, Quality::Hybrid, Quality::Reference}) {
-        for (NormalStrategy strategy :
-             {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Keller, NormalStrategy::Switch}) {
+        for (NormalStrategy strategy : {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Keller,
+                                        NormalStrategy::Switch, NormalStrategy::Microfacet}) {
             RenderSettings s;
             s.width = 64;
             s.height = 48;

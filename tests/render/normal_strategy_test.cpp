@@ -106,7 +106,7 @@ class NormalStrategyHardCase : public test::GpuTest {};
 
 TEST_F(NormalStrategyHardCase, BumpsAtGrazingStayWithinOne) {
     const NormalStrategy strategies[] = {NormalStrategy::None, NormalStrategy::Flip, NormalStrategy::Switch,
-                                         NormalStrategy::Keller};
+                                         NormalStrategy::Keller, NormalStrategy::Microfacet};
     for (float roughness : {0.0f, 0.3f})
         for (Quality quality : {Quality::Raster, Quality::Reference})
             for (NormalStrategy strategy : strategies) {
@@ -138,7 +138,8 @@ TEST_F(NormalStrategyHardCase, BumpsAtGrazingStayWithinOne) {
                 EXPECT_EQ(f.aboveNoise, 0u) << toString(strategy);
                 EXPECT_LE(f.brightest, 1.0f + 0.2f) << toString(strategy);
                 EXPECT_EQ(out->paths.rejected, 0u);
-                if (strategy == NormalStrategy::Keller || strategy == NormalStrategy::Switch) {
+                if (strategy == NormalStrategy::Keller || strategy == NormalStrategy::Switch ||
+                    strategy == NormalStrategy::Microfacet) {
                     EXPECT_GE(f.darkest, 0.5f) << toString(strategy) << ": no black fringe";
                 }
                 if (quality == Quality::Reference && strategy == NormalStrategy::None) {

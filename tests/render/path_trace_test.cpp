@@ -320,6 +320,70 @@ TEST_F(PathTrace, SamplingStrategiesAgree) {
     }
 }
 
+TEST_F(PathTrace, MicrofacetNormalMappingStrategiesAgree) {
+    // The same three estimates with microfacet-based normal mapping on a floor that is a rough
+    // metal under a normal map of 30 to 75 degree tilts: the walk's once-visiting paths are
+    // weighed by MIS against light samples that evaluate them in closed form, the longer paths
+    // count in full; if the two disagreed on any path the images would differ.
+    Scene s = strategiesScene();
+    Mesh& floor = s.meshes[2];
+    floor.uv0 = {{0, 0}, {3, 0}, {0, 3}, {3, 3}};
+    floor.tangents.assign(4, glm::vec4(1, 0, 0, 1));
+    Image img{"tilts", 4, 4, std::vector<uint8_t>(64)};
+    for (uint32_t i = 0; i < 16; ++i) {
+        const float tilt = glm::radians(30.0f + 3.0f * float(i)), phi = 0.4f * float(i);
+        const glm::vec3 n(std::sin(tilt) * std::cos(phi), std::sin(tilt) * std::sin(phi), std::cos(tilt));
+        const glm::ivec3 c = glm::ivec3(glm::round((0.5f * n + 0.5f) * 255.0f));
+        img.rgba8[i * 4] = uint8_t(c.x), img.rgba8[i * 4 + 1] = uint8_t(c.y), img.rgba8[i * 4 + 2] = uint8_t(c.z);
+        img.rgba8[i * 4 + 3] = 255;
+    }
+    s.images = {img};
+    Sampler nearest;
+    nearest.magFilter = nearest.minFilter = FilterMode::Nearest;
+    nearest.mipmaps = false;
+    s.samplers = {nearest};
+    Material floorMetal;
+    floorMetal.baseColorFactor = glm::vec4(0.9f, 0.9f, 0.8f, 1.0f);
+    floorMetal.metallicFactor = 1.0f;
+    floorMetal.roughnessFactor = 0.6f;
+    floorMetal.normalTexture.image = 0;
+    s.materials[2] = floorMetal;
+    std::vector<RenderOutput> outs;
+    for (LightSampling sampling : {LightSampling::Mis, LightSampling::Brdf, LightSampling::Nee}) {
+        RenderSettings settings = reference(64, 4, 3);
+        settings.width = 48;
+        settings.height = 36;
+        settings.sampling = sampling;
+        settings.normalStrategy = NormalStrategy::Microfacet;
+        settings.seed = uint64_t(sampling) + 11;
+        auto out = test::renderer().render(s, settings);
+        ASSERT_TRUE(out) << out.error().message;
+        EXPECT_EQ(out->paths.rejected, 0u);
+        (void)writePng(test::scratchPath("path_trace", "microfacet_" + std::string(toString(sampling)) + ".png"),
+                       out->display);
+        outs.push_back(std::move(*out));
+    }
+    const double tests = double(outs[0].mean.pixelCount() * 3);
+    for (size_t k : {1u, 2u}) {
+        double worst = 0.0;
+        const size_t failed = differingChannels(outs[0], outs[k], 64, worst);
+        // The image means, whose standard error is small enough to see a bias of 1%.
+        double sum = 0.0, var = 0.0;
+        for (size_t i = 0; i < outs[0].mean.pixels.size(); ++i)
+            if (i % 4 != 3) {
+                sum += double(outs[0].mean.pixels[i]) - double(outs[k].mean.pixels[i]);
+                var += (double(outs[0].variance.pixels[i]) + double(outs[k].variance.pixels[i])) / 64.0;
+            }
+        const double zMean = std::fabs(sum) / std::sqrt(var);
+        std::printf("microfacet normal mapping, mis vs %s: %zu of %.0f pixel channels differ significantly (worst "
+                    "|z| %.2f), image means %.4f and %.4f (|z| %.2f)\n",
+                    k == 1 ? "brdf" : "nee", failed, tests, worst, colourMean(outs[0].mean), colourMean(outs[k].mean),
+                    zMean);
+        EXPECT_LE(double(failed), 0.0025 * tests) << (k == 1 ? "brdf" : "nee");
+        EXPECT_LT(zMean, 4.0) << (k == 1 ? "brdf" : "nee");
+    }
+}
+
 TEST_F(PathTrace, EnvironmentStrategiesAgree) {
     // Light samples from the texel table and from the tessellated sphere: two proposals for
     // the same integral (the radiance is the map's either way), so with light samples only and

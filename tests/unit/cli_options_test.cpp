@@ -78,7 +78,8 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
         {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
         {{"r", "--brdf", "phong"}, "--brdf: expected ggx, ggx-correlated, beckmann or blinn-phong, got 'phong'"},
         {{"r", "--tonemap", "filmic"}, "--tonemap: expected none, reinhard or aces, got 'filmic'"},
-        {{"r", "--normal-strategy", "bend"}, "--normal-strategy: expected none, flip, keller or switch, got 'bend'"},
+        {{"r", "--normal-strategy", "bend"},
+         "--normal-strategy: expected none, flip, keller, switch or microfacet, got 'bend'"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},
     };
     for (const Case& c : cases) {

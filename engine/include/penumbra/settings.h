@@ -51,6 +51,9 @@ enum class NormalStrategy {
     Flip,   // a shading normal facing away from the viewer is mirrored to face it
     Keller, // bent so the reflected view direction stays just above the surface (Keller et al. 2017)
     Switch, // where the mapped normal fails (the view or its reflection below), Lambert about the geometric normal
+    // Microfacet-based normal mapping (Schuessler et al. 2017): the mapped normal and a tangent
+    // facet as one microsurface, energy-conserving, in path tracing; raster shades the bend.
+    Microfacet,
 };
 
 std::string_view toString(NormalStrategy n);

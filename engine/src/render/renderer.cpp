@@ -56,7 +56,8 @@ constexpr Named<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"},
 constexpr Named<NormalStrategy> kNormalStrategies[] = {{NormalStrategy::None, "none"},
                                                        {NormalStrategy::Flip, "flip"},
                                                        {NormalStrategy::Keller, "keller"},
-                                                       {NormalStrategy::Switch, "switch"}};
+                                                       {NormalStrategy::Switch, "switch"},
+                                                       {NormalStrategy::Microfacet, "microfacet"}};
 constexpr Named<Tonemap> kTonemaps[] = {
     {Tonemap::None, "none"}, {Tonemap::Reinhard, "reinhard"}, {Tonemap::Aces, "aces"}};
 constexpr Named<Quality> kQualities[] = {
@@ -208,10 +209,11 @@ Result<void> validateSettings(const RenderSettings& s) {
 }
 
 uint32_t normalStrategyOf(const RenderSettings& s) {
-    return s.normalStrategy == NormalStrategy::None     ? gpu::kNormalStrategyNone
-           : s.normalStrategy == NormalStrategy::Flip   ? gpu::kNormalStrategyFlip
-           : s.normalStrategy == NormalStrategy::Switch ? gpu::kNormalStrategySwitch
-                                                        : gpu::kNormalStrategyKeller;
+    return s.normalStrategy == NormalStrategy::None         ? gpu::kNormalStrategyNone
+           : s.normalStrategy == NormalStrategy::Flip       ? gpu::kNormalStrategyFlip
+           : s.normalStrategy == NormalStrategy::Switch     ? gpu::kNormalStrategySwitch
+           : s.normalStrategy == NormalStrategy::Microfacet ? gpu::kNormalStrategyMicrofacet
+                                                            : gpu::kNormalStrategyKeller;
 }
 
 uint32_t samplingOf(const RenderSettings& s) {
