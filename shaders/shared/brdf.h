@@ -185,7 +185,10 @@ PENUMBRA_FN vec3 materialBrdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
     vec3 h = hl > 0.0f ? hs / hl : n; // v = -l cannot happen with both above the surface
     float nh = dot(n, h);
     vec3 nxh = cross(n, h);
-    float vh = dot(v, h);
+    // V.H and L.H are equal but round differently (and a fused multiply-add reorders them):
+    // their mean is the same number whichever way round v and l come, so f is reciprocal to
+    // the bit.
+    float vh = 0.5f * (dot(v, h) + dot(l, h));
     float lobe = brdfIsMirror(s.roughness)
                      ? 0.0f // a delta: sampled, never evaluated
                      : microfacetLobe(s.model, brdfAlpha(s.roughness), nh, dot(nxh, nxh), nv, nl, vh);

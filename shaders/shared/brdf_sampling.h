@@ -137,9 +137,12 @@ PENUMBRA_FN MaterialSample sampleMaterialWeighted(BrdfSurface s, vec3 n, vec3 v,
     r.delta = false;
     // v should be unit length; one that is zero, denormal or a little long still gives a
     // finite answer (a denormal v would otherwise reach the visible-normal frame as 0 / 0).
+    // One that is unit within rounding is used as it is, so that the weight is the very f cos /
+    // pdf an evaluation of the same v and l gives (at grazing angles a smooth lobe's D moves by
+    // 1e-3 when v moves by an ulp).
     float vv = dot(v, v);
     if (!(vv > 1e-30f)) return r;
-    v = v * (1.0f / sqrt(vv));
+    if (abs(vv - 1.0f) > 1e-6f) v = v * (1.0f / sqrt(vv));
     float nv = dot(n, v);
     if (nv <= 0.0f) return r;
     float pSpecular = specularLobeProbability(s);

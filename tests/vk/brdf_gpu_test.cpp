@@ -103,6 +103,9 @@ TEST(BrdfGpu, SamplingAgreesWithCpp) {
     std::printf("%zu samples: worst direction difference %.2e, worst pdf difference %.2e (relative above 1)\n",
                 cases.size(), worstL, worstPdf);
     EXPECT_LT(worstL, 1e-4);
-    EXPECT_LT(worstPdf, 1e-3);
+    // 3e-3: a smooth lobe seen at grazing angles (Beckmann at roughness 0.05, N.V 0.01) has
+    // pdfs near 1.5e5 from a half vector v + l of length 0.03, where an ulp of v or l moves h by
+    // 2e-6 rad and D by 2e-3; the two compilations round (and fuse) differently there.
+    EXPECT_LT(worstPdf, 3e-3);
     EXPECT_EQ(d->ctx->validationLog().count(), before);
 }

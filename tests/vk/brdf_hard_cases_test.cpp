@@ -294,3 +294,87 @@ TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
     }
     EXPECT_EQ(d->ctx->validationLog().count(), before);
 }
+
+TEST(BrdfHardCases, SampleWeightsMatchEvaluationAndModelsAreReciprocal) {
+    // On the device: every material sample's weight (what the path tracer multiplies by)
+    // equals f cos / pdf from the evaluation of the same direction within 1e-3 relative, and a
+    // sample without a pdf carries no weight; f(v, l) = f(l, v) within 1e-5 relative for every
+    // model. Energy compensation scales the lobe by a factor of N.V alone: not reciprocal, and
+    // the test states by how much.
+    auto d = test::ComputeDevice::create();
+    ASSERT_TRUE(d);
+    const size_t before = d->ctx->validationLog().count();
+    test::TestRng rng{23};
+    const vec3 n(0, 0, 1);
+    std::vector<gpu::MaterialSampleCase> samples;
+    std::vector<gpu::BrdfCheckCase> pairs;
+    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+        for (int i = 0; i < 4000; ++i) {
+            const gpu::BrdfSurface s{vec3(rng.uniform(), rng.uniform(), rng.uniform()),
+                                     rng.uniform() < 0.3f ? 1.0f : rng.uniform(),
+                                     vec3(1.0f),
+                                     0.04f + 0.96f * rng.uniform(),
+                                     rng.uniform(),
+                                     model,
+                                     0.0f};
+            const vec3 v = atCosine(std::max(rng.uniform(), 1e-3f), 6.2832f * rng.uniform());
+            const vec3 l = atCosine(std::max(rng.uniform(), 1e-3f), 6.2832f * rng.uniform());
+            samples.push_back(
+                {s, n, v, vec3(rng.uniform(), rng.uniform(), rng.uniform()), vec3(0.0f), 0.0f, vec3(0.0f), 0u});
+            pairs.push_back({s, n, v, l, vec3(0.0f)});
+            pairs.push_back({s, n, l, v, vec3(0.0f)});
+            // Compensation as the passes apply it: the boost for the view's N.V.
+            auto boosted = [&](vec3 view) {
+                gpu::BrdfSurface c = s;
+                const glm::vec2 ab = render::dfgLookup(model, s.roughness, view.z);
+                c.energyBoost = gpu::brdfEnergyBoost(ab.x + ab.y);
+                return c;
+            };
+            pairs.push_back({boosted(v), n, v, l, vec3(0.0f)});
+            pairs.push_back({boosted(l), n, l, v, vec3(0.0f)});
+        }
+    auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_material_sample_check_comp), samples);
+    ASSERT_TRUE(ran) << ran.error().message;
+    std::vector<gpu::BrdfCheckCase> evals;
+    for (const gpu::MaterialSampleCase& c : samples)
+        evals.push_back({c.surface, c.n, c.v, c.pdf > 0.0f ? c.l : c.n, vec3(0.0f)});
+    auto ranEvals = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), evals);
+    ASSERT_TRUE(ranEvals) << ranEvals.error().message;
+    auto ranPairs = d->runInPlace(PENUMBRA_SPIRV(kSpirv_brdf_check_comp), pairs);
+    ASSERT_TRUE(ranPairs) << ranPairs.error().message;
+    double worstWeight = 0.0;
+    size_t withPdf = 0, weightWithoutPdf = 0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const gpu::MaterialSampleCase& c = samples[i];
+        if (!(c.pdf > 0.0f)) {
+            weightWithoutPdf += c.weight != vec3(0.0f);
+            continue;
+        }
+        ++withPdf;
+        // Relative to the weight's largest channel: a channel near zero beside a large one
+        // carries the large one's rounding.
+        const vec3 expected = evals[i].f * glm::dot(c.n, c.l) / c.pdf;
+        const double scale = std::max(1e-6, double(std::max(expected.x, std::max(expected.y, expected.z))));
+        for (int k = 0; k < 3; ++k)
+            worstWeight = std::max(worstWeight, double(std::fabs(c.weight[k] - expected[k])) / scale);
+    }
+    double worstReciprocal = 0.0, worstCompensated = 0.0;
+    for (size_t i = 0; i < pairs.size(); i += 4)
+        for (int k = 0; k < 3; ++k) {
+            const float a = pairs[i].f[k], b = pairs[i + 1].f[k], ca = pairs[i + 2].f[k], cb = pairs[i + 3].f[k];
+            worstReciprocal = std::max(worstReciprocal, double(std::fabs(a - b) / std::max(1e-6f, std::fabs(a))));
+            worstCompensated = std::max(worstCompensated, double(std::fabs(ca - cb) / std::max(1e-6f, std::fabs(ca))));
+        }
+    std::printf("%zu samples with a pdf: weight against f cos / pdf within %.2e relative; %zu without a pdf carry a "
+                "weight\n",
+                withPdf, worstWeight, weightWithoutPdf);
+    std::printf("f(v, l) against f(l, v): within %.2e relative; with energy compensation (each direction's own "
+                "boost) apart by up to %.2e (not reciprocal)\n",
+                worstReciprocal, worstCompensated);
+    EXPECT_GT(withPdf, samples.size() / 2);
+    EXPECT_LE(worstWeight, 1e-3);
+    EXPECT_EQ(weightWithoutPdf, 0u);
+    EXPECT_LE(worstReciprocal, 1e-5);
+    EXPECT_GT(worstCompensated, 1e-3) << "compensation depends on N.V alone";
+    EXPECT_EQ(d->ctx->validationLog().count(), before);
+}
