@@ -23,6 +23,7 @@ add_library(penumbra STATIC
   src/scene/gltf_materials.cpp
   src/scene/gltf_meshes.cpp
   src/scene/gltf_nodes.cpp
+  src/scene/materials.cpp
   src/scene/mikktspace.cpp
   src/scene/scene.cpp
   src/scene/tangents.cpp

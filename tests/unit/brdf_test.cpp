@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "penumbra/materials.h"
+
 #include "shared/brdf.h"
 #include "test_util.h"
 
@@ -183,4 +185,40 @@ TEST(Brdf, HardArgumentsStayFinite) {
                         ASSERT_EQ(f, vec3(0.0f)) << "below the surface";
                     }
                 }
+}
+
+TEST(Brdf, LecturePresets) {
+    // The metal table by name, and the lecture's Blinn-Phong exponents through the roughness
+    // conversion: roughnessForBlinnPhongExponent(e) gives a material whose Blinn-Phong lobe is
+    // exactly the lecture's (e + 2) / (2 pi) (N.H)^e.
+    const char* names[] = {"iron", "copper", "gold", "aluminum", "silver"};
+    for (const char* name : names) {
+        const auto m = parseMetalPreset(name);
+        ASSERT_TRUE(m) << name;
+        EXPECT_EQ(toString(*m), name);
+        const Material mat = metalMaterial(*m, 0.3f);
+        EXPECT_EQ(mat.metallicFactor, 1.0f);
+        EXPECT_EQ(mat.roughnessFactor, 0.3f);
+        EXPECT_EQ(glm::vec3(mat.baseColorFactor), metalReflectance(*m));
+    }
+    EXPECT_FALSE(parseMetalPreset("brass"));
+    EXPECT_EQ(metalReflectance(MetalPreset::Gold), vec3(1.00f, 0.71f, 0.29f));
+    EXPECT_EQ(metalReflectance(MetalPreset::Copper), vec3(0.95f, 0.64f, 0.54f));
+    const float expectedRoughness[] = {0.904f, 0.639f, 0.443f, 0.251f};
+    for (size_t i = 0; i < std::size(kLectureBlinnPhongExponents); ++i) {
+        const float e = kLectureBlinnPhongExponents[i];
+        const float r = roughnessForBlinnPhongExponent(e);
+        EXPECT_NEAR(r, expectedRoughness[i], 1e-3f) << "exponent " << e;
+        EXPECT_NEAR(blinnPhongExponent(r), e, 1e-4f * e) << "exponent " << e;
+        for (float theta : {0.0f, 0.05f, 0.3f, 1.0f}) {
+            const float c = std::cos(theta), s2 = std::sin(theta) * std::sin(theta);
+            const double lecture = (e + 2.0) / (2.0 * M_PI) * std::pow(double(c), double(e));
+            const double d = gpu::blinnPhongD(c, s2, gpu::blinnPhongExponent(gpu::brdfAlpha(r)));
+            EXPECT_NEAR(d, lecture, 1e-3 * lecture + 1e-9) << "exponent " << e << " theta " << theta;
+        }
+    }
+    EXPECT_EQ(roughnessForBlinnPhongExponent(0.0f), 1.0f);
+    std::printf("lecture Blinn-Phong exponents 1, 10, 50, 500 are roughness %.3f, %.3f, %.3f, %.3f\n",
+                double(roughnessForBlinnPhongExponent(1.0f)), double(roughnessForBlinnPhongExponent(10.0f)),
+                double(roughnessForBlinnPhongExponent(50.0f)), double(roughnessForBlinnPhongExponent(500.0f)));
 }

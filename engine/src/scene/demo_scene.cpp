@@ -3,6 +3,7 @@
 // procedural normal map, under a sun; the camera has a lens focused on the middle row.
 #include <cmath>
 
+#include "penumbra/materials.h"
 #include "penumbra/scene.h"
 
 namespace penumbra {
@@ -12,16 +13,6 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 
 // k_s (linear RGB) from SEED-NOTES section 5.
-struct Metal {
-    const char* name;
-    glm::vec3 ks;
-};
-constexpr Metal kMetals[] = {{"iron", {0.56f, 0.57f, 0.58f}},
-                             {"copper", {0.95f, 0.64f, 0.54f}},
-                             {"gold", {1.00f, 0.71f, 0.29f}},
-                             {"aluminum", {0.91f, 0.92f, 0.92f}},
-                             {"silver", {0.95f, 0.93f, 0.88f}}};
-
 Mesh makeSphere(std::string name, uint32_t material, uint32_t rings = 32, uint32_t segments = 64) {
     Mesh m;
     m.name = std::move(name);
@@ -137,9 +128,9 @@ Scene makeDemoScene() {
     const float roughness[] = {0.15f, 0.55f};
     for (int row = 0; row < 2; ++row)
         for (int i = 0; i < 5; ++i) {
-            const Metal& metal = kMetals[i];
-            s.materials.push_back(material((std::string(metal.name) + (row ? " rough" : " polished")).c_str(), metal.ks,
-                                           1.0f, roughness[row]));
+            Material metal = metalMaterial(MetalPreset(i), roughness[row]); // the lecture's table, in its order
+            metal.name += row ? " rough" : " polished";
+            s.materials.push_back(std::move(metal));
             const uint32_t mat = uint32_t(s.materials.size() - 1);
             Mesh sphere = s.meshes[0];
             sphere.material = mat;
