@@ -98,6 +98,59 @@ Result<void> depthOfField(Renderer& renderer, const PreparedScene& scene) {
     return {};
 }
 
+// What each material and normal-mapping choice costs: the demo scene at 320x180, 4 samples
+// per pixel, reference quality, depth 4, the fastest of `frames` frames after one that
+// compiles the pipeline, as a ratio to the default (GGX, Keller bend, no compensation).
+Result<void> materialCosts(Renderer& renderer, const PreparedScene& scene, uint32_t frames) {
+    std::printf("\nMaterial and normal-mapping costs at 320x180, 4 spp, reference quality, depth 4 (fastest of %u "
+                "frames after a warm-up):\n",
+                frames);
+    std::printf("  %-36s %10s %8s %12s\n", "variant", "frame ms", "ratio", "image mean");
+    struct Variant {
+        const char* name;
+        BrdfModel brdf;
+        NormalStrategy normals;
+        bool compensation;
+    };
+    const Variant variants[] = {{"ggx, keller (default)", BrdfModel::Ggx, NormalStrategy::Keller, false},
+                                {"ggx-correlated", BrdfModel::GgxCorrelated, NormalStrategy::Keller, false},
+                                {"beckmann", BrdfModel::Beckmann, NormalStrategy::Keller, false},
+                                {"blinn-phong", BrdfModel::BlinnPhong, NormalStrategy::Keller, false},
+                                {"energy compensation", BrdfModel::Ggx, NormalStrategy::Keller, true},
+                                {"normal strategy none", BrdfModel::Ggx, NormalStrategy::None, false},
+                                {"normal strategy flip", BrdfModel::Ggx, NormalStrategy::Flip, false},
+                                {"normal strategy switch", BrdfModel::Ggx, NormalStrategy::Switch, false},
+                                {"normal strategy microfacet", BrdfModel::Ggx, NormalStrategy::Microfacet, false}};
+    double baseline = 0.0;
+    for (const Variant& v : variants) {
+        RenderSettings s;
+        s.width = 320;
+        s.height = 180;
+        s.spp = 4;
+        s.maxDepth = 4;
+        s.quality = Quality::Reference;
+        s.brdf = v.brdf;
+        s.normalStrategy = v.normals;
+        s.energyCompensation = v.compensation;
+        s.seed = 5;
+        double best = 1e30, mean = 0.0;
+        for (uint32_t f = 0; f <= frames; ++f) {
+            const auto t1 = std::chrono::steady_clock::now();
+            auto out = renderer.render(scene, s);
+            PENUMBRA_TRY(out);
+            const double ms = msSince(t1);
+            if (f > 0) best = std::min(best, ms); // frame 0 compiles the variant's pipeline
+            double sum = 0.0;
+            for (size_t i = 0; i < out->mean.pixels.size(); ++i)
+                if (i % 4 != 3) sum += out->mean.pixels[i];
+            mean = sum / double(out->mean.pixelCount() * 3);
+        }
+        if (baseline == 0.0) baseline = best;
+        std::printf("  %-36s %10.1f %8.2f %12.4f\n", v.name, best, best / baseline, mean);
+    }
+    return {};
+}
+
 } // namespace
 
 Result<void> runPtBench(const PtBenchOptions& o) {
@@ -149,6 +202,7 @@ Result<void> runPtBench(const PtBenchOptions& o) {
     }
     std::printf("\nTarget: hybrid 1 spp at 640x360 in at most 200 ms: %.1f ms (%s).\n", hybridMs,
                 hybridMs <= 200.0 ? "met" : "not met");
+    PENUMBRA_TRY(materialCosts(*renderer, *pinholeScene, o.frames));
     if (!o.converge) return {};
 
     // Convergence at 160x90 against a 4096-sample reference-quality image: its own error

@@ -124,10 +124,11 @@ TEST_F(NormalStrategyHardCase, BumpsAtGrazingStayWithinOne) {
                 ASSERT_TRUE(out) << out.error().message;
                 const Figures f = measure(*out);
                 std::printf("roughness %.1f, %-9s %-6s: plane pixels %zu, darkest %.3f, brightest %.4f, %.1f%% below "
-                            "0.5, %zu above 1 + noise, %llu rejected\n",
+                            "0.5, %zu above 1 + noise, %llu rejected, %.0f ms\n",
                             double(roughness), std::string(toString(quality)).c_str(),
                             std::string(toString(strategy)).c_str(), f.plane, double(f.darkest), double(f.brightest),
-                            100.0 * f.belowHalf, f.aboveNoise, (unsigned long long)out->paths.rejected);
+                            100.0 * f.belowHalf, f.aboveNoise, (unsigned long long)out->paths.rejected,
+                            out->timings.renderMs);
                 if (std::getenv("PENUMBRA_WRITE_IMAGES")) {
                     const std::string name = "normal_strategy_" + std::string(toString(quality)) + "_" +
                                              std::string(toString(strategy)) + "_" +
