@@ -174,8 +174,10 @@ const std::vector<Option>& options() {
          [](CliOptions& o, std::string_view v) {
              auto m = parseBrdfModel(v);
              if (!m)
-                 return Result<void>(badInput("--brdf: expected ggx, ggx-correlated, beckmann or blinn-phong, got '" +
-                                              std::string(v) + "'"));
+                 return Result<void>(
+                     badInput("--brdf: expected ggx, ggx-correlated, ggx-cook-torrance, beckmann, beckmann-correlated, "
+                              "beckmann-cook-torrance or blinn-phong, got '" +
+                              std::string(v) + "'"));
              o.settings.brdf = *m;
              return Result<void>();
          }},
@@ -366,7 +368,9 @@ usage: penumbra-render [options]
                          the exposure and before the encoding; EXR output is never tone mapped
   --brdf MODEL           ggx (default: GGX D, separable Smith G, Schlick F, as glTF),
                          ggx-correlated (height-correlated Smith G), beckmann (Beckmann D,
-                         Smith G) or blinn-phong (the lecture's Blinn-Phong D, Cook-Torrance G)
+                         Smith G), blinn-phong (the lecture's Blinn-Phong D, Cook-Torrance G),
+                         or another pairing: ggx-cook-torrance, beckmann-cook-torrance,
+                         beckmann-correlated
   --energy-compensation  rough lobes keep what single scattering among their facets loses
                          (1 + F0 (1 / E - 1), E the lobe's directional albedo); off by default
   --normal-strategy S    shading normals whose view reflection would dip below the surface:

@@ -25,7 +25,38 @@ const uint kBrdfGgx = 0u;
 const uint kBrdfBlinnPhong = 1u;
 const uint kBrdfBeckmann = 2u;
 const uint kBrdfGgxCorrelated = 3u;
-const uint kBrdfModelCount = 4u;
+// The other pairings of a D with a G (the lecture's Cook-Torrance V-cavity, Smith separable,
+// Smith height-correlated), for comparing the terms one at a time. Blinn-Phong has no Smith
+// pairing: its Smith term is known only through Beckmann's at the same alpha (Walter et al.
+// 2007), which at low exponents (e = 0 at roughness 1 is a uniform distribution of normals,
+// nothing like Beckmann's) overestimates G so far that a white metal seen at grazing angles
+// reflected up to 1.56 of what arrives (BrdfHardCases.AWhiteMetalReflectsAtMostWhatArrives).
+const uint kBrdfGgxCookTorrance = 4u;
+const uint kBrdfBeckmannCookTorrance = 5u;
+const uint kBrdfBeckmannCorrelated = 6u;
+const uint kBrdfModelCount = 7u;
+
+// A model's normal distribution and geometry term.
+const uint kBrdfDistributionGgx = 0u;
+const uint kBrdfDistributionBeckmann = 1u;
+const uint kBrdfDistributionBlinnPhong = 2u;
+const uint kBrdfGeometryCookTorrance = 0u;
+const uint kBrdfGeometrySmith = 1u;
+const uint kBrdfGeometrySmithCorrelated = 2u;
+
+PENUMBRA_FN uint brdfDistribution(uint model) {
+    if (model == kBrdfBlinnPhong) return kBrdfDistributionBlinnPhong;
+    if (model == kBrdfBeckmann || model == kBrdfBeckmannCookTorrance || model == kBrdfBeckmannCorrelated)
+        return kBrdfDistributionBeckmann;
+    return kBrdfDistributionGgx;
+}
+
+PENUMBRA_FN uint brdfGeometry(uint model) {
+    if (model == kBrdfBlinnPhong || model == kBrdfGgxCookTorrance || model == kBrdfBeckmannCookTorrance)
+        return kBrdfGeometryCookTorrance;
+    if (model == kBrdfGgxCorrelated || model == kBrdfBeckmannCorrelated) return kBrdfGeometrySmithCorrelated;
+    return kBrdfGeometrySmith;
+}
 
 const float kBrdfPi = 3.14159265358979f;
 // The smallest alpha (roughness^2) the models evaluate: at 0 the distribution is a delta
@@ -131,19 +162,20 @@ PENUMBRA_FN vec3 schlickF(vec3 f0, float cosTheta) {
 // below the surface. sin2 is |N x H|^2.
 PENUMBRA_FN float microfacetLobe(uint model, float alpha, float nh, float sin2, float nv, float nl, float vh) {
     if (nl <= 0.0f || nv <= 0.0f) return 0.0f;
-    float d, g;
-    if (model == kBrdfBlinnPhong) {
-        d = blinnPhongD(nh, sin2, blinnPhongExponent(alpha));
+    uint distribution = brdfDistribution(model);
+    float d = distribution == kBrdfDistributionBlinnPhong ? blinnPhongD(nh, sin2, blinnPhongExponent(alpha))
+              : distribution == kBrdfDistributionBeckmann ? beckmannD(nh, sin2, alpha)
+                                                          : ggxD(nh, sin2, alpha);
+    uint geometry = brdfGeometry(model);
+    float g;
+    if (geometry == kBrdfGeometryCookTorrance) {
         g = cookTorranceG(nh, nv, nl, vh);
-    } else if (model == kBrdfBeckmann) {
-        d = beckmannD(nh, sin2, alpha);
-        g = beckmannSmithG1(nv, alpha) * beckmannSmithG1(nl, alpha);
-    } else if (model == kBrdfGgxCorrelated) {
-        d = ggxD(nh, sin2, alpha);
-        g = ggxSmithCorrelated(nv, nl, alpha);
     } else {
-        d = ggxD(nh, sin2, alpha);
-        g = ggxSmithG1(nv, alpha) * ggxSmithG1(nl, alpha);
+        bool ggx = distribution == kBrdfDistributionGgx; // else Beckmann's
+        float gv = ggx ? ggxSmithG1(nv, alpha) : beckmannSmithG1(nv, alpha);
+        float gl = ggx ? ggxSmithG1(nl, alpha) : beckmannSmithG1(nl, alpha);
+        // With G1 = 1 / (1 + Lambda): 1 / (1 + Lambda(v) + Lambda(l)) = 1 / (1 / G1(v) + 1 / G1(l) - 1).
+        g = geometry == kBrdfGeometrySmith ? gv * gl : 1.0f / (1.0f / gv + 1.0f / gl - 1.0f);
     }
     return d * g / (4.0f * max(nl, kBrdfMinCosine) * max(nv, kBrdfMinCosine));
 }

@@ -92,9 +92,11 @@ PENUMBRA_FN float specularLobeProbability(BrdfSurface s) {
 // cosines with n and v (V.H > 0 there) and sin2 = |N x H|^2.
 PENUMBRA_FN float specularLobePdf(uint model, float alpha, float nh, float sin2, float nv, float vh) {
     if (nh <= 0.0f || nv <= 0.0f || vh <= 0.0f) return 0.0f;
-    if (model == kBrdfBlinnPhong) return blinnPhongD(nh, sin2, blinnPhongExponent(alpha)) * nh / (4.0f * vh);
-    if (model == kBrdfBeckmann) return beckmannD(nh, sin2, alpha) * nh / (4.0f * vh);
-    return ggxD(nh, sin2, alpha) * ggxSmithG1(nv, alpha) / (4.0f * nv); // visible normals, both GGX forms
+    uint distribution = brdfDistribution(model); // the sampler is the D's, whatever the G
+    if (distribution == kBrdfDistributionBlinnPhong)
+        return blinnPhongD(nh, sin2, blinnPhongExponent(alpha)) * nh / (4.0f * vh);
+    if (distribution == kBrdfDistributionBeckmann) return beckmannD(nh, sin2, alpha) * nh / (4.0f * vh);
+    return ggxD(nh, sin2, alpha) * ggxSmithG1(nv, alpha) / (4.0f * nv); // visible normals
 }
 
 // The pdf with which sampleMaterial returns l (solid angle), for l above the surface; 0 below.
@@ -159,9 +161,11 @@ PENUMBRA_FN MaterialSample sampleMaterialWeighted(BrdfSurface s, vec3 n, vec3 v,
     if (u.x < pSpecular) {
         float alpha = brdfAlpha(s.roughness);
         vec3 vLocal = vec3(dot(v, t), dot(v, b), nv);
-        vec3 h = s.model == kBrdfBlinnPhong ? blinnPhongHalfVector(blinnPhongExponent(alpha), vec2(u.y, u.z))
-                 : s.model == kBrdfBeckmann ? beckmannHalfVector(alpha, vec2(u.y, u.z))
-                                            : ggxVisibleNormal(vLocal, alpha, vec2(u.y, u.z));
+        uint distribution = brdfDistribution(s.model);
+        vec3 h = distribution == kBrdfDistributionBlinnPhong
+                     ? blinnPhongHalfVector(blinnPhongExponent(alpha), vec2(u.y, u.z))
+                 : distribution == kBrdfDistributionBeckmann ? beckmannHalfVector(alpha, vec2(u.y, u.z))
+                                                             : ggxVisibleNormal(vLocal, alpha, vec2(u.y, u.z));
         vec3 hw = h.x * t + h.y * b + h.z * n;
         l = 2.0f * dot(v, hw) * hw - v;
     } else {

@@ -13,6 +13,18 @@
 
 namespace penumbra::test {
 
+// shared/brdf.h's model index as `--brdf` names it.
+inline const char* brdfModelName(uint32_t model) {
+    static const char* const kNames[] = {"ggx",
+                                         "blinn-phong",
+                                         "beckmann",
+                                         "ggx-correlated",
+                                         "ggx-cook-torrance",
+                                         "beckmann-cook-torrance",
+                                         "beckmann-correlated"};
+    return model < sizeof(kNames) / sizeof(kNames[0]) ? kNames[model] : "unknown";
+}
+
 // build/test-output/<folder>/<name>, with the folder created.
 inline std::filesystem::path scratchPath(const std::string& folder, const std::string& name) {
     const std::filesystem::path d = std::filesystem::path(PENUMBRA_TEST_OUTPUT_DIR) / folder;

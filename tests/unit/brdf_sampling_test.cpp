@@ -26,10 +26,7 @@ gpu::BrdfSurface surfaceOf(const Case& c) {
 }
 
 const char* modelName(uint32_t m) {
-    return m == gpu::kBrdfGgx          ? "ggx"
-           : m == gpu::kBrdfBlinnPhong ? "blinn-phong"
-           : m == gpu::kBrdfBeckmann   ? "beckmann"
-                                       : "ggx-correlated";
+    return test::brdfModelName(m);
 }
 
 const vec3 kN = glm::normalize(vec3(0.2f, 0.9f, -0.3f)); // not an axis: the frame is built
@@ -72,9 +69,11 @@ double belowShare(const gpu::BrdfSurface& s, vec3 v, uint64_t seed, int n = 2000
     return double(below) / n;
 }
 
-std::vector<Case> cases(std::initializer_list<float> roughnesses) {
+// Every model, or (samplersOnly) one per sampler and pdf: those depend on the D alone, so the
+// G pairings add nothing there but time.
+std::vector<Case> cases(std::initializer_list<float> roughnesses, bool samplersOnly = false) {
     std::vector<Case> out;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < (samplersOnly ? gpu::kBrdfGgxCorrelated + 1 : gpu::kBrdfModelCount); ++model)
         for (float r : roughnesses)
             for (float m : {0.0f, 1.0f})
                 for (float a : {0.1f, 0.8f, 1.4f})
@@ -89,7 +88,7 @@ TEST(BrdfSampling, ThePdfIntegratesToOneWithWhatFallsBelow) {
     // of samples below the surface (measured, 200k samples: a standard error under 1.2e-3).
     double worst = 0.0, mostBelow = 0.0;
     uint64_t seed = 70;
-    for (const Case& c : cases({0.2f, 0.5f, 1.0f})) {
+    for (const Case& c : cases({0.2f, 0.5f, 1.0f}, true)) {
         const gpu::BrdfSurface s = surfaceOf(c);
         const vec3 v = viewAt(c.viewAngle);
         const double above = sphereIntegral(v, [&](vec3 l) { return double(gpu::materialPdf(s, kN, v, l)); });
@@ -113,7 +112,7 @@ TEST(BrdfSampling, SamplesFollowThePdf) {
     gpu::orthonormalBasis(kN, t, b);
     uint64_t seed = 1;
     double lowest = 1.0;
-    for (const Case& c : cases({0.3f, 0.6f, 1.0f})) {
+    for (const Case& c : cases({0.3f, 0.6f, 1.0f}, true)) {
         const gpu::BrdfSurface s = surfaceOf(c);
         const vec3 v = viewAt(c.viewAngle);
         std::vector<double> observed(kZ * kPhi + 1, 0.0), expected(kZ * kPhi + 1, 0.0);
@@ -213,7 +212,7 @@ TEST(BrdfSampling, HardCasesGiveNoNanOrInf) {
     const float views[] = {0.0f, 1.5707f, 1.5707963f, 1.6f, 3.1f}; // normal, grazing, at and below the horizon
     const float us[] = {0.0f, 1e-7f, 0.5f, 0.99999994f};
     size_t samples = 0;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
         for (float roughness : {0.0f, 1e-4f, 0.05f, 1.0f})
             for (float metallic : {0.0f, 0.5f, 1.0f})
                 for (float angle : views)

@@ -135,7 +135,7 @@ TEST(Brdf, SpecularWeightZeroIsExactlyLambert) {
 TEST(Brdf, ReciprocalInBothModels) {
     test::TestRng rng(7);
     const vec3 n(0, 0, 1);
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
         for (int i = 0; i < 2000; ++i) {
             const vec3 v = direction(rng.uniform() * 1.55f, rng.uniform() * 6.28f);
             const vec3 l = direction(rng.uniform() * 1.55f, rng.uniform() * 6.28f);
@@ -154,7 +154,7 @@ TEST(Brdf, ReciprocalInBothModels) {
 TEST(Brdf, WhiteMetalReflectsAtMostWhatArrives) {
     // Directional albedo of a white metal: at most 1 (the microfacet models lose energy to
     // single scattering, never gain it), and near 1 for smooth GGX seen head-on.
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
         for (float roughness : {0.2f, 0.5f, 1.0f})
             for (float theta : {0.0f, 0.8f, 1.4f}) {
                 const vec3 a = albedo(metal(vec3(1.0f), roughness, model), direction(theta, 0.0f));
@@ -172,7 +172,7 @@ TEST(Brdf, HardArgumentsStayFinite) {
     const vec3 n(0, 0, 1);
     const vec3 dirs[] = {{0, 0, 1},  glm::normalize(vec3(1, 0, 1e-7f)), glm::normalize(vec3(0, 1, 1e-3f)), {1, 0, 0},
                          {0, 0, -1}, glm::normalize(vec3(1, 1, -1e-6f))};
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
         for (float roughness : {0.0f, 1e-6f, 0.01f, 1.0f})
             for (const vec3& v : dirs)
                 for (const vec3& l : dirs) {

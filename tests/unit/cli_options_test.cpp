@@ -76,7 +76,9 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
          "--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
          "linear, got 'srgb'"},
         {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
-        {{"r", "--brdf", "phong"}, "--brdf: expected ggx, ggx-correlated, beckmann or blinn-phong, got 'phong'"},
+        {{"r", "--brdf", "phong"},
+         "--brdf: expected ggx, ggx-correlated, ggx-cook-torrance, beckmann, beckmann-correlated, "
+         "beckmann-cook-torrance or blinn-phong, got 'phong'"},
         {{"r", "--tonemap", "filmic"}, "--tonemap: expected none, reinhard or aces, got 'filmic'"},
         {{"r", "--normal-strategy", "bend"},
          "--normal-strategy: expected none, flip, keller, switch or microfacet, got 'bend'"},

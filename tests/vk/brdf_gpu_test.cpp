@@ -24,7 +24,7 @@ std::vector<gpu::BrdfCheckCase> gridCases() {
     std::vector<gpu::BrdfCheckCase> cases;
     const vec3 n(0, 0, 1);
     const vec3 colors[] = {{0.95f, 0.64f, 0.54f}, {0.56f, 0.57f, 0.58f}, {0.8f, 0.2f, 0.1f}};
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
         for (float roughness : {0.0f, 0.05f, 0.15f, 0.3f, 0.55f, 0.8f, 1.0f})
             for (float metallic : {0.0f, 1.0f})
                 for (int tv = 0; tv < 8; ++tv)
@@ -78,7 +78,7 @@ TEST(BrdfGpu, SamplingAgreesWithCpp) {
     const size_t before = d->ctx->validationLog().count();
     test::TestRng rng{8};
     std::vector<gpu::BrdfSamplingCase> cases;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
         for (float roughness : {0.05f, 0.3f, 0.7f, 1.0f})
             for (float metallic : {0.0f, 1.0f})
                 for (int i = 0; i < 128; ++i) {
@@ -98,14 +98,14 @@ TEST(BrdfGpu, SamplingAgreesWithCpp) {
         float pdf = 0.0f;
         const vec3 l = gpu::sampleMaterial(c.surface, c.n, c.v, c.u, pdf);
         worstL = std::max(worstL, double(glm::length(c.l - l)));
-        worstPdf = std::max(worstPdf, std::abs(double(c.pdf) - pdf) / std::max(double(pdf), 1.0));
+        // The pdf at the device's own direction: the directions differ by rounding, which a
+        // grazing smooth lobe's pdf of 1e6 would amplify beyond any tolerance.
+        const double atDeviceL = gpu::materialPdf(c.surface, c.n, c.v, c.l);
+        worstPdf = std::max(worstPdf, std::abs(double(c.pdf) - atDeviceL) / std::max(atDeviceL, 1.0));
     }
     std::printf("%zu samples: worst direction difference %.2e, worst pdf difference %.2e (relative above 1)\n",
                 cases.size(), worstL, worstPdf);
     EXPECT_LT(worstL, 1e-4);
-    // 3e-3: a smooth lobe seen at grazing angles (Beckmann at roughness 0.05, N.V 0.01) has
-    // pdfs near 1.5e5 from a half vector v + l of length 0.03, where an ulp of v or l moves h by
-    // 2e-6 rad and D by 2e-3; the two compilations round (and fuse) differently there.
-    EXPECT_LT(worstPdf, 3e-3);
+    EXPECT_LT(worstPdf, 1e-3);
     EXPECT_EQ(d->ctx->validationLog().count(), before);
 }

@@ -88,7 +88,7 @@ TEST(BrdfHardCases, EvaluationAndSamplingStayFinite) {
     std::vector<gpu::BrdfCheckCase> evals;
     std::vector<gpu::BrdfSamplingCase> samples;
     const vec3 n(0, 0, 1);
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
         for (float roughness : kRoughnesses)
             for (float metallic : {0.0f, 1.0f}) {
                 const gpu::BrdfSurface s = surface(model, roughness, metallic);
@@ -144,7 +144,9 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
     constexpr int kGrid = 64; // 64 x 64 stratified samples per (model, roughness, angle)
     constexpr int kAngles = 16;
     const float roughnesses[] = {0.05f, 0.25f, 0.5f, 0.75f, 1.0f};
-    const uint32_t models[] = {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated};
+    std::vector<uint32_t> models;
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
+        models.push_back(model);
     const vec3 n(0, 0, 1);
     std::vector<gpu::BrdfSamplingCase> samples;
     for (bool compensated : {false, true})
@@ -160,22 +162,23 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
                             if (compensated) samples.back().surface.energyBoost = gpu::brdfEnergyBoost(ab.x + ab.y);
                         }
                 }
-    // Two runs: one buffer of every case would pass the 128 MiB a storage buffer may span.
-    std::vector<gpu::BrdfSamplingCase> second(samples.begin() + std::ptrdiff_t(samples.size() / 2), samples.end());
-    samples.resize(samples.size() / 2);
-    auto ran = sampleThenEvaluate(*d, samples);
-    ASSERT_TRUE(ran) << ran.error().message;
-    auto ranSecond = sampleThenEvaluate(*d, second);
-    ASSERT_TRUE(ranSecond) << ranSecond.error().message;
-    std::vector<gpu::BrdfCheckCase> evals = std::move(*ran);
-    evals.insert(evals.end(), ranSecond->begin(), ranSecond->end());
-    samples.insert(samples.end(), second.begin(), second.end());
+    // In runs of 2^19 cases: one buffer of every case would pass the 128 MiB a storage buffer
+    // may span.
+    std::vector<gpu::BrdfCheckCase> evals;
+    for (size_t first = 0; first < samples.size(); first += size_t(1) << 19) {
+        const size_t last = std::min(samples.size(), first + (size_t(1) << 19));
+        std::vector<gpu::BrdfSamplingCase> run(samples.begin() + std::ptrdiff_t(first),
+                                               samples.begin() + std::ptrdiff_t(last));
+        auto ran = sampleThenEvaluate(*d, run);
+        ASSERT_TRUE(ran) << ran.error().message;
+        std::copy(run.begin(), run.end(), samples.begin() + std::ptrdiff_t(first));
+        evals.insert(evals.end(), ran->begin(), ran->end());
+    }
     size_t k = 0;
     double worst = 0.0, worstCompensated = 0.0, worstAverage = 0.0;
-    const char* names[] = {"GGX", "Blinn-Phong", "Beckmann", "GGX, correlated Smith"};
     for (bool compensated : {false, true})
         for (uint32_t model : models) {
-            std::printf("%s white metal%s, hemispherical average albedo by roughness:", names[model],
+            std::printf("%s white metal%s, hemispherical average albedo by roughness:", test::brdfModelName(model),
                         compensated ? ", compensated" : "");
             for (float roughness : roughnesses) {
                 double average = 0.0, lowest = 2.0, highest = 0.0;
@@ -196,7 +199,7 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
                 if (compensated) {
                     std::printf(" (%.3f..%.3f)", lowest, highest);
                     worstAverage = std::max(worstAverage, std::fabs(average - 1.0));
-                    EXPECT_NEAR(average, 1.0, 0.01) << names[model] << " roughness " << roughness;
+                    EXPECT_NEAR(average, 1.0, 0.01) << test::brdfModelName(model) << " roughness " << roughness;
                 }
                 if (!compensated && model == gpu::kBrdfGgx && roughness == 1.0f) {
                     // Single scattering at alpha = 1 keeps well under half.
@@ -262,7 +265,6 @@ TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
                                    0u});
     auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_material_sample_check_comp), samples);
     ASSERT_TRUE(ran) << ran.error().message;
-    const char* names[] = {"ggx", "blinn-phong", "beckmann", "ggx-correlated"};
     for (size_t k = 0; k < std::size(limits); ++k) {
         size_t within = 0, nonFinite = 0, deltas = 0;
         double weight = 0.0, worstAngle = 0.0, worstWeight = 0.0;
@@ -282,12 +284,14 @@ TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
         std::printf(
             "%s, roughness %.4f: %zu of %d samples the mirror's delta, %.1f%% within %.3g degrees of the mirror "
             "(farthest %.4f), mean weight %.4f (farthest from 1 by %.2e), %zu non-finite\n",
-            names[limits[k].model], double(limits[k].roughness), deltas, kGrid * kGrid, 100.0 * share,
+            test::brdfModelName(limits[k].model), double(limits[k].roughness), deltas, kGrid * kGrid, 100.0 * share,
             double(limits[k].degrees), worstAngle, weight, worstWeight, nonFinite);
         EXPECT_EQ(nonFinite, 0u);
         EXPECT_EQ(deltas, limits[k].delta ? size_t(kGrid * kGrid) : 0u);
-        EXPECT_GE(share, limits[k].share) << names[limits[k].model] << " roughness " << limits[k].roughness;
-        EXPECT_NEAR(weight, 1.0, limits[k].tolerance) << names[limits[k].model] << " roughness " << limits[k].roughness;
+        EXPECT_GE(share, limits[k].share)
+            << test::brdfModelName(limits[k].model) << " roughness " << limits[k].roughness;
+        EXPECT_NEAR(weight, 1.0, limits[k].tolerance)
+            << test::brdfModelName(limits[k].model) << " roughness " << limits[k].roughness;
         if (limits[k].delta) {
             EXPECT_EQ(worstWeight, 0.0) << "a white mirror reflects everything";
         }
@@ -308,7 +312,7 @@ TEST(BrdfHardCases, SampleWeightsMatchEvaluationAndModelsAreReciprocal) {
     const vec3 n(0, 0, 1);
     std::vector<gpu::MaterialSampleCase> samples;
     std::vector<gpu::BrdfCheckCase> pairs;
-    for (uint32_t model : {gpu::kBrdfGgx, gpu::kBrdfBlinnPhong, gpu::kBrdfBeckmann, gpu::kBrdfGgxCorrelated})
+    for (uint32_t model = 0; model < gpu::kBrdfModelCount; ++model)
         for (int i = 0; i < 4000; ++i) {
             const gpu::BrdfSurface s{vec3(rng.uniform(), rng.uniform(), rng.uniform()),
                                      rng.uniform() < 0.3f ? 1.0f : rng.uniform(),

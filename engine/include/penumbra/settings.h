@@ -39,6 +39,10 @@ enum class BrdfModel {
     BlinnPhong,    // the lecture's Blinn-Phong D, Cook-Torrance G, Schlick F, width matched to GGX
     Beckmann,      // Beckmann D, Smith G for Beckmann, Schlick F
     GgxCorrelated, // GGX D, the height-correlated Smith G (less darkening when rough), Schlick F
+    // The other pairings of a D with a G, to compare the terms one at a time:
+    GgxCookTorrance,      // GGX D, the lecture's Cook-Torrance V-cavity G
+    BeckmannCookTorrance, // Beckmann D, Cook-Torrance G
+    BeckmannCorrelated,   // Beckmann D, height-correlated Smith G
 };
 
 std::string_view toString(BrdfModel m);

@@ -52,7 +52,10 @@ constexpr Named<OutputEncoding> kEncodings[] = {{OutputEncoding::SrgbFramebuffer
 constexpr Named<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"},
                                             {BrdfModel::BlinnPhong, "blinn-phong"},
                                             {BrdfModel::Beckmann, "beckmann"},
-                                            {BrdfModel::GgxCorrelated, "ggx-correlated"}};
+                                            {BrdfModel::GgxCorrelated, "ggx-correlated"},
+                                            {BrdfModel::GgxCookTorrance, "ggx-cook-torrance"},
+                                            {BrdfModel::BeckmannCookTorrance, "beckmann-cook-torrance"},
+                                            {BrdfModel::BeckmannCorrelated, "beckmann-correlated"}};
 constexpr Named<NormalStrategy> kNormalStrategies[] = {{NormalStrategy::None, "none"},
                                                        {NormalStrategy::Flip, "flip"},
                                                        {NormalStrategy::Keller, "keller"},
@@ -227,6 +230,9 @@ uint32_t brdfOf(const RenderSettings& s) {
     case BrdfModel::BlinnPhong: return gpu::kBrdfBlinnPhong;
     case BrdfModel::Beckmann: return gpu::kBrdfBeckmann;
     case BrdfModel::GgxCorrelated: return gpu::kBrdfGgxCorrelated;
+    case BrdfModel::GgxCookTorrance: return gpu::kBrdfGgxCookTorrance;
+    case BrdfModel::BeckmannCookTorrance: return gpu::kBrdfBeckmannCookTorrance;
+    case BrdfModel::BeckmannCorrelated: return gpu::kBrdfBeckmannCorrelated;
     case BrdfModel::Ggx: break;
     }
     return gpu::kBrdfGgx;
