@@ -210,18 +210,24 @@ TEST_F(PathTrace, WhiteFurnace) {
     }
 }
 
+// The furnace with a white metal sphere of this roughness.
+Scene whiteMetalFurnace(float roughness) {
+    Scene s = furnace();
+    Material metal;
+    metal.baseColorFactor = glm::vec4(1.0f);
+    metal.metallicFactor = 1.0f;
+    metal.roughnessFactor = roughness;
+    s.materials = {metal};
+    return s;
+}
+
 TEST_F(PathTrace, AWhiteMirrorInTheFurnaceIsWhite) {
     // Roughness 0 is the exact mirror, a delta: every path reflects off the sphere with
     // weight exactly 1 (a white metal's Schlick factor) and escapes to the environment, which
     // counts in full under every strategy (no light sample could have found a delta's
     // direction). A metal mirror takes no light samples: a camera ray per path and one more
     // per interaction, whatever the strategy.
-    Scene scene = furnace();
-    Material mirror;
-    mirror.baseColorFactor = glm::vec4(1.0f);
-    mirror.metallicFactor = 1.0f;
-    mirror.roughnessFactor = 0.0f;
-    scene.materials = {mirror};
+    const Scene scene = whiteMetalFurnace(0.0f);
     for (Quality quality : {Quality::Reference, Quality::Hybrid})
         for (LightSampling sampling : {LightSampling::Brdf, LightSampling::Nee, LightSampling::Mis}) {
             RenderSettings settings = reference(4, 5, 3);
@@ -251,12 +257,7 @@ TEST_F(PathTrace, EnergyCompensationKeepsARoughWhiteMetalWhite) {
     // light among its facets (the sphere is darker than the environment); with compensation
     // every pixel of it is 1 within the noise, in both path-traced qualities and in raster
     // (whose split sum is scaled by the same table: exactly 1 up to rounding).
-    Scene scene = furnace();
-    Material rough;
-    rough.baseColorFactor = glm::vec4(1.0f);
-    rough.metallicFactor = 1.0f;
-    rough.roughnessFactor = 1.0f;
-    scene.materials = {rough};
+    const Scene scene = whiteMetalFurnace(1.0f);
     for (Quality quality : {Quality::Raster, Quality::Reference, Quality::Hybrid})
         for (bool compensation : {false, true}) {
             RenderSettings settings = reference(quality == Quality::Raster ? 1 : 64, 5, 5);
