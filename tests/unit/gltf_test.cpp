@@ -2,6 +2,9 @@
 // and tangents, strips and fans, materials and texture slots, texture transforms, lights,
 // cameras, extensions, and the three containers (data URI, external files, GLB).
 #include <cmath>
+#include <string>
+
+#include <unistd.h>
 
 #include "gltf_test_util.h"
 #include "penumbra/image_io.h"
@@ -24,11 +27,13 @@ glm::vec3 world(const Scene& s, size_t instance, size_t vertex) {
     return glm::vec3(inst.worldFromLocal * glm::vec4(s.meshes[inst.mesh].positions[vertex], 1.0f));
 }
 
-// A 1x1 PNG with one RGBA texel.
+// A 1x1 PNG with one RGBA texel. The file is named by its texel and this process: ctest runs
+// the tests as parallel processes, and one shared name let a test read another's texel.
 std::string png(uint8_t r, uint8_t g, uint8_t b, uint8_t a) {
     penumbra::Image8 img(1, 1);
     img.pixels = {r, g, b, a};
-    const auto p = scratch("texel.png");
+    const auto p = scratch("texel-" + std::to_string(r) + "-" + std::to_string(g) + "-" + std::to_string(b) + "-" +
+                           std::to_string(a) + "-" + std::to_string(::getpid()) + ".png");
     EXPECT_TRUE(penumbra::writePng(p, img).ok());
     return readFile(p);
 }
