@@ -10,14 +10,10 @@
 // The split sum's scale and bias of the specular lobe's directional albedo, F0 a + b, for
 // this model, roughness and N.V: bilinear in the table (shared/env_lighting.h).
 vec2 specularAlbedo(uint model, float roughness, float nv) {
-    float n1 = float(kDfgSize - 1u);
-    vec2 p = vec2(clamp(nv, 0.0, 1.0), clamp(roughness, 0.0, 1.0)) * n1;
-    uvec2 i = min(uvec2(p), uvec2(kDfgSize - 2u));
-    vec2 f = p - vec2(i);
-    uint m = min(model, kBrdfModelCount - 1u);
-    vec2 a = mix(dfgTable[dfgIndex(m, i.y, i.x)], dfgTable[dfgIndex(m, i.y, i.x + 1u)], f.x);
-    vec2 b = mix(dfgTable[dfgIndex(m, i.y + 1u, i.x)], dfgTable[dfgIndex(m, i.y + 1u, i.x + 1u)], f.x);
-    return mix(a, b, f.y);
+    DfgCell c = dfgCell(model, kBrdfModelCount, roughness, nv);
+    vec2 low = mix(dfgTable[c.entries.x], dfgTable[c.entries.y], c.weights.x);
+    vec2 high = mix(dfgTable[c.entries.z], dfgTable[c.entries.w], c.weights.x);
+    return mix(low, high, c.weights.y);
 }
 
 // BrdfSurface::energyBoost for this model, roughness and N.V: 1 / E - 1 with E = a + b, the

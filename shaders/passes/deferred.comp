@@ -94,10 +94,7 @@ vec3 shaded(Surface g, vec3 toEye) {
     vec4 specular = specularOf(g.material);
     BrdfSurface s = BrdfSurface(g.baseColor, g.metallic, specular.rgb, g.roughness, specular.w, kBrdfModel, 0.0);
     if (kEnergyCompensation) s.energyBoost = energyBoostAt(kBrdfModel, g.roughness, dot(g.n, toEye));
-    if (g.metallic == kGBufferDiffuseOnly) { // the switch strategy: Lambert of the base colour
-        s.metallic = 0.0;
-        s.specularWeight = 0.0;
-    }
+    if (g.metallic == kGBufferDiffuseOnly) s = lambertOf(s); // the switch strategy
     vec3 around = kEnvironmentLit != 0u ? shadeEnvironment(s, g.n, toEye) : shadeAmbient(s, g.n, toEye);
     return shadePunctual(s, position, g.n, toEye) + around + g.emission;
 }

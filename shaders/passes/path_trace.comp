@@ -171,6 +171,25 @@ vec3 sampleEmitter(vec3 u, vec3 from, out vec3 toLight, out float distance, out 
     return m.emissive * sampleSlot(m.emissiveTexture, uv0, uv1, kNoFootprint, vec4(1.0), kEmissiveClasses, true).rgb;
 }
 
+// A light sample toward l at a surface point: whether l can light it from this side, what the
+// material reflects (f, times reflectedCosine: with microfacet normals the two-facet BRDF
+// already holds the geometric cosine, so 1), and the material pdf MIS weighs it against.
+bool litFrom(vec3 n, vec3 ng, vec3 l) {
+    return (kMicrofacetNormals || dot(n, l) > 0.0) && dot(ng, l) > 0.0;
+}
+
+vec3 reflectedToward(BrdfSurface s, MicrofacetNormalFrame facets, vec3 n, vec3 ng, vec3 v, vec3 l) {
+    return kMicrofacetNormals ? microfacetNormalBrdfCos(s, facets, ng, v, l) : materialBrdf(s, n, v, l);
+}
+
+float reflectedCosine(vec3 n, vec3 l) {
+    return kMicrofacetNormals ? 1.0 : dot(n, l);
+}
+
+float materialPdfToward(BrdfSurface s, MicrofacetNormalFrame facets, vec3 n, vec3 ng, vec3 v, vec3 l) {
+    return kMicrofacetNormals ? microfacetNormalPdf(s, facets, ng, v, l) : materialPdf(s, n, v, l);
+}
+
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(pixel), params.size))) return;
@@ -264,10 +283,7 @@ void main() {
         BrdfSurface s =
             BrdfSurface(base.rgb, mp.metallic, m.specularColor, mp.roughness, m.specularFactor, kBrdfModel, 0.0);
         if (kEnergyCompensation) s.energyBoost = energyBoostAt(kBrdfModel, s.roughness, dot(n, v));
-        if (mp.diffuse) { // the switch strategy: Lambert of the base colour (a metal's is its F0)
-            s.metallic = 0.0;
-            s.specularWeight = 0.0;
-        }
+        if (mp.diffuse) s = lambertOf(s); // the switch strategy
         vec3 from = offsetRayOrigin(position, positionError, ng, ng); // shared/ray_offset.h
         // A metal mirror reflects nothing a light sample can find: no shadow rays for it.
         bool deltaOnly = brdfIsMirror(s.roughness) && s.metallic >= 1.0;
@@ -275,30 +291,19 @@ void main() {
             vec3 l;
             float distance;
             vec3 e = lightIncident(loadLight(k), position, l, distance);
-            float nl = dot(n, l);
-            if ((kMicrofacetNormals || nl > 0.0) && dot(ng, l) > 0.0 && visible(from, l, distance)) {
-                if (kMicrofacetNormals)
-                    radiance += throughput * microfacetNormalBrdfCos(s, facets, ng, v, l) * e;
-                else
-                    radiance += throughput * materialBrdf(s, n, v, l) * e * nl;
-            }
+            if (litFrom(n, ng, l) && visible(from, l, distance))
+                radiance += throughput * reflectedToward(s, facets, n, ng, v, l) * e * reflectedCosine(n, l);
         }
         if (envLight && kSampling != kSamplingBrdf && !deltaOnly) {
             vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 2u);
             float pdfLight;
             vec3 l = sampleLighting(ue.xyz, pdfLight);
-            float nl = dot(n, l);
-            if (pdfLight > 0.0 && (kMicrofacetNormals || nl > 0.0) && dot(ng, l) > 0.0 &&
-                visible(from, l, kBvhInfinity)) {
-                float pdfMaterial =
-                    kMicrofacetNormals ? microfacetNormalPdf(s, facets, ng, v, l) : materialPdf(s, n, v, l);
-                float weight = kSampling == kSamplingMis ? powerHeuristic(pdfLight, pdfMaterial) : 1.0;
-                if (kMicrofacetNormals)
-                    radiance += throughput * microfacetNormalBrdfCos(s, facets, ng, v, l) *
-                                environmentRadianceOf(lighting, l) * (weight / pdfLight);
-                else
-                    radiance += throughput * materialBrdf(s, n, v, l) * environmentRadianceOf(lighting, l) * nl *
-                                (weight / pdfLight);
+            if (pdfLight > 0.0 && litFrom(n, ng, l) && visible(from, l, kBvhInfinity)) {
+                float weight = kSampling == kSamplingMis
+                                   ? powerHeuristic(pdfLight, materialPdfToward(s, facets, n, ng, v, l))
+                                   : 1.0;
+                radiance += throughput * reflectedToward(s, facets, n, ng, v, l) *
+                            environmentRadianceOf(lighting, l) * reflectedCosine(n, l) * (weight / pdfLight);
             }
         }
         if (params.emitterCount > 0u && kSampling != kSamplingBrdf && depth + 1u < params.maxDepth && !deltaOnly) {
@@ -306,16 +311,12 @@ void main() {
             vec3 l;
             float distance, pdfLight;
             vec3 le = sampleEmitter(ue.xyz, from, l, distance, pdfLight);
-            float nl = dot(n, l);
-            if (pdfLight > 0.0 && (kMicrofacetNormals || nl > 0.0) && dot(ng, l) > 0.0 &&
-                visible(from, l, distance)) {
-                float pdfMaterial =
-                    kMicrofacetNormals ? microfacetNormalPdf(s, facets, ng, v, l) : materialPdf(s, n, v, l);
-                float weight = kSampling == kSamplingMis ? powerHeuristic(pdfLight, pdfMaterial) : 1.0;
-                if (kMicrofacetNormals)
-                    radiance += throughput * microfacetNormalBrdfCos(s, facets, ng, v, l) * le * (weight / pdfLight);
-                else
-                    radiance += throughput * materialBrdf(s, n, v, l) * le * nl * (weight / pdfLight);
+            if (pdfLight > 0.0 && litFrom(n, ng, l) && visible(from, l, distance)) {
+                float weight = kSampling == kSamplingMis
+                                   ? powerHeuristic(pdfLight, materialPdfToward(s, facets, n, ng, v, l))
+                                   : 1.0;
+                radiance += throughput * reflectedToward(s, facets, n, ng, v, l) * le * reflectedCosine(n, l) *
+                            (weight / pdfLight);
             }
         }
         vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 1u);

@@ -101,10 +101,10 @@ PENUMBRA_FN float ggxSmithG1(float nx, float alpha) {
     return 2.0f * c / (c + sqrt(a2 + (1.0f - a2) * c * c));
 }
 
-// GGX's height-correlated Smith term from the one-direction terms: with G1 = 1 / (1 + Lambda),
-// 1 / (1 + Lambda(v) + Lambda(l)) = 1 / (1 / G1(v) + 1 / G1(l) - 1).
-PENUMBRA_FN float ggxSmithCorrelated(float nv, float nl, float alpha) {
-    return 1.0f / (1.0f / ggxSmithG1(nv, alpha) + 1.0f / ggxSmithG1(nl, alpha) - 1.0f);
+// The height-correlated Smith term from the one-direction terms g1v, g1l of any D: with
+// G1 = 1 / (1 + Lambda), 1 / (1 + Lambda(v) + Lambda(l)) = 1 / (1 / G1(v) + 1 / G1(l) - 1).
+PENUMBRA_FN float smithCorrelated(float g1v, float g1l) {
+    return 1.0f / (1.0f / g1v + 1.0f / g1l - 1.0f);
 }
 
 // Beckmann's distribution, exp(-tan^2 / alpha^2) / (pi alpha^2 cos^4), from N.H and
@@ -174,8 +174,7 @@ PENUMBRA_FN float microfacetLobe(uint model, float alpha, float nh, float sin2, 
         bool ggx = distribution == kBrdfDistributionGgx; // else Beckmann's
         float gv = ggx ? ggxSmithG1(nv, alpha) : beckmannSmithG1(nv, alpha);
         float gl = ggx ? ggxSmithG1(nl, alpha) : beckmannSmithG1(nl, alpha);
-        // With G1 = 1 / (1 + Lambda): 1 / (1 + Lambda(v) + Lambda(l)) = 1 / (1 / G1(v) + 1 / G1(l) - 1).
-        g = geometry == kBrdfGeometrySmith ? gv * gl : 1.0f / (1.0f / gv + 1.0f / gl - 1.0f);
+        g = geometry == kBrdfGeometrySmith ? gv * gl : smithCorrelated(gv, gl);
     }
     return d * g / (4.0f * max(nl, kBrdfMinCosine) * max(nv, kBrdfMinCosine));
 }
@@ -196,6 +195,13 @@ struct BrdfSurface {
     float energyBoost;
 };
 PENUMBRA_GPU_SIZE(BrdfSurface, 44);
+
+// The switch normal strategy's surface: Lambert of the base colour (a metal's is its F0).
+PENUMBRA_FN BrdfSurface lambertOf(BrdfSurface s) {
+    s.metallic = 0.0f;
+    s.specularWeight = 0.0f;
+    return s;
+}
 
 // The compensation's 1 / E - 1 from E; E under 1e-3 (a grazing view of a rough lobe) counts
 // as 1e-3, where the boost of 999 is already beyond what any table resolves.

@@ -89,5 +89,26 @@ PENUMBRA_FN uint dfgIndex(uint model, uint r, uint c) {
     return (model * kDfgSize + r) * kDfgSize + c;
 }
 
+// Where (model, roughness, N.V) falls in the table for a bilinear read: the entries of the
+// cell's four corners and the weights toward N.V's and roughness's next entries. The shaders
+// (lib/dfg.glsl) and the CPU (render/dfg_table.cpp) read the table through it. `modelCount`
+// clamps the model (kBrdfModelCount; this header does not know the models).
+struct DfgCell {
+    uvec4 entries; // (r, c), (r, c + 1), (r + 1, c), (r + 1, c + 1)
+    vec2 weights;  // along N.V, along roughness
+};
+
+PENUMBRA_FN DfgCell dfgCell(uint model, uint modelCount, float roughness, float nv) {
+    float n1 = float(kDfgSize - 1u);
+    vec2 p = vec2(clamp(nv, 0.0f, 1.0f), clamp(roughness, 0.0f, 1.0f)) * n1;
+    uvec2 i = min(uvec2(p), uvec2(kDfgSize - 2u));
+    uint m = min(model, modelCount - 1u);
+    DfgCell cell;
+    cell.entries = uvec4(dfgIndex(m, i.y, i.x), dfgIndex(m, i.y, i.x + 1u), dfgIndex(m, i.y + 1u, i.x),
+                         dfgIndex(m, i.y + 1u, i.x + 1u));
+    cell.weights = p - vec2(i);
+    return cell;
+}
+
 PENUMBRA_GPU_END
 #endif

@@ -155,6 +155,32 @@ double colourMean(const ImageF& img) {
     return sum / double(img.pixelCount() * 3);
 }
 
+// Three estimates of one image, 64 samples at 48x36 from `base`'s other settings: MIS,
+// material samples only and light samples only, each from its own seed (seed + the
+// strategy), written to the scratch folder as prefix_<strategy>.png. Fewer than three
+// outputs where a render failed (and the test with them).
+std::vector<RenderOutput> renderEachStrategy(const Scene& scene, RenderSettings base, uint64_t seed,
+                                             const std::string& prefix) {
+    std::vector<RenderOutput> outs;
+    for (LightSampling sampling : {LightSampling::Mis, LightSampling::Brdf, LightSampling::Nee}) {
+        RenderSettings settings = base;
+        settings.spp = 64;
+        settings.width = 48;
+        settings.height = 36;
+        settings.sampling = sampling;
+        settings.seed = uint64_t(sampling) + seed; // independent estimates
+        auto out = test::renderer().render(scene, settings);
+        if (!out) {
+            ADD_FAILURE() << out.error().message;
+            break;
+        }
+        (void)writePng(test::scratchPath("path_trace", prefix + "_" + std::string(toString(sampling)) + ".png"),
+                       out->display);
+        outs.push_back(std::move(*out));
+    }
+    return outs;
+}
+
 class PathTrace : public test::GpuTest {};
 
 } // namespace
@@ -297,20 +323,8 @@ TEST_F(PathTrace, SamplingStrategiesAgree) {
     // two-sample Z-test (Sidak-corrected, alpha 0.01). The lobes are rough on purpose: on a
     // glossy lobe light samples alone rarely land in it, and at 64 samples their mean and
     // variance are a heavy tail's (mostly too low), which no Z-test can judge.
-    const Scene s = strategiesScene();
-    std::vector<RenderOutput> outs;
-    for (LightSampling sampling : {LightSampling::Mis, LightSampling::Brdf, LightSampling::Nee}) {
-        RenderSettings settings = reference(64, 4, 3);
-        settings.width = 48;
-        settings.height = 36;
-        settings.sampling = sampling;
-        settings.seed = uint64_t(sampling) + 1; // independent estimates
-        auto out = test::renderer().render(s, settings);
-        ASSERT_TRUE(out) << out.error().message;
-        (void)writePng(test::scratchPath("path_trace", "strategies_" + std::string(toString(sampling)) + ".png"),
-                       out->display);
-        outs.push_back(std::move(*out));
-    }
+    const std::vector<RenderOutput> outs = renderEachStrategy(strategiesScene(), reference(64, 4, 3), 1, "strategies");
+    ASSERT_EQ(outs.size(), 3u);
     const double tests = double(outs[0].mean.pixelCount() * 3);
     for (size_t k : {1u, 2u}) {
         double worst = 0.0;
@@ -349,21 +363,12 @@ TEST_F(PathTrace, MicrofacetNormalMappingStrategiesAgree) {
     floorMetal.roughnessFactor = 0.6f;
     floorMetal.normalTexture.image = 0;
     s.materials[2] = floorMetal;
-    std::vector<RenderOutput> outs;
-    for (LightSampling sampling : {LightSampling::Mis, LightSampling::Brdf, LightSampling::Nee}) {
-        RenderSettings settings = reference(64, 4, 3);
-        settings.width = 48;
-        settings.height = 36;
-        settings.sampling = sampling;
-        settings.normalStrategy = NormalStrategy::Microfacet;
-        settings.seed = uint64_t(sampling) + 11;
-        auto out = test::renderer().render(s, settings);
-        ASSERT_TRUE(out) << out.error().message;
-        EXPECT_EQ(out->paths.rejected, 0u);
-        (void)writePng(test::scratchPath("path_trace", "microfacet_" + std::string(toString(sampling)) + ".png"),
-                       out->display);
-        outs.push_back(std::move(*out));
-    }
+    RenderSettings settings = reference(64, 4, 3);
+    settings.normalStrategy = NormalStrategy::Microfacet;
+    const std::vector<RenderOutput> outs = renderEachStrategy(s, settings, 11, "microfacet");
+    ASSERT_EQ(outs.size(), 3u);
+    for (const RenderOutput& out : outs)
+        EXPECT_EQ(out.paths.rejected, 0u);
     const double tests = double(outs[0].mean.pixelCount() * 3);
     for (size_t k : {1u, 2u}) {
         double worst = 0.0;

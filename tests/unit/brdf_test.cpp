@@ -89,9 +89,11 @@ TEST(Brdf, CorrelatedSmithIsAtLeastTheSeparableProduct) {
         for (float nv : {0.05f, 0.3f, 0.7f, 1.0f})
             for (float nl : {0.05f, 0.5f, 1.0f}) {
                 const float separable = gpu::ggxSmithG1(nv, alpha) * gpu::ggxSmithG1(nl, alpha);
-                EXPECT_GE(gpu::ggxSmithCorrelated(nv, nl, alpha), separable * (1.0f - 1e-6f));
+                EXPECT_GE(gpu::smithCorrelated(gpu::ggxSmithG1(nv, alpha), gpu::ggxSmithG1(nl, alpha)),
+                          separable * (1.0f - 1e-6f));
             }
-    EXPECT_NEAR(gpu::ggxSmithCorrelated(1.0f, 0.4f, 0.5f), gpu::ggxSmithG1(0.4f, 0.5f), 1e-6f);
+    EXPECT_NEAR(gpu::smithCorrelated(gpu::ggxSmithG1(1.0f, 0.5f), gpu::ggxSmithG1(0.4f, 0.5f)),
+                gpu::ggxSmithG1(0.4f, 0.5f), 1e-6f);
 }
 
 TEST(Brdf, LectureBlinnPhongDistributionIsNormalised) {

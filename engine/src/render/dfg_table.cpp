@@ -57,14 +57,10 @@ const std::vector<glm::vec2>& dfgTable() {
 
 glm::vec2 dfgLookup(uint32_t model, float roughness, float nv) {
     const std::vector<glm::vec2>& t = dfgTable();
-    const float n1 = float(gpu::kDfgSize - 1);
-    const glm::vec2 p = glm::vec2(std::clamp(nv, 0.0f, 1.0f), std::clamp(roughness, 0.0f, 1.0f)) * n1;
-    const glm::uvec2 i = glm::min(glm::uvec2(p), glm::uvec2(gpu::kDfgSize - 2));
-    const glm::vec2 f = p - glm::vec2(i);
-    const uint32_t m = std::min(model, gpu::kBrdfModelCount - 1);
-    const glm::vec2 a = glm::mix(t[gpu::dfgIndex(m, i.y, i.x)], t[gpu::dfgIndex(m, i.y, i.x + 1)], f.x);
-    const glm::vec2 b = glm::mix(t[gpu::dfgIndex(m, i.y + 1, i.x)], t[gpu::dfgIndex(m, i.y + 1, i.x + 1)], f.x);
-    return glm::mix(a, b, f.y);
+    const gpu::DfgCell c = gpu::dfgCell(model, gpu::kBrdfModelCount, roughness, nv);
+    const glm::vec2 low = glm::mix(t[c.entries.x], t[c.entries.y], c.weights.x);
+    const glm::vec2 high = glm::mix(t[c.entries.z], t[c.entries.w], c.weights.x);
+    return glm::mix(low, high, c.weights.y);
 }
 
 } // namespace penumbra::render

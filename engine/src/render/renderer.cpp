@@ -211,12 +211,22 @@ Result<void> validateSettings(const RenderSettings& s) {
     return {};
 }
 
+// The enums number their values as the shaders' constants do.
+static_assert(uint32_t(NormalStrategy::None) == gpu::kNormalStrategyNone &&
+              uint32_t(NormalStrategy::Flip) == gpu::kNormalStrategyFlip &&
+              uint32_t(NormalStrategy::Keller) == gpu::kNormalStrategyKeller &&
+              uint32_t(NormalStrategy::Switch) == gpu::kNormalStrategySwitch &&
+              uint32_t(NormalStrategy::Microfacet) == gpu::kNormalStrategyMicrofacet);
+static_assert(uint32_t(BrdfModel::Ggx) == gpu::kBrdfGgx && uint32_t(BrdfModel::BlinnPhong) == gpu::kBrdfBlinnPhong &&
+              uint32_t(BrdfModel::Beckmann) == gpu::kBrdfBeckmann &&
+              uint32_t(BrdfModel::GgxCorrelated) == gpu::kBrdfGgxCorrelated &&
+              uint32_t(BrdfModel::GgxCookTorrance) == gpu::kBrdfGgxCookTorrance &&
+              uint32_t(BrdfModel::BeckmannCookTorrance) == gpu::kBrdfBeckmannCookTorrance &&
+              uint32_t(BrdfModel::BeckmannCorrelated) == gpu::kBrdfBeckmannCorrelated &&
+              std::size(kBrdfModels) == gpu::kBrdfModelCount);
+
 uint32_t normalStrategyOf(const RenderSettings& s) {
-    return s.normalStrategy == NormalStrategy::None         ? gpu::kNormalStrategyNone
-           : s.normalStrategy == NormalStrategy::Flip       ? gpu::kNormalStrategyFlip
-           : s.normalStrategy == NormalStrategy::Switch     ? gpu::kNormalStrategySwitch
-           : s.normalStrategy == NormalStrategy::Microfacet ? gpu::kNormalStrategyMicrofacet
-                                                            : gpu::kNormalStrategyKeller;
+    return uint32_t(s.normalStrategy);
 }
 
 uint32_t samplingOf(const RenderSettings& s) {
@@ -226,16 +236,7 @@ uint32_t samplingOf(const RenderSettings& s) {
 }
 
 uint32_t brdfOf(const RenderSettings& s) {
-    switch (s.brdf) {
-    case BrdfModel::BlinnPhong: return gpu::kBrdfBlinnPhong;
-    case BrdfModel::Beckmann: return gpu::kBrdfBeckmann;
-    case BrdfModel::GgxCorrelated: return gpu::kBrdfGgxCorrelated;
-    case BrdfModel::GgxCookTorrance: return gpu::kBrdfGgxCookTorrance;
-    case BrdfModel::BeckmannCookTorrance: return gpu::kBrdfBeckmannCookTorrance;
-    case BrdfModel::BeckmannCorrelated: return gpu::kBrdfBeckmannCorrelated;
-    case BrdfModel::Ggx: break;
-    }
-    return gpu::kBrdfGgx;
+    return uint32_t(s.brdf);
 }
 
 // The G-buffer pass's parameters for this camera (the jitter is set per sample).

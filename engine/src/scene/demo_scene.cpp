@@ -12,7 +12,6 @@ namespace {
 
 constexpr float kPi = 3.14159265358979f;
 
-// k_s (linear RGB) from SEED-NOTES section 5.
 Mesh makeSphere(std::string name, uint32_t material, uint32_t rings = 32, uint32_t segments = 64) {
     Mesh m;
     m.name = std::move(name);
