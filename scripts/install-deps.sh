@@ -13,8 +13,10 @@ packages=(
   glslang-tools
   # libraries
   libglm-dev libopenexr-dev libstb-dev libgtest-dev
-  # glTF 2.0 parsing (brings nlohmann-json and stb)
+  # glTF 2.0 parsing (Debian's build is a shared library: it needs no JSON headers)
   libtinygltf-dev
+  # JSON reading: penumbra-bench accuracy's Mitsuba results, the tests of --explain=json
+  nlohmann-json3-dev
   # bench only: penumbra-bench bvh compares against Embree 3 (skipped when it is missing)
   libembree-dev
 )

@@ -11,8 +11,9 @@ message(STATUS "penumbra-bench: Embree ${EMBREE_VERSION}")
 
 # The bench times the same ray-buffer kernel the BVH tests check.
 penumbra_add_shaders(penumbra_bench_shaders ${PROJECT_SOURCE_DIR}/tests/shaders/bvh_trace.comp)
-add_executable(penumbra-bench main.cpp bvh_bench.cpp bench_scene.cpp embree_reference.cpp load_bench.cpp passes_bench.cpp
+add_executable(penumbra-bench main.cpp accuracy_bench.cpp svg_chart.cpp bvh_bench.cpp bench_scene.cpp embree_reference.cpp load_bench.cpp passes_bench.cpp
                               pt_bench.cpp)
 target_link_libraries(penumbra-bench PRIVATE penumbra_internal penumbra_bench_shaders embree Threads::Threads
                                              penumbra_executable_defaults)
 target_compile_options(penumbra-bench PRIVATE ${PENUMBRA_WARNINGS})
+

@@ -3,12 +3,15 @@
 //   load FILE.gltf|.glb   load, world triangles, BVH build and GPU layout: times and peak memory
 //   passes [--frames N] [--device NAME|INDEX]   the demo's raster frame, per pass, at 640x360 and 1280x720
 //   pt [--frames N] [--no-converge] [--device NAME|INDEX]   path tracing: frame time, time to relMSE 1e-2
+//   accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] [--vs-mitsuba DIR] [--device NAME|INDEX]
+//            what accuracy costs in time: every knob swept against a converged reference
 // Exit codes as penumbra-render: 0 ok, 1 failure, 2 usage.
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <string_view>
 
+#include "accuracy_bench.h"
 #include "bvh_bench.h"
 #include "load_bench.h"
 #include "passes_bench.h"
@@ -21,7 +24,9 @@ void usage() {
                          "[--threads N] [--device NAME|INDEX]\n"
                          "       penumbra-bench load FILE.gltf|.glb\n"
                          "       penumbra-bench passes [--frames 5] [--device NAME|INDEX]\n"
-                         "       penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n");
+                         "       penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n"
+                         "       penumbra-bench accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] "
+                         "[--vs-mitsuba DIR] [--device NAME|INDEX]\n");
 }
 
 // "10k" -> 10000, "4m" -> 4000000; 0 for anything else.
@@ -100,7 +105,44 @@ int exitCode(const penumbra::Result<void>& r) {
 
 } // namespace
 
+// The options of `accuracy` after the subcommand.
+bool parseAccuracyOptions(int argc, char** argv, penumbra::bench::AccuracyBenchOptions& o) {
+    for (int i = 2; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        const bool hasValue = i + 1 < argc;
+        if (a == "--short") {
+            o.shortMode = true;
+        } else if (a == "--check") {
+            o.check = true;
+        } else if (a == "--scene" && hasValue) {
+            o.scene = argv[++i];
+        } else if (a == "--out" && hasValue) {
+            o.out = argv[++i];
+        } else if (a == "--vs-mitsuba" && hasValue) {
+            o.vsMitsuba = argv[++i];
+        } else if (a == "--device" && hasValue) {
+            o.device = argv[++i];
+        } else if (a == "--seeds" && hasValue) {
+            o.seeds = parseCount(argv[++i]);
+            if (o.seeds == 0 || o.seeds > 64) return false;
+        } else {
+            return false;
+        }
+    }
+    return true;
+}
+
 int main(int argc, char** argv) {
+    if (argc >= 2 && std::strcmp(argv[1], "accuracy") == 0) {
+        penumbra::bench::AccuracyBenchOptions o;
+        if (!parseAccuracyOptions(argc, argv, o)) {
+            usage();
+            return 2;
+        }
+        auto r = penumbra::bench::runAccuracyBench(o);
+        if (!r) return exitCode(penumbra::Result<void>(r.error()));
+        return *r;
+    }
     if (argc == 3 && std::strcmp(argv[1], "load") == 0) return exitCode(penumbra::bench::runLoadBench(argv[2]));
     if (argc >= 2 && std::strcmp(argv[1], "passes") == 0) {
         penumbra::bench::PassesBenchOptions o;

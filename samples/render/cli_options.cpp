@@ -77,6 +77,45 @@ const std::vector<Option>& options() {
              o.stats = true;
              return Result<void>();
          }},
+        {"--explain", false,
+         [](CliOptions& o, std::string_view) {
+             o.explain = CliOptions::Explain::Text;
+             return Result<void>();
+         }},
+        {"--explain=json", false,
+         [](CliOptions& o, std::string_view) {
+             o.explain = CliOptions::Explain::Json;
+             return Result<void>();
+         }},
+        {"--force-effect", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             for (std::string_view rest = v;;) {
+                 const size_t comma = rest.find(',');
+                 const std::string_view name = rest.substr(0, comma);
+                 const std::optional<Effect> e = parseEffect(name);
+                 if (!e || !isForceable(*e))
+                     return badInput("--force-effect: '" + std::string(name) +
+                                     "' is not an effect that can be forced (normal-mapping, alpha-mask, "
+                                     "procedural-patterns, environment-sampling, skybox, punctual-lights, "
+                                     "emitter-sampling, thin-lens)");
+                 o.settings.forcedEffects |= effectBit(*e);
+                 if (comma == std::string_view::npos) break;
+                 rest = rest.substr(comma + 1);
+             }
+             return Result<void>();
+         }},
+        {"--bvh-quality", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto b = parseBvhQuality(v);
+             if (!b) return badInput("--bvh-quality: expected sah or fast, got '" + std::string(v) + "'");
+             o.settings.bvhQuality = *b;
+             return Result<void>();
+         }},
+        {"--roulette-depth", true,
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.rouletteDepth,
+                           parseInteger<uint32_t>("--roulette-depth", v, 1, RenderSettings::kMaxDepth));
+         }},
         {"--validation", false,
          [](CliOptions& o, std::string_view) {
              o.validation = true;
@@ -270,7 +309,9 @@ const std::vector<Option>& options() {
         {"--env-sampling", true,
          [](CliOptions& o, std::string_view v) -> Result<void> {
              auto e = parseEnvironmentSampling(v);
-             if (!e) return badInput("--env-sampling: expected table or sphere, got '" + std::string(v) + "'");
+             if (!e)
+                 return badInput("--env-sampling: expected auto, uniform, table or sphere, got '" + std::string(v) +
+                                 "'");
              o.settings.environmentSampling = *e;
              return Result<void>();
          }},
@@ -316,7 +357,8 @@ Result<CliOptions> parse(int argc, const char* const* argv) {
         std::string_view arg = argv[i];
         if (arg == "-h") arg = "--help";
         std::string_view name = arg, value;
-        const bool inlineValue = arg.starts_with("--") && arg.find('=') != std::string_view::npos;
+        const bool inlineValue =
+            arg.starts_with("--") && arg.find('=') != std::string_view::npos && arg != "--explain=json";
         if (inlineValue) {
             name = arg.substr(0, arg.find('='));
             value = arg.substr(arg.find('=') + 1);
@@ -383,15 +425,22 @@ usage: penumbra-render [options]
                          tracing from the G-buffer's first hits; reference: path tracing from
                          the camera (thin lens, shadows, indirect light)
   --max-depth N          path tracing: surface interactions per path at most (default 5)
+  --bvh-quality Q        path tracing: sah (default: 32 SAH bins, leaves of at most 4
+                         triangles) or fast (4 bins, leaves of up to 7: a quicker build, a
+                         slower trace)
+  --roulette-depth N     path tracing: the first interaction at which Russian roulette may end
+                         a path (default 3)
   --aperture R           path tracing: the lens aperture's radius in metres (0: a pinhole),
                          overriding the camera's
   --focus-distance D     path tracing: the focal plane's distance along the view axis, metres
   --aperture-blades N    path tracing: 0 (default) a round aperture, 3..64 a regular n-gon
   --clamp X              path tracing: scale each path's radiance down to a largest component
                          of X (fewer fireflies, but biased); 0 (default): off
-  --env-sampling S       path tracing, how light samples pick environment directions: table
-                         (default: texels by luminance x sin theta) or sphere (the triangles of
-                         a tessellated sphere by their luminance)
+  --env-sampling S       path tracing, how light samples pick environment directions: auto
+                         (default: uniform for a uniform environment, else table), uniform
+                         (directions uniform on the sphere, no table), table (texels by
+                         luminance x sin theta: the CDF, as an alias table) or sphere (the
+                         triangles of a tessellated sphere by their luminance)
   --focus-at X,Y         focus on the surface under pixel (X, Y), counted from the top left
                          (overrides --focus-distance)
   --dof D                how an open aperture blurs: thin-lens (default: path tracing traces
@@ -408,7 +457,16 @@ usage: penumbra-render [options]
   --list-devices         print every Vulkan device and why Penumbra would reject it
   --validation           enable the Khronos validation layer (also PENUMBRA_VALIDATION=1);
                          any validation message then fails the render
-  --stats                print timings per pass and totals as JSON on stdout
+  --stats                print timings per pass, totals and the simulated effects as JSON on
+                         stdout
+  --explain              print which effects the render would simulate and which it skips,
+                         each with its reason, and exit without rendering (--explain=json: as
+                         JSON)
+  --force-effect LIST    simulate these effects even where the scene does not call for them
+                         (comma-separated: normal-mapping, alpha-mask, procedural-patterns,
+                         environment-sampling, skybox, punctual-lights, emitter-sampling,
+                         thin-lens): the image stays the same, the time shows what skipping
+                         saves
   --help                 this text
 
 exit codes: 0 ok, 1 render failure, 2 bad input or usage

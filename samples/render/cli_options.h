@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include "penumbra/error.h"
+#include "penumbra/features.h"
 #include "penumbra/settings.h"
 
 namespace penumbra::cli {
@@ -28,6 +29,8 @@ struct CliOptions {
     bool listDevices = false;
     bool stats = false;
     bool validation = false;
+    enum class Explain { No, Text, Json };
+    Explain explain = Explain::No; // --explain[=json]: print the FeatureSet and exit without rendering
 };
 
 Result<CliOptions> parse(int argc, const char* const* argv);

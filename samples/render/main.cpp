@@ -95,8 +95,9 @@ void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput&
                     static_cast<unsigned long long>(p.paths), static_cast<unsigned long long>(p.rays),
                     static_cast<unsigned long long>(p.nodeVisits), double(p.interactions) / double(p.paths),
                     static_cast<unsigned long long>(p.rejected));
-    std::printf("  \"cpu_ms\": {\"upload\": %.3f, \"render\": %.3f, \"readback\": %.3f, \"total\": %.3f}\n}\n",
+    std::printf("  \"cpu_ms\": {\"upload\": %.3f, \"render\": %.3f, \"readback\": %.3f, \"total\": %.3f},\n",
                 t.uploadMs, t.renderMs, t.readbackMs, totalMs);
+    std::printf("  \"features\": %s\n}\n", out.features.json(2).c_str());
 }
 
 } // namespace
@@ -119,6 +120,14 @@ int main(int argc, char** argv) {
     auto scene = o.scene.empty() ? Result<Scene>(makeDemoScene()) : loadGltf(o.scene);
     if (!scene) return fail(scene.error());
     if (auto env = applyEnvironmentOptions(o, scene->environment); !env) return fail(env.error());
+    if (o.explain != cli::CliOptions::Explain::No) { // decided from the scene and settings alone: no device
+        const FeatureSet features = analyzeFeatures(*scene, o.settings);
+        if (o.explain == cli::CliOptions::Explain::Json)
+            std::printf("%s\n", features.json().c_str());
+        else
+            std::fputs(features.text().c_str(), stdout);
+        return 0;
+    }
     auto renderer = Renderer::create({o.validation, o.device});
     if (!renderer) return fail(renderer.error());
     auto out = renderer->render(*scene, o.settings);

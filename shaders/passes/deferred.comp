@@ -17,6 +17,7 @@ layout(constant_id = 0) const uint kView = kViewShaded;
 layout(constant_id = 1) const uint kBrdfModel = kBrdfGgx;
 layout(constant_id = 2) const uint kEnvironmentLit = 0u;
 layout(constant_id = 3) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
+layout(constant_id = 4) const bool kSkybox = true; // the background reads the skybox (else: no environment, black)
 
 layout(local_size_x = kDeferredTile, local_size_y = kDeferredTile) in;
 layout(set = 0, binding = kBindDeferredGBuffer + kGBufferHit, rgba32ui) uniform readonly uimage2D hitImage;
@@ -109,7 +110,7 @@ void main() {
     uvec4 surface = imageLoad(surfaceImage, p);
     vec3 radiance;
     if (surface.w == kGBufferNoHit) {
-        radiance = kView == kViewShaded ? textureLod(skybox, dir, 0.0).rgb : vec3(0.0); // nothing there
+        radiance = kView == kViewShaded && kSkybox ? textureLod(skybox, dir, 0.0).rgb : vec3(0.0); // nothing there
     } else {
         Surface s = loadSurface(surface, uintBitsToFloat(imageLoad(albedoImage, p)),
                                 uintBitsToFloat(imageLoad(emissionImage, p)));

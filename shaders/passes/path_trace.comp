@@ -15,7 +15,9 @@
 // the rest of the path is the same code.
 // The BRDF model, the normal strategy, the hybrid start, the environment strategy (and its
 // sphere's size) and the light sampling mode are specialisation constants 6..11 (0..5 are
-// lib/textures.glsl's and lib/materials.glsl's). A positive params.radianceClamp scales a
+// lib/textures.glsl's and lib/materials.glsl's); energy compensation, punctual lights,
+// emitter samples and the thin lens are 12..15: what the scene does not call for has no code
+// (features/feature_set.h decides). A positive params.radianceClamp scales a
 // path's radiance down to that largest component: fewer fireflies, but biased (off by
 // default).
 #version 460
@@ -41,6 +43,9 @@ layout(constant_id = 9) const uint kEnvSampling = kEnvSamplingTable;
 layout(constant_id = 10) const uint kEnvSphereN = 32u;
 layout(constant_id = 11) const uint kSampling = kSamplingMis;
 layout(constant_id = 12) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
+layout(constant_id = 13) const bool kPunctualLights = true;      // shadow rays to scene.lightCount lights
+layout(constant_id = 14) const bool kEmitterSampling = true;     // light samples toward params.emitterCount emitters
+layout(constant_id = 15) const bool kThinLens = true;            // camera rays from the lens (else the pinhole's)
 // Microfacet-based normal mapping (shared/microfacet_normal_mapping.h): the material is the
 // two-facet microsurface over ng, evaluated, sampled and weighted as one BRDF.
 const bool kMicrofacetNormals = kNormalStrategy == kNormalStrategyMicrofacet;
@@ -99,6 +104,7 @@ AliasEntry loadAlias(usamplerBuffer table, uint i) {
 
 // The solid-angle pdf with which sampleLighting returns world direction d.
 float lightingPdf(vec3 d) {
+    if (kEnvSampling == kEnvSamplingUniform) return 0.25 / kPi;
     uvec2 size = params.envTableSize;
     vec3 m = rotateAboutY(d, lighting.cosRotation, -lighting.sinRotation); // world -> map
     if (kEnvSampling == kEnvSamplingSphere) {
@@ -114,6 +120,11 @@ float lightingPdf(vec3 d) {
 
 // A world direction toward the lighting environment, by its table, and its pdf.
 vec3 sampleLighting(vec3 u, out float pdf) {
+    if (kEnvSampling == kEnvSamplingUniform) { // z uniform in [-1, 1], the azimuth uniform
+        float z = 1.0 - 2.0 * u.x, r = sqrt(max(1.0 - z * z, 0.0)), phi = 2.0 * kPi * u.y;
+        pdf = 0.25 / kPi;
+        return vec3(r * cos(phi), r * sin(phi), z);
+    }
     uvec2 size = params.envTableSize;
     float fraction;
     if (kEnvSampling == kEnvSamplingSphere) { // a triangle by power, a point uniform in it
@@ -200,10 +211,15 @@ void main() {
     vec2 ndc = kFromGBuffer ? (vec2(pixel) + 0.5) / vec2(params.size) * 2.0 - 1.0 - params.jitterNdc
                             : (vec2(pixel) + r0.xy) / vec2(params.size) * 2.0 - 1.0;
     vec3 origin, dir;
-    lensRay(params.camera, ndc, r0.zw, origin, dir);
+    if (kThinLens) {
+        lensRay(params.camera, ndc, r0.zw, origin, dir);
+    } else { // what lensRay gives with aperture 0, to the bit (shared/lens.h)
+        origin = params.camera.position;
+        dir = normalize(focalOffset(params.camera, ndc));
+    }
     uvec4 first = kFromGBuffer ? imageLoad(gbufferHit, pixel) : uvec4(0u);
     vec3 radiance = vec3(0.0), throughput = vec3(1.0);
-    bool envLight = params.envTableSize.x > 0u;
+    const bool envLight = kEnvSampling != kEnvSamplingNone;
     uint interactions = 0u;
     float lastPdf = 0.0;     // of the material sample that made the current ray
     bool lastDelta = false;  // that sample was a mirror's delta: no light sample could find it
@@ -274,7 +290,7 @@ void main() {
         MicrofacetNormalFrame facets;
         if (kMicrofacetNormals) facets = microfacetNormalFrame(n, ng);
         float emitWeight = 1.0; // camera rays see emitters as they are
-        if (depth > 0u && params.emitterCount > 0u && kSampling != kSamplingBrdf && !lastDelta) {
+        if (kEmitterSampling && depth > 0u && params.emitterCount > 0u && kSampling != kSamplingBrdf && !lastDelta) {
             float lightPdf = emitterPdf(hit.triangle, 0.5 * twiceArea, hit.t, abs(dot(ngWinding, dir)));
             emitWeight = kSampling == kSamplingNee ? (lightPdf > 0.0 ? 0.0 : 1.0)
                                                          : powerHeuristic(lastPdf, lightPdf);
@@ -287,7 +303,7 @@ void main() {
         vec3 from = offsetRayOrigin(position, positionError, ng, ng); // shared/ray_offset.h
         // A metal mirror reflects nothing a light sample can find: no shadow rays for it.
         bool deltaOnly = brdfIsMirror(s.roughness) && s.metallic >= 1.0;
-        for (uint k = 0u; k < scene.lightCount && !deltaOnly; ++k) {
+        for (uint k = 0u; kPunctualLights && k < scene.lightCount && !deltaOnly; ++k) {
             vec3 l;
             float distance;
             vec3 e = lightIncident(loadLight(k), position, l, distance);
@@ -306,7 +322,8 @@ void main() {
                             environmentRadianceOf(lighting, l) * reflectedCosine(n, l) * (weight / pdfLight);
             }
         }
-        if (params.emitterCount > 0u && kSampling != kSamplingBrdf && depth + 1u < params.maxDepth && !deltaOnly) {
+        if (kEmitterSampling && params.emitterCount > 0u && kSampling != kSamplingBrdf && depth + 1u < params.maxDepth &&
+            !deltaOnly) {
             vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 3u);
             vec3 l;
             float distance, pdfLight;

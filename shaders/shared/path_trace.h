@@ -37,8 +37,10 @@ const uint kSamplingNee = 2;  // light samples only: light that material samples
 
 // How light samples find the environment (specialisation constant 9; 10 is the sphere's
 // subdivision count).
-const uint kEnvSamplingTable = 0;  // texels by luminance x sin(theta), through an alias table
-const uint kEnvSamplingSphere = 1; // triangles of a tessellated sphere by their luminance integral
+const uint kEnvSamplingTable = 0;   // texels by luminance x sin(theta), through an alias table
+const uint kEnvSamplingSphere = 1;  // triangles of a tessellated sphere by their luminance integral
+const uint kEnvSamplingUniform = 2; // directions uniform on the sphere: a uniform environment's own distribution
+const uint kEnvSamplingNone = 3;    // no light samples toward the environment (none, or material samples only)
 
 // 128 bytes (the most every Vulkan device offers).
 struct PathTraceParams {

@@ -50,10 +50,23 @@ case $case in
   stats) "$bin" --width 64 --height 48 --spp 4 --stats --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     head -c 8 "$dir/x.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "x.png is not a PNG"
-    for k in '"passes"' '"gbuffer"' '"deferred"' '"encode"' '"gpu_total_ms"' '"cpu_ms"'; do
+    for k in '"passes"' '"gbuffer"' '"deferred"' '"encode"' '"gpu_total_ms"' '"cpu_ms"' '"features"' '"skipped"'; do
       grep -q "$k" "$out" || fail "stats lack $k"; done
     ls "$dir" | grep -q tmp && fail "temporary file left behind"
     cat "$out" ;;
+  explain) "$bin" --explain --quality reference --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; [ ! -e "$dir/x.png" ] || fail "--explain rendered an image"
+    grep -q '^simulated:' "$out" && grep -q '^skipped:' "$out" || fail "no simulated/skipped sections"
+    grep -q 'environment-sampling (table)' "$out" || fail "the demo's sky is not sampled by its table"
+    grep -q 'gbuffer .*reference paths start at the camera' "$out" || fail "no reason for the skipped G-buffer"
+    cat "$out" ;;
+  explain-json) "$bin" --explain=json --env-color 1,1,1 --quality reference >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"
+    python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); a={e["effect"]:e for e in j["active"]}; \
+assert a["environment-sampling"]["mode"]=="uniform", a; assert "skybox" in {e["effect"] for e in j["skipped"]}' "$out" \
+      || fail "bad explain JSON"; echo ok ;;
+  bad-force-effect) "$bin" --force-effect bvh --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--force-effect" "$dir/x.png" ;;
   exr) "$bin" --width 32 --height 32 --out "$dir/x.exr" >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     head -c 4 "$dir/x.exr" | od -An -tx1 | grep -q "76 2f 31 01" || fail "x.exr is not an EXR"; echo ok ;;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "penumbra/error.h"
+#include "penumbra/features.h"
 #include "penumbra/image.h"
 #include "penumbra/scene.h"
 #include "penumbra/settings.h"
@@ -64,6 +65,7 @@ struct RenderOutput {
     FrameTimings timings;
     GBufferOutput gbuffer; // empty unless RenderSettings::readBackGBuffer
     PathStats paths;
+    FeatureSet features; // the effects this frame simulated, and why (penumbra/features.h)
 };
 
 class Renderer;

@@ -88,9 +88,11 @@ std::optional<LightSampling> parseLightSampling(std::string_view s);
 // How light samples choose environment directions (both unbiased: the radiance is always the
 // environment's own in the chosen direction; they differ in how well the choice follows it).
 enum class EnvironmentSampling {
-    Table,  // texels by luminance x sin(theta) through an alias table (shared/env_sampling.h)
-    Sphere, // the triangles of a tessellated sphere by their luminance integral, then a point
-            // uniform in the triangle (shared/env_sphere.h)
+    Auto,    // uniform for a uniform environment (its exact distribution: no table), else table
+    Uniform, // directions uniform on the sphere, pdf 1 / (4 pi): no table at all
+    Table,   // texels by luminance x sin(theta) through an alias table (shared/env_sampling.h)
+    Sphere,  // the triangles of a tessellated sphere by their luminance integral, then a point
+             // uniform in the triangle (shared/env_sphere.h)
 };
 
 std::string_view toString(EnvironmentSampling e);
@@ -105,6 +107,15 @@ enum class DepthOfField {
 
 std::string_view toString(DepthOfField d);
 std::optional<DepthOfField> parseDepthOfField(std::string_view s);
+
+// How the BVH that path tracing walks is built (engine/src/accel/bvh.h).
+enum class BvhQuality {
+    Sah,  // binned SAH, 32 bins, leaves of at most 4 triangles: the fastest to trace
+    Fast, // binned SAH with 4 bins and leaves of up to 7 triangles: quicker to build, slower to trace
+};
+
+std::string_view toString(BvhQuality b);
+std::optional<BvhQuality> parseBvhQuality(std::string_view s);
 
 // What the image shows: the shaded scene, or one G-buffer channel to look at
 // (shaders/shared/gbuffer.h). Data views (all but base-color, specular and emission) are
@@ -160,7 +171,7 @@ struct RenderSettings {
     // Path tracing: scale each path's radiance down to at most this largest component, which
     // tames fireflies at the price of bias (energy is lost). 0: off, the default.
     float radianceClamp = 0.0f;
-    EnvironmentSampling environmentSampling = EnvironmentSampling::Table;
+    EnvironmentSampling environmentSampling = EnvironmentSampling::Auto;
     // Thin lens (path tracing), overriding the camera's: the aperture radius in metres (0 is a
     // pinhole), the focus distance along the view axis in metres, and the aperture's shape
     // (0: a disc; n >= 3: a regular n-gon, whose corners the bokeh shows).
@@ -176,6 +187,7 @@ struct RenderSettings {
     // circle-of-confusion gather (any quality: fast, but wrong at occlusion boundaries and
     // always round). With a pinhole both are the pinhole image.
     DepthOfField depthOfField = DepthOfField::ThinLens;
+    BvhQuality bvhQuality = BvhQuality::Sah;
     DebugView debugView = DebugView::None;
     // Progressive rendering: fold this frame's samples into the previous frame's running mean
     // when it was made from the same PreparedScene with the same settings (all but spp), so a
@@ -189,6 +201,10 @@ struct RenderSettings {
     // Copy the last sample's G-buffer into RenderOutput::gbuffer (for tests and hosts that
     // continue from it).
     bool readBackGBuffer = false;
+    // Effects simulated even where the scene does not call for them (effectBit of each, of
+    // those isForceable allows: penumbra/features.h), on the scene's own, neutral input: a
+    // test or benchmark of what skipping them saves. The image stays the same.
+    uint32_t forcedEffects = 0;
 
     bool operator==(const RenderSettings&) const = default;
 

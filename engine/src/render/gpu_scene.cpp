@@ -123,8 +123,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     const Environment lightingEnvironment = lightingEnvironmentOf(scene.environment);
     const gpu::EnvironmentGpu lighting = environmentUniforms(lightingEnvironment);
     const gpu::SceneUniforms uniforms{scene.ambient.sky, lightCount, scene.ambient.ground, 0u};
-    EnvironmentDistribution lightingDistribution = buildLightingDistribution(lightingEnvironment);
-    if (lightingDistribution.table.empty()) lightingDistribution.table.push_back({}); // a view needs texels
+    // The lighting table is the renderer's to make, when a render first samples it; until then
+    // one entry stands in (a view needs texels).
+    const std::vector<gpu::AliasEntry> noLightingTable(1);
 
     const EmitterList emitters = buildEmitterList(scene, world);
     std::vector<gpu::AliasEntry> emitterTable = emitters.table;
@@ -138,8 +139,6 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
     g.emitterCount = uint32_t(emitters.triangles.size());
-    g.lightingTableSize = {lightingDistribution.width, lightingDistribution.height};
-    g.environmentLit = environment.kind != gpu::kEnvironmentNone;
     auto classOf = [](const gpu::TextureSlotGpu& t) {
         return t.location == gpu::kNoTexture ? 0u : 1u << (t.location >> 16);
     };
@@ -162,7 +161,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {&environment, sizeof(environment), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environment},
         {&lighting, sizeof(lighting), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.environmentLighting},
         {dfgTable().data(), dfgTable().size() * sizeof(glm::vec2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
-        {lightingDistribution.table.data(), lightingDistribution.table.size() * sizeof(gpu::AliasEntry),
+        {noLightingTable.data(), noLightingTable.size() * sizeof(gpu::AliasEntry),
          VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.lightingTable},
         {emitterTable.data(), emitterTable.size() * sizeof(gpu::AliasEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
          &g.emitterTable},

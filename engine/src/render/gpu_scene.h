@@ -38,15 +38,17 @@ struct GpuScene {
     EnvironmentMap environmentMap;
     vk::Buffer environmentLighting; // gpu::EnvironmentGpu: the environment as a light (without a sun
                                     // a directional light stands for, SkyDescription::sunIsLight)
-    // Made by the renderer (EnvCubePass, PrefilterPass) from the above: the skybox; the
-    // lighting environment GGX-prefiltered per mip; its irradiance (SH9). The small lighting
-    // cube both come from lives only while they are made.
+    // Made by the renderer (EnvCubePass, PrefilterPass) from the above when a render first needs
+    // them (features/feature_set.h): the skybox; the lighting environment GGX-prefiltered per
+    // mip; its irradiance (SH9). The small lighting cube both come from lives only while they
+    // are made.
     EnvironmentCube environmentCube;
     EnvironmentCube prefilteredCube;
     vk::Buffer irradiance; // gpu::IrradianceGpu
     vk::Buffer dfg;        // vec2[2 kDfgSize^2]: the split sum's table (dfg_table.h)
     // The lighting environment's sampling distribution (env_distribution.h), an alias table
-    // read as one R32G32B32A32_UINT texel per entry; size 0 x 0 without an environment.
+    // read as one R32G32B32A32_UINT texel per entry, made by the renderer when a render first
+    // samples it; size 0 x 0 until then (one placeholder entry).
     vk::Buffer lightingTable;
     vk::BufferView lightingTableTexels;
     glm::uvec2 lightingTableSize{0, 0};
@@ -62,7 +64,6 @@ struct GpuScene {
     uint32_t emitterCount = 0;
     uint32_t indexCount = 0;
     MaterialFeatures features;
-    bool environmentLit = false; // the environment lights the scene (else the ambient term does)
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
                                    const TextureSetLayout& textureLayout, const Scene& scene,

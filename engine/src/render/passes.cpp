@@ -137,7 +137,7 @@ Result<DeferredPass> DeferredPass::create(vk::Context& ctx, DeferredVariant vari
                                      {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage}});
     const uint32_t constants[] = {variant.view, variant.brdf, variant.environmentLit ? 1u : 0u,
-                                  uint32_t(variant.energyCompensation)};
+                                  uint32_t(variant.energyCompensation), uint32_t(variant.skybox)};
     DeferredPass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_deferred_comp), bindings,
                                           sizeof(gpu::DeferredParams), constants);
@@ -146,8 +146,9 @@ Result<DeferredPass> DeferredPass::create(vk::Context& ctx, DeferredVariant vari
     return p;
 }
 
-void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GBuffer& gbuffer,
-                          const vk::Buffer& mean, const vk::Buffer& m2, const gpu::DeferredParams& params) const {
+void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene,
+                          const DeferredLighting& lighting, const GBuffer& gbuffer, const vk::Buffer& mean,
+                          const vk::Buffer& m2, const gpu::DeferredParams& params) const {
     vk::bindWithParams(cmd, m_pipeline, params);
     vk::PushDescriptors d;
     for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i)
@@ -157,10 +158,10 @@ void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gpu
         .uniformTexelBuffer(gpu::kBindDeferredMaterials, scene.materialTexels.handle())
         .uniformBuffer(gpu::kBindDeferredScene, scene.uniforms.handle())
         .uniformTexelBuffer(gpu::kBindDeferredLights, scene.lightTexels.handle())
-        .uniformBuffer(gpu::kBindDeferredIrradiance, scene.irradiance.handle())
-        .sampledImage(gpu::kBindDeferredPrefiltered, scene.prefilteredCube.cubeView(), scene.prefilteredCube.sampler())
+        .uniformBuffer(gpu::kBindDeferredIrradiance, lighting.irradiance->handle())
+        .sampledImage(gpu::kBindDeferredPrefiltered, lighting.prefiltered->cubeView(), lighting.prefiltered->sampler())
         .storageBuffer(gpu::kBindDeferredDfg, scene.dfg.handle())
-        .sampledImage(gpu::kBindDeferredSkybox, scene.environmentCube.cubeView(), scene.environmentCube.sampler())
+        .sampledImage(gpu::kBindDeferredSkybox, lighting.skybox->cubeView(), lighting.skybox->sampler())
         .push(ctx, cmd, m_pipeline);
     const uint32_t t = gpu::kDeferredTile;
     vkCmdDispatch(cmd, (params.size.x + t - 1) / t, (params.size.y + t - 1) / t, 1);
@@ -230,7 +231,8 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
     std::vector<uint32_t> constants = materialConstants(variant.features); // then path_trace.comp's 6..8
     constants.insert(constants.end(),
                      {variant.brdf, variant.normalStrategy, uint32_t(variant.fromGBuffer), variant.envSampling,
-                      kEnvSphereSubdivisions, variant.sampling, uint32_t(variant.energyCompensation)});
+                      kEnvSphereSubdivisions, variant.sampling, uint32_t(variant.energyCompensation),
+                      uint32_t(variant.punctualLights), uint32_t(variant.emitterSampling), uint32_t(variant.thinLens)});
     const VkDescriptorSetLayout sets[] = {textures};
     PathTracePass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,

@@ -54,7 +54,16 @@ struct DeferredVariant {
     uint32_t brdf = gpu::kBrdfGgx;
     bool environmentLit = false;
     bool energyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
+    bool skybox = true;              // the background reads the skybox cube (else it is black)
     auto operator<=>(const DeferredVariant&) const = default;
+};
+
+// The environment's cubes and irradiance the deferred pass binds: the scene's own, or
+// stand-ins that its variant never reads (no environment, or a debug view).
+struct DeferredLighting {
+    const EnvironmentCube* skybox = nullptr;
+    const EnvironmentCube* prefiltered = nullptr;
+    const vk::Buffer* irradiance = nullptr; // gpu::IrradianceGpu
 };
 
 // Reads `gbuffer` (storage images, GENERAL) and the scene's lights and environment; reads and
@@ -62,8 +71,9 @@ struct DeferredVariant {
 class DeferredPass {
 public:
     static Result<DeferredPass> create(vk::Context& ctx, DeferredVariant variant);
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const GBuffer& gbuffer,
-                const vk::Buffer& mean, const vk::Buffer& m2, const gpu::DeferredParams& params) const;
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuScene& scene, const DeferredLighting& lighting,
+                const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2,
+                const gpu::DeferredParams& params) const;
 
 private:
     vk::Pipeline m_pipeline;
@@ -78,6 +88,9 @@ struct PathVariant {
     uint32_t envSampling = gpu::kEnvSamplingTable; // kEnvSamplingSphere binds GpuScene::lightingSphere
     uint32_t sampling = gpu::kSamplingMis;
     bool energyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
+    bool punctualLights = true;      // the shadow rays toward the scene's lights
+    bool emitterSampling = true;     // light samples toward emissive triangles
+    bool thinLens = true;            // camera rays from the lens (false: the pinhole's, as at aperture 0)
     auto operator<=>(const PathVariant&) const = default;
 };
 

@@ -17,6 +17,8 @@
 #include "accel/bvh.h"
 #include "accel/bvh_flatten.h"
 #include "core/random.h"
+#include "features/feature_set.h"
+#include "render/env_distribution.h"
 #include "render/env_sphere.h"
 #include "render/gpu_bvh.h"
 #include "render/gpu_scene.h"
@@ -67,10 +69,13 @@ constexpr Named<Quality> kQualities[] = {
     {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
 constexpr Named<LightSampling> kLightSamplings[] = {
     {LightSampling::Mis, "mis"}, {LightSampling::Brdf, "brdf"}, {LightSampling::Nee, "nee"}};
-constexpr Named<EnvironmentSampling> kEnvironmentSamplings[] = {{EnvironmentSampling::Table, "table"},
+constexpr Named<EnvironmentSampling> kEnvironmentSamplings[] = {{EnvironmentSampling::Auto, "auto"},
+                                                                {EnvironmentSampling::Uniform, "uniform"},
+                                                                {EnvironmentSampling::Table, "table"},
                                                                 {EnvironmentSampling::Sphere, "sphere"}};
 constexpr Named<DepthOfField> kDepthOfFields[] = {{DepthOfField::ThinLens, "thin-lens"},
                                                   {DepthOfField::Gather, "gather"}};
+constexpr Named<BvhQuality> kBvhQualities[] = {{BvhQuality::Sah, "sah"}, {BvhQuality::Fast, "fast"}};
 constexpr Named<DebugView> kDebugViews[] = {{DebugView::None, "none"},
                                             {DebugView::Depth, "depth"},
                                             {DebugView::ShadingNormal, "shading-normal"},
@@ -146,6 +151,12 @@ std::string_view toString(DepthOfField d) {
 std::optional<DepthOfField> parseDepthOfField(std::string_view s) {
     return valueIn(kDepthOfFields, s);
 }
+std::string_view toString(BvhQuality b) {
+    return nameIn(kBvhQualities, b);
+}
+std::optional<BvhQuality> parseBvhQuality(std::string_view s) {
+    return valueIn(kBvhQualities, s);
+}
 std::string_view toString(DebugView v) {
     return nameIn(kDebugViews, v);
 }
@@ -204,6 +215,18 @@ Result<void> validateSettings(const RenderSettings& s) {
     if (s.focusAt && (s.focusAt->x >= s.width || s.focusAt->y >= s.height))
         return badInput("focus-at pixel (" + std::to_string(s.focusAt->x) + ", " + std::to_string(s.focusAt->y) +
                         ") is outside the " + std::to_string(s.width) + "x" + std::to_string(s.height) + " image");
+    const uint32_t forceable = [] {
+        uint32_t bits = 0;
+        for (uint32_t e = 0; e < kEffectCount; ++e)
+            if (isForceable(Effect(e))) bits |= effectBit(Effect(e));
+        return bits;
+    }();
+    if ((s.forcedEffects & ~forceable) != 0) {
+        for (uint32_t e = 0; e < 32; ++e)
+            if ((s.forcedEffects & ~forceable) & (1u << e))
+                return badInput(e < kEffectCount ? "effect " + std::string(toString(Effect(e))) + " cannot be forced on"
+                                                 : "forced effect bit " + std::to_string(e) + " names no effect");
+    }
     const uint32_t c = s.environmentCubeSize;
     if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
         return badInput("environment cube size " + std::to_string(c) +
@@ -237,6 +260,24 @@ uint32_t samplingOf(const RenderSettings& s) {
 
 uint32_t brdfOf(const RenderSettings& s) {
     return uint32_t(s.brdf);
+}
+
+// The material code the G-buffer and path pipelines keep: what the scene's materials use, or
+// every texture class of a kind an effect forces on.
+render::MaterialFeatures materialFeaturesFor(render::MaterialFeatures m, const FeatureSet& f) {
+    constexpr uint32_t kEveryClass = (1u << gpu::kTextureClasses) - 1u;
+    if (f[Effect::NormalMapping].forced) m.normalClasses = kEveryClass;
+    m.anyAlphaMask = f.active(Effect::AlphaMask);
+    m.anyPattern = f.active(Effect::ProceduralPatterns);
+    return m;
+}
+
+uint32_t envSamplingOf(const FeatureSet& f) {
+    const EffectDecision& d = f[Effect::EnvironmentSampling];
+    if (!d.active) return gpu::kEnvSamplingNone;
+    return d.mode == "uniform"  ? gpu::kEnvSamplingUniform
+           : d.mode == "sphere" ? gpu::kEnvSamplingSphere
+                                : gpu::kEnvSamplingTable;
 }
 
 // The G-buffer pass's parameters for this camera (the jitter is set per sample).
@@ -320,6 +361,9 @@ struct PreparedScene::Impl {
     render::GpuScene gpu; // its environmentCube is the skybox at skyboxFace
     WorldTriangles world; // the BVH's source, and what focus-at picks from
     std::optional<render::GpuBvh> bvh;
+    BvhQuality bvhQuality = BvhQuality::Sah; // what `bvh` was built with
+    features::SceneTraits traits;            // what decides the effects a render simulates
+    bool lightingBuilt = false;              // GpuScene's prefiltered cube and irradiance
     std::vector<Camera> cameras;
     Environment environment;
     uint32_t skyboxFace = 0; // 0: not made yet
@@ -348,6 +392,9 @@ struct Renderer::Impl {
     render::PrefilterPass prefilter;
     std::map<VkFormat, render::EncodePass> encoders;
     std::optional<render::DofGatherPass> dofGather;
+    // What the deferred pass binds where the scene has no cube of its own (never read there).
+    render::EnvironmentCube placeholderCube;
+    vk::Buffer placeholderIrradiance;
     // One timestamp pool per command buffer in flight: batch b uses timers[b % 2].
     std::array<vk::TimestampQueries, 2> timers;
     DeviceReport device;
@@ -360,13 +407,16 @@ struct Renderer::Impl {
     Result<const render::GBufferPass*> gbufferPass(render::MaterialFeatures features);
     Result<const render::DeferredPass*> deferredPass(render::DeferredVariant variant);
     Result<const render::PathTracePass*> pathPass(render::PathVariant variant);
-    Result<void> buildBvh(PreparedScene::Impl& scene);
+    Result<void> buildBvh(PreparedScene::Impl& scene, BvhQuality quality);
     Result<void> buildLightingSphere(PreparedScene::Impl& scene);
-    Result<void> buildLighting(const Scene& scene, render::GpuScene& gpuScene);
+    Result<void> buildLighting(PreparedScene::Impl& scene);
+    Result<void> buildLightingTable(PreparedScene::Impl& scene);
+    Result<void> createPlaceholders();
     Result<void> buildSkybox(PreparedScene::Impl& scene, uint32_t face);
     Result<uint32_t> renderSamples(const Camera& camera, const render::GpuScene& gpuScene, const RenderSettings& s,
-                                   const render::GBufferPass& gbufferPass, const render::DeferredPass& deferred,
-                                   FrameTargets& t, uint32_t firstSample, FrameTimings& timings);
+                                   const render::DeferredLighting& lighting, const render::GBufferPass& gbufferPass,
+                                   const render::DeferredPass& deferred, FrameTargets& t, uint32_t firstSample,
+                                   FrameTimings& timings);
     Result<uint32_t> tracePaths(const Camera& camera, const render::GpuScene& gpuScene, const render::GpuBvh& bvh,
                                 const RenderSettings& s, const gpu::LensCameraGpu& lens,
                                 const render::PathTracePass& pass, const render::GBufferPass* gbuffer, FrameTargets& t,
@@ -491,15 +541,22 @@ Result<const render::PathTracePass*> Renderer::Impl::pathPass(render::PathVarian
 }
 
 // The BVH over the scene's world triangles, made when a render first traces rays.
-Result<void> Renderer::Impl::buildBvh(PreparedScene::Impl& p) {
-    if (p.bvh) return {};
-    auto bvh = accel::buildBvh(p.world.positions, p.world.indices);
+Result<void> Renderer::Impl::buildBvh(PreparedScene::Impl& p, BvhQuality quality) {
+    if (p.bvh && p.bvhQuality == quality) return {};
+    p.bvh.reset();
+    accel::BvhBuildOptions options;
+    if (quality == BvhQuality::Fast) {
+        options.binCount = 4;
+        options.maxLeafSize = gpu::kBvhMaxLeafSize;
+    }
+    auto bvh = accel::buildBvh(p.world.positions, p.world.indices, options);
     PENUMBRA_TRY(bvh);
     auto flat = accel::flattenBvh(*bvh, p.world.positions, p.world.indices);
     PENUMBRA_TRY(flat);
     auto gpu = render::GpuBvh::upload(*ctx, *alloc, submitter, *flat);
     PENUMBRA_TRY(gpu);
     p.bvh = std::move(*gpu);
+    p.bvhQuality = quality;
     return {};
 }
 
@@ -527,7 +584,9 @@ Result<const render::DeferredPass*> Renderer::Impl::deferredPass(render::Deferre
 
 // The lighting environment (without a sun a directional light stands for) as a small cube,
 // its GGX-prefiltered twin, and its irradiance coefficients from a 16-texel level read back.
-Result<void> Renderer::Impl::buildLighting(const Scene& scene, render::GpuScene& g) {
+Result<void> Renderer::Impl::buildLighting(PreparedScene::Impl& p) {
+    if (p.lightingBuilt) return {};
+    render::GpuScene& g = p.gpu;
     constexpr uint32_t kLightingFace = gpu::kPrefilterFaceSize, kIrradianceFace = 16;
     auto lighting = render::EnvironmentCube::create(*ctx, *alloc, kLightingFace);
     PENUMBRA_TRY(lighting);
@@ -541,7 +600,7 @@ Result<void> Renderer::Impl::buildLighting(const Scene& scene, render::GpuScene&
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
     envCube.record(*ctx, *cmd, g.environmentLighting, g.environmentMap, *lighting,
-                   render::EnvCubePass::samplesFor(scene.environment, kLightingFace));
+                   render::EnvCubePass::samplesFor(p.environment, kLightingFace));
     prefilter.record(*ctx, *cmd, *lighting, *prefiltered);
     vk::transition(*cmd, lighting->image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kSampledByShaders, vk::kCopySource,
                    lighting->levels(), 6);
@@ -559,7 +618,40 @@ Result<void> Renderer::Impl::buildLighting(const Scene& scene, render::GpuScene&
         {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.irradiance}};
     PENUMBRA_TRY(vk::uploadBuffers(*ctx, *alloc, submitter, parts));
     g.prefilteredCube = std::move(*prefiltered);
+    p.lightingBuilt = true;
     return {};
+}
+
+// The lighting environment's alias table (env_distribution.h), made when a render first
+// samples it.
+Result<void> Renderer::Impl::buildLightingTable(PreparedScene::Impl& p) {
+    if (p.gpu.lightingTableSize.x > 0) return {};
+    render::EnvironmentDistribution d = render::buildLightingDistribution(render::lightingEnvironmentOf(p.environment));
+    if (d.table.empty()) return {}; // no environment: nothing samples it
+    const vk::BufferUpload parts[] = {{d.table.data(), d.table.size() * sizeof(gpu::AliasEntry),
+                                       VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &p.gpu.lightingTable}};
+    PENUMBRA_TRY(vk::uploadBuffers(*ctx, *alloc, submitter, parts));
+    auto view = vk::BufferView::create(ctx->device(), p.gpu.lightingTable, VK_FORMAT_R32G32B32A32_UINT);
+    PENUMBRA_TRY(view);
+    p.gpu.lightingTableTexels = std::move(*view);
+    p.gpu.lightingTableSize = {d.width, d.height};
+    return {};
+}
+
+// A 1-texel cube and a zero irradiance: bound where the deferred pass's variant reads neither.
+Result<void> Renderer::Impl::createPlaceholders() {
+    auto cube = render::EnvironmentCube::create(*ctx, *alloc, 1);
+    PENUMBRA_TRY(cube);
+    placeholderCube = std::move(*cube);
+    auto cmd = submitter.begin();
+    PENUMBRA_TRY(cmd);
+    vk::transition(*cmd, placeholderCube.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                   {VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, 0}, vk::kSampledByShaders, 1, 6);
+    PENUMBRA_TRY(submitter.submitAndWait(*cmd));
+    const gpu::IrradianceGpu zero{};
+    const vk::BufferUpload parts[] = {
+        {&zero, sizeof(zero), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &placeholderIrradiance}};
+    return vk::uploadBuffers(*ctx, *alloc, submitter, parts);
 }
 
 // The skybox cube at this face size, made when a render first needs it (kept for the next).
@@ -581,7 +673,8 @@ Result<void> Renderer::Impl::buildSkybox(PreparedScene::Impl& p, uint32_t face) 
 // folds it into mean and M2. Batches of kSamplesPerSubmit per command buffer, at most two in
 // flight; returns the batch count.
 Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const render::GpuScene& gpuScene,
-                                               const RenderSettings& s, const render::GBufferPass& gbufferPass,
+                                               const RenderSettings& s, const render::DeferredLighting& lighting,
+                                               const render::GBufferPass& gbufferPass,
                                                const render::DeferredPass& deferred, FrameTargets& t,
                                                uint32_t firstSample, FrameTimings& timings) {
     gpu::RasterParams params = rasterParams(camera, s);
@@ -608,7 +701,7 @@ Result<uint32_t> Renderer::Impl::renderSamples(const Camera& camera, const rende
                               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                               VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
             timestamps.begin(cmd, "deferred");
-            deferred.record(*ctx, cmd, gpuScene, t.gbuffer, t.mean, t.m2, shade);
+            deferred.record(*ctx, cmd, gpuScene, lighting, t.gbuffer, t.mean, t.m2, shade);
             timestamps.end(cmd);
         });
 }
@@ -776,7 +869,7 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
     auto gpuScene = render::GpuScene::upload(*ctx, *alloc, submitter, textureLayout, scene, p.world);
     PENUMBRA_TRY(gpuScene);
     p.gpu = std::move(*gpuScene);
-    PENUMBRA_TRY(buildLighting(scene, p.gpu));
+    p.traits = features::sceneTraits(scene);
     p.cameras = scene.cameras;
     p.environment = scene.environment;
     p.prepareMs = msSince(t0);
@@ -838,11 +931,21 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         focus = std::max(*depth, 1e-4f);
     }
     const gpu::LensCameraGpu lens = lensCamera(camera, s, focus);
-    const bool gather = s.depthOfField == DepthOfField::Gather && lens.apertureRadius > 0.0f;
+    out.features = features::decideFeatures(scene.traits, s, camera);
+    const FeatureSet& f = out.features;
+    const bool gather = f.active(Effect::DepthOfFieldGather);
+    const render::MaterialFeatures materials = materialFeaturesFor(scene.gpu.features, f);
 
+    // Only what this frame's effects need is made: each once per scene, kept for later frames.
     auto t0 = std::chrono::steady_clock::now();
-    PENUMBRA_TRY(
-        buildSkybox(scene, s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(camera, s.height)));
+    if (f.active(Effect::Skybox))
+        PENUMBRA_TRY(
+            buildSkybox(scene, s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(camera, s.height)));
+    if (f.active(Effect::EnvironmentLighting)) PENUMBRA_TRY(buildLighting(scene));
+    const uint32_t envSampling = envSamplingOf(f);
+    if (envSampling == gpu::kEnvSamplingTable) PENUMBRA_TRY(buildLightingTable(scene));
+    if (envSampling == gpu::kEnvSamplingSphere) PENUMBRA_TRY(buildLightingSphere(scene));
+    if (f.active(Effect::Bvh)) PENUMBRA_TRY(buildBvh(scene, s.bvhQuality));
     out.timings.uploadMs = msSince(t0);
     const render::GpuScene* gpuScene = &scene.gpu;
 
@@ -875,7 +978,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
             dofGather = std::move(*pass);
         }
         if (!t.dofImage.handle()) PENUMBRA_TRY(addGatherTargets(t, s.width, s.height));
-        auto g = gbufferPass(gpuScene->features);
+        auto g = gbufferPass(materials);
         PENUMBRA_TRY(g);
         gatherJob.gbuffer = *g;
         gatherJob.scene = gpuScene;
@@ -887,37 +990,48 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
 
     Result<uint32_t> batches = 0u;
     if (s.quality != Quality::Raster) {
-        PENUMBRA_TRY(buildBvh(scene));
         // The gather blurs a pinhole image.
         gpu::LensCameraGpu traced = lens;
         if (gather) traced.apertureRadius = 0.0f;
         // Hybrid paths start at the G-buffer, a pinhole's view: with an aperture the path
         // pass traces the camera rays itself, as in reference quality.
         const bool hybrid = s.quality == Quality::Hybrid && traced.apertureRadius == 0.0f;
-        const bool sphere = s.environmentSampling == EnvironmentSampling::Sphere;
-        if (sphere) PENUMBRA_TRY(buildLightingSphere(scene));
-        auto path =
-            pathPass({gpuScene->features, brdfOf(s), normalStrategyOf(s), hybrid,
-                      sphere ? gpu::kEnvSamplingSphere : gpu::kEnvSamplingTable, samplingOf(s), s.energyCompensation});
+        render::PathVariant variant;
+        variant.features = materials;
+        variant.brdf = brdfOf(s);
+        variant.normalStrategy = normalStrategyOf(s);
+        variant.fromGBuffer = hybrid;
+        variant.envSampling = envSampling;
+        variant.sampling = samplingOf(s);
+        variant.energyCompensation = s.energyCompensation;
+        variant.punctualLights = f.active(Effect::PunctualLights);
+        variant.emitterSampling = f.active(Effect::EmitterSampling);
+        variant.thinLens = f.active(Effect::ThinLens);
+        auto path = pathPass(variant);
         PENUMBRA_TRY(path);
         const render::GBufferPass* gbuffer = nullptr;
         if (hybrid) {
-            auto g = gbufferPass(gpuScene->features);
+            auto g = gbufferPass(materials);
             PENUMBRA_TRY(g);
             gbuffer = *g;
         }
         batches = tracePaths(camera, *gpuScene, *scene.bvh, s, traced, **path, gbuffer, t, firstSample, out.timings);
     } else {
-        auto gbuffer = gbufferPass(gpuScene->features);
+        auto gbuffer = gbufferPass(materials);
         PENUMBRA_TRY(gbuffer);
         render::DeferredVariant variant;
         variant.view = uint32_t(s.debugView);
         variant.brdf = brdfOf(s);
-        variant.environmentLit = gpuScene->environmentLit;
+        variant.environmentLit = f.active(Effect::EnvironmentLighting);
         variant.energyCompensation = s.energyCompensation;
+        variant.skybox = f.active(Effect::Skybox);
         auto deferred = deferredPass(variant);
         PENUMBRA_TRY(deferred);
-        batches = renderSamples(camera, *gpuScene, s, **gbuffer, **deferred, t, firstSample, out.timings);
+        render::DeferredLighting lighting;
+        lighting.skybox = variant.skybox ? &gpuScene->environmentCube : &placeholderCube;
+        lighting.prefiltered = variant.environmentLit ? &gpuScene->prefilteredCube : &placeholderCube;
+        lighting.irradiance = variant.environmentLit ? &gpuScene->irradiance : &placeholderIrradiance;
+        batches = renderSamples(camera, *gpuScene, s, lighting, **gbuffer, **deferred, t, firstSample, out.timings);
     }
     PENUMBRA_TRY(batches);
     vk::TimestampQueries& resolveTimer = timers[*batches % 2]; // its last batch has finished
@@ -992,6 +1106,7 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
     auto prefilter = render::PrefilterPass::create(*impl->ctx);
     PENUMBRA_TRY(prefilter);
     impl->prefilter = std::move(*prefilter);
+    PENUMBRA_TRY(impl->createPlaceholders());
     for (auto& timer : impl->timers) {
         // Two timestamps per pass: G-buffer and deferred per sample, plus the resolve's encode.
         auto t = vk::TimestampQueries::create(*impl->ctx, 4 * kSamplesPerSubmit + 2);

@@ -1,0 +1,32 @@
+// Feature analysis: what a scene holds that decides which effects a render needs (SceneTraits,
+// taken once when a scene is prepared), and the decision itself (decideFeatures), which the
+// renderer follows to choose its pipelines, GPU data and passes. penumbra/features.h is the
+// public side.
+#pragma once
+
+#include <cstdint>
+
+#include "penumbra/features.h"
+#include "penumbra/scene.h"
+#include "penumbra/settings.h"
+
+namespace penumbra::features {
+
+struct SceneTraits {
+    uint32_t materials = 0;
+    uint32_t normalMapped = 0;  // materials with a normal texture
+    uint32_t alphaMasked = 0;   // materials with alphaMode MASK
+    uint32_t patterned = 0;     // materials with a procedural pattern
+    uint32_t mirrorCapable = 0; // materials whose roughness is, or a texture may make it, below the mirror limit
+    uint32_t punctualLights = 0;
+    uint64_t triangles = 0;
+    uint64_t emissiveTriangles = 0; // triangles whose material emits
+    EnvironmentKind environment = EnvironmentKind::None;
+};
+
+SceneTraits sceneTraits(const Scene& scene);
+
+// `camera` is the camera the render uses (its aperture matters unless the settings override it).
+FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& settings, const Camera& camera);
+
+} // namespace penumbra::features

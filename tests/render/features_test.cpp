@@ -1,0 +1,270 @@
+// Simulating only what a scene calls for (penumbra/features.h). The FeatureSet of the demo
+// scene and of a minimal one lists exactly the expected effects, in the API and in its JSON.
+// Every effect that can be skipped renders the same bits when forced on over neutral input
+// (no normal texture, no mask, no pattern, no lights, no emitters, aperture 0, no
+// environment) as when it is left out; a uniform environment sampled through the table
+// agrees in expectation with the uniform directions that replace it. Skipped passes do not
+// run (their timings count no dispatch), and a scene that needs an effect changes with it.
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "gpu_test.h"
+#include "penumbra/features.h"
+#include "penumbra/renderer.h"
+
+using namespace penumbra;
+
+namespace {
+
+std::set<std::string> activeNames(const FeatureSet& f) {
+    std::set<std::string> names;
+    for (const EffectDecision& e : f.effects)
+        if (e.active) names.insert(std::string(toString(e.effect)));
+    return names;
+}
+
+// One grey Lambert quad facing the camera: no textures, lights, emitters or environment.
+Scene minimalScene() {
+    Scene s;
+    Mesh m;
+    m.positions = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}, {1, 1, 0}};
+    m.normals.assign(4, glm::vec3(0, 0, 1));
+    m.indices = {0, 1, 2, 1, 3, 2};
+    s.meshes.push_back(m);
+    s.instances.push_back({0, glm::mat4(1.0f)});
+    Material grey;
+    grey.specularFactor = 0.0f;
+    s.materials.push_back(grey);
+    Camera c;
+    c.position = {0, 0, 3};
+    c.target = {0, 0, 0};
+    s.cameras.push_back(c);
+    s.environment.kind = EnvironmentKind::None;
+    return s;
+}
+
+// The demo scene without what these tests force on: normal textures and patterns.
+Scene plainDemoScene() {
+    Scene s = makeDemoScene();
+    for (Material& m : s.materials) {
+        m.normalTexture = {};
+        m.procedural = Procedural::None;
+    }
+    return s;
+}
+
+RenderSettings small(Quality q, uint32_t spp = 2) {
+    RenderSettings s;
+    s.width = 48;
+    s.height = 32;
+    s.spp = spp;
+    s.seed = 7;
+    s.quality = q;
+    s.maxDepth = 3;
+    s.readBackRadiance = true;
+    return s;
+}
+
+RenderOutput renderOrFail(const Scene& scene, const RenderSettings& s) {
+    auto out = test::renderer().render(scene, s);
+    EXPECT_TRUE(out) << (out ? "" : out.error().message);
+    return out ? std::move(*out) : RenderOutput{};
+}
+
+unsigned passCount(const RenderOutput& out, const std::string& name) {
+    for (const PassTiming& p : out.timings.passes)
+        if (p.name == name) return p.count;
+    return 0;
+}
+
+// The mean over the image of the per-pixel means, and its standard error.
+struct ImageMean {
+    double mean = 0, standardError = 0;
+};
+ImageMean imageMean(const RenderOutput& out) {
+    double sum = 0, var = 0;
+    const size_t n = out.mean.pixelCount();
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+            sum += out.mean.pixels[4 * i + c];
+            var += out.variance.pixels[4 * i + c];
+        }
+    const double count = double(3 * n);
+    return {sum / count, std::sqrt(var / double(out.spp)) / count};
+}
+
+class Features : public test::GpuTest {};
+
+TEST_F(Features, TheDemoSceneListsExactlyItsEffects) {
+    const Scene demo = makeDemoScene();
+    RenderSettings raster;
+    EXPECT_EQ(activeNames(analyzeFeatures(demo, raster)),
+              (std::set<std::string>{"normal-mapping", "procedural-patterns", "environment", "skybox",
+                                     "environment-lighting", "punctual-lights", "shading-normals", "gbuffer"}));
+    RenderSettings reference;
+    reference.quality = Quality::Reference;
+    const FeatureSet f = analyzeFeatures(demo, reference);
+    EXPECT_EQ(activeNames(f),
+              (std::set<std::string>{"normal-mapping", "procedural-patterns", "environment", "environment-sampling",
+                                     "punctual-lights", "thin-lens", "indirect-light", "shading-normals", "bvh"}));
+    EXPECT_EQ(f[Effect::EnvironmentSampling].mode, "table"); // a sky: by its radiance
+    EXPECT_EQ(f[Effect::ShadingNormals].mode, "keller");
+
+    // The JSON says the same: every effect once, in "active" or "skipped", with a reason.
+    const nlohmann::json j = nlohmann::json::parse(f.json());
+    std::set<std::string> active, all;
+    for (const auto& e : j.at("active")) {
+        active.insert(e.at("effect").get<std::string>());
+        EXPECT_FALSE(e.at("reason").get<std::string>().empty());
+        EXPECT_FALSE(e.at("forced").get<bool>());
+    }
+    all = active;
+    for (const auto& e : j.at("skipped")) {
+        EXPECT_TRUE(all.insert(e.at("effect").get<std::string>()).second);
+        EXPECT_FALSE(e.at("reason").get<std::string>().empty());
+    }
+    EXPECT_EQ(active, activeNames(f));
+    EXPECT_EQ(all.size(), size_t(kEffectCount));
+}
+
+TEST_F(Features, AMinimalSceneNeedsAlmostNothing) {
+    const Scene s = minimalScene();
+    EXPECT_EQ(activeNames(analyzeFeatures(s, RenderSettings{})), (std::set<std::string>{"shading-normals", "gbuffer"}));
+    RenderSettings reference;
+    reference.quality = Quality::Reference;
+    reference.maxDepth = 1;
+    EXPECT_EQ(activeNames(analyzeFeatures(s, reference)), (std::set<std::string>{"shading-normals", "bvh"}));
+    const nlohmann::json j = nlohmann::json::parse(analyzeFeatures(s, reference).json());
+    ASSERT_EQ(j.at("active").size(), 2u);
+    EXPECT_EQ(j.at("skipped").size(), size_t(kEffectCount - 2));
+    // The render reports the FeatureSet it followed.
+    const RenderOutput out = renderOrFail(s, small(Quality::Reference, 1));
+    EXPECT_EQ(activeNames(out.features), (std::set<std::string>{"shading-normals", "bvh", "indirect-light"}));
+}
+
+// Each forceable effect, on a scene that does not call for it: forcing it on changes no bit.
+struct ForcedCase {
+    const char* name;
+    Effect effect;
+    Quality quality;
+    bool noEnvironment;
+};
+
+TEST_F(Features, ForcingAnUnneededEffectOnChangesNoBit) {
+    const ForcedCase cases[] = {
+        {"normal mapping, raster", Effect::NormalMapping, Quality::Raster, false},
+        {"normal mapping, reference", Effect::NormalMapping, Quality::Reference, false},
+        {"normal mapping, hybrid", Effect::NormalMapping, Quality::Hybrid, false},
+        {"alpha mask, raster", Effect::AlphaMask, Quality::Raster, false},
+        {"alpha mask, reference", Effect::AlphaMask, Quality::Reference, false},
+        {"patterns, raster", Effect::ProceduralPatterns, Quality::Raster, false},
+        {"patterns, reference", Effect::ProceduralPatterns, Quality::Reference, false},
+        {"punctual lights, reference", Effect::PunctualLights, Quality::Reference, false},
+        {"emitter samples, reference", Effect::EmitterSampling, Quality::Reference, false},
+        {"thin lens at aperture 0, reference", Effect::ThinLens, Quality::Reference, false},
+        {"skybox without an environment, raster", Effect::Skybox, Quality::Raster, true},
+    };
+    for (const ForcedCase& c : cases) {
+        SCOPED_TRACE(c.name);
+        Scene scene = plainDemoScene();
+        scene.cameras[0].apertureRadius = 0.0f; // a pinhole: the thin lens is not needed
+        if (c.effect == Effect::PunctualLights) scene.lights.clear();
+        if (c.noEnvironment) scene.environment.kind = EnvironmentKind::None;
+        RenderSettings s = small(c.quality);
+        const RenderOutput skipped = renderOrFail(scene, s);
+        ASSERT_FALSE(skipped.features.active(c.effect)) << skipped.features[c.effect].reason;
+        s.forcedEffects = effectBit(c.effect);
+        const RenderOutput forced = renderOrFail(scene, s);
+        ASSERT_TRUE(forced.features.active(c.effect));
+        EXPECT_TRUE(forced.features[c.effect].forced);
+        ASSERT_EQ(skipped.mean.pixels.size(), forced.mean.pixels.size());
+        size_t differing = 0;
+        for (size_t i = 0; i < skipped.mean.pixels.size(); ++i)
+            differing += skipped.mean.pixels[i] != forced.mean.pixels[i] ? 1 : 0;
+        EXPECT_EQ(differing, 0u) << "of " << skipped.mean.pixels.size() << " channels";
+        EXPECT_EQ(skipped.display.pixels, forced.display.pixels);
+        // Not a black image: the comparison means something.
+        EXPECT_GT(imageMean(skipped).mean, 0.01);
+    }
+}
+
+// A uniform environment: uniform directions (the default, no table) and the table forced on
+// sample the same distribution by different maps, so the images agree in expectation only.
+TEST_F(Features, AUniformEnvironmentNeedsNoTable) {
+    Scene scene = minimalScene();
+    scene.environment.kind = EnvironmentKind::Uniform;
+    scene.environment.color = glm::vec3(1.0f);
+    RenderSettings s = small(Quality::Reference, 64);
+    s.sampling = LightSampling::Nee;
+    const RenderOutput uniform = renderOrFail(scene, s);
+    EXPECT_EQ(uniform.features[Effect::EnvironmentSampling].mode, "uniform");
+    s.forcedEffects = effectBit(Effect::EnvironmentSampling);
+    const RenderOutput table = renderOrFail(scene, s);
+    EXPECT_EQ(table.features[Effect::EnvironmentSampling].mode, "table");
+    EXPECT_NE(uniform.mean.pixels, table.mean.pixels); // another estimator ...
+    const ImageMean a = imageMean(uniform), b = imageMean(table);
+    const double z = (a.mean - b.mean) / std::hypot(a.standardError, b.standardError);
+    EXPECT_LT(std::fabs(z), 4.0) << a.mean << " +- " << a.standardError << " against " << b.mean << " +- "
+                                 << b.standardError; // ... of the same image
+    // A grey Lambert quad (albedo 0.8) under a white sky: radiance 0.8 where the quad fills
+    // the view; the background is 1.
+    EXPECT_NEAR(uniform.mean.at(24, 16)[0], 0.8f, 0.1f);
+}
+
+TEST_F(Features, SkippedPassesDoNotRun) {
+    const Scene scene = minimalScene();
+    const RenderOutput raster = renderOrFail(scene, small(Quality::Raster));
+    EXPECT_EQ(passCount(raster, "path"), 0u);
+    EXPECT_EQ(passCount(raster, "dof"), 0u);
+    EXPECT_EQ(passCount(raster, "deferred"), 2u);
+    const RenderOutput reference = renderOrFail(scene, small(Quality::Reference));
+    EXPECT_EQ(passCount(reference, "gbuffer"), 0u);
+    EXPECT_EQ(passCount(reference, "deferred"), 0u);
+    EXPECT_EQ(passCount(reference, "path"), 2u);
+    RenderSettings gather = small(Quality::Raster);
+    gather.apertureRadius = 0.2f;
+    gather.depthOfField = DepthOfField::Gather;
+    const RenderOutput blurred = renderOrFail(scene, gather);
+    EXPECT_TRUE(blurred.features.active(Effect::DepthOfFieldGather));
+    EXPECT_EQ(passCount(blurred, "dof"), 1u);
+}
+
+// Where the scene calls for an effect, it is active and the image shows it.
+TEST_F(Features, AnEffectTheSceneNeedsChangesTheImage) {
+    Scene pinhole = plainDemoScene();
+    pinhole.cameras[0].apertureRadius = 0.0f;
+    Scene lens = pinhole;
+    lens.cameras[0].apertureRadius = 0.06f;
+    const RenderSettings s = small(Quality::Reference);
+    const RenderOutput sharp = renderOrFail(pinhole, s), blurred = renderOrFail(lens, s);
+    EXPECT_FALSE(sharp.features.active(Effect::ThinLens));
+    EXPECT_TRUE(blurred.features.active(Effect::ThinLens));
+    EXPECT_NE(sharp.mean.pixels, blurred.mean.pixels);
+
+    const Scene mapped = makeDemoScene(); // with its normal texture and pattern
+    const RenderOutput withMaps = renderOrFail(mapped, RenderSettings(small(Quality::Raster)));
+    const RenderOutput without = renderOrFail(plainDemoScene(), small(Quality::Raster));
+    EXPECT_TRUE(withMaps.features.active(Effect::NormalMapping));
+    EXPECT_FALSE(without.features.active(Effect::NormalMapping));
+    EXPECT_NE(withMaps.mean.pixels, without.mean.pixels);
+}
+
+TEST(FeatureNames, RoundTripAndOnlyNeutralEffectsCanBeForced) {
+    for (uint32_t i = 0; i < kEffectCount; ++i)
+        EXPECT_EQ(parseEffect(toString(Effect(i))), Effect(i));
+    EXPECT_FALSE(parseEffect("lens"));
+    EXPECT_TRUE(isForceable(Effect::ThinLens));
+    EXPECT_FALSE(isForceable(Effect::IndirectLight)); // no neutral input: max depth is the setting itself
+    RenderSettings s;
+    s.forcedEffects = effectBit(Effect::Bvh);
+    auto out = test::renderer().render(minimalScene(), s);
+    ASSERT_FALSE(out);
+    EXPECT_NE(out.error().message.find("bvh cannot be forced"), std::string::npos) << out.error().message;
+}
+
+} // namespace
