@@ -42,7 +42,8 @@ add_library(penumbra STATIC
   src/render/passes.cpp
   src/render/renderer.cpp
   src/render/texture_prep.cpp
-  src/render/texture_set.cpp)
+  src/render/texture_set.cpp
+  src/render/variants.cpp)
 target_include_directories(penumbra
   PUBLIC include
   PRIVATE src)

@@ -288,7 +288,7 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
     auto ref = renderer->render(*prepared, refSettings);
     PENUMBRA_TRY(ref);
     const double refMs = msSince(t0);
-    std::printf("reference: reference quality, MIS, max depth %u, %u spp, %.1f s%s\n\n", refSettings.maxDepth,
+    std::printf("reference: reference quality, MIS, Sobol, max depth %u, %u spp, %.1f s%s\n\n", refSettings.maxDepth,
                 refSettings.spp, refMs / 1000.0, quick ? ", path radiance clamped at 4 (short mode)" : "");
     PENUMBRA_TRY(writeExr(fs::path(o.out) / "reference.exr", ref->mean));
 
@@ -306,10 +306,12 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
     add("quality", "raster", longSpp, false, [](RenderSettings& s) { s.quality = Quality::Raster; });
     strategies.back().monotone = false;
     add("quality", "hybrid", longSpp, true, [](RenderSettings& s) { s.quality = Quality::Hybrid; });
-    add("quality", "reference (MIS)", longSpp, true, [](RenderSettings&) {});
+    add("quality", "reference (MIS, Sobol)", longSpp, true, [](RenderSettings&) {});
     add("sampling", "material samples only", longSpp, true,
         [](RenderSettings& s) { s.sampling = LightSampling::Brdf; });
     add("sampling", "light samples only", longSpp, true, [](RenderSettings& s) { s.sampling = LightSampling::Nee; });
+    add("sampler", "independent samples", longSpp, true,
+        [](RenderSettings& s) { s.sampleSequence = SampleSequence::Independent; });
     add("environment", "uniform directions", longSpp, true,
         [](RenderSettings& s) { s.environmentSampling = EnvironmentSampling::Uniform; });
     add("environment", "tessellated sphere", longSpp, true,
@@ -591,7 +593,8 @@ Result<void> compareWithMitsuba(Renderer& renderer, const fs::path& dir, uint32_
             s.width = j.at("width");
             s.height = j.at("height");
             s.maxDepth = j.at("max_depth");
-            s.rouletteDepth = j.value("roulette_depth", 3u);
+            // Mitsuba's path integrator starts its roulette at rr_depth 5, beyond these depths: none.
+            s.rouletteDepth = j.value("roulette_depth", s.maxDepth + 1);
             s.quality = Quality::Reference;
             s.apertureRadius = j.value("aperture_radius", 0.0f);
             s.focusDistance = j.value("focus_distance", 5.0f);

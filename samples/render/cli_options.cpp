@@ -104,6 +104,13 @@ const std::vector<Option>& options() {
              }
              return Result<void>();
          }},
+        {"--sampler", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             auto x = parseSampleSequence(v);
+             if (!x) return badInput("--sampler: expected independent or sobol, got '" + std::string(v) + "'");
+             o.settings.sampleSequence = *x;
+             return Result<void>();
+         }},
         {"--bvh-quality", true,
          [](CliOptions& o, std::string_view v) -> Result<void> {
              auto b = parseBvhQuality(v);
@@ -425,6 +432,9 @@ usage: penumbra-render [options]
                          tracing from the G-buffer's first hits; reference: path tracing from
                          the camera (thin lens, shadows, indirect light)
   --max-depth N          path tracing: surface interactions per path at most (default 5)
+  --sampler S            path tracing's random numbers: sobol (default: Owen-scrambled Sobol,
+                         stratified at every power-of-two spp, converges faster) or
+                         independent (a hash per sample and dimension)
   --bvh-quality Q        path tracing: sah (default: 32 SAH bins, leaves of at most 4
                          triangles) or fast (4 bins, leaves of up to 7: a quicker build, a
                          slower trace)

@@ -17,7 +17,7 @@
 // sphere's size) and the light sampling mode are specialisation constants 6..11 (0..5 are
 // lib/textures.glsl's and lib/materials.glsl's); energy compensation, punctual lights,
 // emitter samples and the thin lens are 12..15: what the scene does not call for has no code
-// (features/feature_set.h decides). A positive params.radianceClamp scales a
+// (features/feature_set.h decides); 16 picks the sampler (independent or Owen-scrambled Sobol). A positive params.radianceClamp scales a
 // path's radiance down to that largest component: fewer fireflies, but biased (off by
 // default).
 #version 460
@@ -46,6 +46,7 @@ layout(constant_id = 12) const bool kEnergyCompensation = false; // shared/brdf.
 layout(constant_id = 13) const bool kPunctualLights = true;      // shadow rays to scene.lightCount lights
 layout(constant_id = 14) const bool kEmitterSampling = true;     // light samples toward params.emitterCount emitters
 layout(constant_id = 15) const bool kThinLens = true;            // camera rays from the lens (else the pinhole's)
+layout(constant_id = 16) const bool kSobol = false;              // Owen-scrambled Sobol samples (else independent)
 // Microfacet-based normal mapping (shared/microfacet_normal_mapping.h): the material is the
 // two-facet microsurface over ng, evaluated, sampled and weighted as one BRDF.
 const bool kMicrofacetNormals = kNormalStrategy == kNormalStrategyMicrofacet;
@@ -79,6 +80,12 @@ layout(scalar, push_constant) uniform Push { PathTraceParams params; };
 #include "lib/environment.glsl"
 #include "lib/lights.glsl"
 #include "lib/materials.glsl"
+
+// Dimension group `group` of this pixel's sample (shared/random.h).
+vec4 pathRandom(ivec2 pixel, uint group) {
+    return kSobol ? sobol4Owen(params.seed, uvec2(pixel), params.sampleIndex, group)
+                  : random4(params.seed, uvec2(pixel), params.sampleIndex, group);
+}
 
 // Texture lookups at level 0: a path's hits have no pixel footprint.
 const UvGradients kNoFootprint = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0));
@@ -204,7 +211,7 @@ float materialPdfToward(BrdfSurface s, MicrofacetNormalFrame facets, vec3 n, vec
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(pixel), params.size))) return;
-    vec4 r0 = random4(params.seed, uvec2(pixel), params.sampleIndex, 0u);
+    vec4 r0 = pathRandom(pixel, 0u);
     // A uniform point in the pixel (box filter); row 0 at the top, as in the raster's image.
     // Hybrid: the G-buffer's sample point, the pixel centre moved by this sample's jitter
     // (geometry moved by +jitter, so the centre sees the scene at ndc - jitter).
@@ -311,7 +318,7 @@ void main() {
                 radiance += throughput * reflectedToward(s, facets, n, ng, v, l) * e * reflectedCosine(n, l);
         }
         if (envLight && kSampling != kSamplingBrdf && !deltaOnly) {
-            vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 2u);
+            vec4 ue = pathRandom(pixel, 3u * depth + 2u);
             float pdfLight;
             vec3 l = sampleLighting(ue.xyz, pdfLight);
             if (pdfLight > 0.0 && litFrom(n, ng, l) && visible(from, l, kBvhInfinity)) {
@@ -324,7 +331,7 @@ void main() {
         }
         if (kEmitterSampling && params.emitterCount > 0u && kSampling != kSamplingBrdf && depth + 1u < params.maxDepth &&
             !deltaOnly) {
-            vec4 ue = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 3u);
+            vec4 ue = pathRandom(pixel, 3u * depth + 3u);
             vec3 l;
             float distance, pdfLight;
             vec3 le = sampleEmitter(ue.xyz, from, l, distance, pdfLight);
@@ -336,7 +343,7 @@ void main() {
                             (weight / pdfLight);
             }
         }
-        vec4 u = random4(params.seed, uvec2(pixel), params.sampleIndex, 3u * depth + 1u);
+        vec4 u = pathRandom(pixel, 3u * depth + 1u);
         MaterialSample ms;
         if (kMicrofacetNormals) { // a walk over the two facets
             ms = sampleMicrofacetNormal(s, facets, ng, v, u.xyz, params.seed, uvec2(pixel), params.sampleIndex,

@@ -37,6 +37,65 @@ PENUMBRA_FN vec4 random4(uint seed, uvec2 pixel, uint sampleIndex, uint group) {
     return vec4(unitFloat(h.x), unitFloat(h.y), unitFloat(h.z), unitFloat(h.w));
 }
 
+// Owen-scrambled Sobol (Burley 2020, "Practical Hash-based Owen Scrambling"): the same
+// signature as random4, but the samples of one pixel and dimension group are the first
+// points of a 4D Sobol sequence (Joe and Kuo's first four dimensions) whose index and each
+// coordinate are nested-uniform scrambled by hashes of (seed, pixel, group). Every sample is
+// uniform (unbiased) and every power-of-two prefix of a pixel's samples is stratified in
+// each group's four dimensions; the index shuffle keeps the groups independent.
+PENUMBRA_FN uint reverseBits(uint x) {
+    x = ((x >> 1u) & 0x55555555u) | ((x & 0x55555555u) << 1u);
+    x = ((x >> 2u) & 0x33333333u) | ((x & 0x33333333u) << 2u);
+    x = ((x >> 4u) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4u);
+    x = ((x >> 8u) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8u);
+    return (x >> 16u) | (x << 16u);
+}
+
+// Laine and Karras's hash, as Burley refines it: a random permutation of the bits' binary
+// tree when applied to the reversed bits (each bit flipped by a hash of the bits above it).
+PENUMBRA_FN uint nestedUniformScramble(uint x, uint seed) {
+    x = reverseBits(x);
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return reverseBits(x);
+}
+
+// Sobol dimensions 0..3 of point `index`: the direction numbers made by their recurrences as
+// the index's bits are read (primitive polynomials 1, x + 1, x^2 + x + 1, x^3 + x + 1 with
+// Joe and Kuo's initial numbers 1; 1, 3; 1, 3, 1).
+PENUMBRA_FN uvec4 sobol4(uint index) {
+    uvec4 x = uvec4(0u);
+    uint v0 = 0x80000000u, v1 = 0x80000000u;
+    uint v2a = 0x80000000u, v2b = 0xC0000000u;                    // v(k), v(k + 1) of dimension 2
+    uint v3a = 0x80000000u, v3b = 0xC0000000u, v3c = 0x20000000u; // v(k), v(k + 1), v(k + 2) of dimension 3
+    for (uint k = 0u; index != 0u; ++k) {
+        if ((index & 1u) != 0u) x = x ^ uvec4(v0, v1, v2a, v3a);
+        index >>= 1u;
+        v0 >>= 1u;
+        v1 ^= v1 >> 1u;
+        uint n2 = v2a ^ (v2a >> 2u) ^ v2b;
+        v2a = v2b;
+        v2b = n2;
+        uint n3 = v3a ^ (v3a >> 3u) ^ v3b;
+        v3a = v3b;
+        v3b = v3c;
+        v3c = n3;
+    }
+    return x;
+}
+
+PENUMBRA_FN vec4 sobol4Owen(uint seed, uvec2 pixel, uint sampleIndex, uint group) {
+    uvec4 h = pcg4d(uvec4(pixel.x, pixel.y, group, seed ^ 0x5bd1e995u));
+    uvec4 x = sobol4(nestedUniformScramble(sampleIndex, h.x));
+    uvec4 g = pcg4d(h);
+    x = uvec4(nestedUniformScramble(x.x, g.x), nestedUniformScramble(x.y, g.y), nestedUniformScramble(x.z, g.z),
+              nestedUniformScramble(x.w, g.w));
+    return vec4(unitFloat(x.x), unitFloat(x.y), unitFloat(x.z), unitFloat(x.w));
+}
+
 PENUMBRA_GPU_END
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #include "gpu_test.h"
 #include "penumbra/features.h"
 #include "penumbra/renderer.h"
+#include "render/variants.h"
 
 using namespace penumbra;
 
@@ -252,6 +253,44 @@ TEST_F(Features, AnEffectTheSceneNeedsChangesTheImage) {
     EXPECT_TRUE(withMaps.features.active(Effect::NormalMapping));
     EXPECT_FALSE(without.features.active(Effect::NormalMapping));
     EXPECT_NE(withMaps.mean.pixels, without.mean.pixels);
+}
+
+// The pipelines' keys (their specialisation constants) follow the FeatureSet: skipped effects
+// have no code, forced ones do.
+TEST(FeatureVariants, SkippedEffectsHaveNoCodeInThePipelines) {
+    Scene scene = plainDemoScene();
+    scene.lights.clear();
+    scene.cameras[0].apertureRadius = 0.0f;
+    scene.environment = Environment{};
+    scene.environment.kind = EnvironmentKind::Uniform;
+    RenderSettings s;
+    s.quality = Quality::Reference;
+    render::MaterialFeatures materials;
+    materials.anyPattern = true; // what a scene's upload would say; the FeatureSet decides
+    FeatureSet f = analyzeFeatures(scene, s);
+    render::PathVariant v = render::pathVariantFor(materials, f, s, false);
+    EXPECT_FALSE(v.punctualLights);
+    EXPECT_FALSE(v.emitterSampling);
+    EXPECT_FALSE(v.thinLens);
+    EXPECT_FALSE(v.features.anyAlphaMask);
+    EXPECT_FALSE(v.features.anyPattern);
+    EXPECT_EQ(v.features.normalClasses, 0u);
+    EXPECT_EQ(v.envSampling, gpu::kEnvSamplingUniform);
+    s.forcedEffects = effectBit(Effect::PunctualLights) | effectBit(Effect::ThinLens) |
+                      effectBit(Effect::NormalMapping) | effectBit(Effect::EnvironmentSampling);
+    f = analyzeFeatures(scene, s);
+    v = render::pathVariantFor(materials, f, s, false);
+    EXPECT_TRUE(v.punctualLights);
+    EXPECT_TRUE(v.thinLens);
+    EXPECT_EQ(v.features.normalClasses, (1u << gpu::kTextureClasses) - 1u);
+    EXPECT_EQ(v.envSampling, gpu::kEnvSamplingTable);
+    // Raster: no environment, no skybox read and no environment lighting in the deferred code.
+    scene.environment = Environment{};
+    RenderSettings raster;
+    const render::DeferredVariant d = render::deferredVariantFor(analyzeFeatures(scene, raster), raster);
+    EXPECT_FALSE(d.skybox);
+    EXPECT_FALSE(d.environmentLit);
+    EXPECT_TRUE(render::deferredVariantFor(analyzeFeatures(makeDemoScene(), raster), raster).skybox);
 }
 
 TEST(FeatureNames, RoundTripAndOnlyNeutralEffectsCanBeForced) {

@@ -15,4 +15,5 @@ void main() {
     vec4 r = random4(c.seed, c.pixel, c.sampleIndex, c.group);
     cases[i].r = r;
     cases[i].weight = powerHeuristic(r.x, r.y);
+    cases[i].sobol = sobol4Owen(c.seed, c.pixel, c.sampleIndex, c.group);
 }

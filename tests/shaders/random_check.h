@@ -7,7 +7,7 @@
 
 PENUMBRA_GPU_BEGIN
 
-// 40 bytes.
+// 56 bytes.
 struct RandomCheckCase {
     uint seed;
     uvec2 pixel;
@@ -15,8 +15,9 @@ struct RandomCheckCase {
     uint group;
     vec4 r;       // written by the kernel: random4
     float weight; // written by the kernel: powerHeuristic(r.x, r.y)
+    vec4 sobol;   // written by the kernel: sobol4Owen
 };
-PENUMBRA_GPU_SIZE(RandomCheckCase, 40);
+PENUMBRA_GPU_SIZE(RandomCheckCase, 56);
 
 PENUMBRA_GPU_END
 #endif

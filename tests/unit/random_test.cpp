@@ -85,6 +85,64 @@ TEST(Random, APureFunctionOfItsInputs) {
     }
 }
 
+// The first points of Sobol's dimensions 0..3 (Joe and Kuo's numbers), before scrambling.
+TEST(Sobol, TheFirstPointsAreSobols) {
+    const double expected[8][4] = {{0, 0, 0, 0},
+                                   {0.5, 0.5, 0.5, 0.5},
+                                   {0.25, 0.75, 0.75, 0.75},
+                                   {0.75, 0.25, 0.25, 0.25},
+                                   {0.125, 0.625, 0.375, 0.125},
+                                   {0.625, 0.125, 0.875, 0.625},
+                                   {0.375, 0.375, 0.625, 0.875},
+                                   {0.875, 0.875, 0.125, 0.375}};
+    for (uint32_t i = 0; i < 8; ++i) {
+        const glm::uvec4 x = gpu::sobol4(i);
+        for (int d = 0; d < 4; ++d)
+            EXPECT_EQ(double(x[d]) / 4294967296.0, expected[i][d]) << "point " << i << ", dimension " << d;
+    }
+    // Dimension 3's last direction number (index bit 31), from the recurrence.
+    EXPECT_EQ(gpu::sobol4(0x80000000u).w, 0x50050093u);
+    EXPECT_EQ(gpu::sobol4(0x80000000u).z, 0xC5005555u);
+}
+
+// Owen scrambling keeps Sobol's stratification: every power-of-two prefix of one pixel's
+// samples puts exactly one point in each of n intervals of every dimension and in each cell
+// of every n = 4^k grid of dimensions (0, 1) (a (0, 2)-sequence: the pixel position, and the
+// material sample's first two numbers); and over pixels each number is uniform and the
+// groups are independent. (Dimensions 2 and 3 are not a (0, 2)-sequence together.)
+TEST(Sobol, ScrambledPrefixesStayStratified) {
+    for (uint32_t pixel = 0; pixel < 64; ++pixel)
+        for (uint32_t group = 0; group < 6; ++group)
+            for (uint32_t n : {4u, 16u, 64u, 256u}) {
+                std::vector<int> cells1(4 * n, 0), cellsA(n, 0);
+                const uint32_t side = uint32_t(std::lround(std::sqrt(double(n))));
+                for (uint32_t i = 0; i < n; ++i) {
+                    const glm::vec4 u = gpu::sobol4Owen(12345u, {pixel, 7u}, i, group);
+                    for (int d = 0; d < 4; ++d) {
+                        ASSERT_GE(u[d], 0.0f);
+                        ASSERT_LT(u[d], 1.0f);
+                        ++cells1[size_t(d) * n + uint32_t(u[d] * float(n))];
+                    }
+                    ++cellsA[uint32_t(u.x * float(side)) * side + uint32_t(u.y * float(side))];
+                }
+                for (int c : cells1)
+                    ASSERT_EQ(c, 1) << "pixel " << pixel << " group " << group << " n " << n;
+                for (int c : cellsA)
+                    ASSERT_EQ(c, 1) << "pixel " << pixel << " group " << group << " n " << n;
+            }
+    // Across pixels: the mean of each number, and the correlation between groups' first numbers.
+    double sum = 0, cross = 0;
+    const int pixels = 20000;
+    for (int p = 0; p < pixels; ++p) {
+        const glm::vec4 a = gpu::sobol4Owen(9u, {uint32_t(p), 3u}, 5, 1),
+                        b = gpu::sobol4Owen(9u, {uint32_t(p), 3u}, 5, 2);
+        sum += a.x + a.y + a.z + a.w;
+        cross += (a.x - 0.5) * (b.x - 0.5);
+    }
+    EXPECT_NEAR(sum / (4.0 * pixels), 0.5, 4 * std::sqrt(1.0 / 12.0 / (4.0 * pixels)));
+    EXPECT_NEAR(cross / pixels, 0.0, 4 * (1.0 / 12.0) / std::sqrt(double(pixels)));
+}
+
 TEST(Mis, PowerHeuristic) {
     EXPECT_FLOAT_EQ(gpu::powerHeuristic(1.0f, 1.0f), 0.5f);
     EXPECT_FLOAT_EQ(gpu::powerHeuristic(3.0f, 1.0f), 0.9f);

@@ -61,7 +61,7 @@ TEST(LensGpu, GlslAgreesWithCpp) {
     EXPECT_EQ(d->ctx->validationLog().count(), before);
 }
 
-// shared/random.h on the device gives the C++ numbers to the bit (integer arithmetic only),
+// shared/random.h on the device (random4 and sobol4Owen) gives the C++ numbers to the bit (integer arithmetic only),
 // so a render's random choices do not depend on where they are made; shared/mis.h agrees
 // within rounding.
 TEST(RandomGpu, BitIdenticalToCpp) {
@@ -70,7 +70,7 @@ TEST(RandomGpu, BitIdenticalToCpp) {
     const size_t before = d->ctx->validationLog().count();
     std::vector<gpu::RandomCheckCase> cases;
     for (uint32_t i = 0; i < 4096; ++i)
-        cases.push_back({gpu::foldSeed(0xC0FFEEull * i), {i % 61, i / 61}, i * 7, i % 5, {}, 0.0f});
+        cases.push_back({gpu::foldSeed(0xC0FFEEull * i), {i % 61, i / 61}, i * 7, i % 5, {}, 0.0f, {}});
     auto ran = d->runInPlace(PENUMBRA_SPIRV(kSpirv_random_check_comp), cases);
     ASSERT_TRUE(ran) << ran.error().message;
     size_t differing = 0;
@@ -78,6 +78,7 @@ TEST(RandomGpu, BitIdenticalToCpp) {
     for (const gpu::RandomCheckCase& c : cases) {
         const glm::vec4 r = gpu::random4(c.seed, c.pixel, c.sampleIndex, c.group);
         differing += r != c.r;
+        differing += gpu::sobol4Owen(c.seed, c.pixel, c.sampleIndex, c.group) != c.sobol;
         worstWeight = std::max(worstWeight, std::fabs(double(gpu::powerHeuristic(r.x, r.y)) - c.weight));
     }
     std::printf("%zu draws: %zu differ from C++; worst MIS weight difference %.2e\n", cases.size(), differing,

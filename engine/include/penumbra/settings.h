@@ -98,6 +98,16 @@ enum class EnvironmentSampling {
 std::string_view toString(EnvironmentSampling e);
 std::optional<EnvironmentSampling> parseEnvironmentSampling(std::string_view s);
 
+// Where the path tracer's random numbers come from (shaders/shared/random.h).
+enum class SampleSequence {
+    Independent, // a hash of (seed, pixel, sample, dimension): every sample independent
+    Sobol,       // the default: Owen-scrambled Sobol in groups of four dimensions (Burley 2020): stratified
+                 // at every power-of-two sample count, so the error falls faster
+};
+
+std::string_view toString(SampleSequence s);
+std::optional<SampleSequence> parseSampleSequence(std::string_view s);
+
 // How an open aperture's depth of field is made.
 enum class DepthOfField {
     ThinLens, // camera rays from points on the lens (path tracing; raster quality has none)
@@ -168,6 +178,7 @@ struct RenderSettings {
     uint32_t maxDepth = 5;
     uint32_t rouletteDepth = 3;
     LightSampling sampling = LightSampling::Mis;
+    SampleSequence sampleSequence = SampleSequence::Sobol;
     // Path tracing: scale each path's radiance down to at most this largest component, which
     // tames fireflies at the price of bias (energy is lost). 0: off, the default.
     float radianceClamp = 0.0f;

@@ -232,7 +232,8 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
     constants.insert(constants.end(),
                      {variant.brdf, variant.normalStrategy, uint32_t(variant.fromGBuffer), variant.envSampling,
                       kEnvSphereSubdivisions, variant.sampling, uint32_t(variant.energyCompensation),
-                      uint32_t(variant.punctualLights), uint32_t(variant.emitterSampling), uint32_t(variant.thinLens)});
+                      uint32_t(variant.punctualLights), uint32_t(variant.emitterSampling), uint32_t(variant.thinLens),
+                      uint32_t(variant.sobol)});
     const VkDescriptorSetLayout sets[] = {textures};
     PathTracePass p;
     auto pipeline = vk::Pipeline::compute(ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,

@@ -91,6 +91,7 @@ struct PathVariant {
     bool punctualLights = true;      // the shadow rays toward the scene's lights
     bool emitterSampling = true;     // light samples toward emissive triangles
     bool thinLens = true;            // camera rays from the lens (false: the pinhole's, as at aperture 0)
+    bool sobol = false;              // Owen-scrambled Sobol samples (shared/random.h)
     auto operator<=>(const PathVariant&) const = default;
 };
 

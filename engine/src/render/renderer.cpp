@@ -23,6 +23,7 @@
 #include "render/gpu_bvh.h"
 #include "render/gpu_scene.h"
 #include "render/passes.h"
+#include "render/variants.h"
 #include "scene/world_triangles.h"
 #include "shared/brdf.h"
 #include "shared/normal_mapping.h"
@@ -75,6 +76,8 @@ constexpr Named<EnvironmentSampling> kEnvironmentSamplings[] = {{EnvironmentSamp
                                                                 {EnvironmentSampling::Sphere, "sphere"}};
 constexpr Named<DepthOfField> kDepthOfFields[] = {{DepthOfField::ThinLens, "thin-lens"},
                                                   {DepthOfField::Gather, "gather"}};
+constexpr Named<SampleSequence> kSampleSequences[] = {{SampleSequence::Independent, "independent"},
+                                                      {SampleSequence::Sobol, "sobol"}};
 constexpr Named<BvhQuality> kBvhQualities[] = {{BvhQuality::Sah, "sah"}, {BvhQuality::Fast, "fast"}};
 constexpr Named<DebugView> kDebugViews[] = {{DebugView::None, "none"},
                                             {DebugView::Depth, "depth"},
@@ -150,6 +153,12 @@ std::string_view toString(DepthOfField d) {
 }
 std::optional<DepthOfField> parseDepthOfField(std::string_view s) {
     return valueIn(kDepthOfFields, s);
+}
+std::string_view toString(SampleSequence v) {
+    return nameIn(kSampleSequences, v);
+}
+std::optional<SampleSequence> parseSampleSequence(std::string_view v) {
+    return valueIn(kSampleSequences, v);
 }
 std::string_view toString(BvhQuality b) {
     return nameIn(kBvhQualities, b);
@@ -252,32 +261,8 @@ uint32_t normalStrategyOf(const RenderSettings& s) {
     return uint32_t(s.normalStrategy);
 }
 
-uint32_t samplingOf(const RenderSettings& s) {
-    return s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
-           : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
-                                              : gpu::kSamplingMis;
-}
-
 uint32_t brdfOf(const RenderSettings& s) {
     return uint32_t(s.brdf);
-}
-
-// The material code the G-buffer and path pipelines keep: what the scene's materials use, or
-// every texture class of a kind an effect forces on.
-render::MaterialFeatures materialFeaturesFor(render::MaterialFeatures m, const FeatureSet& f) {
-    constexpr uint32_t kEveryClass = (1u << gpu::kTextureClasses) - 1u;
-    if (f[Effect::NormalMapping].forced) m.normalClasses = kEveryClass;
-    m.anyAlphaMask = f.active(Effect::AlphaMask);
-    m.anyPattern = f.active(Effect::ProceduralPatterns);
-    return m;
-}
-
-uint32_t envSamplingOf(const FeatureSet& f) {
-    const EffectDecision& d = f[Effect::EnvironmentSampling];
-    if (!d.active) return gpu::kEnvSamplingNone;
-    return d.mode == "uniform"  ? gpu::kEnvSamplingUniform
-           : d.mode == "sphere" ? gpu::kEnvSamplingSphere
-                                : gpu::kEnvSamplingTable;
 }
 
 // The G-buffer pass's parameters for this camera (the jitter is set per sample).
@@ -934,7 +919,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     out.features = features::decideFeatures(scene.traits, s, camera);
     const FeatureSet& f = out.features;
     const bool gather = f.active(Effect::DepthOfFieldGather);
-    const render::MaterialFeatures materials = materialFeaturesFor(scene.gpu.features, f);
+    const render::MaterialFeatures materials = render::materialFeaturesFor(scene.gpu.features, f);
 
     // Only what this frame's effects need is made: each once per scene, kept for later frames.
     auto t0 = std::chrono::steady_clock::now();
@@ -942,7 +927,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         PENUMBRA_TRY(
             buildSkybox(scene, s.environmentCubeSize ? s.environmentCubeSize : automaticCubeSize(camera, s.height)));
     if (f.active(Effect::EnvironmentLighting)) PENUMBRA_TRY(buildLighting(scene));
-    const uint32_t envSampling = envSamplingOf(f);
+    const uint32_t envSampling = render::envSamplingOf(f);
     if (envSampling == gpu::kEnvSamplingTable) PENUMBRA_TRY(buildLightingTable(scene));
     if (envSampling == gpu::kEnvSamplingSphere) PENUMBRA_TRY(buildLightingSphere(scene));
     if (f.active(Effect::Bvh)) PENUMBRA_TRY(buildBvh(scene, s.bvhQuality));
@@ -996,18 +981,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         // Hybrid paths start at the G-buffer, a pinhole's view: with an aperture the path
         // pass traces the camera rays itself, as in reference quality.
         const bool hybrid = s.quality == Quality::Hybrid && traced.apertureRadius == 0.0f;
-        render::PathVariant variant;
-        variant.features = materials;
-        variant.brdf = brdfOf(s);
-        variant.normalStrategy = normalStrategyOf(s);
-        variant.fromGBuffer = hybrid;
-        variant.envSampling = envSampling;
-        variant.sampling = samplingOf(s);
-        variant.energyCompensation = s.energyCompensation;
-        variant.punctualLights = f.active(Effect::PunctualLights);
-        variant.emitterSampling = f.active(Effect::EmitterSampling);
-        variant.thinLens = f.active(Effect::ThinLens);
-        auto path = pathPass(variant);
+        auto path = pathPass(render::pathVariantFor(scene.gpu.features, f, s, hybrid));
         PENUMBRA_TRY(path);
         const render::GBufferPass* gbuffer = nullptr;
         if (hybrid) {
@@ -1019,12 +993,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     } else {
         auto gbuffer = gbufferPass(materials);
         PENUMBRA_TRY(gbuffer);
-        render::DeferredVariant variant;
-        variant.view = uint32_t(s.debugView);
-        variant.brdf = brdfOf(s);
-        variant.environmentLit = f.active(Effect::EnvironmentLighting);
-        variant.energyCompensation = s.energyCompensation;
-        variant.skybox = f.active(Effect::Skybox);
+        const render::DeferredVariant variant = render::deferredVariantFor(f, s);
         auto deferred = deferredPass(variant);
         PENUMBRA_TRY(deferred);
         render::DeferredLighting lighting;

@@ -1,0 +1,50 @@
+// FeatureSet to pipeline variants (variants.h).
+#include "render/variants.h"
+
+namespace penumbra::render {
+
+MaterialFeatures materialFeaturesFor(MaterialFeatures m, const FeatureSet& f) {
+    constexpr uint32_t kEveryClass = (1u << gpu::kTextureClasses) - 1u;
+    if (f[Effect::NormalMapping].forced) m.normalClasses = kEveryClass;
+    m.anyAlphaMask = f.active(Effect::AlphaMask);
+    m.anyPattern = f.active(Effect::ProceduralPatterns);
+    return m;
+}
+
+uint32_t envSamplingOf(const FeatureSet& f) {
+    const EffectDecision& d = f[Effect::EnvironmentSampling];
+    if (!d.active) return gpu::kEnvSamplingNone;
+    return d.mode == "uniform"  ? gpu::kEnvSamplingUniform
+           : d.mode == "sphere" ? gpu::kEnvSamplingSphere
+                                : gpu::kEnvSamplingTable;
+}
+
+PathVariant pathVariantFor(MaterialFeatures scene, const FeatureSet& f, const RenderSettings& s, bool fromGBuffer) {
+    PathVariant v;
+    v.features = materialFeaturesFor(scene, f);
+    v.brdf = uint32_t(s.brdf);
+    v.normalStrategy = uint32_t(s.normalStrategy);
+    v.fromGBuffer = fromGBuffer;
+    v.envSampling = envSamplingOf(f);
+    v.sampling = s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
+                 : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
+                                                    : gpu::kSamplingMis;
+    v.energyCompensation = s.energyCompensation;
+    v.punctualLights = f.active(Effect::PunctualLights);
+    v.emitterSampling = f.active(Effect::EmitterSampling);
+    v.thinLens = f.active(Effect::ThinLens);
+    v.sobol = s.sampleSequence == SampleSequence::Sobol;
+    return v;
+}
+
+DeferredVariant deferredVariantFor(const FeatureSet& f, const RenderSettings& s) {
+    DeferredVariant v;
+    v.view = uint32_t(s.debugView);
+    v.brdf = uint32_t(s.brdf);
+    v.environmentLit = f.active(Effect::EnvironmentLighting);
+    v.energyCompensation = s.energyCompensation;
+    v.skybox = f.active(Effect::Skybox);
+    return v;
+}
+
+} // namespace penumbra::render
