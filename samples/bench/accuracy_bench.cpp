@@ -293,7 +293,7 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
     PENUMBRA_TRY(writeExr(fs::path(o.out) / "reference.exr", ref->mean));
 
     const std::vector<uint32_t> longSpp =
-        quick ? std::vector<uint32_t>{1, 4, 16, 64} : std::vector<uint32_t>{1, 4, 16, 64, 256, 1024};
+        quick ? std::vector<uint32_t>{1, 4, 16, 64} : std::vector<uint32_t>{1, 4, 16, 64, 256};
     const std::vector<uint32_t> shortSpp = quick ? std::vector<uint32_t>{4, 16} : std::vector<uint32_t>{4, 64, 256};
     std::vector<Strategy> strategies;
     auto add = [&](std::string series, std::string name, std::vector<uint32_t> spps, bool unbiased,

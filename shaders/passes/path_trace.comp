@@ -60,9 +60,12 @@ layout(scalar, set = 0, binding = kBindPathVertices) readonly buffer Vertices { 
 layout(scalar, set = 0, binding = kBindPathIndices) readonly buffer Indices { uint indices[]; };
 layout(set = 0, binding = kBindPathMaterials) uniform usamplerBuffer materialTexels;
 layout(set = 0, binding = kBindPathLights) uniform usamplerBuffer lightTexels;
-layout(scalar, set = 0, binding = kBindPathScene) uniform Scene { SceneUniforms scene; };
-layout(scalar, set = 0, binding = kBindPathEnvironment) uniform Environment { EnvironmentGpu environment; };
-layout(scalar, set = 0, binding = kBindPathLighting) uniform Lighting { EnvironmentGpu lighting; };
+// Storage buffers, not uniform buffers: lavapipe compiles a shader variant with the values
+// of the uniform buffers that decide its branches inlined, and pushed descriptors made that a
+// new compilation (milliseconds, and megabytes never freed) for every dispatch.
+layout(scalar, set = 0, binding = kBindPathScene) readonly buffer Scene { SceneUniforms scene; };
+layout(scalar, set = 0, binding = kBindPathEnvironment) readonly buffer Environment { EnvironmentGpu environment; };
+layout(scalar, set = 0, binding = kBindPathLighting) readonly buffer Lighting { EnvironmentGpu lighting; };
 layout(set = 0, binding = kBindPathEnvironmentMap) uniform sampler2D environmentMap;
 layout(scalar, set = 0, binding = kBindPathMean) buffer Mean { vec4 means[]; };
 layout(scalar, set = 0, binding = kBindPathM2) buffer M2 { vec4 m2s[]; };

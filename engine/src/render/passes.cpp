@@ -216,9 +216,9 @@ Result<PathTracePass> PathTracePass::create(vk::Context& ctx, VkDescriptorSetLay
                      {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                      {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
-                     {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
-                     {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                     {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                      {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                      {gpu::kBindPathMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                      {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
@@ -254,9 +254,9 @@ void PathTracePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gp
         .storageBuffer(gpu::kBindPathIndices, scene.indices.handle())
         .uniformTexelBuffer(gpu::kBindPathMaterials, scene.materialTexels.handle())
         .uniformTexelBuffer(gpu::kBindPathLights, scene.lightTexels.handle())
-        .uniformBuffer(gpu::kBindPathScene, scene.uniforms.handle())
-        .uniformBuffer(gpu::kBindPathEnvironment, scene.environment.handle())
-        .uniformBuffer(gpu::kBindPathLighting, scene.environmentLighting.handle())
+        .storageBuffer(gpu::kBindPathScene, scene.uniforms.handle())
+        .storageBuffer(gpu::kBindPathEnvironment, scene.environment.handle())
+        .storageBuffer(gpu::kBindPathLighting, scene.environmentLighting.handle())
         .sampledImage(gpu::kBindPathEnvironmentMap, scene.environmentMap.view(), scene.environmentMap.sampler())
         .storageBuffer(gpu::kBindPathMean, mean.handle())
         .storageBuffer(gpu::kBindPathM2, m2.handle())
