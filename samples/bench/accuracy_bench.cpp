@@ -190,6 +190,13 @@ Result<void> writeText(const fs::path& path, const std::string& text) {
     return {};
 }
 
+// The default strategy every other is compared with: reference quality, MIS, Sobol.
+const Strategy* mainStrategyOf(const std::vector<Strategy>& strategies) {
+    for (const Strategy& st : strategies)
+        if (st.series == "quality" && st.settings.quality == Quality::Reference) return &st;
+    return &strategies.front();
+}
+
 // What forcing one skipped effect on costs, on a scene that does not call for it.
 struct EffectCost {
     std::string effect, quality;
@@ -411,9 +418,9 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
     }
 
     // Equal quality (time to relMSE 1e-2 and 1e-3) and equal time (relMSE at the time the
-    // reference strategy takes for 64 samples; 16 in short mode).
-    const Strategy* mainStrategy = &strategies[2];
-    const uint32_t budgetSpp = quick ? 16 : 64;
+    // reference strategy takes for 4 samples, 16 in short mode: well above the floor).
+    const Strategy* mainStrategy = mainStrategyOf(strategies);
+    const uint32_t budgetSpp = quick ? 16 : 4; // above the floor the reference's own error puts under every curve
     double budgetMs = 0;
     for (const Point* p : pointsOf(points, *mainStrategy))
         if (p->spp == budgetSpp) budgetMs = p->wallMs.mean;
@@ -494,6 +501,10 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
     errors.xLabel = "wall time per frame, ms";
     errors.yLabel = "relMSE against the converged reference";
     errors.yMarks = {1e-2, 1e-3};
+    // The strategies of the long sweeps in one chart, the model and approximation choices in another.
+    LineChart models = errors;
+    models.title = "Error against time: models and approximations (" + std::to_string(base.width) + "x" +
+                   std::to_string(base.height) + ")";
     for (const Strategy& st : strategies) {
         if (st.spps.size() < 3) continue;
         ChartSeries cs;
@@ -501,9 +512,18 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
         cs.dashed = !st.unbiased;
         for (const Point* p : pointsOf(points, st))
             cs.x.push_back(p->wallMs.mean), cs.y.push_back(p->relMse.mean);
-        errors.series.push_back(cs);
+        const bool main = st.spps == longSpp;
+        (main ? errors : models).series.push_back(cs);
+        if (!main && models.series.size() == 1) { // the reference strategy for comparison
+            const Strategy& main0 = *mainStrategyOf(strategies);
+            ChartSeries rs{main0.name, {}, {}, false};
+            for (const Point* p : pointsOf(points, main0))
+                rs.x.push_back(p->wallMs.mean), rs.y.push_back(p->relMse.mean);
+            models.series.insert(models.series.begin(), rs);
+        }
     }
     PENUMBRA_TRY(writeText(out / "error_vs_time.svg", svgLineChart(errors)));
+    PENUMBRA_TRY(writeText(out / "error_vs_time_models.svg", svgLineChart(models)));
 
     BarChart ttl;
     ttl.title = "Time to relMSE 1e-2";
@@ -537,8 +557,8 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
                 ds.x.push_back(p->wallMs.mean), ds.y.push_back(p->relMse.mean);
     depth.series.push_back(ds);
     PENUMBRA_TRY(writeText(out / "depth.svg", svgLineChart(depth)));
-    std::printf("\nwrote %s/{accuracy.csv, accuracy.json, error_vs_time.svg, time_to_error.svg, effect_costs.svg, "
-                "depth.svg, reference.exr}\n",
+    std::printf("\nwrote %s/{accuracy.csv, accuracy.json, error_vs_time.svg, error_vs_time_models.svg, "
+                "time_to_error.svg, effect_costs.svg, depth.svg, reference.exr}\n",
                 o.out.c_str());
     if (failures) std::printf("%d curve check(s) failed\n", failures);
     if (renderer->validationEnabled() && renderer->validationMessageCount() > 0)
