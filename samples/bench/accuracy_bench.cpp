@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_util.h"
 #include "penumbra/environment.h"
 #include "penumbra/gltf.h"
 #include "penumbra/image_io.h"
@@ -24,16 +25,6 @@ namespace penumbra::bench {
 namespace {
 
 namespace fs = std::filesystem;
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double passMs(const FrameTimings& t, const char* name) {
-    for (const PassTiming& p : t.passes)
-        if (p.name == name) return p.gpuMs;
-    return 0.0;
-}
 
 struct Stat {
     double mean = 0, sd = 0;

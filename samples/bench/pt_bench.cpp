@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "bench_util.h"
 #include "penumbra/image_io.h"
 #include "penumbra/renderer.h"
 
@@ -12,16 +13,6 @@ namespace penumbra::bench {
 namespace {
 
 constexpr uint32_t kMaxConvergeSpp = 1024;
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double passMs(const FrameTimings& t, const char* name) {
-    for (const PassTiming& p : t.passes)
-        if (p.name == name) return p.gpuMs;
-    return 0.0;
-}
 
 // For each strategy, the smallest power-of-two spp whose image is within relMSE 1e-2 of `ref`.
 template <typename Strategies>
