@@ -623,8 +623,7 @@ Result<void> compareWithMitsuba(Renderer& renderer, const fs::path& dir, uint32_
 
             // Penumbra's converged image.
             RenderSettings r = s;
-            r.spp = j.at("reference").at("spp");
-            r.spp = std::max(r.spp, 4096u);
+            r.spp = 4096; // its own error (relMSE about 1e-4 here) well under the 1e-3 target
             r.seed = 1000;
             const auto t0 = std::chrono::steady_clock::now();
             auto ours = renderer.render(*prepared, r);
@@ -637,7 +636,7 @@ Result<void> compareWithMitsuba(Renderer& renderer, const fs::path& dir, uint32_
             // Penumbra's convergence: spp doubled from 1, against its own converged image
             // (Mitsuba's sweep in the JSON is against Mitsuba's).
             Strategy st{"mitsuba", run.filename().string(), s, {}, true};
-            for (uint32_t spp = 1; spp <= 1024; spp *= 2)
+            for (uint32_t spp = 1; spp <= 2048; spp *= 2)
                 st.spps.push_back(spp);
             std::printf("%s: Penumbra's sweep\n", run.filename().c_str());
             auto pts = measure(renderer, *prepared, st, ours->mean, seeds);
