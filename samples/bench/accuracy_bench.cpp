@@ -6,14 +6,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
+#include <map>
 #include <optional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "bench_util.h"
+#include "io/file_util.h"
 #include "penumbra/environment.h"
 #include "penumbra/gltf.h"
 #include "penumbra/image_io.h"
@@ -168,17 +169,10 @@ std::string fmt(const char* f, double v) {
     return buf;
 }
 
+// Atomically (io/file_util.h): a failed run leaves no half-written report.
 Result<void> writeText(const fs::path& path, const std::string& text) {
-    const fs::path tmp = path.string() + ".tmp";
-    {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        if (!f) return renderFailure(path.string() + ": cannot write");
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) return renderFailure(path.string() + ": " + ec.message());
-    return {};
+    const std::vector<uint8_t> bytes(text.begin(), text.end());
+    return io::writeAtomically(path, [&](const fs::path& tmp) { return io::writeBytes(tmp, bytes); });
 }
 
 // The default strategy every other is compared with: reference quality, MIS, Sobol.
@@ -195,21 +189,19 @@ struct EffectCost {
     bool identical = false;
 };
 
-Result<EffectCost> effectCost(Renderer& renderer, const Scene& scene, RenderSettings s, Effect effect, uint32_t repeats,
-                              bool expectIdentical) {
-    auto prepared = renderer.prepare(scene);
-    PENUMBRA_TRY(prepared);
+Result<EffectCost> effectCost(Renderer& renderer, const PreparedScene& prepared, RenderSettings s, Effect effect,
+                              uint32_t repeats, bool expectIdentical) {
     EffectCost c;
     c.effect = std::string(toString(effect));
     c.quality = std::string(toString(s.quality));
     RenderOutput images[2];
     for (int forced = 0; forced < 2; ++forced) {
         s.forcedEffects = forced ? effectBit(effect) : 0;
-        PENUMBRA_TRY(renderer.render(*prepared, s)); // warm-up
+        PENUMBRA_TRY(renderer.render(prepared, s)); // warm-up
         double best = 1e30;
         for (uint32_t r = 0; r < repeats; ++r) {
             const auto t0 = std::chrono::steady_clock::now();
-            auto out = renderer.render(*prepared, s);
+            auto out = renderer.render(prepared, s);
             PENUMBRA_TRY(out);
             best = std::min(best, msSince(t0));
             images[forced] = std::move(*out);
@@ -398,8 +390,18 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
                      {Effect::ThinLens, &plain, &traced, true},
                      {Effect::Skybox, &noEnvironment, &raster, true},
                      {Effect::EnvironmentSampling, &uniform, &traced, false}};
+        // Each scene prepared once, for all its cases.
+        std::vector<std::pair<const Scene*, PreparedScene>> preparedScenes;
         for (const auto& c : cases) {
-            auto cost = effectCost(*renderer, *c.scene, *c.settings, c.effect, quick ? 1 : 3, c.identical);
+            auto it = std::find_if(preparedScenes.begin(), preparedScenes.end(),
+                                   [&](const auto& p) { return p.first == c.scene; });
+            if (it == preparedScenes.end()) {
+                auto p = renderer->prepare(*c.scene);
+                PENUMBRA_TRY(p);
+                preparedScenes.emplace_back(c.scene, std::move(*p));
+                it = preparedScenes.end() - 1;
+            }
+            auto cost = effectCost(*renderer, it->second, *c.settings, c.effect, quick ? 1 : 3, c.identical);
             PENUMBRA_TRY(cost);
             std::printf("  %-22s %-10s %12.2f %12.2f %7.3fx  %s\n", cost->effect.c_str(), cost->quality.c_str(),
                         cost->skippedMs, cost->forcedMs, cost->forcedMs / cost->skippedMs,
@@ -560,10 +562,11 @@ Result<int> runAccuracyBench(const AccuracyBenchOptions& o) {
 
 namespace {
 
+// A bounded read (io/file_util.h), then the parse.
 Result<nlohmann::json> readJson(const fs::path& path) {
-    std::ifstream f(path);
-    if (!f) return renderFailure(path.string() + ": cannot open");
-    auto j = nlohmann::json::parse(f, nullptr, false);
+    auto bytes = io::readFile(path, uint64_t(64) << 20);
+    PENUMBRA_TRY(bytes);
+    auto j = nlohmann::json::parse(bytes->begin(), bytes->end(), nullptr, false);
     if (j.is_discarded()) return badInput(path.string() + ": not valid JSON");
     return j;
 }
@@ -631,6 +634,7 @@ Result<void> compareWithMitsuba(Renderer& renderer, const fs::path& dir, uint32_
             const double ourRefMs = msSince(t0);
             auto agreement = computeMetrics(ours->mean, *mitsubaRef);
             PENUMBRA_TRY(agreement);
+            const double agree = trimmedRelMse(ours->mean, *mitsubaRef);
             PENUMBRA_TRY(writeExr(run / "penumbra_reference.exr", ours->mean));
 
             // Penumbra's convergence: spp doubled from 1, against its own converged image
@@ -645,41 +649,40 @@ Result<void> compareWithMitsuba(Renderer& renderer, const fs::path& dir, uint32_
             for (const Point& p : *pts)
                 ptrs.push_back(&p);
 
-            // Mitsuba's: its sweep's points averaged per spp.
-            std::vector<Point> theirs;
+            // Mitsuba's: its sweep's seeds averaged per spp, with the same metric as Penumbra's
+            // points, from Mitsuba's images and reference.
+            std::map<uint32_t, std::pair<std::vector<double>, std::vector<double>>> bySpp; // wall ms, relMSE
             for (const auto& e : j.at("sweep")) {
-                const uint32_t spp = e.at("spp");
-                auto it = std::find_if(theirs.begin(), theirs.end(), [&](const Point& p) { return p.spp == spp; });
-                if (it == theirs.end()) theirs.push_back({}), it = theirs.end() - 1, it->spp = spp;
-                it->wallMs.sd += 1; // the count, for now
-                it->wallMs.mean += 1000.0 * e.at("seconds").get<double>();
-                // The same metric as Penumbra's points, from Mitsuba's image and reference.
                 auto img = readExr(run / e.at("exr").get<std::string>());
                 PENUMBRA_TRY(img);
                 if (img->width != s.width || img->height != s.height)
                     return badInput((run / e.at("exr").get<std::string>()).string() + ": not width x height");
-                it->relMse.mean += trimmedRelMse(*img, *mitsubaRef);
+                auto& [wall, rel] = bySpp[e.at("spp").get<uint32_t>()];
+                wall.push_back(1000.0 * e.at("seconds").get<double>());
+                rel.push_back(trimmedRelMse(*img, *mitsubaRef));
             }
-            std::sort(theirs.begin(), theirs.end(), [](const Point& x, const Point& y) { return x.spp < y.spp; });
+            std::vector<Point> theirs;
+            for (const auto& [spp, values] : bySpp) {
+                Point p;
+                p.spp = spp;
+                p.wallMs = stat(values.first);
+                p.relMse = stat(values.second);
+                theirs.push_back(p);
+            }
             std::vector<const Point*> theirPtrs;
-            for (Point& p : theirs) {
-                p.wallMs.mean /= p.wallMs.sd;
-                p.relMse.mean /= p.wallMs.sd;
-                p.wallMs.sd = 0;
+            for (const Point& p : theirs)
                 theirPtrs.push_back(&p);
-            }
             nlohmann::json sj = {{"scene", j.at("scene")},
                                  {"width", s.width},
                                  {"height", s.height},
                                  {"max_depth", s.maxDepth},
-                                 {"converged_relmse_penumbra_vs_mitsuba", trimmedRelMse(ours->mean, *mitsubaRef)},
+                                 {"converged_relmse_penumbra_vs_mitsuba", agree},
                                  {"converged_relmse_every_pixel", agreement->relMse},
                                  {"converged_rmse", agreement->rmse},
                                  {"penumbra_reference_spp", r.spp},
                                  {"penumbra_reference_ms", ourRefMs},
                                  {"mitsuba", j.at("mitsuba")},
                                  {"mitsuba_reference", j.at("reference")}};
-            const double agree = trimmedRelMse(ours->mean, *mitsubaRef);
             std::printf("\n%s (%ux%u, max depth %u): converged Penumbra (%u spp) against Mitsuba (%u spp): relMSE "
                         "%.3e (every pixel: %.3e; target <= 1e-3: %s)\n",
                         run.filename().c_str(), s.width, s.height, s.maxDepth, r.spp,

@@ -17,9 +17,9 @@
 // sphere's size) and the light sampling mode are specialisation constants 6..11 (0..5 are
 // lib/textures.glsl's and lib/materials.glsl's); energy compensation, punctual lights,
 // emitter samples and the thin lens are 12..15: what the scene does not call for has no code
-// (features/feature_set.h decides); 16 picks the sampler (independent or Owen-scrambled Sobol). A positive params.radianceClamp scales a
-// path's radiance down to that largest component: fewer fireflies, but biased (off by
-// default).
+// (features/feature_set.h decides); 16 picks the sampler (independent or Owen-scrambled
+// Sobol). A positive params.radianceClamp scales a path's radiance down to that largest
+// component: fewer fireflies, but biased (off by default).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/brdf_sampling.h"

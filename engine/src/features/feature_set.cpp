@@ -162,13 +162,18 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
     const bool traced = s.quality != Quality::Raster;
     const bool shadedView = s.debugView == DebugView::None;
     const auto forced = [&](Effect e) { return (s.forcedEffects & effectBit(e)) != 0; };
-    // An effect the scene calls for, or one forced on although it does not.
-    const auto decide = [&](Effect e, bool needed, std::string mode, std::string yes, std::string no) {
+    // An effect the scene calls for, or one forced on although it does not, where forcing it
+    // means anything in this frame (`canForce`: light samples in raster quality do not).
+    const auto decide = [&](Effect e, bool needed, std::string mode, std::string yes, std::string no,
+                            bool canForce = true) {
         EffectDecision& d = f[e];
-        d.active = needed || forced(e);
+        d.active = needed || (forced(e) && canForce);
         d.forced = !needed && d.active;
         d.mode = d.active ? std::move(mode) : "";
-        d.reason = needed ? std::move(yes) : d.forced ? "forced on, although " + no : std::move(no);
+        d.reason = needed      ? std::move(yes)
+                   : d.forced  ? "forced on, although " + no
+                   : forced(e) ? no + " (forcing it changes nothing)"
+                               : std::move(no);
     };
     const std::string ofMaterials = " of " + plural(scene.materials, "material", "materials");
 
@@ -206,16 +211,13 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
         std::string yes = mode == "uniform" && s.environmentSampling == EnvironmentSampling::Auto
                               ? "a uniform environment is sampled exactly by uniform directions: no table is built"
                               : "light samples follow the environment's radiance (" + mode + ")";
-        EffectDecision& d = f[Effect::EnvironmentSampling];
-        decide(Effect::EnvironmentSampling, traced && environment && lightSamples, mode, yes, no);
         // Forcing it can only change a uniform environment's strategy: with nothing to
         // sample, or no light samples taken, there is nothing to force.
-        if (d.forced && !(traced && environment && lightSamples)) {
-            d.active = d.forced = false;
-            d.mode.clear();
-            d.reason = no + " (forcing it changes nothing)";
-        } else if (forced(Effect::EnvironmentSampling) && scene.environment == EnvironmentKind::Uniform &&
-                   s.environmentSampling == EnvironmentSampling::Auto) {
+        const bool takes = traced && environment && lightSamples;
+        decide(Effect::EnvironmentSampling, takes, mode, yes, no, takes);
+        EffectDecision& d = f[Effect::EnvironmentSampling];
+        if (takes && forced(Effect::EnvironmentSampling) && scene.environment == EnvironmentKind::Uniform &&
+            s.environmentSampling == EnvironmentSampling::Auto) {
             d.forced = true;
             d.reason = "forced to the table, although uniform directions sample a uniform environment exactly";
         }
@@ -239,10 +241,8 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
            plural(scene.emissiveTriangles, "triangle emits", "triangles emit") + ": light samples choose them by power",
            !traced                        ? "raster quality takes no light samples (emission is still shown)"
            : scene.emissiveTriangles == 0 ? "no triangle emits"
-                                          : "--sampling brdf takes material samples only");
-    if (f[Effect::EmitterSampling].forced && !traced)
-        f[Effect::EmitterSampling] = {Effect::EmitterSampling, false, false, "",
-                                      "raster quality takes no light samples (forcing it changes nothing)"};
+                                          : "--sampling brdf takes material samples only",
+           traced);
 
     // MirrorLobes only reports: the delta branch is part of every material's code.
     decide(Effect::MirrorLobes, scene.mirrorCapable > 0, "delta",
@@ -256,10 +256,8 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
            "the aperture is open (radius " + metres(aperture) + "): camera rays start on the lens",
            !open                                    ? "the aperture is closed (a pinhole)"
            : s.depthOfField == DepthOfField::Gather ? "--dof gather blurs the pinhole image instead"
-                                                    : "raster quality has no thin lens (--dof gather blurs it)");
-    if (f[Effect::ThinLens].forced && !traced)
-        f[Effect::ThinLens] = {Effect::ThinLens, false, false, "",
-                               "raster quality has no thin lens (forcing it changes nothing)"};
+                                                    : "raster quality has no thin lens (--dof gather blurs it)",
+           traced);
     decide(Effect::DepthOfFieldGather, open && s.depthOfField == DepthOfField::Gather, "",
            "the aperture is open and --dof gather blurs the pinhole image by its depth",
            !open    ? "the aperture is closed (a pinhole)"

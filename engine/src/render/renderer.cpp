@@ -224,17 +224,11 @@ Result<void> validateSettings(const RenderSettings& s) {
     if (s.focusAt && (s.focusAt->x >= s.width || s.focusAt->y >= s.height))
         return badInput("focus-at pixel (" + std::to_string(s.focusAt->x) + ", " + std::to_string(s.focusAt->y) +
                         ") is outside the " + std::to_string(s.width) + "x" + std::to_string(s.height) + " image");
-    const uint32_t forceable = [] {
-        uint32_t bits = 0;
-        for (uint32_t e = 0; e < kEffectCount; ++e)
-            if (isForceable(Effect(e))) bits |= effectBit(Effect(e));
-        return bits;
-    }();
-    if ((s.forcedEffects & ~forceable) != 0) {
-        for (uint32_t e = 0; e < 32; ++e)
-            if ((s.forcedEffects & ~forceable) & (1u << e))
-                return badInput(e < kEffectCount ? "effect " + std::string(toString(Effect(e))) + " cannot be forced on"
-                                                 : "forced effect bit " + std::to_string(e) + " names no effect");
+    for (uint32_t e = 0; e < 32; ++e) {
+        if ((s.forcedEffects & (1u << e)) == 0) continue;
+        if (e >= kEffectCount) return badInput("forced effect bit " + std::to_string(e) + " names no effect");
+        if (!isForceable(Effect(e)))
+            return badInput("effect " + std::string(toString(Effect(e))) + " cannot be forced on");
     }
     const uint32_t c = s.environmentCubeSize;
     if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
@@ -348,7 +342,6 @@ struct PreparedScene::Impl {
     std::optional<render::GpuBvh> bvh;
     BvhQuality bvhQuality = BvhQuality::Sah; // what `bvh` was built with
     features::SceneTraits traits;            // what decides the effects a render simulates
-    bool lightingBuilt = false;              // GpuScene's prefiltered cube and irradiance
     std::vector<Camera> cameras;
     Environment environment;
     uint32_t skyboxFace = 0; // 0: not made yet
@@ -570,8 +563,8 @@ Result<const render::DeferredPass*> Renderer::Impl::deferredPass(render::Deferre
 // The lighting environment (without a sun a directional light stands for) as a small cube,
 // its GGX-prefiltered twin, and its irradiance coefficients from a 16-texel level read back.
 Result<void> Renderer::Impl::buildLighting(PreparedScene::Impl& p) {
-    if (p.lightingBuilt) return {};
     render::GpuScene& g = p.gpu;
+    if (g.prefilteredCube.image().handle()) return {}; // made for an earlier frame
     constexpr uint32_t kLightingFace = gpu::kPrefilterFaceSize, kIrradianceFace = 16;
     auto lighting = render::EnvironmentCube::create(*ctx, *alloc, kLightingFace);
     PENUMBRA_TRY(lighting);
@@ -603,7 +596,6 @@ Result<void> Renderer::Impl::buildLighting(PreparedScene::Impl& p) {
         {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.irradiance}};
     PENUMBRA_TRY(vk::uploadBuffers(*ctx, *alloc, submitter, parts));
     g.prefilteredCube = std::move(*prefiltered);
-    p.lightingBuilt = true;
     return {};
 }
 
@@ -978,9 +970,9 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         // The gather blurs a pinhole image.
         gpu::LensCameraGpu traced = lens;
         if (gather) traced.apertureRadius = 0.0f;
-        // Hybrid paths start at the G-buffer, a pinhole's view: with an aperture the path
-        // pass traces the camera rays itself, as in reference quality.
-        const bool hybrid = s.quality == Quality::Hybrid && traced.apertureRadius == 0.0f;
+        // Hybrid paths start at the G-buffer, a pinhole's view: with an open thin lens the
+        // FeatureSet has no G-buffer, and the path pass traces the camera rays itself.
+        const bool hybrid = s.quality == Quality::Hybrid && f.active(Effect::GBuffer);
         auto path = pathPass(render::pathVariantFor(scene.gpu.features, f, s, hybrid));
         PENUMBRA_TRY(path);
         const render::GBufferPass* gbuffer = nullptr;

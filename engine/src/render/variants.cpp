@@ -3,6 +3,10 @@
 
 namespace penumbra::render {
 
+// The enum numbers its values as the shader's constants do.
+static_assert(uint32_t(LightSampling::Mis) == gpu::kSamplingMis &&
+              uint32_t(LightSampling::Brdf) == gpu::kSamplingBrdf && uint32_t(LightSampling::Nee) == gpu::kSamplingNee);
+
 MaterialFeatures materialFeaturesFor(MaterialFeatures m, const FeatureSet& f) {
     constexpr uint32_t kEveryClass = (1u << gpu::kTextureClasses) - 1u;
     if (f[Effect::NormalMapping].forced) m.normalClasses = kEveryClass;
@@ -26,9 +30,7 @@ PathVariant pathVariantFor(MaterialFeatures scene, const FeatureSet& f, const Re
     v.normalStrategy = uint32_t(s.normalStrategy);
     v.fromGBuffer = fromGBuffer;
     v.envSampling = envSamplingOf(f);
-    v.sampling = s.sampling == LightSampling::Brdf  ? gpu::kSamplingBrdf
-                 : s.sampling == LightSampling::Nee ? gpu::kSamplingNee
-                                                    : gpu::kSamplingMis;
+    v.sampling = uint32_t(s.sampling);
     v.energyCompensation = s.energyCompensation;
     v.punctualLights = f.active(Effect::PunctualLights);
     v.emitterSampling = f.active(Effect::EmitterSampling);
