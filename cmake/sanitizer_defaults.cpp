@@ -1,6 +1,6 @@
 // Sanitizer defaults compiled into every executable of the asan preset (never into the
 // engine library, so a host application keeps its own). Leaks that belong
-// to the Vulkan loader, lavapipe/LLVM and the validation layer are suppressed, so a report
+// to the Vulkan loader, lavapipe/LLVM, the validation layer and the window system are suppressed, so a report
 // means a leak in Penumbra's own code.
 //
 // The loader dlclose()s the driver and the layer at vkDestroyInstance, long before
@@ -27,7 +27,11 @@ extern "C" const char* __lsan_default_suppressions() {
     return "leak:libvulkan.so\n"
            "leak:libvulkan_lvp.so\n"
            "leak:libLLVM\n"
-           "leak:libVkLayer_khronos_validation.so\n";
+           "leak:libVkLayer_khronos_validation.so\n"
+           // penumbra-viewer's window system: X11, xcb and GLFW keep what they cache until exit
+           "leak:libX11.so\n"
+           "leak:libxcb\n"
+           "leak:libglfw.so\n";
 }
 
 namespace {

@@ -17,6 +17,10 @@ packages=(
   libtinygltf-dev
   # JSON reading: penumbra-bench accuracy's Mitsuba results, the tests of --explain=json
   nlohmann-json3-dev
+  # penumbra-viewer: window, Vulkan surface and overlay (built only when both are present)
+  libglfw3-dev libimgui-dev
+  # the viewer's tests run it under a virtual X server
+  xvfb xauth
   # bench only: penumbra-bench bvh compares against Embree 3 (skipped when it is missing)
   libembree-dev
 )

@@ -59,7 +59,7 @@ target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
               render/path_trace_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
-              render/environment_render_test.cpp render/features_test.cpp)
+              render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene env-map env-damaged env-conflict env-bad-color help list-devices stats exr
@@ -78,4 +78,19 @@ if(TARGET penumbra-bench)
   add_test(NAME bench.accuracy-short
     COMMAND penumbra-bench accuracy --short --check --out ${PENUMBRA_TEST_OUTPUT_DIR}/accuracy-short)
   set_tests_properties(bench.accuracy-short PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 600)
+endif()
+
+# penumbra-viewer under Xvfb (xvfb-run): its screenshots against penumbra-render's images,
+# a resize and bad files dropped mid-run, a bad flag.
+if(TARGET penumbra-viewer)
+  add_executable(penumbra-image-diff viewer/image_diff.cpp)
+  target_link_libraries(penumbra-image-diff PRIVATE penumbra_test_support penumbra_executable_defaults)
+  target_compile_options(penumbra-image-diff PRIVATE ${PENUMBRA_WARNINGS})
+  foreach(case matches-render pow22 data-view resize-and-bad-drop bad-flag)
+    add_test(NAME viewer.${case}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:penumbra-viewer>
+              $<TARGET_FILE:penumbra-render> $<TARGET_FILE:penumbra-image-diff> ${case}
+              ${PENUMBRA_TEST_OUTPUT_DIR}/viewer)
+    set_tests_properties(viewer.${case} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 300)
+  endforeach()
 endif()

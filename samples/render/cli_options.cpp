@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <string_view>
 #include <vector>
@@ -357,6 +358,30 @@ const std::vector<Option>& options() {
 }
 
 } // namespace
+
+// The command line's environment choices replace the scene's.
+Result<void> applyEnvironmentOptions(const CliOptions& o, Environment& env, const char* program) {
+    if (!o.envFile.empty()) {
+        auto map = loadLatLongMap(o.envFile);
+        PENUMBRA_TRY(map);
+        if (!map->note().empty()) std::fprintf(stderr, "%s: %s\n", program, map->note().c_str());
+        env = map->environment;
+    } else if (o.envColor) {
+        env = Environment{};
+        env.kind = EnvironmentKind::Uniform;
+        env.color = *o.envColor;
+    } else if (o.envSky) {
+        const SkyDescription sky = env.kind == EnvironmentKind::Sky ? env.sky : SkyDescription{};
+        env = Environment{};
+        env.kind = EnvironmentKind::Sky;
+        env.sky = sky; // a scene's own sky (the demo's matches its sun) is kept
+    } else if (o.noEnv) {
+        env = Environment{};
+    }
+    if (o.envIntensity) env.intensity = *o.envIntensity;
+    if (o.envRotation) env.rotationDegrees = *o.envRotation;
+    return validateEnvironment(env);
+}
 
 Result<CliOptions> parse(int argc, const char* const* argv) {
     CliOptions o;

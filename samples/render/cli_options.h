@@ -7,6 +7,7 @@
 
 #include <glm/glm.hpp>
 
+#include "penumbra/environment.h"
 #include "penumbra/error.h"
 #include "penumbra/features.h"
 #include "penumbra/settings.h"
@@ -34,6 +35,9 @@ struct CliOptions {
 };
 
 Result<CliOptions> parse(int argc, const char* const* argv);
+// The command line's environment choices (--env, --env-color, ...) replace `env`'s; a map's
+// loading note goes to stderr after "<program>: ".
+Result<void> applyEnvironmentOptions(const CliOptions& o, Environment& env, const char* program);
 const char* usage();
 
 } // namespace penumbra::cli

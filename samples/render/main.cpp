@@ -35,30 +35,6 @@ std::string jsonString(const std::string& s) {
     return r + "\"";
 }
 
-// The command line's environment choices replace the scene's.
-Result<void> applyEnvironmentOptions(const cli::CliOptions& o, Environment& env) {
-    if (!o.envFile.empty()) {
-        auto map = loadLatLongMap(o.envFile);
-        PENUMBRA_TRY(map);
-        if (!map->note().empty()) std::fprintf(stderr, "penumbra-render: %s\n", map->note().c_str());
-        env = map->environment;
-    } else if (o.envColor) {
-        env = Environment{};
-        env.kind = EnvironmentKind::Uniform;
-        env.color = *o.envColor;
-    } else if (o.envSky) {
-        const SkyDescription sky = env.kind == EnvironmentKind::Sky ? env.sky : SkyDescription{};
-        env = Environment{};
-        env.kind = EnvironmentKind::Sky;
-        env.sky = sky; // a scene's own sky (the demo's matches its sun) is kept
-    } else if (o.noEnv) {
-        env = Environment{};
-    }
-    if (o.envIntensity) env.intensity = *o.envIntensity;
-    if (o.envRotation) env.rotationDegrees = *o.envRotation;
-    return validateEnvironment(env);
-}
-
 int listDevices() {
     auto devices = Renderer::listDevices();
     if (!devices) return fail(devices.error());
@@ -119,7 +95,8 @@ int main(int argc, char** argv) {
     // The scene is read before the device is created: a bad file costs no Vulkan start-up.
     auto scene = o.scene.empty() ? Result<Scene>(makeDemoScene()) : loadGltf(o.scene);
     if (!scene) return fail(scene.error());
-    if (auto env = applyEnvironmentOptions(o, scene->environment); !env) return fail(env.error());
+    if (auto env = cli::applyEnvironmentOptions(o, scene->environment, "penumbra-render"); !env)
+        return fail(env.error());
     if (o.explain != cli::CliOptions::Explain::No) { // decided from the scene and settings alone: no device
         const FeatureSet features = analyzeFeatures(*scene, o.settings);
         if (o.explain == cli::CliOptions::Explain::Json)

@@ -11,6 +11,14 @@ vec3 encodeSrgbExact(vec3 linear) {
     return mix(hi, lo, lessThanEqual(x, vec3(0.0031308)));
 }
 
+// The inverse of encodeSrgbExact.
+vec3 decodeSrgbExact(vec3 encoded) {
+    vec3 x = clamp(encoded, 0.0, 1.0);
+    vec3 lo = x / 12.92;
+    vec3 hi = pow((x + 0.055) / 1.055, vec3(2.4));
+    return mix(hi, lo, lessThanEqual(x, vec3(0.04045)));
+}
+
 // The lecture's gamma correction for a display with gamma 2.2.
 vec3 encodePow22(vec3 linear) { return pow(clamp(linear, 0.0, 1.0), vec3(1.0 / 2.2)); }
 

@@ -14,6 +14,7 @@ void main() {
     vec3 c = tonemap(params.tonemap, radiance[p.y * params.width + p.x].rgb * params.exposureScale);
     if (params.mode == kEncodeSrgbExact) c = encodeSrgbExact(c);
     else if (params.mode == kEncodePow22) c = encodePow22(c);
+    else if (params.mode == kEncodeLinearOnSrgb) c = decodeSrgbExact(c);
     // Otherwise the _SRGB attachment (or nothing, for linear) encodes on write.
     outColor = vec4(c, 1.0);
 }

@@ -12,6 +12,9 @@ const uint kEncodeSrgbFramebuffer = 0; // write linear; the _SRGB attachment enc
 const uint kEncodeSrgbExact = 1;       // exact piecewise sRGB in the shader, UNORM attachment
 const uint kEncodePow22 = 2;           // rgb = L^(1/2.2), UNORM attachment
 const uint kEncodeLinear = 3;          // no encoding, UNORM attachment
+// Data shown as it is on an _SRGB attachment (a host's sRGB swapchain): the shader writes the
+// sRGB decoding of each value, which the attachment's encoding turns back into the value.
+const uint kEncodeLinearOnSrgb = 4;
 
 // 16 bytes.
 struct EncodeParams {

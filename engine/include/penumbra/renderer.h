@@ -4,6 +4,9 @@
 //   auto r = penumbra::Renderer::create({});
 //   auto out = r->render(penumbra::makeDemoScene(), settings);
 //   // out->display: 8-bit display-encoded; out->mean: linear radiance; out->variance
+//
+// A host that owns its Vulkan device lends it instead (Renderer::create(HostDevice)) and
+// has frames written into its own images: penumbra/vulkan_host.h.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +22,9 @@
 #include "penumbra/timings.h"
 
 namespace penumbra {
+
+struct HostDevice; // penumbra/vulkan_host.h
+struct HostImage;
 
 struct RendererCreateInfo {
     // Enable VK_LAYER_KHRONOS_validation with synchronization validation. Also enabled by
@@ -65,7 +71,8 @@ struct RenderOutput {
     FrameTimings timings;
     GBufferOutput gbuffer; // empty unless RenderSettings::readBackGBuffer
     PathStats paths;
-    FeatureSet features; // the effects this frame simulated, and why (penumbra/features.h)
+    FeatureSet features;        // the effects this frame simulated, and why (penumbra/features.h)
+    float focusDistance = 0.0f; // metres: the thin lens's (RenderSettings::focusAt resolved)
 };
 
 class Renderer;
@@ -92,7 +99,11 @@ private:
 
 class Renderer {
 public:
+    // Penumbra creates and owns its instance and device.
     static Result<Renderer> create(const RendererCreateInfo& info);
+    // On the host's device (penumbra/vulkan_host.h): an Unsupported error names every
+    // requirement the device lacks or was not created with.
+    static Result<Renderer> create(const HostDevice& host);
     static Result<std::vector<DeviceReport>> listDevices();
 
     Renderer(Renderer&&) noexcept;
@@ -105,9 +116,12 @@ public:
     // targets too.
     Result<PreparedScene> prepare(const Scene& scene);
     Result<RenderOutput> render(const PreparedScene& scene, const RenderSettings& settings);
+    // The same frame written into the host's image (penumbra/vulkan_host.h) instead of
+    // RenderOutput::display; mean and variance are still copied when readBackRadiance.
+    Result<RenderOutput> render(const PreparedScene& scene, const RenderSettings& settings, const HostImage& target);
 
     const DeviceReport& device() const;
-    bool validationEnabled() const;
+    bool validationEnabled() const; // false on a lent device: its messages are the host's
     // Validation messages (warnings and errors) seen since creation.
     size_t validationMessageCount() const;
     std::vector<std::string> validationMessages() const;

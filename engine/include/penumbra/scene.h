@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "penumbra/camera.h"
 #include "penumbra/environment.h"
 #include "penumbra/error.h"
 
@@ -114,18 +115,6 @@ struct Mesh {
 struct Instance {
     uint32_t mesh = 0;
     glm::mat4 worldFromLocal{1.0f};
-};
-
-struct Camera {
-    std::string name;
-    glm::vec3 position{0.0f, 1.0f, 5.0f};
-    glm::vec3 target{0.0f};
-    glm::vec3 up{0.0f, 1.0f, 0.0f};
-    float yFov = 0.8f; // vertical field of view, radians
-    float zNear = 0.05f;
-    float zFar = 1000.0f;
-    float apertureRadius = 0.0f; // thin lens, metres; 0 is a pinhole
-    float focusDistance = 5.0f;  // metres along the view direction
 };
 
 enum class LightType { Directional, Point, Spot };

@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "penumbra/camera.h"
+
 namespace penumbra {
 
 // How linear radiance becomes display values (SEED-NOTES section 1).
@@ -159,6 +161,9 @@ struct RenderSettings {
     uint32_t spp = 1;
     uint64_t seed = 0;   // fixes every random choice: same seed, same driver, same bits
     uint32_t camera = 0; // index into Scene::cameras
+    // A camera for this frame in place of Scene::cameras[camera]: an interactive viewer's
+    // orbit or fly camera. Moving it starts progressive accumulation again.
+    std::optional<Camera> view;
     OutputEncoding encoding = OutputEncoding::SrgbFramebuffer;
     float exposure = 0.0f; // EV: linear radiance is scaled by 2^exposure before encoding
     Tonemap tonemap = Tonemap::None;

@@ -299,7 +299,9 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
 namespace penumbra {
 
 FeatureSet analyzeFeatures(const Scene& scene, const RenderSettings& settings) {
-    const Camera camera = settings.camera < scene.cameras.size() ? scene.cameras[settings.camera] : Camera{};
+    const Camera camera = settings.view                            ? *settings.view
+                          : settings.camera < scene.cameras.size() ? scene.cameras[settings.camera]
+                                                                   : Camera{};
     return features::decideFeatures(features::sceneTraits(scene), settings, camera);
 }
 

@@ -292,14 +292,29 @@ Result<EncodePass> EncodePass::create(vk::Context& ctx, VkFormat targetFormat) {
 
 void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance,
                         const vk::Image& target, const gpu::EncodeParams& params) const {
-    VkRenderingAttachmentInfo color = attachment(target, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+    draw(ctx, cmd, radiance, attachment(target, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {}), target.extent(), params);
+}
+
+void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, VkImageView target,
+                        VkExtent2D extent, const gpu::EncodeParams& params) const {
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = target;
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    draw(ctx, cmd, radiance, color, extent, params);
+}
+
+void EncodePass::draw(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance,
+                      const VkRenderingAttachmentInfo& color, VkExtent2D extent,
+                      const gpu::EncodeParams& params) const {
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    info.renderArea = {{0, 0}, target.extent()};
+    info.renderArea = {{0, 0}, extent};
     info.layerCount = 1;
     info.colorAttachmentCount = 1;
     info.pColorAttachments = &color;
     vkCmdBeginRendering(cmd, &info);
-    setViewport(cmd, target.extent());
+    setViewport(cmd, extent);
     vk::bindWithParams(cmd, m_pipeline, params);
     vk::PushDescriptors().storageBuffer(gpu::kBindEncodeRadiance, radiance.handle()).push(ctx, cmd, m_pipeline);
     vkCmdDraw(cmd, 3, 1, 0, 0);

@@ -2,6 +2,7 @@
 // Per sample: G-buffer (jittered) -> deferred shading, folded into the Welford mean and M2.
 // Then: encode -> copy mean, M2 and the display image to host-visible buffers.
 #include "penumbra/renderer.h"
+#include "penumbra/vulkan_host.h"
 
 #include <algorithm>
 #include <array>
@@ -237,6 +238,28 @@ Result<void> validateSettings(const RenderSettings& s) {
     return {};
 }
 
+bool isSrgbFormat(VkFormat f) {
+    return f == VK_FORMAT_R8G8B8A8_SRGB || f == VK_FORMAT_B8G8R8A8_SRGB;
+}
+
+// A host's target against the frame's settings (penumbra/vulkan_host.h).
+Result<void> checkHostImage(const HostImage& t, const RenderSettings& s) {
+    if (!t.image || !t.view) return badInput("host image: image and view must both be given");
+    if (t.width != s.width || t.height != s.height)
+        return badInput("host image is " + std::to_string(t.width) + "x" + std::to_string(t.height) +
+                        " but the settings render " + std::to_string(s.width) + "x" + std::to_string(s.height));
+    const bool srgb = isSrgbFormat(t.format);
+    if (!srgb && t.format != VK_FORMAT_R8G8B8A8_UNORM && t.format != VK_FORMAT_B8G8R8A8_UNORM)
+        return badInput("host image format " + std::to_string(int(t.format)) +
+                        " is not R8G8B8A8 or B8G8R8A8, _SRGB or _UNORM");
+    if (!isDataView(s.debugView) && srgb != (s.encoding == OutputEncoding::SrgbFramebuffer))
+        return badInput(std::string("output encoding ") + std::string(toString(s.encoding)) + " needs " +
+                        (srgb ? "a _UNORM" : "an _SRGB") + " host image; this one is " + (srgb ? "_SRGB" : "_UNORM"));
+    if (t.newLayout == VK_IMAGE_LAYOUT_UNDEFINED || t.newLayout == VK_IMAGE_LAYOUT_PREINITIALIZED)
+        return badInput("host image: newLayout must be a layout an image can be left in");
+    return {};
+}
+
 // The enums number their values as the shaders' constants do.
 static_assert(uint32_t(NormalStrategy::None) == gpu::kNormalStrategyNone &&
               uint32_t(NormalStrategy::Flip) == gpu::kNormalStrategyFlip &&
@@ -377,10 +400,12 @@ struct Renderer::Impl {
     std::array<vk::TimestampQueries, 2> timers;
     DeviceReport device;
 
+    // Everything a Renderer makes on a context, owned or lent.
+    static Result<Renderer> onContext(std::unique_ptr<vk::Context> ctx);
     Result<void> checkDeviceLimits(const RenderSettings& s) const;
-    Result<void> check(const RenderSettings& s, size_t cameraCount) const;
-    Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat, bool readBackRadiance,
-                                       bool readBackGBuffer);
+    Result<void> check(const RenderSettings& s, size_t cameraCount, const HostImage* target = nullptr) const;
+    Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat);
+    Result<void> addReadbacks(FrameTargets& t, const RenderSettings& s);
     Result<const render::EncodePass*> encoder(VkFormat format);
     Result<const render::GBufferPass*> gbufferPass(render::MaterialFeatures features);
     Result<const render::DeferredPass*> deferredPass(render::DeferredVariant variant);
@@ -413,9 +438,9 @@ struct Renderer::Impl {
         gpu::DofParams params{};
     };
     Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
-                         vk::TimestampQueries& timer, const GatherJob* gather);
+                         vk::TimestampQueries& timer, const GatherJob* gather, const HostImage* host);
     Result<PreparedScene::Impl> prepare(const Scene& scene);
-    Result<RenderOutput> render(PreparedScene::Impl& scene, const RenderSettings& s);
+    Result<RenderOutput> render(PreparedScene::Impl& scene, const RenderSettings& s, const HostImage* host);
     Result<FrameTargets*> targetsFor(const RenderSettings& s, VkFormat displayFormat);
     Result<void> addGatherTargets(FrameTargets& t, uint32_t width, uint32_t height);
 
@@ -423,7 +448,6 @@ struct Renderer::Impl {
     struct TargetKey {
         uint32_t width = 0, height = 0;
         VkFormat display = VK_FORMAT_UNDEFINED;
-        bool readBackRadiance = false, readBackGBuffer = false;
         bool operator==(const TargetKey&) const = default;
     };
     std::optional<FrameTargets> lastTargets;
@@ -457,8 +481,7 @@ Result<void> Renderer::Impl::checkDeviceLimits(const RenderSettings& s) const {
     return {};
 }
 
-Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFormat displayFormat,
-                                                   bool readBackRadiance, bool readBackGBuffer) {
+Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFormat displayFormat) {
     FrameTargets t;
     VkDevice d = ctx->device();
     auto gbuffer = render::GBuffer::create(d, *alloc, w, h);
@@ -483,18 +506,29 @@ Result<FrameTargets> Renderer::Impl::createTargets(uint32_t w, uint32_t h, VkFor
         {&t.m2, floatBytes, accum, vk::MemoryUsage::GpuOnly},
         {&t.displayReadback, byteBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
     };
-    if (readBackRadiance)
-        for (vk::Buffer* b : {&t.meanReadback, &t.m2Readback})
-            buffers.push_back({b, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback});
-    if (readBackGBuffer)
-        for (vk::Buffer& b : t.gbufferReadback)
-            buffers.push_back({&b, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback});
     for (const auto& spec : buffers) {
         auto b = vk::Buffer::create(d, *alloc, spec.size, spec.usage, spec.memory);
         PENUMBRA_TRY(b);
         *spec.buffer = std::move(*b);
     }
     return t;
+}
+
+// The host-visible copies a frame's settings ask for, made the first time a frame of these
+// targets needs them (so asking for them later keeps the accumulation going).
+Result<void> Renderer::Impl::addReadbacks(FrameTargets& t, const RenderSettings& s) {
+    std::vector<vk::Buffer*> wanted;
+    if (s.readBackRadiance && !t.meanReadback.handle()) wanted.insert(wanted.end(), {&t.meanReadback, &t.m2Readback});
+    if (s.readBackGBuffer && !t.gbufferReadback[0].handle())
+        for (vk::Buffer& b : t.gbufferReadback)
+            wanted.push_back(&b);
+    for (vk::Buffer* buffer : wanted) {
+        auto b = vk::Buffer::create(ctx->device(), *alloc, t.mean.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                    vk::MemoryUsage::Readback);
+        PENUMBRA_TRY(b);
+        *buffer = std::move(*b);
+    }
+    return {};
 }
 
 Result<const render::EncodePass*> Renderer::Impl::encoder(VkFormat format) {
@@ -768,7 +802,7 @@ Result<uint32_t> Renderer::Impl::sampleBatches(const RenderSettings& s, FrameTar
 
 // Encode the mean for display, then copy mean, M2 and the display image to the host.
 Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
-                                     vk::TimestampQueries& timestamps, const GatherJob* gather) {
+                                     vk::TimestampQueries& timestamps, const GatherJob* gather, const HostImage* host) {
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
     timestamps.reset(*cmd);
@@ -797,20 +831,33 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                                                             : gpu::kTonemapNone;
     // The shader's encoding follows from the target it writes: an _SRGB target encodes in
     // hardware, so the shader writes linear values; on UNORM the shader applies the curve.
-    const bool srgbTarget = t.display.desc().format == VK_FORMAT_R8G8B8A8_SRGB;
+    const bool srgbTarget = isSrgbFormat(host ? host->format : t.display.desc().format);
     uint32_t mode = gpu::kEncodeSrgbFramebuffer;
-    if (!srgbTarget) // srgb-framebuffer always has an _SRGB target, so only these are left
+    if (srgbTarget && isDataView(s.debugView))
+        mode = gpu::kEncodeLinearOnSrgb; // only a host's target: Penumbra's own is UNORM for data
+    else if (!srgbTarget)                // srgb-framebuffer always has an _SRGB target, so only these are left
         mode = isDataView(s.debugView) || s.encoding == OutputEncoding::Linear ? gpu::kEncodeLinear
                : s.encoding == OutputEncoding::Pow22                           ? gpu::kEncodePow22
                                                                                : gpu::kEncodeSrgbExact;
     gpu::EncodeParams params{std::exp2(s.exposure), mode, s.width, tonemap};
     if (isDataView(s.debugView)) params.exposureScale = 1.0f, params.tonemap = gpu::kTonemapNone; // shown as they are
-    encode.record(*ctx, *cmd, *radiance, t.display, params);
-    timestamps.end(*cmd);
-    vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
-                   {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT},
-                   {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+    constexpr vk::ImageState kWritten{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT};
+    if (host) {
+        // The host's semaphores order its earlier use (the wait) and its later use (the signal).
+        vk::transition(*cmd, host->image, VK_IMAGE_ASPECT_COLOR_BIT,
+                       {host->oldLayout, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, 0},
+                       {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kWritten.stage, kWritten.access});
+        encode.record(*ctx, *cmd, *radiance, host->view, {s.width, s.height}, params);
+        timestamps.end(*cmd);
+        vk::transition(*cmd, host->image, VK_IMAGE_ASPECT_COLOR_BIT,
+                       {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kWritten.stage, kWritten.access},
+                       {host->newLayout, host->nextStages, host->nextAccess});
+    } else {
+        encode.record(*ctx, *cmd, *radiance, t.display, params);
+        timestamps.end(*cmd);
+        vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kWritten, vk::kCopySource);
+    }
     const VkBufferCopy whole{0, 0, t.mean.size()};
     if (s.readBackRadiance) {
         vkCmdCopyBuffer(*cmd, radiance->handle(), t.meanReadback.handle(), 1, &whole);
@@ -821,8 +868,9 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {s.width, s.height, 1};
-    vkCmdCopyImageToBuffer(*cmd, t.display.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.displayReadback.handle(),
-                           1, &region);
+    if (!host)
+        vkCmdCopyImageToBuffer(*cmd, t.display.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               t.displayReadback.handle(), 1, &region);
     if (s.readBackGBuffer) {
         // The last deferred pass read the G-buffer: only an execution dependency.
         for (size_t i = 0; i < gpu::kGBufferAttachments; ++i) {
@@ -835,7 +883,9 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
     }
     vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                       VK_ACCESS_2_HOST_READ_BIT);
-    return submitter.submitAndWait(*cmd);
+    auto value = host ? submitter.submit(*cmd, host->wait, host->signal) : submitter.submit(*cmd);
+    PENUMBRA_TRY(value);
+    return submitter.wait(*value);
 }
 
 Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
@@ -855,14 +905,16 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
 }
 
 Result<FrameTargets*> Renderer::Impl::targetsFor(const RenderSettings& s, VkFormat displayFormat) {
-    const TargetKey key{s.width, s.height, displayFormat, s.readBackRadiance, s.readBackGBuffer};
-    if (lastTargets && lastTargetKey == key) return &*lastTargets;
-    lastTargets.reset(); // free the old ones first
-    accumulated.reset();
-    auto targets = createTargets(s.width, s.height, displayFormat, s.readBackRadiance, s.readBackGBuffer);
-    PENUMBRA_TRY(targets);
-    lastTargets = std::move(*targets);
-    lastTargetKey = key;
+    const TargetKey key{s.width, s.height, displayFormat};
+    if (!lastTargets || !(lastTargetKey == key)) {
+        lastTargets.reset(); // free the old ones first
+        accumulated.reset();
+        auto targets = createTargets(s.width, s.height, displayFormat);
+        PENUMBRA_TRY(targets);
+        lastTargets = std::move(*targets);
+        lastTargetKey = key;
+    }
+    PENUMBRA_TRY(addReadbacks(*lastTargets, s));
     return &*lastTargets;
 }
 
@@ -884,18 +936,22 @@ Result<void> Renderer::Impl::addGatherTargets(FrameTargets& t, uint32_t width, u
 }
 
 // The settings, against the device and a scene with `cameraCount` cameras.
-Result<void> Renderer::Impl::check(const RenderSettings& s, size_t cameraCount) const {
+Result<void> Renderer::Impl::check(const RenderSettings& s, size_t cameraCount, const HostImage* target) const {
     PENUMBRA_TRY(validateSettings(s));
     PENUMBRA_TRY(checkDeviceLimits(s));
-    if (s.camera >= cameraCount)
+    if (s.view)
+        PENUMBRA_TRY(validateCamera(*s.view, "view camera"));
+    else if (s.camera >= cameraCount)
         return badInput("camera " + std::to_string(s.camera) + " does not exist: the scene has " +
                         std::to_string(cameraCount) + " camera(s), numbered from 0");
+    if (target) PENUMBRA_TRY(checkHostImage(*target, s));
     return {};
 }
 
-Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const RenderSettings& s) {
-    PENUMBRA_TRY(check(s, scene.cameras.size()));
-    const Camera& camera = scene.cameras[s.camera];
+Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const RenderSettings& s,
+                                            const HostImage* host) {
+    PENUMBRA_TRY(check(s, scene.cameras.size(), host));
+    const Camera& camera = s.view ? *s.view : scene.cameras[s.camera];
     RenderOutput out;
 
     float focus = s.focusDistance.value_or(camera.focusDistance);
@@ -908,6 +964,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
         focus = std::max(*depth, 1e-4f);
     }
     const gpu::LensCameraGpu lens = lensCamera(camera, s, focus);
+    out.focusDistance = focus;
     out.features = features::decideFeatures(scene.traits, s, camera);
     const FeatureSet& f = out.features;
     const bool gather = f.active(Effect::DepthOfFieldGather);
@@ -928,7 +985,9 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
 
     t0 = std::chrono::steady_clock::now();
     // Data views are shown as they are: a UNORM target whatever the encoding.
-    const VkFormat displayFormat = s.encoding == OutputEncoding::SrgbFramebuffer && !isDataView(s.debugView)
+    // A host's image decides its own format (checkHostImage).
+    const VkFormat displayFormat = host ? host->format
+                                   : s.encoding == OutputEncoding::SrgbFramebuffer && !isDataView(s.debugView)
                                        ? VK_FORMAT_R8G8B8A8_SRGB
                                        : VK_FORMAT_R8G8B8A8_UNORM;
     auto encode = encoder(displayFormat);
@@ -940,6 +999,8 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     // Progressive: go on from the last frame's samples when nothing but spp has changed.
     RenderSettings key = s;
     key.spp = 0;
+    key.readBackRadiance = key.readBackGBuffer = false; // what is copied out changes no sample
+    key.view = camera, key.camera = 0;                  // the camera, however it was given
     uint32_t firstSample = 0;
     if (s.accumulate && accumulated && accumulated->scene == scene.serial && accumulated->settings == key &&
         accumulated->samples <= UINT32_MAX - s.spp)
@@ -997,7 +1058,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     PENUMBRA_TRY(batches);
     vk::TimestampQueries& resolveTimer = timers[*batches % 2]; // its last batch has finished
     PENUMBRA_TRY(resolveTimer.drain(out.timings));
-    PENUMBRA_TRY(resolve(s, **encode, t, resolveTimer, gather ? &gatherJob : nullptr));
+    PENUMBRA_TRY(resolve(s, **encode, t, resolveTimer, gather ? &gatherJob : nullptr, host));
     out.timings.renderMs = msSince(t0);
     for (auto& timer : timers)
         PENUMBRA_TRY(timer.drain(out.timings)); // everything has finished
@@ -1005,8 +1066,10 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     if (s.accumulate) accumulated = Accumulated{scene.serial, key, out.spp};
 
     t0 = std::chrono::steady_clock::now();
-    out.display = Image8(s.width, s.height);
-    std::memcpy(out.display.pixels.data(), t.displayReadback.mapped(), out.display.pixels.size());
+    if (!host) {
+        out.display = Image8(s.width, s.height);
+        std::memcpy(out.display.pixels.data(), t.displayReadback.mapped(), out.display.pixels.size());
+    }
     if (s.readBackRadiance) {
         out.mean = ImageF(s.width, s.height);
         out.variance = ImageF(s.width, s.height);
@@ -1052,8 +1115,18 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
         if (const char* env = std::getenv("PENUMBRA_DEVICE")) options.deviceOverride = env;
     auto ctx = vk::Context::create(options);
     PENUMBRA_TRY(ctx);
+    return Impl::onContext(std::move(*ctx));
+}
+
+Result<Renderer> Renderer::create(const HostDevice& host) {
+    auto ctx = vk::Context::adopt(host);
+    PENUMBRA_TRY(ctx);
+    return Impl::onContext(std::move(*ctx));
+}
+
+Result<Renderer> Renderer::Impl::onContext(std::unique_ptr<vk::Context> ctx) {
     auto impl = std::make_unique<Impl>();
-    impl->ctx = std::move(*ctx);
+    impl->ctx = std::move(ctx);
     impl->alloc = std::make_unique<vk::MemoryAllocator>(impl->ctx->physicalDevice(), impl->ctx->device());
     auto submitter = vk::Submitter::create(*impl->ctx);
     PENUMBRA_TRY(submitter);
@@ -1091,7 +1164,7 @@ Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& 
     PENUMBRA_TRY(m_impl->check(settings, scene.cameras.size())); // before the upload
     auto prepared = m_impl->prepare(scene);
     PENUMBRA_TRY(prepared);
-    auto out = m_impl->render(*prepared, settings);
+    auto out = m_impl->render(*prepared, settings, nullptr);
     PENUMBRA_TRY(out);
     out->timings.uploadMs += prepared->prepareMs;
     return out;
@@ -1104,7 +1177,12 @@ Result<PreparedScene> Renderer::prepare(const Scene& scene) {
 }
 
 Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings) {
-    return m_impl->render(*scene.m_impl, settings);
+    return m_impl->render(*scene.m_impl, settings, nullptr);
+}
+
+Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings,
+                                      const HostImage& target) {
+    return m_impl->render(*scene.m_impl, settings, &target);
 }
 
 const DeviceReport& Renderer::device() const {

@@ -103,7 +103,27 @@ Result<void> validateScene(const Scene& scene) {
         if (img.rgba8.size() != size_t(img.width) * img.height * 4)
             return badInput("scene: image '" + img.name + "' has the wrong number of texels");
     if (scene.cameras.empty()) return badInput("scene: has no camera");
+    for (size_t i = 0; i < scene.cameras.size(); ++i)
+        PENUMBRA_TRY(validateCamera(scene.cameras[i], "scene: camera " + std::to_string(i)));
     PENUMBRA_TRY(validateEnvironment(scene.environment));
+    return {};
+}
+
+Result<void> validateCamera(const Camera& c, const std::string& what) {
+    const auto finite = [](glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    if (!finite(c.position) || !finite(c.target) || !finite(c.up))
+        return badInput(what + ": position, target and up must be finite");
+    const glm::vec3 view = c.target - c.position;
+    if (glm::dot(view, view) < 1e-12f) return badInput(what + ": target is where the camera is");
+    if (glm::length(glm::cross(glm::normalize(view), c.up)) < 1e-6f)
+        return badInput(what + ": up is zero or along the view direction");
+    if (!(c.yFov > 0.0f && c.yFov < 3.14159f)) return badInput(what + ": vertical field of view must be in (0, pi)");
+    if (!(c.zNear > 0.0f && c.zFar > c.zNear && std::isfinite(c.zFar)))
+        return badInput(what + ": clip planes must satisfy 0 < near < far");
+    if (!(c.apertureRadius >= 0.0f && c.apertureRadius < 1e4f))
+        return badInput(what + ": aperture radius must be in 0..1e4 metres");
+    if (!(c.focusDistance > 0.0f && c.focusDistance < 1e7f))
+        return badInput(what + ": focus distance must be in (0, 1e7) metres");
     return {};
 }
 

@@ -73,20 +73,32 @@ Result<VkCommandBuffer> Submitter::begin() {
     return slot->cmd;
 }
 
-Result<uint64_t> Submitter::submit(VkCommandBuffer cmd) {
+Result<uint64_t> Submitter::submit(VkCommandBuffer cmd, std::span<const HostSemaphore> waits,
+                                   std::span<const HostSemaphore> signals) {
     PENUMBRA_VK_CHECK(vkEndCommandBuffer(cmd));
     const uint64_t value = m_lastSubmitted + 1;
     VkCommandBufferSubmitInfo cmdInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
     cmdInfo.commandBuffer = cmd;
-    VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-    signal.semaphore = m_timeline;
-    signal.value = value;
-    signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    auto info = [](VkSemaphore semaphore, uint64_t v, VkPipelineStageFlags2 stages) {
+        VkSemaphoreSubmitInfo i{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+        i.semaphore = semaphore;
+        i.value = v;
+        i.stageMask = stages;
+        return i;
+    };
+    std::vector<VkSemaphoreSubmitInfo> waitInfos,
+        signalInfos{info(m_timeline, value, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT)};
+    for (const HostSemaphore& w : waits)
+        waitInfos.push_back(info(w.semaphore, w.value, w.stages));
+    for (const HostSemaphore& h : signals)
+        signalInfos.push_back(info(h.semaphore, h.value, h.stages));
     VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    submit.waitSemaphoreInfoCount = uint32_t(waitInfos.size());
+    submit.pWaitSemaphoreInfos = waitInfos.data();
     submit.commandBufferInfoCount = 1;
     submit.pCommandBufferInfos = &cmdInfo;
-    submit.signalSemaphoreInfoCount = 1;
-    submit.pSignalSemaphoreInfos = &signal;
+    submit.signalSemaphoreInfoCount = uint32_t(signalInfos.size());
+    submit.pSignalSemaphoreInfos = signalInfos.data();
     PENUMBRA_VK_CHECK(vkQueueSubmit2(m_ctx->queue(), 1, &submit, VK_NULL_HANDLE));
     m_lastSubmitted = value;
     for (auto& s : m_slots)

@@ -4,11 +4,13 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <vulkan/vulkan.h>
 
 #include "penumbra/error.h"
+#include "penumbra/vulkan_host.h"
 
 namespace penumbra::vk {
 
@@ -28,8 +30,10 @@ public:
 
     // A command buffer in the recording state.
     Result<VkCommandBuffer> begin();
-    // Ends and submits `cmd`; returns the timeline value its completion signals.
-    Result<uint64_t> submit(VkCommandBuffer cmd);
+    // Ends and submits `cmd`, after `waits` and signalling `signals` besides the timeline;
+    // returns the timeline value its completion signals.
+    Result<uint64_t> submit(VkCommandBuffer cmd, std::span<const HostSemaphore> waits = {},
+                            std::span<const HostSemaphore> signals = {});
     Result<void> wait(uint64_t value, uint64_t timeoutNs = kDefaultTimeoutNs);
     // submit(cmd), then wait for it: for uploads whose staging memory dies with the caller.
     Result<void> submitAndWait(VkCommandBuffer cmd);

@@ -16,6 +16,8 @@ std::atomic<size_t> g_processMessages{0};
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 constexpr const char* kRequiredDeviceExtensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+// glslang emits LocalSizeId for constant workgroup sizes: maintenance4.
+constexpr HostFeatureSet kRequiredFeatures{true, true, true, true, true};
 
 struct RequiredFormat {
     VkFormat format;
@@ -75,6 +77,19 @@ bool hasInstanceExtension(const char* name) {
     return false;
 }
 
+// The features of kRequiredFeatures that `have` lacks, by their Vulkan names.
+std::vector<const char*> missingFeatures(const HostFeatureSet& have) {
+    std::vector<const char*> missing;
+    const std::pair<bool, const char*> checks[] = {{have.dynamicRendering, "dynamicRendering"},
+                                                   {have.synchronization2, "synchronization2"},
+                                                   {have.maintenance4, "maintenance4"},
+                                                   {have.timelineSemaphore, "timelineSemaphore"},
+                                                   {have.scalarBlockLayout, "scalarBlockLayout"}};
+    for (const auto& [present, name] : checks)
+        if (!present) missing.push_back(name);
+    return missing;
+}
+
 DeviceKind kindOf(VkPhysicalDeviceType t) {
     switch (t) {
     case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return DeviceKind::Discrete;
@@ -119,11 +134,10 @@ DeviceCandidate inspect(VkPhysicalDevice pd) {
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &f13};
     VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     vkGetPhysicalDeviceFeatures2(pd, &f);
-    if (!f13.dynamicRendering) reject("no dynamicRendering");
-    if (!f13.synchronization2) reject("no synchronization2");
-    if (!f13.maintenance4) reject("no maintenance4");
-    if (!f12.timelineSemaphore) reject("no timelineSemaphore");
-    if (!f12.scalarBlockLayout) reject("no scalarBlockLayout");
+    HostFeatureSet supported;
+    supported.enabledIn(f12, f13);
+    for (const char* name : missingFeatures(supported))
+        reject(std::string("no ") + name);
 
     uint32_t n = 0;
     vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, nullptr);
@@ -240,13 +254,6 @@ Result<void> Context::createDevice(const std::string& deviceOverride) {
     m_deviceInfo = candidates[*chosen];
     m_deviceIndex = *chosen;
     m_queueFamily = findQueueFamily(m_physicalDevice);
-    vkGetPhysicalDeviceProperties(m_physicalDevice, &m_properties);
-
-    uint32_t nf = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(m_physicalDevice, &nf, nullptr);
-    std::vector<VkQueueFamilyProperties> families(nf);
-    vkGetPhysicalDeviceQueueFamilyProperties(m_physicalDevice, &nf, families.data());
-    m_timestamps = m_properties.limits.timestampComputeAndGraphics && families[m_queueFamily].timestampValidBits > 0;
 
     float priority = 1.0f;
     VkDeviceQueueCreateInfo queueInfo{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
@@ -255,12 +262,8 @@ Result<void> Context::createDevice(const std::string& deviceOverride) {
     queueInfo.pQueuePriorities = &priority;
 
     VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-    f13.dynamicRendering = VK_TRUE;
-    f13.synchronization2 = VK_TRUE;
-    f13.maintenance4 = VK_TRUE; // glslang emits LocalSizeId for constant workgroup sizes
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &f13};
-    f12.timelineSemaphore = VK_TRUE;
-    f12.scalarBlockLayout = VK_TRUE;
+    kRequiredFeatures.enable(f12, f13);
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
 
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features};
@@ -270,6 +273,16 @@ Result<void> Context::createDevice(const std::string& deviceOverride) {
     info.ppEnabledExtensionNames = kRequiredDeviceExtensions;
     PENUMBRA_VK_CHECK(vkCreateDevice(m_physicalDevice, &info, nullptr, &m_device));
     vkGetDeviceQueue(m_device, m_queueFamily, 0, &m_queue);
+    return finishDevice();
+}
+
+Result<void> Context::finishDevice() {
+    vkGetPhysicalDeviceProperties(m_physicalDevice, &m_properties);
+    uint32_t nf = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(m_physicalDevice, &nf, nullptr);
+    std::vector<VkQueueFamilyProperties> families(nf);
+    vkGetPhysicalDeviceQueueFamilyProperties(m_physicalDevice, &nf, families.data());
+    m_timestamps = m_properties.limits.timestampComputeAndGraphics && families[m_queueFamily].timestampValidBits > 0;
     cmdPushDescriptorSet =
         reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(vkGetDeviceProcAddr(m_device, "vkCmdPushDescriptorSetKHR"));
     if (!cmdPushDescriptorSet) return unsupported("vkCmdPushDescriptorSetKHR is not available on " + m_deviceInfo.name);
@@ -280,6 +293,50 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
     std::unique_ptr<Context> ctx(new Context());
     PENUMBRA_TRY(ctx->createInstance(options.validation));
     PENUMBRA_TRY(ctx->createDevice(options.deviceOverride));
+    return ctx;
+}
+
+Result<std::unique_ptr<Context>> Context::adopt(const HostDevice& host) {
+    if (!host.instance || !host.physicalDevice || !host.device || !host.queue)
+        return badInput("host device: instance, physical device, device and queue must all be given");
+    std::unique_ptr<Context> ctx(new Context());
+    ctx->m_owned = false;
+    ctx->m_instance = host.instance;
+    ctx->m_physicalDevice = host.physicalDevice;
+    ctx->m_device = host.device;
+    ctx->m_queue = host.queue;
+    ctx->m_queueFamily = host.queueFamily;
+    ctx->m_deviceInfo = inspect(host.physicalDevice);
+    const DeviceCandidate& c = ctx->m_deviceInfo;
+
+    // What the physical device cannot do, then what the host did not turn on.
+    std::vector<std::string> missing = c.rejections;
+    if (host.apiVersion < VK_API_VERSION_1_3) missing.push_back("an instance created for Vulkan 1.3 (apiVersion)");
+    uint32_t nf = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(host.physicalDevice, &nf, nullptr);
+    std::vector<VkQueueFamilyProperties> families(nf);
+    vkGetPhysicalDeviceQueueFamilyProperties(host.physicalDevice, &nf, families.data());
+    const VkQueueFlags both = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+    if (host.queueFamily >= nf || (families[host.queueFamily].queueFlags & both) != both)
+        missing.push_back("queue family " + std::to_string(host.queueFamily) + " with graphics and compute");
+    for (const char* want : kRequiredDeviceExtensions) {
+        bool enabled = false;
+        for (const std::string& e : host.extensions)
+            enabled = enabled || e == want;
+        if (!enabled) missing.push_back(std::string(want) + " enabled");
+    }
+    for (const char* name : missingFeatures(host.features))
+        missing.push_back(std::string(name) + " enabled");
+    if (!missing.empty()) {
+        std::string list;
+        for (const std::string& m : missing)
+            list += (list.empty() ? "" : ", ") + m;
+        return unsupported("host device " + c.name + " lacks what Penumbra needs: " + list);
+    }
+    PENUMBRA_TRY(ctx->finishDevice());
+    if (auto pds = physicalDevices(host.instance)) // its number as --list-devices gives it, for reports
+        for (uint32_t i = 0; i < pds->size(); ++i)
+            if ((*pds)[i] == host.physicalDevice) ctx->m_deviceIndex = i;
     return ctx;
 }
 
@@ -295,6 +352,10 @@ Result<std::vector<DeviceCandidate>> Context::listDevices() {
 }
 
 Context::~Context() {
+    if (!m_owned) {
+        if (m_device) vkDeviceWaitIdle(m_device); // Penumbra's work on the host's queue
+        return;
+    }
     if (m_device) {
         vkDeviceWaitIdle(m_device);
         vkDestroyDevice(m_device, nullptr);
@@ -308,3 +369,31 @@ Context::~Context() {
 }
 
 } // namespace penumbra::vk
+
+namespace penumbra {
+
+void HostFeatureSet::enable(VkPhysicalDeviceVulkan12Features& f12, VkPhysicalDeviceVulkan13Features& f13) const {
+    if (dynamicRendering) f13.dynamicRendering = VK_TRUE;
+    if (synchronization2) f13.synchronization2 = VK_TRUE;
+    if (maintenance4) f13.maintenance4 = VK_TRUE;
+    if (timelineSemaphore) f12.timelineSemaphore = VK_TRUE;
+    if (scalarBlockLayout) f12.scalarBlockLayout = VK_TRUE;
+}
+
+void HostFeatureSet::enabledIn(const VkPhysicalDeviceVulkan12Features& f12,
+                               const VkPhysicalDeviceVulkan13Features& f13) {
+    dynamicRendering = f13.dynamicRendering;
+    synchronization2 = f13.synchronization2;
+    maintenance4 = f13.maintenance4;
+    timelineSemaphore = f12.timelineSemaphore;
+    scalarBlockLayout = f12.scalarBlockLayout;
+}
+
+HostRequirements hostRequirements() {
+    HostRequirements r;
+    r.extensions.assign(std::begin(vk::kRequiredDeviceExtensions), std::end(vk::kRequiredDeviceExtensions));
+    r.features = vk::kRequiredFeatures;
+    return r;
+}
+
+} // namespace penumbra

@@ -11,6 +11,7 @@
 #include <vulkan/vulkan.h>
 
 #include "penumbra/error.h"
+#include "penumbra/vulkan_host.h"
 #include "vk/device_select.h"
 
 namespace penumbra::vk {
@@ -45,6 +46,8 @@ bool validationRequestedByEnvironment();
 class Context {
 public:
     static Result<std::unique_ptr<Context>> create(const ContextOptions& options);
+    // The host's instance and device, checked against hostRequirements(); never destroyed here.
+    static Result<std::unique_ptr<Context>> adopt(const HostDevice& host);
     // Every device with what Penumbra would reject it for (creates a short-lived instance).
     static Result<std::vector<DeviceCandidate>> listDevices();
 
@@ -62,6 +65,7 @@ public:
     uint32_t deviceIndex() const { return m_deviceIndex; } // as --list-devices numbers it
     bool timestampsSupported() const { return m_timestamps; }
     bool validationEnabled() const { return m_validation; }
+    bool lent() const { return !m_owned; } // the host's device (Context::adopt)
     ValidationLog& validationLog() { return m_log; }
 
     PFN_vkCmdPushDescriptorSetKHR cmdPushDescriptorSet = nullptr;
@@ -70,6 +74,7 @@ private:
     Context() = default;
     Result<void> createInstance(bool validation);
     Result<void> createDevice(const std::string& deviceOverride);
+    Result<void> finishDevice(); // queue, properties and entry points of m_device
 
     ValidationLog m_log;
     VkInstance m_instance = VK_NULL_HANDLE;
@@ -83,6 +88,7 @@ private:
     uint32_t m_deviceIndex = 0;
     bool m_timestamps = false;
     bool m_validation = false;
+    bool m_owned = true;
 };
 
 } // namespace penumbra::vk
