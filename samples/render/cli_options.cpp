@@ -348,7 +348,7 @@ const std::vector<Option>& options() {
              if (!d)
                  return Result<void>(badInput("--debug-view: expected none, depth, shading-normal, geometric-normal, "
                                               "base-color, metallic, roughness, specular, emission, material-id, "
-                                              "triangle-id or barycentrics, got '" +
+                                              "triangle-id, barycentrics or path-length, got '" +
                                               std::string(v) + "'"));
              o.settings.debugView = *d;
              return Result<void>();
@@ -487,7 +487,9 @@ usage: penumbra-render [options]
   --debug-view V         show one G-buffer channel instead of the shaded image: depth,
                          shading-normal, geometric-normal, metallic, roughness, material-id,
                          triangle-id, barycentrics (data, shown as they are) or base-color,
-                         specular, emission (colours, encoded like the image); none (default)
+                         specular, emission (colours, encoded like the image); path-length
+                         (path tracing: mean interactions per path as a heat ramp to max
+                         depth); none (default)
   --device NAME|INDEX    Vulkan device by index or name substring (also PENUMBRA_DEVICE)
   --list-devices         print every Vulkan device and why Penumbra would reject it
   --validation           enable the Khronos validation layer (also PENUMBRA_VALIDATION=1);

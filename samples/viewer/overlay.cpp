@@ -70,8 +70,10 @@ OverlayActions drawOverlay(OverlayState& st) {
         enumCombo("BRDF", s.brdf, 7);
         enumCombo("normal strategy", s.normalStrategy, 5);
         ImGui::Checkbox("energy compensation", &s.energyCompensation);
-        enumCombo("debug view", s.debugView, int(DebugView::Barycentrics) + 1);
-        if (s.debugView != DebugView::None && s.quality != Quality::Raster)
+        enumCombo("debug view", s.debugView, int(DebugView::PathLength) + 1);
+        if (s.debugView == DebugView::PathLength && s.quality == Quality::Raster)
+            ImGui::TextDisabled("path-length traces paths: shown in hybrid quality");
+        else if (s.debugView != DebugView::None && s.debugView != DebugView::PathLength && s.quality != Quality::Raster)
             ImGui::TextDisabled("debug views show the raster G-buffer");
     }
     if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {

@@ -6,15 +6,29 @@
 #include "shared/tonemap.h"
 
 layout(scalar, set = 0, binding = kBindEncodeRadiance) readonly buffer Radiance { vec4 radiance[]; };
+layout(scalar, set = 0, binding = kBindEncodeCounters) readonly buffer Counters { uvec4 counters[]; }; // PathCountersGpu
 layout(scalar, push_constant) uniform Push { EncodeParams params; };
 layout(location = 0) out vec4 outColor;
 
+// 0 black, then blue, cyan, yellow, red at 1 (and beyond).
+vec3 heat(float t) {
+    const vec3 stops[5] = vec3[](vec3(0.0), vec3(0.1, 0.2, 1.0), vec3(0.0, 0.9, 0.9), vec3(1.0, 0.9, 0.1),
+                                 vec3(1.0, 0.1, 0.05));
+    float x = clamp(t, 0.0, 1.0) * 4.0;
+    uint i = min(uint(x), 3u);
+    return mix(stops[i], stops[i + 1u], x - float(i));
+}
+
 void main() {
     uvec2 p = uvec2(gl_FragCoord.xy);
-    vec3 c = tonemap(params.tonemap, radiance[p.y * params.width + p.x].rgb * params.exposureScale);
-    if (params.mode == kEncodeSrgbExact) c = encodeSrgbExact(c);
-    else if (params.mode == kEncodePow22) c = encodePow22(c);
-    else if (params.mode == kEncodeLinearOnSrgb) c = decodeSrgbExact(c);
+    uint pixel = p.y * params.width + p.x;
+    uint mode = params.mode & 15u;
+    vec3 c = (params.mode & kEncodeSourcePathLength) != 0u
+                 ? heat(float(counters[pixel].z) * params.exposureScale) // .z: interactions
+                 : tonemap(params.tonemap, radiance[pixel].rgb * params.exposureScale);
+    if (mode == kEncodeSrgbExact) c = encodeSrgbExact(c);
+    else if (mode == kEncodePow22) c = encodePow22(c);
+    else if (mode == kEncodeLinearOnSrgb) c = decodeSrgbExact(c);
     // Otherwise the _SRGB attachment (or nothing, for linear) encodes on write.
     outColor = vec4(c, 1.0);
 }

@@ -6,6 +6,7 @@
 PENUMBRA_GPU_BEGIN
 
 const uint kBindEncodeRadiance = 0; // storage buffer vec4[], read: linear radiance (mean), row-major
+const uint kBindEncodeCounters = 1; // storage buffer PathCountersGpu[] (shared/path_trace.h), read: path-length view
 
 // Encoding modes, matching penumbra::OutputEncoding.
 const uint kEncodeSrgbFramebuffer = 0; // write linear; the _SRGB attachment encodes
@@ -15,6 +16,9 @@ const uint kEncodeLinear = 3;          // no encoding, UNORM attachment
 // Data shown as it is on an _SRGB attachment (a host's sRGB swapchain): the shader writes the
 // sRGB decoding of each value, which the attachment's encoding turns back into the value.
 const uint kEncodeLinearOnSrgb = 4;
+// Or'ed into a mode: the heat ramp of each pixel's interactions x exposureScale (the
+// path-length view, a data view) instead of the radiance.
+const uint kEncodeSourcePathLength = 16;
 
 // 16 bytes.
 struct EncodeParams {

@@ -764,3 +764,27 @@ TEST_F(PathTrace, ManySamplesKeepMemoryFlat) {
     std::printf("resident memory grew by %.1f MiB over 512 path samples\n", grownMiB);
     EXPECT_LT(grownMiB, 64.0);
 }
+
+// The path-length view: the sky (no interaction) is black, the ground (paths of one or two
+// interactions) is not; another max depth is another ramp; raster quality has no paths.
+TEST_F(PathTrace, ThePathLengthViewShowsHowLongPathsAre) {
+    const Scene scene = makeDemoScene();
+    RenderSettings s = reference(4, 2, 8);
+    s.width = 64, s.height = 48;
+    s.debugView = DebugView::PathLength;
+    s.encoding = OutputEncoding::Linear;
+    auto shallow = test::renderer().render(scene, s);
+    ASSERT_TRUE(shallow.ok()) << shallow.error().message;
+    const uint8_t* sky = shallow->display.at(32, 0);
+    EXPECT_EQ(sky[0] + sky[1] + sky[2], 0) << "the sky's paths meet nothing";
+    const uint8_t* ground = shallow->display.at(32, 47);
+    EXPECT_GT(ground[0] + ground[1] + ground[2], 60) << "the ground's paths have interactions";
+    s.maxDepth = 6;
+    auto deep = test::renderer().render(scene, s);
+    ASSERT_TRUE(deep.ok());
+    EXPECT_NE(deep->display.pixels, shallow->display.pixels);
+    s.quality = Quality::Raster;
+    auto raster = test::renderer().render(scene, s);
+    ASSERT_FALSE(raster.ok());
+    EXPECT_NE(raster.error().message.find("path-length needs path tracing"), std::string::npos);
+}

@@ -145,6 +145,10 @@ enum class DebugView {
     MaterialId,   // a colour per material
     TriangleId,   // a colour per triangle
     Barycentrics, // (1 - b1 - b2, b1, b2) of the hit triangle
+    // Path tracing (hybrid or reference quality): the mean number of surface interactions per
+    // path, 0 (black) through blue, cyan and yellow to red at max depth: where the light's
+    // paths are long, and where roulette or the depth limit ends them.
+    PathLength,
 };
 
 std::string_view toString(DebugView v);

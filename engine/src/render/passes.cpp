@@ -280,7 +280,8 @@ Result<EncodePass> EncodePass::create(vk::Context& ctx, VkFormat targetFormat) {
     d.vertex = PENUMBRA_SPIRV(kSpirv_fullscreen_vert);
     d.fragment = PENUMBRA_SPIRV(kSpirv_encode_frag);
     d.colorFormats = {targetFormat};
-    d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+                  {gpu::kBindEncodeCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.pushConstantBytes = sizeof(gpu::EncodeParams);
     d.pushConstantStages = VK_SHADER_STAGE_FRAGMENT_BIT;
     EncodePass p;
@@ -291,22 +292,24 @@ Result<EncodePass> EncodePass::create(vk::Context& ctx, VkFormat targetFormat) {
 }
 
 void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance,
-                        const vk::Image& target, const gpu::EncodeParams& params) const {
-    draw(ctx, cmd, radiance, attachment(target, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {}), target.extent(), params);
+                        const vk::Buffer& counters, const vk::Image& target, const gpu::EncodeParams& params) const {
+    draw(ctx, cmd, radiance, counters, attachment(target, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {}), target.extent(),
+         params);
 }
 
-void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, VkImageView target,
-                        VkExtent2D extent, const gpu::EncodeParams& params) const {
+void EncodePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance,
+                        const vk::Buffer& counters, VkImageView target, VkExtent2D extent,
+                        const gpu::EncodeParams& params) const {
     VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     color.imageView = target;
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    draw(ctx, cmd, radiance, color, extent, params);
+    draw(ctx, cmd, radiance, counters, color, extent, params);
 }
 
 void EncodePass::draw(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance,
-                      const VkRenderingAttachmentInfo& color, VkExtent2D extent,
+                      const vk::Buffer& counters, const VkRenderingAttachmentInfo& color, VkExtent2D extent,
                       const gpu::EncodeParams& params) const {
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
     info.renderArea = {{0, 0}, extent};
@@ -316,7 +319,10 @@ void EncodePass::draw(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buf
     vkCmdBeginRendering(cmd, &info);
     setViewport(cmd, extent);
     vk::bindWithParams(cmd, m_pipeline, params);
-    vk::PushDescriptors().storageBuffer(gpu::kBindEncodeRadiance, radiance.handle()).push(ctx, cmd, m_pipeline);
+    vk::PushDescriptors()
+        .storageBuffer(gpu::kBindEncodeRadiance, radiance.handle())
+        .storageBuffer(gpu::kBindEncodeCounters, counters.handle())
+        .push(ctx, cmd, m_pipeline);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
 }

@@ -131,14 +131,15 @@ private:
 class EncodePass {
 public:
     static Result<EncodePass> create(vk::Context& ctx, VkFormat targetFormat);
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, const vk::Image& target,
-                const gpu::EncodeParams& params) const;
+    // `counters` (gpu::PathCountersGpu per pixel) is read for DebugView::PathLength.
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, const vk::Buffer& counters,
+                const vk::Image& target, const gpu::EncodeParams& params) const;
     // Into a host's image view of `extent`, in COLOR_ATTACHMENT_OPTIMAL.
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, VkImageView target,
-                VkExtent2D extent, const gpu::EncodeParams& params) const;
+    void record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, const vk::Buffer& counters,
+                VkImageView target, VkExtent2D extent, const gpu::EncodeParams& params) const;
 
 private:
-    void draw(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance,
+    void draw(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buffer& radiance, const vk::Buffer& counters,
               const VkRenderingAttachmentInfo& color, VkExtent2D extent, const gpu::EncodeParams& params) const;
     vk::Pipeline m_pipeline;
 };

@@ -91,7 +91,8 @@ constexpr Named<DebugView> kDebugViews[] = {{DebugView::None, "none"},
                                             {DebugView::Emission, "emission"},
                                             {DebugView::MaterialId, "material-id"},
                                             {DebugView::TriangleId, "triangle-id"},
-                                            {DebugView::Barycentrics, "barycentrics"}};
+                                            {DebugView::Barycentrics, "barycentrics"},
+                                            {DebugView::PathLength, "path-length"}};
 
 template <typename E, size_t N> std::string_view nameIn(const Named<E> (&table)[N], E v) {
     for (const Named<E>& n : table)
@@ -231,6 +232,8 @@ Result<void> validateSettings(const RenderSettings& s) {
         if (!isForceable(Effect(e)))
             return badInput("effect " + std::string(toString(Effect(e))) + " cannot be forced on");
     }
+    if (s.debugView == DebugView::PathLength && s.quality == Quality::Raster)
+        return badInput("debug view path-length needs path tracing: quality hybrid or reference");
     const uint32_t c = s.environmentCubeSize;
     if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
         return badInput("environment cube size " + std::to_string(c) +
@@ -437,7 +440,7 @@ struct Renderer::Impl {
         gpu::RasterParams raster{};
         gpu::DofParams params{};
     };
-    Result<void> resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
+    Result<void> resolve(const RenderSettings& s, uint32_t samples, const render::EncodePass& encode, FrameTargets& t,
                          vk::TimestampQueries& timer, const GatherJob* gather, const HostImage* host);
     Result<PreparedScene::Impl> prepare(const Scene& scene);
     Result<RenderOutput> render(PreparedScene::Impl& scene, const RenderSettings& s, const HostImage* host);
@@ -801,8 +804,10 @@ Result<uint32_t> Renderer::Impl::sampleBatches(const RenderSettings& s, FrameTar
 }
 
 // Encode the mean for display, then copy mean, M2 and the display image to the host.
-Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::EncodePass& encode, FrameTargets& t,
-                                     vk::TimestampQueries& timestamps, const GatherJob* gather, const HostImage* host) {
+// `samples`: how many the mean (and the path counters) hold.
+Result<void> Renderer::Impl::resolve(const RenderSettings& s, uint32_t samples, const render::EncodePass& encode,
+                                     FrameTargets& t, vk::TimestampQueries& timestamps, const GatherJob* gather,
+                                     const HostImage* host) {
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
     timestamps.reset(*cmd);
@@ -841,6 +846,10 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
                                                                                : gpu::kEncodeSrgbExact;
     gpu::EncodeParams params{std::exp2(s.exposure), mode, s.width, tonemap};
     if (isDataView(s.debugView)) params.exposureScale = 1.0f, params.tonemap = gpu::kTonemapNone; // shown as they are
+    if (s.debugView == DebugView::PathLength) { // the counters' interactions, over samples x max depth
+        params.mode |= gpu::kEncodeSourcePathLength;
+        params.exposureScale = 1.0f / (float(samples) * float(s.maxDepth));
+    }
     constexpr vk::ImageState kWritten{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                                       VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT};
     if (host) {
@@ -848,13 +857,13 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, const render::Enco
         vk::transition(*cmd, host->image, VK_IMAGE_ASPECT_COLOR_BIT,
                        {host->oldLayout, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, 0},
                        {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kWritten.stage, kWritten.access});
-        encode.record(*ctx, *cmd, *radiance, host->view, {s.width, s.height}, params);
+        encode.record(*ctx, *cmd, *radiance, t.pathCounters, host->view, {s.width, s.height}, params);
         timestamps.end(*cmd);
         vk::transition(*cmd, host->image, VK_IMAGE_ASPECT_COLOR_BIT,
                        {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kWritten.stage, kWritten.access},
                        {host->newLayout, host->nextStages, host->nextAccess});
     } else {
-        encode.record(*ctx, *cmd, *radiance, t.display, params);
+        encode.record(*ctx, *cmd, *radiance, t.pathCounters, t.display, params);
         timestamps.end(*cmd);
         vk::transition(*cmd, t.display.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kWritten, vk::kCopySource);
     }
@@ -1058,7 +1067,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& scene, const Re
     PENUMBRA_TRY(batches);
     vk::TimestampQueries& resolveTimer = timers[*batches % 2]; // its last batch has finished
     PENUMBRA_TRY(resolveTimer.drain(out.timings));
-    PENUMBRA_TRY(resolve(s, **encode, t, resolveTimer, gather ? &gatherJob : nullptr, host));
+    PENUMBRA_TRY(resolve(s, out.spp, **encode, t, resolveTimer, gather ? &gatherJob : nullptr, host));
     out.timings.renderMs = msSince(t0);
     for (auto& timer : timers)
         PENUMBRA_TRY(timer.drain(out.timings)); // everything has finished
