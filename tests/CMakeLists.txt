@@ -41,7 +41,8 @@ penumbra_test(penumbra_unit_tests SOURCES
   unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/ray_offset_test.cpp unit/brdf_test.cpp
   unit/tangents_test.cpp unit/normal_mapping_test.cpp unit/cubemap_test.cpp unit/lens_test.cpp
   unit/env_sampling_test.cpp unit/env_sphere_test.cpp unit/brdf_sampling_test.cpp unit/emitters_test.cpp
-  unit/random_test.cpp)
+  unit/random_test.cpp unit/camera_control_test.cpp ${PROJECT_SOURCE_DIR}/samples/viewer/camera_control.cpp)
+target_include_directories(penumbra_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/samples/viewer) # the viewer's cameras
 # The unit tests write EXR files of every layout with OpenEXR itself.
 target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
 # Test kernels: the shared headers compiled as GLSL (for reflection), the ray-buffer BVH

@@ -53,9 +53,10 @@ OverlayActions drawOverlay(OverlayState& st) {
     OverlayActions act;
     RenderSettings& s = *st.settings;
     ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowBgAlpha(0.85f);
     ImGui::Begin("Penumbra");
+    ImGui::PushItemWidth(-ImGui::GetFontSize() * 9.0f); // room for the labels
 
     ImGui::Text("%s", st.sceneName.c_str());
     ImGui::Text("%ux%u  %u spp accumulated", st.width, st.height, st.last ? st.last->spp : 0u);
@@ -124,6 +125,7 @@ OverlayActions drawOverlay(OverlayState& st) {
         if (ImGui::SmallButton("clear")) st.messages->clear();
     }
     ImGui::TextDisabled("%s", st.device.c_str());
+    ImGui::PopItemWidth();
     ImGui::End();
     return act;
 }

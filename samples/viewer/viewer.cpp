@@ -172,7 +172,7 @@ private:
     bool m_screenshotRequested = false;
     uint32_t m_screenshots = 0;
     std::deque<double> m_frameMs, m_renderMs;
-    std::vector<double> m_allFrameMs;
+    std::vector<double> m_allFrameMs, m_allRenderMs;
 };
 
 App::~App() {
@@ -531,6 +531,7 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
         screenshot = false;
     }
     m_renderMs.push_back(renderMs);
+    m_allRenderMs.push_back(renderMs);
 
     // The overlay.
     ImGui_ImplVulkan_NewFrame();
@@ -729,15 +730,18 @@ Result<void> App::run() {
         const size_t skip = m_allFrameMs.size() > 2 ? 2 : 0;
         std::vector<double> steady(m_allFrameMs.begin() + ptrdiff_t(skip), m_allFrameMs.end());
         std::sort(steady.begin(), steady.end());
-        double mean = 0;
+        double mean = 0, render = 0;
         for (double v : steady)
             mean += v;
+        for (size_t i = skip; i < m_allRenderMs.size(); ++i)
+            render += m_allRenderMs[i] / double(m_allRenderMs.size() - skip);
         const VkExtent2D e = m_swapchain.extent();
-        std::printf("%s: %u frames at %ux%u, %s on %s: frame %.1f ms mean, %.1f ms median (frames %zu..%u); %u spp "
-                    "accumulated\n",
+        std::printf("%s: %u frames at %ux%u, %s on %s: frame %.1f ms mean, %.1f ms median, Penumbra's render "
+                    "call %.1f ms mean (frames %zu..%u); %u spp accumulated\n",
                     kProgram, frameIndex, e.width, e.height, std::string(toString(m_settings.quality)).c_str(),
                     m_device->name().c_str(), steady.empty() ? 0.0 : mean / double(steady.size()),
-                    steady.empty() ? 0.0 : steady[steady.size() / 2], skip + 1, frameIndex, m_last ? m_last->spp : 0u);
+                    steady.empty() ? 0.0 : steady[steady.size() / 2], render, skip + 1, frameIndex,
+                    m_last ? m_last->spp : 0u);
     }
     return {};
 }
