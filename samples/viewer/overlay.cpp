@@ -40,9 +40,13 @@ void features(const FeatureSet& f) {
         for (const EffectDecision& e : f.effects) {
             if (e.active != active) continue;
             const std::string name(toString(e.effect));
-            ImGui::BulletText("%s%s%s%s", name.c_str(), e.mode.empty() ? "" : " (", e.mode.c_str(),
-                              e.mode.empty() ? "" : ")");
-            if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", e.reason.c_str());
+            ImGui::BulletText("%s%s%s%s%s", name.c_str(), e.mode.empty() ? "" : " (", e.mode.c_str(),
+                              e.mode.empty() ? "" : ")", e.forced ? " forced" : "");
+            ImGui::Indent();
+            ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+            ImGui::TextWrapped("%s", e.reason.c_str());
+            ImGui::PopStyleColor();
+            ImGui::Unindent();
         }
     }
 }

@@ -16,6 +16,7 @@
 
 namespace penumbra {
 
+// What lights rays that leave the scene: nothing (black), one radiance, the sky, or a map.
 enum class EnvironmentKind : uint32_t { None, Uniform, Sky, LatLong };
 
 // The procedural sky (model in shaders/shared/sky.h). Defaults: a clear midday sky.
@@ -34,6 +35,7 @@ struct SkyDescription {
     bool sunIsLight = false;
 };
 
+// The radiance from infinitely far away, of one kind (the other kinds' fields are ignored).
 struct Environment {
     EnvironmentKind kind = EnvironmentKind::None;
     glm::vec3 color{0.0f}; // Uniform: radiance
@@ -53,6 +55,7 @@ struct LatLongLimits {
     uint64_t maxTexels = uint64_t(16384) * 8192; // width * height (2 GiB as float RGBA)
 };
 
+// What loadLatLongMap read, with what it had to repair.
 struct LatLongLoad {
     Environment environment;      // kind LatLong, intensity 1, rotation 0
     uint64_t nonFiniteTexels = 0; // texels with a NaN or +-Inf channel, replaced by black

@@ -9,12 +9,14 @@
 
 namespace penumbra {
 
+// Who can fix it, and the CLI's exit code.
 enum class ErrorKind {
     BadInput,      // a file or an argument is wrong: the caller can fix it (CLI exit code 2)
     Unsupported,   // no device or driver can do what was asked (exit code 1)
     RenderFailure, // Vulkan or I/O failed while working (exit code 1)
 };
 
+// One expected failure: its kind and one line saying what went wrong where.
 struct Error {
     ErrorKind kind = ErrorKind::RenderFailure;
     std::string message; // one line: "<what/where>: <what was wrong>[; <what was expected>]"

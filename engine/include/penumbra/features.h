@@ -50,6 +50,7 @@ std::optional<Effect> parseEffect(std::string_view s);
 // input that makes them do nothing (no normal texture, aperture 0, no lights, ...).
 bool isForceable(Effect e);
 
+// One effect's decision for a frame.
 struct EffectDecision {
     Effect effect{};
     bool active = false;
@@ -58,6 +59,7 @@ struct EffectDecision {
     std::string reason;  // why it is simulated or skipped, one sentence
 };
 
+// Every effect's decision, indexed by Effect.
 struct FeatureSet {
     std::array<EffectDecision, kEffectCount> effects{};
 

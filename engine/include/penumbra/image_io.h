@@ -20,6 +20,7 @@ constexpr uint64_t kMaxImagePixels = uint64_t(1) << 26; // 64 Mpixel: at most 1 
 Result<void> writePng(const std::filesystem::path& path, const Image8& image);
 Result<Image8> readPng(const std::filesystem::path& path);
 
+// The channel type writeExr stores: 16-bit half or 32-bit float.
 enum class ExrPixelType { Half, Float };
 Result<void> writeExr(const std::filesystem::path& path, const ImageF& image, ExrPixelType type = ExrPixelType::Float);
 
@@ -49,6 +50,7 @@ struct ImageMetrics {
     double maxAbs = 0;
     double percentileAbs = 0; // the `percentile`-th percentile of |t - r|
 };
+// How computeMetrics weighs and summarises the differences.
 struct MetricsOptions {
     double epsilon = 1e-2;    // keeps relMSE finite where the reference is black
     double percentile = 99.0; // 0..100

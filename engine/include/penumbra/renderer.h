@@ -35,6 +35,7 @@ struct RendererCreateInfo {
     std::string device;
 };
 
+// A Vulkan device as Penumbra sees it (Renderer::listDevices, Renderer::device).
 struct DeviceReport {
     uint32_t index = 0;
     std::string name;
@@ -62,6 +63,7 @@ struct PathStats {
     uint64_t rejected = 0;     // samples with a non-finite radiance, dropped (0 in a healthy render)
 };
 
+// What one render call gives back.
 struct RenderOutput {
     Image8 display; // display-encoded per RenderSettings::encoding, alpha 255
     // Both empty unless RenderSettings::readBackRadiance.
@@ -97,6 +99,8 @@ private:
     std::unique_ptr<Impl> m_impl;
 };
 
+// Renders Scenes with RenderSettings on one device, its own or a host's. Move-only; not
+// thread-safe: one thread at a time calls it.
 class Renderer {
 public:
     // Penumbra creates and owns its instance and device.

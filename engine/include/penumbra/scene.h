@@ -26,6 +26,7 @@ struct Image {
     std::vector<uint8_t> rgba8;
 };
 
+// glTF sampler modes: texture coordinates outside [0, 1], and texel filtering.
 enum class WrapMode { Repeat, ClampToEdge, MirroredRepeat };
 enum class FilterMode { Nearest, Linear };
 
@@ -55,6 +56,7 @@ struct TextureRef {
     bool present() const { return image >= 0; }
 };
 
+// glTF alphaMode: Blend is rendered as Opaque (no transparency yet), Mask cuts out.
 enum class AlphaMode { Opaque, Mask, Blend };
 
 // Penumbra's own procedural patterns, for scenes built in code (the demo).
@@ -117,6 +119,7 @@ struct Instance {
     glm::mat4 worldFromLocal{1.0f};
 };
 
+// KHR_lights_punctual light types.
 enum class LightType { Directional, Point, Spot };
 
 // KHR_lights_punctual, in world space.
@@ -138,6 +141,7 @@ struct Ambient {
     glm::vec3 ground{0.10f, 0.09f, 0.08f};
 };
 
+// Everything a render needs to know about what is rendered.
 struct Scene {
     std::vector<Mesh> meshes;
     std::vector<Instance> instances;
