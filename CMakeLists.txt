@@ -47,3 +47,6 @@ if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# cmake --install: the engine library, its headers and find_package(Penumbra).
+include(cmake/PenumbraInstall.cmake)

@@ -44,14 +44,26 @@ add_library(penumbra STATIC
   src/render/texture_prep.cpp
   src/render/texture_set.cpp
   src/render/variants.cpp)
+# In-tree and installed consumers spell it the same (cmake/PenumbraInstall.cmake exports it).
+add_library(Penumbra::penumbra ALIAS penumbra)
 target_include_directories(penumbra
-  PUBLIC include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> # installed: INCLUDES DESTINATION
   PRIVATE src)
+# Vulkan is public: penumbra/vulkan_host.h includes vulkan/vulkan.h. The private libraries
+# still reach a consumer's link line (a static library); PenumbraConfig.cmake finds them. The
+# embedded SPIR-V and the shared shader headers are needed to compile the engine only.
 target_link_libraries(penumbra
-  PUBLIC glm::glm
-  PRIVATE Vulkan::Vulkan penumbra_shaders penumbra_shared_headers PkgConfig::OPENEXR PkgConfig::STB TinyGLTF::TinyGLTF
-          Threads::Threads)
+  PUBLIC glm::glm Vulkan::Vulkan
+  PRIVATE $<BUILD_INTERFACE:penumbra_shaders> $<BUILD_INTERFACE:penumbra_shared_headers> PkgConfig::OPENEXR
+          PkgConfig::STB TinyGLTF::TinyGLTF Threads::Threads)
 target_compile_options(penumbra PRIVATE ${PENUMBRA_WARNINGS})
+target_compile_features(penumbra PUBLIC cxx_std_20) # the public headers are C++20
+# A sanitized engine (PENUMBRA_SANITIZE) needs the sanitizer runtimes in whatever links it. In
+# this tree add_link_options already adds them; an installed consumer gets them from the
+# exported target, so any host links the asan build without knowing it is one.
+if(PENUMBRA_SANITIZE)
+  target_link_options(penumbra INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+endif()
 # Engine internals for white-box tests (vk, io, accel, render) without widening the public API.
 add_library(penumbra_internal INTERFACE)
 target_include_directories(penumbra_internal INTERFACE src)

@@ -95,3 +95,6 @@ if(TARGET penumbra-viewer)
     set_tests_properties(viewer.${case} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 300)
   endforeach()
 endif()
+
+# A host application that owns its Vulkan device, in-tree and through find_package.
+add_subdirectory(integration)

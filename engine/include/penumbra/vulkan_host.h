@@ -7,7 +7,8 @@
 //   //    need.extensions into VkDeviceCreateInfo; need.enable(f12, f13) on the feature chain.
 //   // 2. Lend it:
 //   penumbra::HostDevice host{instance, physical, device, family, queue, VK_API_VERSION_1_3};
-//   host.extensions = need.extensions; host.enable(f12, f13); // what the device was created with
+//   host.extensions = {need.extensions.begin(), need.extensions.end()};
+//   host.features.enabledIn(f12, f13); // what the device was created with
 //   auto renderer = penumbra::Renderer::create(host); // error value: what is missing
 //   // 3. Render into the host's image, ordered by the host's semaphores:
 //   penumbra::HostImage target{image, view, VK_FORMAT_B8G8R8A8_SRGB, width, height};
@@ -23,6 +24,13 @@
 // - A render call returns when its GPU work has finished: by then the signal semaphores are
 //   signalled and the image is in its final layout. Validation messages of a lent device go to
 //   the host's own messenger (Renderer::validationEnabled() is false).
+// - A render that returns an error has waited for and signalled none of the semaphores when
+//   the error is about its input (BadInput: settings, target, camera), which is checked before
+//   any work; a binary wait semaphore is then still signalled, and the host consumes it (the
+//   viewer submits its own pass waiting on it). A RenderFailure (device lost, out of memory)
+//   leaves them undefined, as the device is.
+// - Destroying the Renderer waits for Penumbra's own submissions only (its timeline), not
+//   for the host's device to be idle.
 #pragma once
 
 #include <cstdint>
@@ -72,7 +80,8 @@ struct HostSemaphore {
     VkSemaphore semaphore = VK_NULL_HANDLE;
     uint64_t value = 0;
     // Wait: the stages that wait (Penumbra first touches the image at colour attachment
-    // output). Signal: the stages that signal.
+    // output). Signal: the stages that signal (Penumbra adds HostImage::nextStages, so the
+    // transition into newLayout is always before the signal).
     VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
 };
 

@@ -403,6 +403,11 @@ struct Renderer::Impl {
     std::array<vk::TimestampQueries, 2> timers;
     DeviceReport device;
 
+    // Penumbra's submissions finish before anything they use is destroyed (a render that
+    // failed half-way may leave some in flight); the host's device is not waited for.
+    ~Impl() {
+        if (ctx) (void)submitter.waitIdle();
+    }
     // Everything a Renderer makes on a context, owned or lent.
     static Result<Renderer> onContext(std::unique_ptr<vk::Context> ctx);
     Result<void> checkDeviceLimits(const RenderSettings& s) const;
@@ -892,7 +897,10 @@ Result<void> Renderer::Impl::resolve(const RenderSettings& s, uint32_t samples, 
     }
     vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                       VK_ACCESS_2_HOST_READ_BIT);
-    auto value = host ? submitter.submit(*cmd, host->wait, host->signal) : submitter.submit(*cmd);
+    std::vector<HostSemaphore> signals = host ? host->signal : std::vector<HostSemaphore>{};
+    for (HostSemaphore& h : signals)
+        h.stages |= host->nextStages; // the transition into newLayout happens before the signal
+    auto value = host ? submitter.submit(*cmd, host->wait, signals) : submitter.submit(*cmd);
     PENUMBRA_TRY(value);
     return submitter.wait(*value);
 }

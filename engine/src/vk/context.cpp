@@ -352,10 +352,7 @@ Result<std::vector<DeviceCandidate>> Context::listDevices() {
 }
 
 Context::~Context() {
-    if (!m_owned) {
-        if (m_device) vkDeviceWaitIdle(m_device); // Penumbra's work on the host's queue
-        return;
-    }
+    if (!m_owned) return; // the host's: Penumbra's own work was waited for by its submitter
     if (m_device) {
         vkDeviceWaitIdle(m_device);
         vkDestroyDevice(m_device, nullptr);
