@@ -92,7 +92,8 @@ if(TARGET penumbra-viewer)
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:penumbra-viewer>
               $<TARGET_FILE:penumbra-render> $<TARGET_FILE:penumbra-image-diff> ${case}
               ${PENUMBRA_TEST_OUTPUT_DIR}/viewer)
-    set_tests_properties(viewer.${case} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 300)
+    # One at a time: xvfb-run -a picks a free display number, racily when two start at once.
+    set_tests_properties(viewer.${case} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 300 RESOURCE_LOCK xvfb)
   endforeach()
 endif()
 

@@ -33,13 +33,6 @@ namespace {
 
 std::atomic<size_t> g_messages{0}; // outlives every device: teardown's messages count too
 
-#define VIEWER_VK(expr, what)                                                                                          \
-    do {                                                                                                               \
-        if (VkResult r_ = (expr); r_ < 0)                                                                              \
-            return renderFailure(std::string(what) + " failed: " + vkResultName(r_) + " (" + std::to_string(r_) +      \
-                                 ")");                                                                                 \
-    } while (0)
-
 VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                          VkDebugUtilsMessageTypeFlagsEXT,
                                          const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {

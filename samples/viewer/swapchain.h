@@ -103,7 +103,16 @@ private:
 };
 
 const char* vkResultName(VkResult r);
+
 // Validation warnings and errors of every WindowDevice so far, their destruction included.
 size_t validationMessageCount();
 
 } // namespace penumbra::viewer
+
+// Returns a RenderFailure naming `what` and the VkResult from the enclosing function.
+#define VIEWER_VK(expr, what)                                                                                          \
+    do {                                                                                                               \
+        if (VkResult r_ = (expr); r_ < 0)                                                                              \
+            return ::penumbra::renderFailure(std::string(what) + " failed: " + ::penumbra::viewer::vkResultName(r_) +  \
+                                             " (" + std::to_string(r_) + ")");                                         \
+    } while (0)

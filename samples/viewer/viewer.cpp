@@ -37,13 +37,6 @@ namespace {
 
 constexpr const char* kProgram = "penumbra-viewer";
 
-#define VIEWER_VK(expr, what)                                                                                          \
-    do {                                                                                                               \
-        if (VkResult r_ = (expr); r_ < 0)                                                                              \
-            return renderFailure(std::string(what) + " failed: " + vkResultName(r_) + " (" + std::to_string(r_) +      \
-                                 ")");                                                                                 \
-    } while (0)
-
 double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
