@@ -105,6 +105,30 @@ const std::vector<Option>& options() {
              }
              return Result<void>();
          }},
+        {"--limit", true,
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             const size_t eq = v.find('=');
+             if (eq == std::string_view::npos)
+                 return badInput("--limit: expected NAME=VALUE, got '" + std::string(v) + "'");
+             const std::string_view name = v.substr(0, eq);
+             auto value = parseInteger<uint64_t>("--limit " + std::string(name), v.substr(eq + 1), 1, UINT64_MAX);
+             PENUMBRA_TRY(value);
+             if (name == "env-side") {
+                 if (*value > kMaxImageDimension)
+                     return badInput("--limit env-side: at most " + std::to_string(kMaxImageDimension));
+                 o.envLimits.maxDimension = uint32_t(*value);
+                 return {};
+             }
+             if (name == "env-texels") return o.envLimits.maxTexels = *value, Result<void>();
+             auto set = o.gltfLimits.set(name, *value);
+             if (!set) return badInput("--limit: " + set.error().message + ", env-side, env-texels");
+             return {};
+         }},
+        {"--allow-outside-uris", false,
+         [](CliOptions& o, std::string_view) {
+             o.gltfLimits.urisOutsideFolder = true;
+             return Result<void>();
+         }},
         {"--sampler", true,
          [](CliOptions& o, std::string_view v) -> Result<void> {
              auto x = parseSampleSequence(v);
@@ -362,7 +386,7 @@ const std::vector<Option>& options() {
 // The command line's environment choices replace the scene's.
 Result<void> applyEnvironmentOptions(const CliOptions& o, Environment& env, const char* program) {
     if (!o.envFile.empty()) {
-        auto map = loadLatLongMap(o.envFile);
+        auto map = loadLatLongMap(o.envFile, o.envLimits);
         PENUMBRA_TRY(map);
         if (!map->note().empty()) std::fprintf(stderr, "%s: %s\n", program, map->note().c_str());
         env = map->environment;
@@ -427,6 +451,12 @@ usage: penumbra-render [options]
   --no-env               environment: none (black)
   --env-intensity X      scale the environment's radiance (default 1)
   --env-rotation DEG     turn the environment about +y, counter-clockwise seen from above
+  --limit NAME=VALUE     raise (or lower) a limit on what input files may make Penumbra read:
+                         file-bytes (1 GiB), data-uri-bytes (256 MiB), image-side (16384),
+                         image-pixels (2^26), triangles (2^26), node-depth (256, at most
+                         4096), zero-elements (2^24) for glTF; env-side (16384), env-texels
+                         (2^27) for --env maps. An error that hits one names it
+  --allow-outside-uris   let a glTF's external URIs leave its folder (schemes stay refused)
   --out FILE             output image: .png (display-encoded, 8-bit) or .exr (linear radiance,
                          float); default render.png
   --width W, --height H  image size in pixels (1..16384; default 512x512)

@@ -10,6 +10,7 @@
 #include "penumbra/environment.h"
 #include "penumbra/error.h"
 #include "penumbra/features.h"
+#include "penumbra/gltf.h"
 #include "penumbra/settings.h"
 
 namespace penumbra::cli {
@@ -24,8 +25,11 @@ struct CliOptions {
     bool noEnv = false;                // --no-env: black
     std::optional<float> envIntensity; // --env-intensity X
     std::optional<float> envRotation;  // --env-rotation DEG
-    std::string device;                // --device: index or name substring
-    std::string out = "render.png";    // --out: .png (display-encoded) or .exr (linear radiance)
+    // --limit NAME=VALUE (file-bytes, ..., env-side, env-texels) and --allow-outside-uris.
+    GltfLimits gltfLimits;
+    LatLongLimits envLimits;
+    std::string device;             // --device: index or name substring
+    std::string out = "render.png"; // --out: .png (display-encoded) or .exr (linear radiance)
     bool help = false;
     bool listDevices = false;
     bool stats = false;

@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     if (auto ok = checkOutputPath(o.out, kOutputs); !ok) return fail(ok.error());
 
     // The scene is read before the device is created: a bad file costs no Vulkan start-up.
-    auto scene = o.scene.empty() ? Result<Scene>(makeDemoScene()) : loadGltf(o.scene);
+    auto scene = o.scene.empty() ? Result<Scene>(makeDemoScene()) : loadGltf(o.scene, o.gltfLimits);
     if (!scene) return fail(scene.error());
     if (auto env = cli::applyEnvironmentOptions(o, scene->environment, "penumbra-render"); !env)
         return fail(env.error());

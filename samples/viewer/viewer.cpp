@@ -338,7 +338,7 @@ Result<void> App::loadScene(const std::string& path) {
     const std::string ext = lower(std::filesystem::path(path).extension().string());
     Scene next;
     if (ext == ".exr") {
-        auto map = loadLatLongMap(path);
+        auto map = loadLatLongMap(path, m_o.render.envLimits);
         PENUMBRA_TRY(map);
         if (!map->note().empty()) report(path + ": " + map->note(), false);
         next = m_scene;
@@ -346,7 +346,7 @@ Result<void> App::loadScene(const std::string& path) {
         m_o.render.envFile = path; // later scenes keep it, as --env would
         m_o.render.envColor.reset(), m_o.render.envSky = false, m_o.render.noEnv = false;
     } else if (path.empty() || ext == ".gltf" || ext == ".glb") {
-        auto scene = path.empty() ? Result<Scene>(makeDemoScene()) : loadGltf(path);
+        auto scene = path.empty() ? Result<Scene>(makeDemoScene()) : loadGltf(path, m_o.render.gltfLimits);
         PENUMBRA_TRY(scene);
         next = std::move(*scene);
         PENUMBRA_TRY(cli::applyEnvironmentOptions(m_o.render, next.environment, kProgram));

@@ -67,6 +67,11 @@ assert a["environment-sampling"]["mode"]=="uniform", a; assert "skybox" in {e["e
       || fail "bad explain JSON"; echo ok ;;
   bad-force-effect) "$bin" --force-effect bvh --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--force-effect" "$dir/x.png" ;;
+  bad-limit) "$bin" --limit frobs=3 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "unknown limit 'frobs'" "$dir/x.png" ;;
+  limit-hit) "$bin" --scene "$(dirname "$0")/../data/gltf/emissive_quad.gltf" --limit file-bytes=100 \
+      --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "over the limit file-bytes = 100" "$dir/x.png" ;;
   exr) "$bin" --width 32 --height 32 --out "$dir/x.exr" >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"
     head -c 4 "$dir/x.exr" | od -An -tx1 | grep -q "76 2f 31 01" || fail "x.exr is not an EXR"; echo ok ;;

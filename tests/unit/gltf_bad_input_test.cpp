@@ -1,7 +1,10 @@
 // glTF loader on damaged and hostile files: each must fail with one line that names the
 // file and the problem, without crashing, reading out of bounds or allocating gigabytes
 // (the asan preset runs these too), and quickly.
+#include <algorithm>
 #include <chrono>
+
+#include "penumbra/image_io.h"
 
 #include "gltf_test_util.h"
 
@@ -88,7 +91,7 @@ TEST(GltfBadInput, HugeCountsDoNotAllocate) {
                              "\"count\":3,\"type\":\"VEC3\"}"),
                 "exceeds buffer view 0");
     expectError("huge_zero_count.gltf", positionsDoc("{\"componentType\":5126,\"count\":4000000000,\"type\":\"VEC3\"}"),
-                "without a buffer view exceeds");
+                "without a buffer view, over the limit zero-elements = 16777216");
     // A buffer declaring a terabyte but holding 36 bytes.
     std::string doc = triangleDoc();
     doc.replace(doc.find("\"byteLength\":36"), 15, "\"byteLength\":1000000000000");
@@ -168,7 +171,7 @@ TEST(GltfBadInput, NodeCycleAndDepth) {
     for (int i = 0; i < 300; ++i)
         nodes += std::string(i ? "," : "") + "{\"children\":[" + std::to_string(i + 1) + "]}";
     expectError("deep.gltf", d.json(mesh + "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[" + nodes + ",{\"mesh\":0}]"),
-                "hierarchy deeper than 256");
+                "hierarchy depth over the limit node-depth = 256");
 }
 
 TEST(GltfBadInput, NonTriangleModeNamesTheMesh) {
@@ -241,4 +244,88 @@ TEST(GltfBadInput, GarbageImage) {
     expectError("garbage_image.gltf",
                 triangleDoc("", ",\"images\":[{\"uri\":\"data:image/png;base64," + base64("not a png at all") + "\"}]"),
                 "image 0: cannot decode");
+}
+
+TEST(GltfBadInput, InfiniteTransformIsRefused) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    const std::string mesh = "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],";
+    // A number JSON cannot hold as a double, and two finite scales whose product is not a float.
+    expectError("inf_number.gltf",
+                d.json(mesh + "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0,\"translation\":[0,1e400,0]}]"),
+                "number overflow");
+    expectError("inf_product.gltf",
+                d.json(mesh + "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"children\":[1],\"scale\":[1e30,1e30,1e30]},"
+                              "{\"mesh\":0,\"scale\":[1e30,1e30,1e30]}]"),
+                "not finite");
+}
+
+TEST(GltfBadInput, WrongMagicIsNotABinaryFile) {
+    expectError("wrong_magic.glb", "glTX" + std::string(40, '\0'), "wrong_magic.glb");
+}
+
+// Every limit is named in the error that hits it, and raising it lets the file load.
+TEST(GltfLimits, EachLimitNamesItselfAndCanBeRaised) {
+    using penumbra::GltfLimits;
+    const fs::path file = writeFile("limits.gltf", triangleDoc());
+    struct Case {
+        const char* name;
+        uint64_t low;
+    };
+    for (const Case& c : {Case{"file-bytes", 64}, Case{"data-uri-bytes", 16}, Case{"triangles", 0}}) {
+        GltfLimits limits;
+        if (c.low)
+            ASSERT_TRUE(limits.set(c.name, c.low).ok());
+        else
+            limits.triangles = 0; // a file with one triangle is over a limit of none
+        auto s = penumbra::loadGltf(file, limits);
+        ASSERT_FALSE(s.ok()) << c.name;
+        EXPECT_NE(s.error().message.find(std::string("over the limit ") + c.name), std::string::npos)
+            << s.error().message;
+        EXPECT_NE(s.error().message.find(std::string("--limit ") + c.name + "=N"), std::string::npos);
+    }
+    EXPECT_TRUE(penumbra::loadGltf(file).ok());
+    GltfLimits limits;
+    EXPECT_FALSE(limits.set("no-such-limit", 1).ok());
+    EXPECT_FALSE(limits.set("node-depth", GltfLimits::kMaxNodeDepth + 1).ok());
+    EXPECT_FALSE(limits.set("file-bytes", 0).ok());
+    EXPECT_EQ(GltfLimits::names().size(), 7u);
+
+    // A 4x4 PNG over image-side 2 and image-pixels 8.
+    penumbra::Image8 texels(4, 4);
+    std::fill(texels.pixels.begin(), texels.pixels.end(), uint8_t(200));
+    ASSERT_TRUE(penumbra::writePng(scratch("limits4.png"), texels).ok());
+    const std::string png = gltftest::readFile(scratch("limits4.png"));
+    {
+        const fs::path textured =
+            writeFile("limits_image.gltf",
+                      triangleDoc("", ",\"images\":[{\"uri\":\"data:image/png;base64," + base64(png) + "\"}]"));
+        GltfLimits side;
+        ASSERT_TRUE(side.set("image-side", 2).ok());
+        auto s = penumbra::loadGltf(textured, side);
+        ASSERT_FALSE(s.ok());
+        EXPECT_NE(s.error().message.find("over the limit image-side = 2"), std::string::npos) << s.error().message;
+        EXPECT_TRUE(penumbra::loadGltf(textured).ok());
+    }
+}
+
+TEST(GltfLimits, UrisOutsideTheFolderOnlyWhenAllowed) {
+    Doc d;
+    d.add(triangle(), kF32, "VEC3", 3);
+    writeFile("outside_ok.bin", d.bin);
+    const std::string rest =
+        std::string("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],") + kOneNode;
+    const fs::path parent = writeFile("sub/parent_ok.gltf", d.json(rest, "../outside_ok.bin"));
+    const fs::path absolute = writeFile("sub/absolute_ok.gltf", d.json(rest, scratch("outside_ok.bin").c_str()));
+    const fs::path scheme = writeFile("sub/scheme_ok.gltf", d.json(rest, "file:///etc/passwd"));
+    penumbra::GltfLimits allow;
+    allow.urisOutsideFolder = true;
+    EXPECT_FALSE(penumbra::loadGltf(parent).ok());
+    auto p = penumbra::loadGltf(parent, allow);
+    EXPECT_TRUE(p.ok()) << p.error().message;
+    auto a = penumbra::loadGltf(absolute, allow);
+    EXPECT_TRUE(a.ok()) << a.error().message;
+    auto sc = penumbra::loadGltf(scheme, allow);
+    ASSERT_FALSE(sc.ok());
+    EXPECT_NE(sc.error().message.find("scheme"), std::string::npos) << sc.error().message;
 }

@@ -10,8 +10,6 @@ namespace penumbra::gltf {
 
 namespace {
 
-constexpr uint64_t kMaxZeroElements = uint64_t(1) << 24;
-
 std::string typeName(int type) {
     switch (type) {
     case TINYGLTF_TYPE_SCALAR: return "SCALAR";
@@ -155,9 +153,9 @@ Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorR
     // No buffer view: all zeros (glTF 3.6.2.3), data stays null. Bound the count: it
     // becomes an allocation (a sparse accessor's dense copy, or the caller's arrays).
     if (a.bufferView < 0) {
-        if (a.count > kMaxZeroElements)
-            return ctx.fail(where + ": count " + std::to_string(a.count) + " without a buffer view exceeds " +
-                            std::to_string(kMaxZeroElements));
+        if (a.count > ctx.limits.zeroElements)
+            return ctx.fail(where + ": count " + std::to_string(a.count) + " without a buffer view," +
+                            overLimit("zero-elements", ctx.limits.zeroElements));
         if (a.sparse.isSparse) PENUMBRA_TRY(applySparse(ctx, where, a, v));
         return v;
     }

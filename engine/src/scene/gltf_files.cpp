@@ -15,14 +15,18 @@ namespace penumbra::gltf {
 
 namespace fs = std::filesystem;
 
-Result<std::vector<uint8_t>> readFileLimited(const fs::path& path, const std::string& name) {
+std::string overLimit(const char* name, uint64_t value) {
+    return std::string(" over the limit ") + name + " = " + std::to_string(value) + " (--limit " + name +
+           "=N raises it)";
+}
+
+Result<std::vector<uint8_t>> readFileLimited(const fs::path& path, const std::string& name, uint64_t maxBytes) {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return badInput(name + ": file not found or not a regular file");
     const uintmax_t size = fs::file_size(path, ec);
     if (ec) return badInput(name + ": cannot read its size (" + ec.message() + ")");
-    if (size > kMaxFileBytes)
-        return badInput(name + ": " + std::to_string(size) + " bytes exceeds the limit of " +
-                        std::to_string(kMaxFileBytes) + " bytes");
+    if (size > maxBytes)
+        return badInput(name + ": " + std::to_string(size) + " bytes," + overLimit("file-bytes", maxBytes));
     std::ifstream in(path, std::ios::binary);
     std::vector<uint8_t> bytes(static_cast<size_t>(size));
     if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
@@ -33,27 +37,34 @@ Result<std::vector<uint8_t>> readFileLimited(const fs::path& path, const std::st
 namespace {
 
 // The URI as written (after tinygltf's percent-decoding): it arrives joined to baseDir.
-// Refuses what could leave the folder: absolute paths, schemes, "..", and symbolic links
-// that resolve outside (glTF 2.0 section 2.8 only defines relative references).
+// Refuses schemes, and what could leave the folder: absolute paths, "..", and symbolic links
+// that resolve outside (glTF 2.0 section 2.8 only defines relative references), unless
+// GltfLimits::urisOutsideFolder allows them.
 std::string refusal(const FileAccess& access, const std::string& joined, fs::path& resolved) {
     const std::string prefix = access.baseDir.string() + "/";
-    if (joined.compare(0, prefix.size(), prefix) != 0) return "URI '" + joined + "' is outside the file's folder";
-    const std::string uri = joined.substr(prefix.size());
+    const bool inside = joined.compare(0, prefix.size(), prefix) == 0;
+    const std::string uri = inside ? joined.substr(prefix.size()) : joined;
     const std::string shown = "URI '" + uri + "'";
     if (uri.empty()) return "an empty URI";
-    if (uri[0] == '/' || uri[0] == '\\' || (uri.size() > 1 && uri[1] == ':'))
-        return shown + " is absolute; only relative URIs are allowed";
     if (uri.find("://") != std::string::npos) return shown + " names a scheme; only relative file URIs are allowed";
+    if (access.limits.urisOutsideFolder) {
+        std::error_code ec;
+        resolved = fs::weakly_canonical(inside ? access.baseDir / uri : fs::path(uri), ec);
+        return ec ? shown + ": " + ec.message() : std::string();
+    }
+    if (!inside) return shown + " is outside the file's folder (--allow-outside-uris allows it)";
+    if (uri[0] == '/' || uri[0] == '\\' || (uri.size() > 1 && uri[1] == ':'))
+        return shown + " is absolute; only relative URIs are allowed (--allow-outside-uris allows it)";
     for (const fs::path& part : fs::path(uri))
-        if (part == "..") return shown + " contains '..'; URIs may not leave the file's folder";
+        if (part == "..") return shown + " contains '..'; URIs may not leave the file's folder (--allow-outside-uris)";
     if (uri.find("\\..") != std::string::npos || uri.find("..\\") != std::string::npos)
-        return shown + " contains '..'; URIs may not leave the file's folder";
+        return shown + " contains '..'; URIs may not leave the file's folder (--allow-outside-uris)";
     std::error_code ec;
     const fs::path base = fs::weakly_canonical(access.baseDir, ec);
     resolved = fs::weakly_canonical(access.baseDir / uri, ec);
     if (ec) return shown + ": " + ec.message();
     const auto [b, r] = std::mismatch(base.begin(), base.end(), resolved.begin(), resolved.end());
-    if (b != base.end()) return shown + " resolves outside the file's folder";
+    if (b != base.end()) return shown + " resolves outside the file's folder (--allow-outside-uris allows it)";
     return {};
 }
 
@@ -71,7 +82,9 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
         fs::path resolved;
         std::string problem = refusal(access, joined, resolved);
         if (problem.empty()) {
-            auto bytes = readFileLimited(resolved, "URI '" + joined.substr(access.baseDir.string().size() + 1) + "'");
+            auto bytes = readFileLimited(
+                resolved, "URI '" + joined.substr(std::min(joined.size(), access.baseDir.string().size() + 1)) + "'",
+                access.limits.fileBytes);
             if (bytes) {
                 *out = std::move(bytes.value());
                 return true;
@@ -108,18 +121,19 @@ bool captureImage(tinygltf::Image* image, int index, std::string*, std::string*,
     return true;
 }
 
-Result<Image> decodeImage(const std::string& where, const uint8_t* bytes, size_t size) {
+Result<Image> decodeImage(const std::string& where, const uint8_t* bytes, size_t size, const GltfLimits& limits) {
     if (size == 0 || size > size_t(INT_MAX)) return badInput(where + ": image data size " + std::to_string(size));
     int w = 0, h = 0, comp = 0;
     const int len = int(size);
     // Dimensions first, so a header declaring a huge image allocates nothing.
     if (!stbi_info_from_memory(bytes, len, &w, &h, &comp))
         return badInput(where + ": cannot decode (" + std::string(stbi_failure_reason()) + ")");
-    if (w <= 0 || h <= 0 || uint32_t(w) > kMaxImageDimension || uint32_t(h) > kMaxImageDimension ||
-        uint64_t(w) * uint64_t(h) > kMaxImagePixels)
-        return badInput(where + ": " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the limit of " +
-                        std::to_string(kMaxImageDimension) + " per side and " + std::to_string(kMaxImagePixels) +
-                        " pixels");
+    const std::string size2 = where + ": " + std::to_string(w) + "x" + std::to_string(h);
+    if (w <= 0 || h <= 0) return badInput(size2 + " is not an image size");
+    if (uint32_t(w) > limits.imageSide || uint32_t(h) > limits.imageSide)
+        return badInput(size2 + "," + overLimit("image-side", limits.imageSide));
+    if (uint64_t(w) * uint64_t(h) > limits.imagePixels)
+        return badInput(size2 + "," + overLimit("image-pixels", limits.imagePixels));
     // 8-bit RGBA always; stb_image reduces 16-bit PNGs to 8 bits (keeping the high byte),
     // which is all the 8-bit texture path stores.
     stbi_uc* texels = stbi_load_from_memory(bytes, len, &w, &h, &comp, 4);
@@ -143,9 +157,9 @@ Result<std::vector<Image>> decodeImages(const Context& ctx, const std::vector<st
             auto bv = checkedBufferView(ctx, src.bufferView);
             if (!bv) return bv.error();
             const auto& data = m.buffers[size_t(bv.value()->buffer)].data;
-            img = decodeImage(where, data.data() + bv.value()->byteOffset, bv.value()->byteLength);
+            img = decodeImage(where, data.data() + bv.value()->byteOffset, bv.value()->byteLength, ctx.limits);
         } else if (i < encoded.size() && !encoded[i].empty()) {
-            img = decodeImage(where, encoded[i].data(), encoded[i].size());
+            img = decodeImage(where, encoded[i].data(), encoded[i].size(), ctx.limits);
         }
         if (!img) return img.error();
         img->name =

@@ -12,6 +12,7 @@
 
 #include <tiny_gltf.h>
 
+#include "penumbra/gltf.h"
 #include "penumbra/scene.h"
 #include "scene/tangents.h" // generateNormals, generateTangents
 
@@ -20,6 +21,7 @@ namespace penumbra::gltf {
 struct Context {
     std::string file; // as given by the caller: the start of every error line
     const tinygltf::Model& model;
+    const GltfLimits& limits;
     Error fail(const std::string& problem) const { return badInput(file + ": " + problem); }
     void warn(const std::string& problem) const;
 };
@@ -51,17 +53,20 @@ Result<AccessorView> viewAccessor(const Context& ctx, int index, const AccessorR
 glm::vec4 readFloat4(const AccessorView& v, size_t i);
 uint32_t readIndex(const AccessorView& v, size_t i);
 
+// " over the limit NAME = VALUE (--limit NAME=N raises it)": the end of every limit's error.
+std::string overLimit(const char* name, uint64_t value);
+
 // Files: the main file and every external URI go through these, so that reads are bounded
 // and URIs stay inside the file's folder (gltf_files.cpp).
-constexpr uint64_t kMaxFileBytes = uint64_t(1) << 30; // 1 GiB per file
-
 struct FileAccess {
+    GltfLimits limits;
     std::string file;                                // the glTF file, for error lines
     std::filesystem::path baseDir;                   // absolute, lexically normal
     std::string firstError;                          // the first refused or failed URI
     std::vector<std::vector<uint8_t>> encodedImages; // per image index: bytes from a URI
 };
-Result<std::vector<uint8_t>> readFileLimited(const std::filesystem::path& path, const std::string& name);
+Result<std::vector<uint8_t>> readFileLimited(const std::filesystem::path& path, const std::string& name,
+                                             uint64_t maxBytes);
 // Callbacks for tinygltf, reading through `access` (kept alive by the caller).
 tinygltf::FsCallbacks fsCallbacks(FileAccess& access);
 bool captureImage(tinygltf::Image* image, int index, std::string* err, std::string* warn, int, int,
@@ -70,7 +75,7 @@ bool captureImage(tinygltf::Image* image, int index, std::string* err, std::stri
 // Decoded images: one per model.images entry, from the bytes the loader kept for URIs
 // (`encoded`, empty where the image lives in a buffer view).
 Result<std::vector<Image>> decodeImages(const Context& ctx, const std::vector<std::vector<uint8_t>>& encoded);
-Result<Image> decodeImage(const std::string& where, const uint8_t* bytes, size_t size);
+Result<Image> decodeImage(const std::string& where, const uint8_t* bytes, size_t size, const GltfLimits& limits);
 
 Result<void> loadSamplers(const Context& ctx, Scene& scene);
 Result<void> loadMaterials(const Context& ctx, Scene& scene);

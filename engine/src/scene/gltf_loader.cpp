@@ -79,9 +79,25 @@ Result<void> checkExtensions(const Context& ctx) {
     return {};
 }
 
+// Every data: URI in the JSON, measured before tinygltf decodes any: a JSON string cannot
+// hold an unescaped quote, so each runs from `"data:` to the next `"`.
+Result<void> checkDataUris(const FileAccess& access, std::string_view json) {
+    constexpr std::string_view kStart = "\"data:";
+    for (size_t at = json.find(kStart); at != std::string_view::npos; at = json.find(kStart, at + 1)) {
+        const size_t end = json.find('"', at + 1);
+        const uint64_t length = (end == std::string_view::npos ? json.size() : end) - at - 1;
+        if (length > access.limits.dataUriBytes)
+            return badInput(access.file + ": a data: URI of " + std::to_string(length) + " bytes," +
+                            overLimit("data-uri-bytes", access.limits.dataUriBytes));
+    }
+    return {};
+}
+
 Result<void> parse(FileAccess& access, const std::vector<uint8_t>& bytes, tinygltf::Model& model) {
     const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     if (glb) PENUMBRA_TRY(checkGlb(access.file, bytes));
+    const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    PENUMBRA_TRY(checkDataUris(access, glb ? text.substr(20, le32(&bytes[12])) : text));
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks(fsCallbacks(access));
     loader.SetImageLoader(captureImage, &access);
@@ -118,6 +134,12 @@ Result<Scene> convert(const Context& ctx, const FileAccess& access) {
     PENUMBRA_TRY(loadMeshes(ctx, scene, firstMesh));
     PENUMBRA_TRY(loadNodes(ctx, scene, firstMesh));
     if (scene.instances.empty()) return ctx.fail("the scene has no meshes to render");
+    uint64_t triangles = 0;
+    for (const Instance& inst : scene.instances)
+        triangles += scene.meshes[inst.mesh].indices.size() / 3;
+    if (triangles > ctx.limits.triangles)
+        return ctx.fail(std::to_string(triangles) + " triangles over all instances," +
+                        overLimit("triangles", ctx.limits.triangles));
     focusCameras(scene);
     if (scene.cameras.empty()) scene.cameras.push_back(framingCamera(scene));
     auto valid = validateScene(scene);
@@ -129,18 +151,49 @@ Result<Scene> convert(const Context& ctx, const FileAccess& access) {
 
 } // namespace gltf
 
-Result<Scene> loadGltf(const std::filesystem::path& path) {
+Result<void> GltfLimits::set(std::string_view name, uint64_t value) {
+    const auto to32 = [&](uint32_t& field, uint64_t max) -> Result<void> {
+        if (value == 0 || value > max)
+            return badInput("limit " + std::string(name) + " must be in 1.." + std::to_string(max));
+        field = uint32_t(value);
+        return {};
+    };
+    if (name == "image-side") return to32(imageSide, UINT32_MAX);
+    if (name == "node-depth") return to32(nodeDepth, kMaxNodeDepth);
+    uint64_t* field = name == "file-bytes"       ? &fileBytes
+                      : name == "data-uri-bytes" ? &dataUriBytes
+                      : name == "image-pixels"   ? &imagePixels
+                      : name == "triangles"      ? &triangles
+                      : name == "zero-elements"  ? &zeroElements
+                                                 : nullptr;
+    if (!field) {
+        std::string known;
+        for (std::string_view n : names())
+            known += (known.empty() ? "" : ", ") + std::string(n);
+        return badInput("unknown limit '" + std::string(name) + "' (known: " + known + ")");
+    }
+    if (value == 0) return badInput("limit " + std::string(name) + " must be at least 1");
+    *field = value;
+    return {};
+}
+
+std::vector<std::string_view> GltfLimits::names() {
+    return {"file-bytes", "data-uri-bytes", "image-side", "image-pixels", "triangles", "node-depth", "zero-elements"};
+}
+
+Result<Scene> loadGltf(const std::filesystem::path& path, const GltfLimits& limits) {
     gltf::FileAccess access;
+    access.limits = limits;
     access.file = path.string();
     try {
-        auto bytes = gltf::readFileLimited(path, access.file);
+        auto bytes = gltf::readFileLimited(path, access.file, limits.fileBytes);
         if (!bytes) return bytes.error();
         if (bytes->empty()) return badInput(access.file + ": file is empty");
         if (bytes->size() > UINT32_MAX) return badInput(access.file + ": larger than 4 GiB");
         access.baseDir = std::filesystem::absolute(path).lexically_normal().parent_path();
         tinygltf::Model model;
         PENUMBRA_TRY(gltf::parse(access, bytes.value(), model));
-        return gltf::convert(gltf::Context{access.file, model}, access);
+        return gltf::convert(gltf::Context{access.file, model, access.limits}, access);
     } catch (const std::exception& e) {
         // tinygltf and nlohmann::json may throw (bad_alloc, type errors); none escapes.
         return badInput(access.file + ": " + e.what());

@@ -13,8 +13,6 @@ namespace penumbra::gltf {
 
 namespace {
 
-constexpr size_t kMaxDepth = 256; // deeper hierarchies are hostile, and recursion is bounded by it
-
 struct Walk {
     const Context& ctx;
     Scene& scene;
@@ -127,12 +125,17 @@ Result<void> visit(Walk& w, int index, const glm::mat4& parent, size_t depth) {
     if (w.state[size_t(index)] == 1) return w.ctx.fail(where + ": the hierarchy has a cycle through it");
     if (w.state[size_t(index)] == 2)
         return w.ctx.fail(where + ": is reached twice (a node has at most one parent, glTF 3.5.1)");
-    if (depth >= kMaxDepth) return w.ctx.fail(where + ": hierarchy deeper than " + std::to_string(kMaxDepth));
+    // Deeper hierarchies are hostile, and the recursion is bounded by the limit.
+    if (depth >= w.ctx.limits.nodeDepth)
+        return w.ctx.fail(where + ": hierarchy depth" + overLimit("node-depth", w.ctx.limits.nodeDepth));
     w.state[size_t(index)] = 1;
     const tinygltf::Node& n = nodes[size_t(index)];
     auto local = localMatrix(w.ctx, n, index);
     if (!local) return local.error();
     const glm::mat4 world = parent * local.value();
+    for (int i = 0; i < 16; ++i) // finite factors whose product is not (two scales of 1e30)
+        if (!std::isfinite(world[i / 4][i % 4]))
+            return w.ctx.fail(where + ": its world transform (its own times its parents') is not finite");
     if (n.mesh >= 0) {
         if (size_t(n.mesh) + 1 >= w.firstMesh.size())
             return w.ctx.fail(where + ": mesh " + std::to_string(n.mesh) + " does not exist");
