@@ -7,6 +7,7 @@ add_library(penumbra STATIC
   src/vk/commands.cpp
   src/vk/context.cpp
   src/vk/device_select.cpp
+  src/vk/faults.cpp
   src/vk/memory.cpp
   src/vk/pipeline.cpp
   src/vk/resources.cpp

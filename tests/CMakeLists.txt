@@ -60,13 +60,15 @@ target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
               render/path_trace_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
-              render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp)
+              render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
+              render/device_fault_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene env-map env-damaged env-conflict env-bad-color help list-devices stats exr
              debug-view bad-debug-view bad-quality reference hybrid bad-max-depth bad-sampling bad-blades
              dof-gather bad-focus-at focus-at-sky bad-dof env-sphere bad-env-sampling
-             bad-clamp explain explain-json bad-force-effect bad-limit limit-hit)
+             bad-clamp explain explain-json bad-force-effect bad-limit limit-hit fault-oom
+             fault-device-lost)
   add_test(NAME cli.${case}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:penumbra-render> ${case}
             ${PENUMBRA_TEST_OUTPUT_DIR}/cli)

@@ -94,7 +94,7 @@ penumbra::RenderSettings frameSettings(const Options& o) {
 // The lent-device half: Penumbra on the host's device, into the host's image. The
 // PreparedScene, then the Renderer, go before the function returns: before the host's objects.
 Result<Image8> renderOnHostDevice(integration::HostVulkan& host, const penumbra::RenderSettings& s) {
-    auto renderer = penumbra::Renderer::create(host.lent());
+    auto renderer = penumbra::Renderer::createOnHostDevice(host.lent());
     if (!renderer) return during("Renderer::create (host device)", renderer.error());
     auto prepared = renderer->prepare(penumbra::makeDemoScene());
     if (!prepared) return during("Renderer::prepare", prepared.error());

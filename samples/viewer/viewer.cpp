@@ -223,7 +223,7 @@ Result<void> App::start() {
     auto device = WindowDevice::create(m_window, wo);
     PENUMBRA_TRY(device);
     m_device = std::move(*device);
-    auto renderer = Renderer::create(m_device->host());
+    auto renderer = Renderer::createOnHostDevice(m_device->host());
     PENUMBRA_TRY(renderer);
     m_renderer = std::move(*renderer);
     PENUMBRA_TRY(createFrameObjects());

@@ -67,6 +67,11 @@ assert a["environment-sampling"]["mode"]=="uniform", a; assert "skybox" in {e["e
       || fail "bad explain JSON"; echo ok ;;
   bad-force-effect) "$bin" --force-effect bvh --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "--force-effect" "$dir/x.png" ;;
+  fault-oom) PENUMBRA_FAULT=alloc:1 "$bin" --width 16 --height 16 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 1 "out of device memory" "$dir/x.png" ;;
+  fault-device-lost) PENUMBRA_FAULT=device-lost:6 "$bin" --width 16 --height 16 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 1 "VK_ERROR_DEVICE_LOST" "$dir/x.png"
+    grep -q "cannot be used any more" "$err" || fail "does not say the renderer is finished" ;;
   bad-limit) "$bin" --limit frobs=3 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "unknown limit 'frobs'" "$dir/x.png" ;;
   limit-hit) "$bin" --scene "$(dirname "$0")/../data/gltf/emissive_quad.gltf" --limit file-bytes=100 \

@@ -105,14 +105,14 @@ TEST_F(HostDeviceTest, MissingRequirementsAreNamed) {
     h.extensions.clear();
     h.features.dynamicRendering = false;
     h.apiVersion = VK_API_VERSION_1_2;
-    auto r = Renderer::create(h);
+    auto r = Renderer::createOnHostDevice(h);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().kind, ErrorKind::Unsupported);
     for (const char* named : {"VK_KHR_push_descriptor enabled", "dynamicRendering enabled", "Vulkan 1.3"})
         EXPECT_NE(r.error().message.find(named), std::string::npos) << r.error().message;
     h = lend(*host->ctx);
     h.queueFamily = 99;
-    r = Renderer::create(h);
+    r = Renderer::createOnHostDevice(h);
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().message.find("queue family 99"), std::string::npos) << r.error().message;
 }
@@ -123,7 +123,7 @@ TEST_F(HostDeviceTest, FramesInTheHostsImageEqualPenumbrasOwn) {
     ASSERT_TRUE(host);
     const size_t before = host->ctx->validationLog().count();
     {
-        auto lent = Renderer::create(lend(*host->ctx));
+        auto lent = Renderer::createOnHostDevice(lend(*host->ctx));
         ASSERT_TRUE(lent.ok()) << lent.error().message;
         EXPECT_FALSE(lent->validationEnabled()); // the host's messenger reports
         const Scene scene = makeDemoScene();
@@ -165,7 +165,7 @@ TEST_F(HostDeviceTest, TheRenderWaitsForAndSignalsTheHostsSemaphores) {
     ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &ready), VK_SUCCESS);
     ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &done), VK_SUCCESS);
     {
-        auto lent = Renderer::create(lend(*host->ctx));
+        auto lent = Renderer::createOnHostDevice(lend(*host->ctx));
         ASSERT_TRUE(lent.ok()) << lent.error().message;
         auto prepared = lent->prepare(makeDemoScene());
         ASSERT_TRUE(prepared.ok());
@@ -192,7 +192,7 @@ TEST_F(HostDeviceTest, TheRenderWaitsForAndSignalsTheHostsSemaphores) {
 TEST_F(HostDeviceTest, BadHostImagesAreRefusedBeforeAnyWork) {
     auto host = test::ComputeDevice::create();
     ASSERT_TRUE(host);
-    auto lent = Renderer::create(lend(*host->ctx));
+    auto lent = Renderer::createOnHostDevice(lend(*host->ctx));
     ASSERT_TRUE(lent.ok());
     auto prepared = lent->prepare(makeDemoScene());
     ASSERT_TRUE(prepared.ok());

@@ -5,7 +5,7 @@
 //   auto out = r->render(penumbra::makeDemoScene(), settings);
 //   // out->display: 8-bit display-encoded; out->mean: linear radiance; out->variance
 //
-// A host that owns its Vulkan device lends it instead (Renderer::create(HostDevice)) and
+// A host that owns its Vulkan device lends it instead (Renderer::createOnHostDevice) and
 // has frames written into its own images: penumbra/vulkan_host.h.
 #pragma once
 
@@ -107,7 +107,7 @@ public:
     static Result<Renderer> create(const RendererCreateInfo& info);
     // On the host's device (penumbra/vulkan_host.h): an Unsupported error names every
     // requirement the device lacks or was not created with.
-    static Result<Renderer> create(const HostDevice& host);
+    static Result<Renderer> createOnHostDevice(const HostDevice& host);
     static Result<std::vector<DeviceReport>> listDevices();
 
     Renderer(Renderer&&) noexcept;

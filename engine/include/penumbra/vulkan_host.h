@@ -9,7 +9,7 @@
 //   penumbra::HostDevice host{instance, physical, device, family, queue, VK_API_VERSION_1_3};
 //   host.extensions = {need.extensions.begin(), need.extensions.end()};
 //   host.features.enabledIn(f12, f13); // what the device was created with
-//   auto renderer = penumbra::Renderer::create(host); // error value: what is missing
+//   auto renderer = penumbra::Renderer::createOnHostDevice(host); // error value: what is missing
 //   // 3. Render into the host's image, ordered by the host's semaphores:
 //   penumbra::HostImage target{image, view, VK_FORMAT_B8G8R8A8_SRGB, width, height};
 //   target.wait = {{acquired, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};

@@ -410,6 +410,8 @@ struct Renderer::Impl {
     }
     // Everything a Renderer makes on a context, owned or lent.
     static Result<Renderer> onContext(std::unique_ptr<vk::Context> ctx);
+    Error during(const std::string& what, Error e) const;
+    Result<void> usable() const;
     Result<void> checkDeviceLimits(const RenderSettings& s) const;
     Result<void> check(const RenderSettings& s, size_t cameraCount, const HostImage* target = nullptr) const;
     Result<FrameTargets> createTargets(uint32_t w, uint32_t h, VkFormat displayFormat);
@@ -1132,13 +1134,17 @@ Result<Renderer> Renderer::create(const RendererCreateInfo& info) {
         if (const char* env = std::getenv("PENUMBRA_DEVICE")) options.deviceOverride = env;
     auto ctx = vk::Context::create(options);
     PENUMBRA_TRY(ctx);
-    return Impl::onContext(std::move(*ctx));
+    auto renderer = Impl::onContext(std::move(*ctx));
+    if (!renderer) return Error{renderer.error().kind, "setting up the renderer: " + renderer.error().message};
+    return renderer;
 }
 
-Result<Renderer> Renderer::create(const HostDevice& host) {
+Result<Renderer> Renderer::createOnHostDevice(const HostDevice& host) {
     auto ctx = vk::Context::adopt(host);
     PENUMBRA_TRY(ctx);
-    return Impl::onContext(std::move(*ctx));
+    auto renderer = Impl::onContext(std::move(*ctx));
+    if (!renderer) return Error{renderer.error().kind, "setting up the renderer: " + renderer.error().message};
+    return renderer;
 }
 
 Result<Renderer> Renderer::Impl::onContext(std::unique_ptr<vk::Context> ctx) {
@@ -1177,29 +1183,60 @@ Result<std::vector<DeviceReport>> Renderer::listDevices() {
     return out;
 }
 
+// A failure of the device (not of the input) says what was being done, and whether the
+// Renderer can go on: after a lost device it cannot, and every later call says so at once.
+Error Renderer::Impl::during(const std::string& what, Error e) const {
+    if (e.kind != ErrorKind::RenderFailure) return e;
+    e.message = what + ": " + e.message;
+    if (ctx->lost()) e.message += "; the device is lost: this Renderer cannot be used any more (create a new one)";
+    return e;
+}
+
+Result<void> Renderer::Impl::usable() const {
+    if (ctx->lost())
+        return renderFailure("the device " + device.name +
+                             " was lost in an earlier call: this Renderer cannot be used any more (create a new one)");
+    return {};
+}
+
+namespace {
+std::string frameName(const RenderSettings& s) {
+    return "rendering a " + std::to_string(s.width) + "x" + std::to_string(s.height) + " " +
+           std::string(toString(s.quality)) + " frame";
+}
+} // namespace
+
 Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& settings) {
+    PENUMBRA_TRY(m_impl->usable());
     PENUMBRA_TRY(m_impl->check(settings, scene.cameras.size())); // before the upload
     auto prepared = m_impl->prepare(scene);
-    PENUMBRA_TRY(prepared);
+    if (!prepared) return m_impl->during("preparing the scene", prepared.error());
     auto out = m_impl->render(*prepared, settings, nullptr);
-    PENUMBRA_TRY(out);
+    if (!out) return m_impl->during(frameName(settings), out.error());
     out->timings.uploadMs += prepared->prepareMs;
     return out;
 }
 
 Result<PreparedScene> Renderer::prepare(const Scene& scene) {
+    PENUMBRA_TRY(m_impl->usable());
     auto p = m_impl->prepare(scene);
-    PENUMBRA_TRY(p);
+    if (!p) return m_impl->during("preparing the scene", p.error());
     return PreparedScene(std::make_unique<PreparedScene::Impl>(std::move(*p)));
 }
 
 Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings) {
-    return m_impl->render(*scene.m_impl, settings, nullptr);
+    PENUMBRA_TRY(m_impl->usable());
+    auto out = m_impl->render(*scene.m_impl, settings, nullptr);
+    if (!out) return m_impl->during(frameName(settings), out.error());
+    return out;
 }
 
 Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings,
                                       const HostImage& target) {
-    return m_impl->render(*scene.m_impl, settings, &target);
+    PENUMBRA_TRY(m_impl->usable());
+    auto out = m_impl->render(*scene.m_impl, settings, &target);
+    if (!out) return m_impl->during(frameName(settings) + " into the host's image", out.error());
+    return out;
 }
 
 const DeviceReport& Renderer::device() const {

@@ -5,6 +5,7 @@
 
 #include "vk/check.h"
 #include "vk/context.h"
+#include "vk/faults.h"
 
 namespace penumbra::vk {
 
@@ -99,7 +100,11 @@ Result<uint64_t> Submitter::submit(VkCommandBuffer cmd, std::span<const HostSema
     submit.pCommandBufferInfos = &cmdInfo;
     submit.signalSemaphoreInfoCount = uint32_t(signalInfos.size());
     submit.pSignalSemaphoreInfos = signalInfos.data();
-    PENUMBRA_VK_CHECK(vkQueueSubmit2(m_ctx->queue(), 1, &submit, VK_NULL_HANDLE));
+    const VkResult r = FaultInjection::strikes(faults().submission)
+                           ? VK_ERROR_DEVICE_LOST // injected (tests only)
+                           : vkQueueSubmit2(m_ctx->queue(), 1, &submit, VK_NULL_HANDLE);
+    if (r == VK_ERROR_DEVICE_LOST) m_ctx->markLost();
+    if (r < 0) return vkError(r, "vkQueueSubmit2", __FILE__, __LINE__);
     m_lastSubmitted = value;
     for (auto& s : m_slots)
         if (s.cmd == cmd) s.value = value;
@@ -118,9 +123,12 @@ Result<void> Submitter::wait(uint64_t value, uint64_t timeoutNs) {
     info.semaphoreCount = 1;
     info.pSemaphores = &m_timeline;
     info.pValues = &value;
+    // Waits for real even after a loss (a lost device answers at once): an injected loss must
+    // not let work in flight outlive what it uses.
     VkResult r = vkWaitSemaphores(m_ctx->device(), &info, timeoutNs);
     if (r == VK_TIMEOUT) return renderFailure("the GPU did not finish its work within the time limit (hang?)");
-    PENUMBRA_VK_CHECK(r);
+    if (r == VK_ERROR_DEVICE_LOST) m_ctx->markLost();
+    if (r < 0) return vkError(r, "vkWaitSemaphores", __FILE__, __LINE__);
     return {};
 }
 

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "vk/check.h"
+#include "vk/faults.h"
 
 namespace penumbra::vk {
 
@@ -290,6 +291,7 @@ Result<void> Context::finishDevice() {
 }
 
 Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) {
+    faults().armFromEnvironment();
     std::unique_ptr<Context> ctx(new Context());
     PENUMBRA_TRY(ctx->createInstance(options.validation));
     PENUMBRA_TRY(ctx->createDevice(options.deviceOverride));
@@ -299,6 +301,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
 Result<std::unique_ptr<Context>> Context::adopt(const HostDevice& host) {
     if (!host.instance || !host.physicalDevice || !host.device || !host.queue)
         return badInput("host device: instance, physical device, device and queue must all be given");
+    faults().armFromEnvironment();
     std::unique_ptr<Context> ctx(new Context());
     ctx->m_owned = false;
     ctx->m_instance = host.instance;

@@ -3,6 +3,7 @@
 // messenger holds a pointer to this object's validation log.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -66,6 +67,10 @@ public:
     bool timestampsSupported() const { return m_timestamps; }
     bool validationEnabled() const { return m_validation; }
     bool lent() const { return !m_owned; } // the host's device (Context::adopt)
+    // VK_ERROR_DEVICE_LOST was seen: nothing more can run on this device (Vulkan 1.3 section
+    // 5.2.3: a lost device stays lost), so Penumbra's calls refuse from then on.
+    void markLost() { m_lost = true; }
+    bool lost() const { return m_lost; }
     ValidationLog& validationLog() { return m_log; }
 
     PFN_vkCmdPushDescriptorSetKHR cmdPushDescriptorSet = nullptr;
@@ -89,6 +94,7 @@ private:
     bool m_timestamps = false;
     bool m_validation = false;
     bool m_owned = true;
+    std::atomic<bool> m_lost{false};
 };
 
 } // namespace penumbra::vk

@@ -4,6 +4,7 @@
 #include <bit>
 
 #include "vk/check.h"
+#include "vk/faults.h"
 
 namespace penumbra::vk {
 
@@ -106,6 +107,9 @@ Result<Allocation> MemoryAllocator::allocate(const VkMemoryRequirements& req, Me
     }
     const uint32_t type = chooseMemoryType(m_props, req.memoryTypeBits, required, preferred);
     if (type == UINT32_MAX) return unsupported("no memory type fits the resource's requirements");
+    if (FaultInjection::strikes(faults().allocation)) // as the driver would say it (tests only)
+        return renderFailure("out of device memory (VK_ERROR_OUT_OF_DEVICE_MEMORY, injected) allocating " +
+                             std::to_string(req.size) + " bytes");
 
     const bool dedicated = req.size > kBlockSize / 2;
     uint32_t blockIndex = UINT32_MAX;

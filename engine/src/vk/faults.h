@@ -1,0 +1,28 @@
+// Fault injection for tests of Penumbra's failure paths: the N-th device memory allocation
+// from now fails as out of device memory, or the N-th queue submission from now fails as a
+// lost device. Off unless a test arms it (or PENUMBRA_FAULT=alloc:N|device-lost:N is set in
+// the environment when the first Context is made: the CLI's tests use that).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+namespace penumbra::vk {
+
+struct FaultInjection {
+    std::atomic<int64_t> allocation{0}; // 0: off; N: the N-th allocation from now fails
+    std::atomic<int64_t> submission{0}; // 0: off; N: the N-th submission from now fails
+
+    // True when the armed countdown reaches this call (then it is off again).
+    static bool strikes(std::atomic<int64_t>& countdown) {
+        int64_t n = countdown.load();
+        while (n > 0 && !countdown.compare_exchange_weak(n, n - 1)) {
+        }
+        return n == 1;
+    }
+    void armFromEnvironment(); // PENUMBRA_FAULT, once per process
+};
+
+FaultInjection& faults();
+
+} // namespace penumbra::vk
