@@ -357,12 +357,14 @@ TEST(LatLongLoad, SizeLimitsNameFileSizeAndLimit) {
     ASSERT_FALSE(wide);
     const std::string& w = wide.error().message;
     EXPECT_EQ(wide.error().kind, ErrorKind::BadInput);
-    for (const std::string& part : {path.string(), std::string("64x32"), std::string("limit of 32 pixels per side")})
+    for (const std::string& part : {path.string(), std::string("64x32"), std::string("limit of 32 pixels per side"),
+                                    std::string("--limit env-side=N")})
         EXPECT_NE(w.find(part), std::string::npos) << w;
     auto many = loadLatLongMap(path, LatLongLimits{16384, 1024});
     ASSERT_FALSE(many);
     const std::string& m = many.error().message;
-    for (const std::string& part : {path.string(), std::string("64x32 (2048 pixels)"), std::string("limit of 1024")})
+    for (const std::string& part : {path.string(), std::string("64x32 (2048 pixels)"), std::string("limit of 1024"),
+                                    std::string("--limit env-texels=N")})
         EXPECT_NE(m.find(part), std::string::npos) << m;
     std::printf("%s\n%s\n", w.c_str(), m.c_str());
 }

@@ -101,7 +101,15 @@ std::string LatLongLoad::note() const {
 Result<LatLongLoad> loadLatLongMap(const std::filesystem::path& path, const LatLongLimits& limits) {
     // readExr checks the header against these before it allocates the pixels.
     auto image = readExr(path, ExrReadLimits{limits.maxDimension, limits.maxTexels});
-    if (!image) return image.error();
+    if (!image) {
+        // The size limits are this map's: name them as the CLI's --limit does.
+        Error e = image.error();
+        if (e.message.find("pixels per side") != std::string::npos)
+            e.message += " (the limit env-side: --limit env-side=N raises it)";
+        else if (e.message.find("pixels), over the limit") != std::string::npos)
+            e.message += " (the limit env-texels: --limit env-texels=N raises it)";
+        return e;
+    }
     // Why black: one NaN or Inf texel would reach every pixel whose paths see it (a running
     // mean that takes in a NaN stays NaN), and would break the luminance CDF used to
     // importance-sample the map. Black is the one value that adds no energy; the count
