@@ -5,6 +5,8 @@
 //   pt [--frames N] [--no-converge] [--device NAME|INDEX]   path tracing: frame time, time to relMSE 1e-2
 //   accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] [--vs-mitsuba DIR] [--device NAME|INDEX]
 //            what accuracy costs in time: every knob swept against a converged reference
+//   soak [--frames N] [--loads N] [--width W] [--height H] [--quality Q] [--gltf FILE] [--device NAME|INDEX]
+//            long runs: accumulated frames and scene loads with memory flat, no drift; exit 1 on a failed check
 // Exit codes as penumbra-render: 0 ok, 1 failure, 2 usage.
 #include <cstdio>
 #include <cstring>
@@ -16,6 +18,7 @@
 #include "load_bench.h"
 #include "passes_bench.h"
 #include "pt_bench.h"
+#include "soak_bench.h"
 
 namespace {
 
@@ -26,7 +29,9 @@ void usage() {
                          "       penumbra-bench passes [--frames 5] [--device NAME|INDEX]\n"
                          "       penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n"
                          "       penumbra-bench accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] "
-                         "[--vs-mitsuba DIR] [--device NAME|INDEX]\n");
+                         "[--vs-mitsuba DIR] [--device NAME|INDEX]\n"
+                         "       penumbra-bench soak [--frames 2000] [--loads 200] [--width 64] [--height 48] "
+                         "[--quality raster|hybrid|reference] [--gltf FILE] [--device NAME|INDEX]\n");
 }
 
 // "10k" -> 10000, "4m" -> 4000000; 0 for anything else.
@@ -132,6 +137,38 @@ bool parseAccuracyOptions(int argc, char** argv, penumbra::bench::AccuracyBenchO
     return true;
 }
 
+// The options of `soak` after the subcommand: counts of 0 skip a phase.
+bool parseSoakOptions(int argc, char** argv, penumbra::bench::SoakBenchOptions& o) {
+    for (int i = 2; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        if (i + 1 >= argc) return false;
+        const std::string_view value = argv[++i];
+        const bool zero = value == "0";
+        if (a == "--frames") {
+            o.frames = zero ? 0 : parseCount(value);
+            if ((o.frames == 0 && !zero) || o.frames > penumbra::RenderSettings::kMaxSpp) return false;
+        } else if (a == "--loads") {
+            o.loads = zero ? 0 : parseCount(value);
+            if ((o.loads == 0 && !zero) || o.loads > 100000) return false;
+        } else if (a == "--width" || a == "--height") {
+            uint32_t& side = a == "--width" ? o.width : o.height;
+            side = parseCount(value);
+            if (side == 0 || side > 4096) return false;
+        } else if (a == "--quality") {
+            const auto q = penumbra::parseQuality(value);
+            if (!q) return false;
+            o.quality = *q;
+        } else if (a == "--gltf") {
+            o.gltf = std::string(value);
+        } else if (a == "--device") {
+            o.device = std::string(value);
+        } else {
+            return false;
+        }
+    }
+    return true;
+}
+
 int main(int argc, char** argv) {
     if (argc >= 2 && std::strcmp(argv[1], "accuracy") == 0) {
         penumbra::bench::AccuracyBenchOptions o;
@@ -140,6 +177,16 @@ int main(int argc, char** argv) {
             return 2;
         }
         auto r = penumbra::bench::runAccuracyBench(o);
+        if (!r) return exitCode(penumbra::Result<void>(r.error()));
+        return *r;
+    }
+    if (argc >= 2 && std::strcmp(argv[1], "soak") == 0) {
+        penumbra::bench::SoakBenchOptions o;
+        if (!parseSoakOptions(argc, argv, o)) {
+            usage();
+            return 2;
+        }
+        auto r = penumbra::bench::runSoakBench(o);
         if (!r) return exitCode(penumbra::Result<void>(r.error()));
         return *r;
     }

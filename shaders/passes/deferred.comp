@@ -27,9 +27,11 @@ layout(set = 0, binding = kBindDeferredGBuffer + kGBufferEmission, rgba32ui) uni
 layout(scalar, set = 0, binding = kBindDeferredMean) buffer Mean { vec4 means[]; };
 layout(scalar, set = 0, binding = kBindDeferredM2) buffer M2 { vec4 m2s[]; };
 layout(set = 0, binding = kBindDeferredMaterials) uniform usamplerBuffer materialTexels;
-layout(scalar, set = 0, binding = kBindDeferredScene) uniform Scene { SceneUniforms scene; };
+// Storage buffers, not uniform buffers: lavapipe compiles a shader variant with the values of
+// the uniform buffers that decide its branches inlined, and keeps each (see path_trace.comp).
+layout(scalar, set = 0, binding = kBindDeferredScene) readonly buffer Scene { SceneUniforms scene; };
 layout(set = 0, binding = kBindDeferredLights) uniform usamplerBuffer lightTexels;
-layout(scalar, set = 0, binding = kBindDeferredIrradiance) uniform Irradiance { IrradianceGpu irradianceSh; };
+layout(scalar, set = 0, binding = kBindDeferredIrradiance) readonly buffer Irradiance { IrradianceGpu irradianceSh; };
 layout(set = 0, binding = kBindDeferredPrefiltered) uniform samplerCube prefilteredEnvironment;
 layout(scalar, set = 0, binding = kBindDeferredDfg) readonly buffer Dfg { vec2 dfgTable[]; };
 layout(set = 0, binding = kBindDeferredSkybox) uniform samplerCube skybox;

@@ -8,7 +8,9 @@
 #include "shared/environment_gpu.h"
 
 layout(local_size_x = kEnvCubeGroupSize, local_size_y = kEnvCubeGroupSize) in;
-layout(scalar, set = 0, binding = kBindEnvironment) uniform Environment { EnvironmentGpu environment; };
+// Storage buffers, not uniform buffers: lavapipe compiles a shader variant with the values of
+// the uniform buffers that decide its branches inlined, and keeps each (see path_trace.comp).
+layout(scalar, set = 0, binding = kBindEnvironment) readonly buffer Environment { EnvironmentGpu environment; };
 layout(set = 0, binding = kBindEnvironmentMap) uniform sampler2D environmentMap;
 layout(set = 0, binding = kBindEnvCubeTarget, rgba32f) writeonly uniform image2DArray target;
 layout(scalar, push_constant) uniform Push { EnvCubeParams params; };

@@ -15,7 +15,7 @@ const uint kEnvironmentUniform = 1;
 const uint kEnvironmentSky = 2;
 const uint kEnvironmentLatLong = 3;
 
-const uint kBindEnvironment = 0;    // uniform buffer, EnvironmentGpu
+const uint kBindEnvironment = 0;    // storage buffer, EnvironmentGpu (the cube pass)
 const uint kBindEnvironmentMap = 1; // combined image sampler: lat-long rgba32f, repeat in s, clamp in t
 
 // 112 bytes.

@@ -130,9 +130,9 @@ Result<DeferredPass> DeferredPass::create(vk::Context& ctx, DeferredVariant vari
     bindings.insert(bindings.end(), {{gpu::kBindDeferredMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                                     {gpu::kBindDeferredScene, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                                     {gpu::kBindDeferredScene, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                                     {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+                                     {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                                      {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage}});
@@ -156,9 +156,9 @@ void DeferredPass::record(const vk::Context& ctx, VkCommandBuffer cmd, const Gpu
     d.storageBuffer(gpu::kBindDeferredMean, mean.handle())
         .storageBuffer(gpu::kBindDeferredM2, m2.handle())
         .uniformTexelBuffer(gpu::kBindDeferredMaterials, scene.materialTexels.handle())
-        .uniformBuffer(gpu::kBindDeferredScene, scene.uniforms.handle())
+        .storageBuffer(gpu::kBindDeferredScene, scene.uniforms.handle())
         .uniformTexelBuffer(gpu::kBindDeferredLights, scene.lightTexels.handle())
-        .uniformBuffer(gpu::kBindDeferredIrradiance, lighting.irradiance->handle())
+        .storageBuffer(gpu::kBindDeferredIrradiance, lighting.irradiance->handle())
         .sampledImage(gpu::kBindDeferredPrefiltered, lighting.prefiltered->cubeView(), lighting.prefiltered->sampler())
         .storageBuffer(gpu::kBindDeferredDfg, scene.dfg.handle())
         .sampledImage(gpu::kBindDeferredSkybox, lighting.skybox->cubeView(), lighting.skybox->sampler())
@@ -329,7 +329,7 @@ void EncodePass::draw(const vk::Context& ctx, VkCommandBuffer cmd, const vk::Buf
 
 Result<EnvCubePass> EnvCubePass::create(vk::Context& ctx) {
     constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
-    const vk::BindingDesc convert[] = {{gpu::kBindEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kStage},
+    const vk::BindingDesc convert[] = {{gpu::kBindEnvironment, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                        {gpu::kBindEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                                        {gpu::kBindEnvCubeTarget, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage}};
     const vk::BindingDesc downsample[] = {{gpu::kBindEnvCubeSource, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
@@ -359,7 +359,7 @@ void EnvCubePass::record(const vk::Context& ctx, VkCommandBuffer cmd, const vk::
     uint32_t size = cube.faceSize();
     vk::bindWithParams(cmd, m_convert, gpu::EnvCubeParams{size, samples, 0, 0});
     vk::PushDescriptors()
-        .uniformBuffer(gpu::kBindEnvironment, environment.handle())
+        .storageBuffer(gpu::kBindEnvironment, environment.handle())
         .sampledImage(gpu::kBindEnvironmentMap, map.view(), map.sampler())
         .storageImage(gpu::kBindEnvCubeTarget, cube.levelView(0))
         .push(ctx, cmd, m_convert);

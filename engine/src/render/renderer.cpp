@@ -637,7 +637,7 @@ Result<void> Renderer::Impl::buildLighting(PreparedScene::Impl& p) {
     const gpu::IrradianceGpu irradiance =
         render::irradianceFromCube(static_cast<const float*>(readback->mapped()), kIrradianceFace);
     const vk::BufferUpload parts[] = {
-        {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.irradiance}};
+        {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.irradiance}};
     PENUMBRA_TRY(vk::uploadBuffers(*ctx, *alloc, submitter, parts));
     g.prefilteredCube = std::move(*prefiltered);
     return {};
@@ -671,7 +671,7 @@ Result<void> Renderer::Impl::createPlaceholders() {
     PENUMBRA_TRY(submitter.submitAndWait(*cmd));
     const gpu::IrradianceGpu zero{};
     const vk::BufferUpload parts[] = {
-        {&zero, sizeof(zero), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &placeholderIrradiance}};
+        {&zero, sizeof(zero), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &placeholderIrradiance}};
     return vk::uploadBuffers(*ctx, *alloc, submitter, parts);
 }
 
