@@ -284,6 +284,7 @@ Result<void> Context::finishDevice() {
     std::vector<VkQueueFamilyProperties> families(nf);
     vkGetPhysicalDeviceQueueFamilyProperties(m_physicalDevice, &nf, families.data());
     m_timestamps = m_properties.limits.timestampComputeAndGraphics && families[m_queueFamily].timestampValidBits > 0;
+    m_timestampBits = families[m_queueFamily].timestampValidBits;
     cmdPushDescriptorSet =
         reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(vkGetDeviceProcAddr(m_device, "vkCmdPushDescriptorSetKHR"));
     if (!cmdPushDescriptorSet) return unsupported("vkCmdPushDescriptorSetKHR is not available on " + m_deviceInfo.name);

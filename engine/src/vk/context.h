@@ -65,6 +65,7 @@ public:
     const DeviceCandidate& deviceInfo() const { return m_deviceInfo; }
     uint32_t deviceIndex() const { return m_deviceIndex; } // as --list-devices numbers it
     bool timestampsSupported() const { return m_timestamps; }
+    uint32_t timestampValidBits() const { return m_timestampBits; } // of the queue family: 36..64
     bool validationEnabled() const { return m_validation; }
     bool lent() const { return !m_owned; } // the host's device (Context::adopt)
     // VK_ERROR_DEVICE_LOST was seen: nothing more can run on this device (Vulkan 1.3 section
@@ -92,6 +93,7 @@ private:
     DeviceCandidate m_deviceInfo;
     uint32_t m_deviceIndex = 0;
     bool m_timestamps = false;
+    uint32_t m_timestampBits = 64;
     bool m_validation = false;
     bool m_owned = true;
     std::atomic<bool> m_lost{false};

@@ -15,6 +15,8 @@ Result<TimestampQueries> TimestampQueries::create(Context& ctx, uint32_t capacit
     q.m_device = ctx.device();
     q.m_capacity = capacity;
     q.m_periodNs = ctx.properties().limits.timestampPeriod;
+    const uint32_t bits = ctx.timestampValidBits();
+    q.m_mask = bits >= 64 ? ~uint64_t(0) : (uint64_t(1) << bits) - 1;
     VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     info.queryType = VK_QUERY_TYPE_TIMESTAMP;
     info.queryCount = capacity;
@@ -29,6 +31,7 @@ TimestampQueries& TimestampQueries::operator=(TimestampQueries&& o) noexcept {
         std::swap(m_capacity, o.m_capacity);
         std::swap(m_used, o.m_used);
         std::swap(m_periodNs, o.m_periodNs);
+        std::swap(m_mask, o.m_mask);
         std::swap(m_spans, o.m_spans);
     }
     return *this;
@@ -64,7 +67,8 @@ Result<void> TimestampQueries::drain(FrameTimings& out) {
     const double toMs = m_periodNs * 1e-6;
     for (const Span& s : m_spans) {
         if (s.first + 1 >= m_used) continue; // begin without end
-        const double ms = double(ticks[s.first + 1] - ticks[s.first]) * toMs;
+        // Modulo the counter's valid bits: the end may have wrapped past the begin.
+        const double ms = double((ticks[s.first + 1] - ticks[s.first]) & m_mask) * toMs;
         PassTiming* t = nullptr;
         for (auto& p : out.passes)
             if (p.name == s.pass) t = &p;

@@ -42,6 +42,7 @@ private:
     uint32_t m_capacity = 0;
     uint32_t m_used = 0;
     double m_periodNs = 1.0;
+    uint64_t m_mask = ~uint64_t(0); // timestampValidBits: a span across a wrap of the counter stays right
     std::vector<Span> m_spans;
 };
 
