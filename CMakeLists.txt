@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PENUMBRA_BUILD_TESTS "Build the test suite" ON)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENUMBRA_WERROR "Treat compiler warnings as errors" OFF)
+option(PENUMBRA_FUZZ "Build the libFuzzer targets (clang only; the whole build under ASan and UBSan)" OFF)
 
 set(PENUMBRA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
   -Wno-missing-field-initializers) # VkXxx info{sType} value-initialises the rest: the Vulkan idiom
@@ -46,6 +47,11 @@ add_subdirectory(samples)
 if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# Last, so that it can instrument every target defined above (tests/fuzz/CMakeLists.txt).
+if(PENUMBRA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # cmake --install: the engine library, its headers and find_package(Penumbra).

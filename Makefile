@@ -5,7 +5,7 @@ BUILD_DIR := build/$(PRESET)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 RENDER := $(BUILD_DIR)/samples/render/penumbra-render
 
-.PHONY: all deps configure build demo test test-asan clean
+.PHONY: all deps configure build demo test test-asan fuzz clean
 
 all: build
 
@@ -29,6 +29,15 @@ test: build
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
 test-asan:
 	@$(MAKE) --no-print-directory test PRESET=asan
+
+# libFuzzer targets (tests/fuzz/README.md): clang and its fuzzer runtime only for this, the
+# fuzz preset's build, then each target for FUZZ_SECONDS under ASan and UBSan.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@bash scripts/install-fuzz-deps.sh
+	@cmake --preset fuzz >/dev/null
+	@cmake --build --preset fuzz -j $(JOBS)
+	@bash tests/fuzz/run-fuzzers.sh build/fuzz $(FUZZ_SECONDS)
 
 clean:
 	rm -rf build out

@@ -101,3 +101,7 @@ endif()
 
 # A host application that owns its Vulkan device, in-tree and through find_package.
 add_subdirectory(integration)
+
+# Every committed fuzz seed and regression input through its loader: a clean one-line error
+# or a scene, under 5 s and 1 GiB each (tests/fuzz; `make fuzz` runs the fuzzers themselves).
+include(fuzz/inputs.cmake)

@@ -4,6 +4,7 @@
 // OpenEXR's own file check, and only then the decode.
 #include <algorithm>
 #include <cstdint>
+#include <fstream>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -52,10 +53,17 @@ void keepCoreError(exr_const_context_t, exr_result_t code, const char* message) 
     t_coreError = std::string(exr_get_error_code_as_string(code)) + ": " + (message ? message : "");
 }
 
+// OpenEXR's messages quote bytes of the file (attribute and channel names): keep them to one
+// printable line, line breaks as spaces and other control or non-ASCII bytes as '?'.
 std::string oneLine(std::string text) {
-    std::replace(text.begin(), text.end(), '\n', ' ');
+    constexpr size_t kMaxLength = 240;
+    for (char& c : text) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u < 0x20 || u >= 0x7f) c = u == '\n' || u == '\r' || u == '\t' ? ' ' : '?';
+    }
     while (!text.empty() && text.back() == ' ')
         text.pop_back();
+    if (text.size() > kMaxLength) text = text.substr(0, kMaxLength) + "...";
     return text;
 }
 
@@ -87,6 +95,12 @@ Result<ExrSize> preflight(const fs::path& path, const ExrReadLimits& limits) {
     exr_context_t ctx = nullptr;
     t_coreError.clear();
     exr_result_t rv = exr_start_read(&ctx, path.c_str(), &init);
+    // OpenEXR 3.1.5's core reports some damage through the handler and still succeeds: an
+    // attribute whose declared size is out of range, or whose type name is empty, is dropped
+    // and the header read goes on. The C++ layer that reads the file next does not drop it: it
+    // allocates the declared size first (a string attribute up to 2 GiB, zero-filled, for a
+    // file of a few hundred bytes). So any report refuses the file.
+    if (rv == EXR_ERR_SUCCESS && !t_coreError.empty()) rv = EXR_ERR_INVALID_ATTR;
     exr_storage_t storage = EXR_STORAGE_LAST_TYPE;
     exr_attr_box2i_t dw{};
     int32_t chunks = 0;
@@ -105,6 +119,118 @@ Result<ExrSize> preflight(const fs::path& path, const ExrReadLimits& limits) {
                         "over the limit of " + std::to_string(kMaxChunks));
     return checkSize(path, dw, limits);
 }
+
+// OpenEXR 3.1.5's C++ layer (Imf::Header::readFrom, behind checkOpenEXRFile and InputFile)
+// reads each attribute as its type says, not as its declared size says, and allocates what a
+// value declares before reading it: a string, an unknown (opaque) type, a string vector's
+// entries. Where the two disagree (a channel list one byte longer than declared), it reads
+// the next attribute from the wrong place and may take any four bytes as a size, up to 2 GiB,
+// where the core library (preflight) saw a good header. This walks the header(s) the way the
+// C++ layer does and refuses, before it runs, any value that does not take exactly its
+// declared size or declares more than the file holds.
+class HeaderWalk {
+public:
+    explicit HeaderWalk(const fs::path& path) : m_in(path, std::ios::binary) {
+        std::error_code ec;
+        m_left = fs::file_size(path, ec);
+        if (ec || !m_in) m_left = 0;
+    }
+    Result<void> check(const std::string& file) {
+        int32_t magic = 0, version = 0;
+        if (!readInt(magic) || !readInt(version)) return fail(file, "its header is truncated");
+        const bool multiPart = version & 0x1000;
+        for (;;) {
+            uint32_t attributes = 0;
+            for (std::string name, type;; ++attributes) {
+                if (!readName(name)) return fail(file, "its header is truncated or has a name over 255 bytes");
+                if (name.empty()) break;
+                int32_t size = 0;
+                if (!readName(type) || type.empty() || !readInt(size))
+                    return fail(file, "attribute '" + name + "' is truncated or has no type");
+                if (size < 0 || uint64_t(size) > m_left)
+                    return fail(file, "attribute '" + name + "' declares " + std::to_string(size) + " bytes, " +
+                                          std::to_string(m_left) + " are left in the file");
+                if (!value(type, uint64_t(size)))
+                    return fail(file, "attribute '" + name + "' (" + type + ") does not take its declared " +
+                                          std::to_string(size) + " bytes");
+            }
+            if (!multiPart || attributes == 0) return {};
+        }
+    }
+
+private:
+    std::ifstream m_in;
+    uint64_t m_left = 0;
+
+    static Result<void> fail(const std::string& file, const std::string& problem) {
+        return badInput(file + ": not a readable EXR (" + oneLine(problem) + ")");
+    }
+    bool read(void* out, uint64_t n) {
+        if (n > m_left || !m_in.read(static_cast<char*>(out), std::streamsize(n))) return false;
+        m_left -= n;
+        return true;
+    }
+    bool skip(uint64_t n) {
+        if (n > m_left || !m_in.seekg(std::streamoff(n), std::ios::cur)) return false;
+        m_left -= n;
+        return true;
+    }
+    bool readInt(int32_t& v) {
+        uint8_t b[4];
+        if (!read(b, 4)) return false;
+        v = int32_t(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24);
+        return true;
+    }
+    // Imf::Xdr::read(is, Name::MAX_LENGTH, name): up to 256 bytes up to a NUL; without one, throws.
+    bool readName(std::string& name) {
+        name.clear();
+        for (char c = 0; name.size() < 256;) {
+            if (!read(&c, 1)) return false;
+            if (c == 0) return true;
+            name += c;
+        }
+        return false;
+    }
+    // Reads one value of `type` as the C++ layer does; true when it takes exactly `size` bytes.
+    bool value(const std::string& type, uint64_t size) {
+        // clang-format off
+        static const std::pair<const char*, uint64_t> kFixed[] = {
+            {"box2i", 16}, {"box2f", 16}, {"compression", 1}, {"lineOrder", 1}, {"envmap", 1},
+            {"deepImageState", 1}, {"int", 4}, {"float", 4}, {"double", 8}, {"v2i", 8}, {"v2f", 8},
+            {"v2d", 16}, {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64},
+            {"m44d", 128}, {"rational", 8}, {"timecode", 8}, {"keycode", 28}, {"chromaticities", 32},
+            {"tiledesc", 9}};
+        // clang-format on
+        for (const auto& [name, bytes] : kFixed)
+            if (type == name) return size == bytes && skip(size);
+        if (type == "chlist") {                 // entries of a name and 16 bytes, then an empty name
+            const uint64_t end = m_left - size; // left in the file after the value
+            for (std::string channel;;) {
+                if (!readName(channel)) return false;
+                if (channel.empty()) return m_left == end;
+                if (!skip(16) || m_left < end) return false;
+            }
+        }
+        if (type == "preview") { // width, height, then 4 bytes a pixel
+            int32_t w = 0, h = 0;
+            return size >= 8 && readInt(w) && readInt(h) && 8 + 4 * uint64_t(uint32_t(w)) * uint32_t(h) == size &&
+                   skip(size - 8);
+        }
+        if (type == "stringvector") { // strings of a 4-byte length and the bytes, within `size`
+            for (uint64_t used = 0; used < size;) {
+                int32_t length = 0;
+                if (size - used < 4 || !readInt(length) || length < 0 || uint64_t(length) > size - used - 4 ||
+                    !skip(uint64_t(length)))
+                    return false;
+                used += 4 + uint64_t(length);
+            }
+            return true;
+        }
+        if (type == "floatvector") return size % 4 == 0 && skip(size);
+        if (type == "idmanifest") return size >= 4 && skip(size);
+        return skip(size); // string and unknown (opaque) types read `size` bytes
+    }
+};
 
 // Reads level 0 into RGBA float. For tiled files InputFile reads level (0, 0), the full
 // resolution of a mip-mapped or rip-mapped file. Throws (OpenEXR's exceptions) on damage.
@@ -184,6 +310,7 @@ Result<ImageF> readExr(const fs::path& path, const ExrReadLimits& limits) {
     if (!fs::is_regular_file(path, ec)) return badInput(path.string() + ": no such file");
     auto size = preflight(path, limits);
     if (!size) return size.error();
+    PENUMBRA_TRY(HeaderWalk(path).check(path.string()));
     // checkOpenEXRFile reads the file through OpenEXR's read paths with bounded memory and
     // stops at the first error. In 3.1.5 it returns true when it found a problem (the
     // header's comment says the opposite; the source returns "threw"). Its optional core

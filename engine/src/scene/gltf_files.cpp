@@ -36,6 +36,23 @@ Result<std::vector<uint8_t>> readFileLimited(const fs::path& path, const std::st
 
 namespace {
 
+// A URI as messages quote it. Percent-decoding (tinygltf's turns an invalid escape such as
+// "%YA" into any byte) and JSON escapes can put a line break or another control byte in it:
+// those become %XX again, so the message stays one line. Long ones are cut.
+std::string shownUri(const std::string& uri) {
+    constexpr size_t kMaxShown = 160;
+    static const char* kHex = "0123456789ABCDEF";
+    std::string out = "URI '";
+    for (size_t i = 0; i < uri.size() && i < kMaxShown; ++i) {
+        const auto c = static_cast<unsigned char>(uri[i]);
+        if (c < 0x20 || c == 0x7f)
+            out += {'%', kHex[c >> 4], kHex[c & 15]};
+        else
+            out += char(c);
+    }
+    return out + (uri.size() > kMaxShown ? "...'" : "'");
+}
+
 // The URI as written (after tinygltf's percent-decoding): it arrives joined to baseDir.
 // Refuses schemes, and what could leave the folder: absolute paths, "..", and symbolic links
 // that resolve outside (glTF 2.0 section 2.8 only defines relative references), unless
@@ -44,7 +61,7 @@ std::string refusal(const FileAccess& access, const std::string& joined, fs::pat
     const std::string prefix = access.baseDir.string() + "/";
     const bool inside = joined.compare(0, prefix.size(), prefix) == 0;
     const std::string uri = inside ? joined.substr(prefix.size()) : joined;
-    const std::string shown = "URI '" + uri + "'";
+    const std::string shown = shownUri(uri);
     if (uri.empty()) return "an empty URI";
     if (uri.find("://") != std::string::npos) return shown + " names a scheme; only relative file URIs are allowed";
     if (access.limits.urisOutsideFolder) {
@@ -83,7 +100,7 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
         std::string problem = refusal(access, joined, resolved);
         if (problem.empty()) {
             auto bytes = readFileLimited(
-                resolved, "URI '" + joined.substr(std::min(joined.size(), access.baseDir.string().size() + 1)) + "'",
+                resolved, shownUri(joined.substr(std::min(joined.size(), access.baseDir.string().size() + 1))),
                 access.limits.fileBytes);
             if (bytes) {
                 *out = std::move(bytes.value());
@@ -121,13 +138,25 @@ bool captureImage(tinygltf::Image* image, int index, std::string*, std::string*,
     return true;
 }
 
+namespace {
+// stb_image's reason for an unknown PNG chunk quotes the chunk's four type bytes as the file
+// has them (any byte, a line break too): keep it one printable line.
+std::string stbReason() {
+    const char* r = stbi_failure_reason();
+    std::string reason = r ? r : "unknown error";
+    for (char& c : reason)
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    return reason;
+}
+} // namespace
+
 Result<Image> decodeImage(const std::string& where, const uint8_t* bytes, size_t size, const GltfLimits& limits) {
     if (size == 0 || size > size_t(INT_MAX)) return badInput(where + ": image data size " + std::to_string(size));
     int w = 0, h = 0, comp = 0;
     const int len = int(size);
     // Dimensions first, so a header declaring a huge image allocates nothing.
     if (!stbi_info_from_memory(bytes, len, &w, &h, &comp))
-        return badInput(where + ": cannot decode (" + std::string(stbi_failure_reason()) + ")");
+        return badInput(where + ": cannot decode (" + stbReason() + ")");
     const std::string size2 = where + ": " + std::to_string(w) + "x" + std::to_string(h);
     if (w <= 0 || h <= 0) return badInput(size2 + " is not an image size");
     if (uint32_t(w) > limits.imageSide || uint32_t(h) > limits.imageSide)
@@ -137,7 +166,7 @@ Result<Image> decodeImage(const std::string& where, const uint8_t* bytes, size_t
     // 8-bit RGBA always; stb_image reduces 16-bit PNGs to 8 bits (keeping the high byte),
     // which is all the 8-bit texture path stores.
     stbi_uc* texels = stbi_load_from_memory(bytes, len, &w, &h, &comp, 4);
-    if (!texels) return badInput(where + ": cannot decode (" + std::string(stbi_failure_reason()) + ")");
+    if (!texels) return badInput(where + ": cannot decode (" + stbReason() + ")");
     Image img;
     img.width = uint32_t(w);
     img.height = uint32_t(h);

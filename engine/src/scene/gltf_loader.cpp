@@ -65,6 +65,8 @@ Result<void> checkGlb(const std::string& file, const std::vector<uint8_t>& b) {
 std::string firstLine(const std::string& s) {
     constexpr size_t kMaxLength = 240;
     std::string line = s.substr(0, s.find('\n'));
+    for (char& c : line) // a quoted URI may hold a carriage return or another control byte
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
     while (!line.empty() && (line.back() == '\r' || line.back() == ' '))
         line.pop_back();
     if (line.size() > kMaxLength) line = line.substr(0, kMaxLength) + "...";
