@@ -34,7 +34,7 @@ test-asan:
 # fuzz preset's build, then each target for FUZZ_SECONDS under ASan and UBSan.
 FUZZ_SECONDS ?= 60
 fuzz: deps
-	@bash scripts/install-fuzz-deps.sh
+	@bash scripts/install-deps.sh --fuzz
 	@cmake --preset fuzz >/dev/null
 	@cmake --build --preset fuzz -j $(JOBS)
 	@bash tests/fuzz/run-fuzzers.sh build/fuzz $(FUZZ_SECONDS)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian/Ubuntu packages Penumbra builds and tests with, only those missing.
+# Installs the Debian/Ubuntu packages Penumbra builds and tests with (or, with --fuzz, those
+# make fuzz adds), only those missing.
 # Uses apt-get directly as root, sudo otherwise; says what it installed (or that nothing was
 # needed). Idempotent: a second run installs nothing and touches no package index.
 set -euo pipefail
@@ -24,6 +25,12 @@ packages=(
   # bench only: penumbra-bench bvh compares against Embree 3 (skipped when it is missing)
   libembree-dev
 )
+
+# `install-deps.sh --fuzz`: only what `make fuzz` needs besides, Debian's clang and its
+# libFuzzer runtime (clang 14). The normal build, its tests and CI use GCC and never need them.
+if [ "${1:-}" = "--fuzz" ]; then
+  packages=(clang libclang-rt-14-dev)
+fi
 
 if ! command -v dpkg-query >/dev/null 2>&1; then
   echo "install-deps: this is not a Debian/Ubuntu system; install the equivalents of: ${packages[*]}" >&2

@@ -4,7 +4,7 @@
 # under ASan and UBSan, the engine included. Only the fuzz targets link libFuzzer itself.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "PENUMBRA_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
-                      "use the fuzz preset (cmake --preset fuzz) after scripts/install-fuzz-deps.sh")
+                      "use the fuzz preset (cmake --preset fuzz) after scripts/install-deps.sh --fuzz")
 endif()
 
 set(PENUMBRA_FUZZ_COMPILE_OPTIONS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined

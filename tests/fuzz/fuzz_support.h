@@ -15,6 +15,8 @@ namespace penumbra::fuzz {
 // A fresh folder <$TMPDIR or /tmp>/penumbra-fuzz-XXXXXX for one process's inputs.
 std::filesystem::path makeScratchDir();
 void removeScratchDir(const std::filesystem::path& dir);
+// The fuzz targets' scratch folder, made at LLVMFuzzerInitialize (fuzz_target.cpp).
+const std::filesystem::path& targetScratchDir();
 
 // "input.glb" when the bytes start with the GLB magic "glTF", else "input.gltf": the loader
 // decides by the magic too, but a name with the right extension keeps messages honest.

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "fuzz_support.h"
@@ -18,6 +19,17 @@ extern "C" const char* __asan_default_options() {
 }
 
 namespace penumbra::fuzz {
+
+namespace {
+std::filesystem::path g_dir;
+void removeDir() {
+    removeScratchDir(g_dir);
+}
+} // namespace
+
+const std::filesystem::path& targetScratchDir() {
+    return g_dir;
+}
 
 void requireCleanResult(const Result<void>& result) {
     static const bool verbose = std::getenv("PENUMBRA_FUZZ_VERBOSE") != nullptr;
@@ -33,3 +45,10 @@ void requireCleanResult(const Result<void>& result) {
 }
 
 } // namespace penumbra::fuzz
+
+// One scratch folder per fuzzing process, for the input file each run writes.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    penumbra::fuzz::g_dir = penumbra::fuzz::makeScratchDir();
+    std::atexit(penumbra::fuzz::removeDir);
+    return 0;
+}
