@@ -45,24 +45,28 @@ struct Input {
     std::string testName; // the relative path with every other character as '_', unique
 };
 
-// tests/fuzz/{corpus,regressions}/{gltf,exr}/*, in path order; notes (README*, LICENSE*,
-// dot files) are not inputs.
+// tests/fuzz/{corpus,regressions}/{gltf,exr}/*, then the damaged EXR files of tests/data
+// (and of the shared asset folder beside the checkout, where there is one), in path order;
+// notes (README*, LICENSE*, dot files) are not inputs.
 std::vector<Input> findInputs() {
     std::vector<Input> inputs;
     const fs::path root = PENUMBRA_FUZZ_DIR;
+    std::vector<std::pair<fs::path, Loader>> dirs;
     for (const char* set : {"corpus", "regressions"})
-        for (const auto& [folder, loader] : {std::pair{"gltf", Loader::Gltf}, std::pair{"exr", Loader::Exr}}) {
-            const fs::path dir = root / set / folder;
-            std::error_code ec;
-            if (!fs::is_directory(dir, ec)) continue;
-            for (const auto& e : fs::directory_iterator(dir)) {
-                const std::string name = e.path().filename().string();
-                if (!e.is_regular_file() || name[0] == '.' || name.rfind("README", 0) == 0 ||
-                    name.rfind("LICENSE", 0) == 0)
-                    continue;
-                inputs.push_back({e.path(), fs::relative(e.path(), root).string(), loader});
-            }
+        for (const auto& [folder, loader] : {std::pair{"gltf", Loader::Gltf}, std::pair{"exr", Loader::Exr}})
+            dirs.emplace_back(root / set / folder, loader);
+    dirs.emplace_back(root / ".." / "data" / "damaged-exr", Loader::Exr);
+    dirs.emplace_back(root / ".." / ".." / ".." / "shared" / "assets" / "damaged-exr", Loader::Exr);
+    for (const auto& [dir, loader] : dirs) {
+        std::error_code ec;
+        if (!fs::is_directory(dir, ec)) continue;
+        for (const auto& e : fs::directory_iterator(dir)) {
+            const std::string name = e.path().filename().string();
+            if (!e.is_regular_file() || name[0] == '.' || name.rfind("README", 0) == 0 || name.rfind("LICENSE", 0) == 0)
+                continue;
+            inputs.push_back({e.path(), fs::relative(e.path(), root).string(), loader});
         }
+    }
     std::sort(inputs.begin(), inputs.end(), [](const Input& a, const Input& b) { return a.path < b.path; });
     std::vector<std::string> taken;
     for (Input& in : inputs) {
