@@ -87,3 +87,25 @@ TEST_F(DeviceFault, ALostDeviceIsReportedAndRefusedFromThenOn) {
     EXPECT_EQ(r->validationMessageCount(), 0u);
     // Destroyed here, prepared scene first: no crash, no hang, no validation message.
 }
+
+// A scene larger than the device binds is refused before anything is built, naming the limit
+// (lavapipe binds 128 MiB per storage buffer: 1.8 million world-space vertices of 76 bytes).
+TEST_F(DeviceFault, ASceneLargerThanTheDeviceBindsIsRefused) {
+    Scene scene = makeDemoScene();
+    const uint32_t copies = 600000; // one triangle each: 1.8 million vertices, 137 MB
+    Mesh tri;
+    tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    tri.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    tri.indices = {0, 1, 2};
+    scene.meshes.push_back(tri);
+    scene.instances.reserve(scene.instances.size() + copies);
+    for (uint32_t i = 0; i < copies; ++i)
+        scene.instances.push_back({uint32_t(scene.meshes.size() - 1), glm::mat4(1.0f)});
+    auto prepared = test::renderer().prepare(scene);
+    if (prepared.ok()) GTEST_SKIP() << "this device binds more than 137 MB per storage buffer";
+    EXPECT_EQ(prepared.error().kind, ErrorKind::Unsupported);
+    EXPECT_TRUE(contains(prepared.error().message, "MiB of vertex data in one storage buffer"))
+        << prepared.error().message;
+    EXPECT_TRUE(contains(prepared.error().message, "maxStorageBufferRange")) << prepared.error().message;
+    EXPECT_TRUE(test::renderer().prepare(makeDemoScene()).ok()); // and the renderer goes on
+}

@@ -105,6 +105,23 @@ void appendVertices(const Mesh& m, const glm::mat4& worldFromLocal, std::vector<
 Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
                                   const TextureSetLayout& textureLayout, const Scene& scene,
                                   const WorldTriangles& world) {
+    // What the device binds, checked before anything is built: vertices and indices are one
+    // storage buffer each, the per-triangle emitter probabilities one texel buffer.
+    const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
+    const uint64_t triangles = world.indices.size() / 3;
+    const std::pair<const char*, uint64_t> storage[] = {
+        {"vertex", uint64_t(world.positions.size()) * sizeof(gpu::VertexGpu)},
+        {"index", uint64_t(world.indices.size()) * sizeof(uint32_t)}};
+    for (const auto& [what, bytes] : storage)
+        if (bytes > limits.maxStorageBufferRange)
+            return unsupported("scene: " + std::to_string(triangles) + " triangles need " +
+                               std::to_string(bytes >> 20) + " MiB of " + what + " data in one storage buffer; " +
+                               ctx.deviceInfo().name + " binds at most " +
+                               std::to_string(limits.maxStorageBufferRange >> 20) + " MiB (maxStorageBufferRange)");
+    if (triangles > limits.maxTexelBufferElements)
+        return unsupported("scene: " + std::to_string(triangles) + " triangles, more than " + ctx.deviceInfo().name +
+                           "'s texel buffers hold (maxTexelBufferElements " +
+                           std::to_string(limits.maxTexelBufferElements) + ")");
     const PreparedTextures prepared = prepareTextures(scene);
     // Instances are flattened into world space: one vertex buffer for all, in the order of
     // `world`, whose indices (the BVH's triangle order) index it as they index its positions.
