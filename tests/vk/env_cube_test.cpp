@@ -33,7 +33,7 @@ Result<CubeLevels> buildAndRead(test::ComputeDevice& d, const Environment& env, 
     render::GpuScene scene;
     const gpu::EnvironmentGpu uniforms = render::environmentUniforms(env);
     const vk::BufferUpload parts[] = {
-        {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &scene.environment}};
+        {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &scene.environment}};
     PENUMBRA_TRY(vk::uploadBuffers(*d.ctx, *d.alloc, d.submitter, parts));
     auto map = render::EnvironmentMap::upload(*d.ctx, *d.alloc, d.submitter, env);
     PENUMBRA_TRY(map);
