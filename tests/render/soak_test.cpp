@@ -42,9 +42,21 @@ double floorOf(const std::vector<double>& readings, size_t last, size_t window) 
     return *std::min_element(readings.begin() + ptrdiff_t(first), readings.begin() + ptrdiff_t(last));
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer keeps freed blocks resident in its quarantine (256 MB by default), so the
+// resident set grows with every allocation however flat the program's own use is (measured:
+// +27% over 250 accumulated frames). The asan build checks leaks with LeakSanitizer instead;
+// the release build checks the resident set.
+constexpr bool kResidentSetMeaningful = false;
+#else
+constexpr bool kResidentSetMeaningful = true;
+#endif
+
 ::testing::AssertionResult flat(double warm, double end) {
     const double pct = 100.0 * (end - warm) / warm;
-    auto r = pct < kMaxGrowthPercent ? ::testing::AssertionSuccess() : ::testing::AssertionFailure();
+    auto r = pct < kMaxGrowthPercent || !kResidentSetMeaningful ? ::testing::AssertionSuccess()
+                                                                : ::testing::AssertionFailure();
+    if (!kResidentSetMeaningful) r << "(not checked under AddressSanitizer) ";
     return r << "RSS floor " << warm / kMiB << " MiB after the warm-up, " << end / kMiB
              << " MiB at the end: " << (end - warm) / kMiB << " MiB (" << pct << "%; bound " << kMaxGrowthPercent
              << "%)";
