@@ -34,7 +34,6 @@ struct OverlayActions {
     bool vsyncChanged = false;
     bool screenshot = false;
     bool frameScene = false;
-    bool toggleFly = false;
 };
 
 OverlayActions drawOverlay(OverlayState& state);

@@ -630,9 +630,6 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     if (screenshot) PENUMBRA_TRY(writeScreenshot(screenshotPath, *m_last));
 
     // What the panel asked for, for the next frame.
-    if (act.toggleFly)
-        m_camera.setMode(m_camera.mode() == CameraControl::Mode::Fly ? CameraControl::Mode::Orbit
-                                                                     : CameraControl::Mode::Fly);
     if (act.frameScene) m_camera.reset(framingCamera(m_scene, m_camera.camera().yFov), m_radius);
     if (act.screenshot) m_screenshotRequested = true;
     if (act.vsyncChanged) m_o.vsync = m_overlay.vsync, m_recreate = true;
