@@ -3,6 +3,7 @@ add_library(penumbra STATIC
   src/accel/bvh.cpp
   src/accel/bvh_flatten.cpp
   src/features/feature_set.cpp
+  src/settings/settings.cpp
   src/vk/check.cpp
   src/vk/commands.cpp
   src/vk/context.cpp

@@ -25,6 +25,7 @@
 #include "render/gpu_scene.h"
 #include "render/passes.h"
 #include "render/variants.h"
+#include "settings/settings.h"
 #include "scene/world_triangles.h"
 #include "shared/brdf.h"
 #include "shared/normal_mapping.h"
@@ -40,144 +41,6 @@
 
 namespace penumbra {
 
-namespace {
-
-// Each settings enum's values and their names, once: toString and the parse functions both
-// read these tables.
-template <typename E> struct Named {
-    E value;
-    std::string_view name;
-};
-
-constexpr Named<OutputEncoding> kEncodings[] = {{OutputEncoding::SrgbFramebuffer, "srgb-framebuffer"},
-                                                {OutputEncoding::SrgbExact, "srgb-exact"},
-                                                {OutputEncoding::Pow22, "pow22"},
-                                                {OutputEncoding::Linear, "linear"}};
-constexpr Named<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"},
-                                            {BrdfModel::BlinnPhong, "blinn-phong"},
-                                            {BrdfModel::Beckmann, "beckmann"},
-                                            {BrdfModel::GgxCorrelated, "ggx-correlated"},
-                                            {BrdfModel::GgxCookTorrance, "ggx-cook-torrance"},
-                                            {BrdfModel::BeckmannCookTorrance, "beckmann-cook-torrance"},
-                                            {BrdfModel::BeckmannCorrelated, "beckmann-correlated"}};
-constexpr Named<NormalStrategy> kNormalStrategies[] = {{NormalStrategy::None, "none"},
-                                                       {NormalStrategy::Flip, "flip"},
-                                                       {NormalStrategy::Keller, "keller"},
-                                                       {NormalStrategy::Switch, "switch"},
-                                                       {NormalStrategy::Microfacet, "microfacet"}};
-constexpr Named<Tonemap> kTonemaps[] = {
-    {Tonemap::None, "none"}, {Tonemap::Reinhard, "reinhard"}, {Tonemap::Aces, "aces"}};
-constexpr Named<Quality> kQualities[] = {
-    {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
-constexpr Named<LightSampling> kLightSamplings[] = {
-    {LightSampling::Mis, "mis"}, {LightSampling::Brdf, "brdf"}, {LightSampling::Nee, "nee"}};
-constexpr Named<EnvironmentSampling> kEnvironmentSamplings[] = {{EnvironmentSampling::Auto, "auto"},
-                                                                {EnvironmentSampling::Uniform, "uniform"},
-                                                                {EnvironmentSampling::Table, "table"},
-                                                                {EnvironmentSampling::Sphere, "sphere"}};
-constexpr Named<DepthOfField> kDepthOfFields[] = {{DepthOfField::ThinLens, "thin-lens"},
-                                                  {DepthOfField::Gather, "gather"}};
-constexpr Named<SampleSequence> kSampleSequences[] = {{SampleSequence::Independent, "independent"},
-                                                      {SampleSequence::Sobol, "sobol"}};
-constexpr Named<BvhQuality> kBvhQualities[] = {{BvhQuality::Sah, "sah"}, {BvhQuality::Fast, "fast"}};
-constexpr Named<DebugView> kDebugViews[] = {{DebugView::None, "none"},
-                                            {DebugView::Depth, "depth"},
-                                            {DebugView::ShadingNormal, "shading-normal"},
-                                            {DebugView::GeometricNormal, "geometric-normal"},
-                                            {DebugView::BaseColor, "base-color"},
-                                            {DebugView::Metallic, "metallic"},
-                                            {DebugView::Roughness, "roughness"},
-                                            {DebugView::Specular, "specular"},
-                                            {DebugView::Emission, "emission"},
-                                            {DebugView::MaterialId, "material-id"},
-                                            {DebugView::TriangleId, "triangle-id"},
-                                            {DebugView::Barycentrics, "barycentrics"},
-                                            {DebugView::PathLength, "path-length"}};
-
-template <typename E, size_t N> std::string_view nameIn(const Named<E> (&table)[N], E v) {
-    for (const Named<E>& n : table)
-        if (n.value == v) return n.name;
-    return "?";
-}
-
-template <typename E, size_t N> std::optional<E> valueIn(const Named<E> (&table)[N], std::string_view s) {
-    for (const Named<E>& n : table)
-        if (n.name == s) return n.value;
-    return std::nullopt;
-}
-
-} // namespace
-
-std::string_view toString(OutputEncoding e) {
-    return nameIn(kEncodings, e);
-}
-std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
-    return valueIn(kEncodings, s);
-}
-std::string_view toString(BrdfModel m) {
-    return nameIn(kBrdfModels, m);
-}
-std::optional<BrdfModel> parseBrdfModel(std::string_view s) {
-    return valueIn(kBrdfModels, s);
-}
-std::string_view toString(NormalStrategy n) {
-    return nameIn(kNormalStrategies, n);
-}
-std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
-    return valueIn(kNormalStrategies, s);
-}
-std::string_view toString(Tonemap t) {
-    return nameIn(kTonemaps, t);
-}
-std::optional<Tonemap> parseTonemap(std::string_view s) {
-    return valueIn(kTonemaps, s);
-}
-std::string_view toString(Quality q) {
-    return nameIn(kQualities, q);
-}
-std::optional<Quality> parseQuality(std::string_view s) {
-    return valueIn(kQualities, s);
-}
-std::string_view toString(LightSampling l) {
-    return nameIn(kLightSamplings, l);
-}
-std::optional<LightSampling> parseLightSampling(std::string_view s) {
-    return valueIn(kLightSamplings, s);
-}
-std::string_view toString(EnvironmentSampling e) {
-    return nameIn(kEnvironmentSamplings, e);
-}
-std::optional<EnvironmentSampling> parseEnvironmentSampling(std::string_view s) {
-    return valueIn(kEnvironmentSamplings, s);
-}
-std::string_view toString(DepthOfField d) {
-    return nameIn(kDepthOfFields, d);
-}
-std::optional<DepthOfField> parseDepthOfField(std::string_view s) {
-    return valueIn(kDepthOfFields, s);
-}
-std::string_view toString(SampleSequence v) {
-    return nameIn(kSampleSequences, v);
-}
-std::optional<SampleSequence> parseSampleSequence(std::string_view v) {
-    return valueIn(kSampleSequences, v);
-}
-std::string_view toString(BvhQuality b) {
-    return nameIn(kBvhQualities, b);
-}
-std::optional<BvhQuality> parseBvhQuality(std::string_view s) {
-    return valueIn(kBvhQualities, s);
-}
-std::string_view toString(DebugView v) {
-    return nameIn(kDebugViews, v);
-}
-std::optional<DebugView> parseDebugView(std::string_view s) {
-    return valueIn(kDebugViews, s);
-}
-
-bool isDataView(DebugView v) {
-    return v != DebugView::None && v != DebugView::BaseColor && v != DebugView::Specular && v != DebugView::Emission;
-}
 
 namespace {
 
@@ -203,43 +66,6 @@ glm::mat4 clipFromWorld(const Camera& cam, float aspect) {
     return proj * glm::lookAtRH(cam.position, cam.target, cam.up);
 }
 
-Result<void> validateSettings(const RenderSettings& s) {
-    if (s.width == 0 || s.height == 0 || s.width > RenderSettings::kMaxDimension ||
-        s.height > RenderSettings::kMaxDimension)
-        return badInput("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " is outside 1.." +
-                        std::to_string(RenderSettings::kMaxDimension));
-    if (s.spp == 0 || s.spp > RenderSettings::kMaxSpp)
-        return badInput("spp " + std::to_string(s.spp) + " is outside 1.." + std::to_string(RenderSettings::kMaxSpp));
-    if (!std::isfinite(s.exposure) || std::fabs(s.exposure) > 64.0f) return badInput("exposure must be within +-64 EV");
-    if (s.maxDepth == 0 || s.maxDepth > RenderSettings::kMaxDepth)
-        return badInput("max depth " + std::to_string(s.maxDepth) + " is outside 1.." +
-                        std::to_string(RenderSettings::kMaxDepth));
-    if (s.rouletteDepth == 0) return badInput("Russian roulette depth must be at least 1");
-    if (!(s.radianceClamp >= 0.0f) || std::isinf(s.radianceClamp))
-        return badInput("radiance clamp must be a finite number >= 0 (0: off)");
-    if (s.apertureRadius && !(*s.apertureRadius >= 0.0f && *s.apertureRadius < 1e4f))
-        return badInput("aperture radius must be a number of metres in 0..1e4");
-    if (s.focusDistance && !(*s.focusDistance > 0.0f && *s.focusDistance < 1e7f))
-        return badInput("focus distance must be a number of metres in (0, 1e7)");
-    if (s.apertureBlades == 1 || s.apertureBlades == 2 || s.apertureBlades > 64)
-        return badInput("aperture blades " + std::to_string(s.apertureBlades) + " is not 0 (a disc) or 3..64");
-    if (s.focusAt && (s.focusAt->x >= s.width || s.focusAt->y >= s.height))
-        return badInput("focus-at pixel (" + std::to_string(s.focusAt->x) + ", " + std::to_string(s.focusAt->y) +
-                        ") is outside the " + std::to_string(s.width) + "x" + std::to_string(s.height) + " image");
-    for (uint32_t e = 0; e < 32; ++e) {
-        if ((s.forcedEffects & (1u << e)) == 0) continue;
-        if (e >= kEffectCount) return badInput("forced effect bit " + std::to_string(e) + " names no effect");
-        if (!isForceable(Effect(e)))
-            return badInput("effect " + std::string(toString(Effect(e))) + " cannot be forced on");
-    }
-    if (s.debugView == DebugView::PathLength && s.quality == Quality::Raster)
-        return badInput("debug view path-length needs path tracing: quality hybrid or reference");
-    const uint32_t c = s.environmentCubeSize;
-    if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
-        return badInput("environment cube size " + std::to_string(c) +
-                        " is not 0 (automatic) or a power of two in 16..4096");
-    return {};
-}
 
 bool isSrgbFormat(VkFormat f) {
     return f == VK_FORMAT_R8G8B8A8_SRGB || f == VK_FORMAT_B8G8R8A8_SRGB;
@@ -262,20 +88,6 @@ Result<void> checkHostImage(const HostImage& t, const RenderSettings& s) {
         return badInput("host image: newLayout must be a layout an image can be left in");
     return {};
 }
-
-// The enums number their values as the shaders' constants do.
-static_assert(uint32_t(NormalStrategy::None) == gpu::kNormalStrategyNone &&
-              uint32_t(NormalStrategy::Flip) == gpu::kNormalStrategyFlip &&
-              uint32_t(NormalStrategy::Keller) == gpu::kNormalStrategyKeller &&
-              uint32_t(NormalStrategy::Switch) == gpu::kNormalStrategySwitch &&
-              uint32_t(NormalStrategy::Microfacet) == gpu::kNormalStrategyMicrofacet);
-static_assert(uint32_t(BrdfModel::Ggx) == gpu::kBrdfGgx && uint32_t(BrdfModel::BlinnPhong) == gpu::kBrdfBlinnPhong &&
-              uint32_t(BrdfModel::Beckmann) == gpu::kBrdfBeckmann &&
-              uint32_t(BrdfModel::GgxCorrelated) == gpu::kBrdfGgxCorrelated &&
-              uint32_t(BrdfModel::GgxCookTorrance) == gpu::kBrdfGgxCookTorrance &&
-              uint32_t(BrdfModel::BeckmannCookTorrance) == gpu::kBrdfBeckmannCookTorrance &&
-              uint32_t(BrdfModel::BeckmannCorrelated) == gpu::kBrdfBeckmannCorrelated &&
-              std::size(kBrdfModels) == gpu::kBrdfModelCount);
 
 uint32_t normalStrategyOf(const RenderSettings& s) {
     return uint32_t(s.normalStrategy);
