@@ -1,4 +1,4 @@
-// Display encodings of linear values (SEED-NOTES section 1). Inputs are clamped to [0, 1]
+// Display encodings of linear values (docs/techniques.md, section 1). Inputs are clamped to [0, 1]
 // first, as a UNORM write would, so pow never sees a negative base.
 #ifndef PENUMBRA_LIB_COLOR_GLSL
 #define PENUMBRA_LIB_COLOR_GLSL
@@ -19,7 +19,7 @@ vec3 decodeSrgbExact(vec3 encoded) {
     return mix(hi, lo, lessThanEqual(x, vec3(0.04045)));
 }
 
-// The lecture's gamma correction for a display with gamma 2.2.
+// The lecture's gamma correction for a display with gamma 2.2 (docs/techniques.md, section 1).
 vec3 encodePow22(vec3 linear) { return pow(clamp(linear, 0.0, 1.0), vec3(1.0 / 2.2)); }
 
 #endif

@@ -1,4 +1,4 @@
-// Microfacet BRDFs, f = F G D / (4 (N.L)(N.V)) (SEED-NOTES section 5), in the two models
+// Microfacet BRDFs, f = F G D / (4 (N.L)(N.V)) (docs/techniques.md, section 5), in the two models
 // `--brdf` selects, and glTF's metallic-roughness material built on them (glTF 2.0
 // Appendix B, with KHR_materials_specular). Shared by the raster shading, the path tracer
 // and the CPU tests that check both against the formulas.
@@ -133,11 +133,11 @@ PENUMBRA_FN float blinnPhongExponent(float alpha) {
     return max(2.0f / (alpha * alpha) - 2.0f, 0.0f);
 }
 
-// The lecture's Blinn-Phong distribution: (e + 2) / (2 pi) (N.H)^e; normalised so that
-// D (N.H) integrates to 1 over the hemisphere of half vectors. (N.H)^e is evaluated as
-// exp(e ln cos) with ln cos = log(1 - sin^2) / 2 from sin^2 = |N x H|^2 (its series where
-// sin^2 is small): e reaches 2e6 for the smoothest surfaces, where pow(N.H, e) would
-// multiply N.H's rounding error by e.
+// The lecture's Blinn-Phong distribution (docs/techniques.md, section 5.2): (e + 2) / (2 pi)
+// (N.H)^e; normalised so that D (N.H) integrates to 1 over the hemisphere of half vectors.
+// (N.H)^e is evaluated as exp(e ln cos) with ln cos = log(1 - sin^2) / 2 from sin^2 =
+// |N x H|^2 (its series where sin^2 is small): e reaches 2e6 for the smoothest surfaces,
+// where pow(N.H, e) would multiply N.H's rounding error by e.
 PENUMBRA_FN float blinnPhongD(float nh, float sin2, float e) {
     if (nh <= 0.0f) return 0.0f;
     float x = clamp(sin2, 0.0f, 1.0f);

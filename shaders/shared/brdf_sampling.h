@@ -1,5 +1,6 @@
 // Sampling routines matched to shared/brdf.h's materialBrdf, with their pdfs, for the path
-// tracer: every lobe has a sampler and the pdf of exactly that sampler (SEED-NOTES section 5).
+// tracer: every lobe has a sampler and the pdf of exactly that sampler (docs/techniques.md,
+// section 5.6).
 //   diffuse:      cosine-weighted hemisphere about n, pdf cos / pi;
 //   GGX:          the distribution of visible normals (Heitz 2018), pdf D G1(v) / (4 N.V);
 //   Blinn-Phong:  half vectors with pdf D (N.H), cos theta_h = (1 - u)^(1 / (e + 2)),

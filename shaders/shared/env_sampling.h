@@ -1,4 +1,4 @@
-// Importance sampling of a lat-long environment map (SEED-NOTES section 3): texels are
+// Importance sampling of a lat-long environment map (docs/techniques.md, section 3.3): texels are
 // chosen in proportion to luminance x sin(polar angle) through an alias table (Walker and
 // Vose: O(1) per sample, no search), then a point uniform in the texel's (s, t) rectangle.
 // That density is piecewise constant in (s, t), so in solid angle it is

@@ -1,4 +1,5 @@
-// The "tessellated sphere" environment light (the lecture's alternative to texel sampling):
+// The "tessellated sphere" environment light (the lecture's alternative to texel sampling;
+// docs/techniques.md, section 3.4):
 // a regular octahedron |x| + |y| + |z| = 1 whose 8 faces are cut into an N x N triangular
 // grid (8 N^2 triangles), its vertices pushed onto the unit sphere; each triangle stays flat
 // between its three unit vertices and carries the environment's luminance integrated over

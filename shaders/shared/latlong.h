@@ -1,6 +1,7 @@
-// Direction <-> lat-long (equirectangular) map coordinates, the lecture's convention, and
-// rotation about +y. Compiles as GLSL and as C++ (GLM), so the CPU tests check the code the
-// GPU runs. World space: right-handed, +y up. README.md "Environment maps" documents this.
+// Direction <-> lat-long (equirectangular) map coordinates, the lecture's convention
+// (docs/techniques.md, section 3.1), and rotation about +y. Compiles as GLSL and as C++ (GLM),
+// so the CPU tests check the code the GPU runs. World space: right-handed, +y up. README.md
+// "Environment maps" documents this.
 #ifndef PENUMBRA_SHARED_LATLONG_H
 #define PENUMBRA_SHARED_LATLONG_H
 #include "shared/compat.h"

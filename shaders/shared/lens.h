@@ -1,4 +1,4 @@
-// The thin-lens camera (SEED-NOTES section 2): primary rays start at a uniform point on the
+// The thin-lens camera (docs/techniques.md, section 2): primary rays start at a uniform point on the
 // aperture and pass through the pixel's point on the focal plane, a true plane at the focus
 // distance along the view axis. The aperture is a disc (concentric mapping, Shirley and
 // Chiu 1997) or a regular n-gon (one of its n triangles picked uniformly, then a uniform

@@ -1,6 +1,7 @@
-// Multiple importance sampling (SEED-NOTES section 3): the power heuristic with exponent 2,
-// the lecture's Mis2, weighting a sample of one strategy (pdf a) against another (pdf b) that
-// could have produced the same direction. Shared by the path tracer and the CPU tests.
+// Multiple importance sampling (docs/techniques.md, section 3.5): the power heuristic with
+// exponent 2, the lecture's Mis2, weighting a sample of one strategy (pdf a) against another
+// (pdf b) that could have produced the same direction. Shared by the path tracer and the CPU
+// tests.
 #ifndef PENUMBRA_SHARED_MIS_H
 #define PENUMBRA_SHARED_MIS_H
 #include "shared/compat.h"

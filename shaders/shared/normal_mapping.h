@@ -1,6 +1,6 @@
 // Tangent-space normal mapping (glTF 2.0 3.9.3: +X right, +Y up in the image, +Z out of the
 // surface; the bitangent is cross(normal, tangent) * tangent.w) and the shading-normal
-// strategies `--normal-strategy` selects (SEED-NOTES section 4). Shared by the raster pass,
+// strategies `--normal-strategy` selects (docs/techniques.md, section 4). Shared by the raster pass,
 // the path tracer and the CPU tests.
 #ifndef PENUMBRA_SHARED_NORMAL_MAPPING_H
 #define PENUMBRA_SHARED_NORMAL_MAPPING_H

@@ -1,6 +1,7 @@
 // The raster stage end to end: the G-buffer's hit rebuilds the point each view ray meets,
 // every G-buffer channel as a debug view against its golden, and goldens for the skybox, the
-// normal-mapped plane, and a row of the lecture's metals under one light and under the sky.
+// normal-mapped plane, and a row of the lecture's metals (docs/techniques.md, section 5.8) under
+// one light and under the sky.
 // Every golden is also checked for content, so a black or flat image cannot pass.
 #include <cmath>
 #include <cstdio>
@@ -81,7 +82,7 @@ Mesh sphere(uint32_t material, uint32_t rings = 24, uint32_t segments = 48) {
     return m;
 }
 
-// The lecture's five metals (SEED-NOTES section 5) in a row, seen from the front.
+// The lecture's five metals (docs/techniques.md, section 5.8) in a row, seen from the front.
 Scene metalRow(bool underSky) {
     const glm::vec3 ks[] = {{0.56f, 0.57f, 0.58f},
                             {0.95f, 0.64f, 0.54f},

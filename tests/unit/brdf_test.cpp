@@ -97,6 +97,7 @@ TEST(Brdf, CorrelatedSmithIsAtLeastTheSeparableProduct) {
 }
 
 TEST(Brdf, LectureBlinnPhongDistributionIsNormalised) {
+    // The lecture's Blinn-Phong exponents: docs/techniques.md, section 5.9.
     for (float e : {1.0f, 10.0f, 50.0f, 500.0f}) { // the lecture's exponents
         const double integral =
             hemisphereIntegral([&](double u) { return double(gpu::blinnPhongD(float(u), float(1.0 - u * u), e)) * u; });
@@ -108,6 +109,7 @@ TEST(Brdf, LectureBlinnPhongDistributionIsNormalised) {
 }
 
 TEST(Brdf, FresnelAndGeometryLimits) {
+    // The lecture's metal table: docs/techniques.md, section 5.8.
     const vec3 ks(0.95f, 0.64f, 0.54f); // the lecture's copper
     const vec3 head = gpu::schlickF(ks, 1.0f), grazing = gpu::schlickF(ks, 0.0f);
     for (int c = 0; c < 3; ++c) {
@@ -192,7 +194,7 @@ TEST(Brdf, HardArgumentsStayFinite) {
 TEST(Brdf, LecturePresets) {
     // The metal table by name, and the lecture's Blinn-Phong exponents through the roughness
     // conversion: roughnessForBlinnPhongExponent(e) gives a material whose Blinn-Phong lobe is
-    // exactly the lecture's (e + 2) / (2 pi) (N.H)^e.
+    // exactly the lecture's (e + 2) / (2 pi) (N.H)^e (docs/techniques.md, sections 5.8, 5.9).
     const char* names[] = {"iron", "copper", "gold", "aluminum", "silver"};
     for (const char* name : names) {
         const auto m = parseMetalPreset(name);

@@ -1,7 +1,8 @@
 // Orientation of lat-long maps, on OpenEXR's OrientationLatLong.exr (tests/data/env). The
 // file draws a labelled axis cross on each cube face ("+X", "-Y", ...) in OpenEXR's lat-long
 // convention (ImfEnvmap.h: image centre toward +z, three quarters across toward -x).
-// Penumbra's (the lecture's) convention is that one turned 180 degrees about +y.
+// Penumbra's (the lecture's, docs/techniques.md section 3.1) convention is that one turned 180
+// degrees about +y.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

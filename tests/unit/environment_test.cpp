@@ -30,7 +30,8 @@ fs::path scratch(const std::string& name) {
     return penumbra::test::scratchPath("environment", name);
 }
 
-// The lecture's formula, in double: the reference the float code is held to.
+// The lecture's formula (docs/techniques.md, section 3.1), in double: the reference the float
+// code is held to.
 glm::dvec3 lectureDirection(double u, double v) {
     const double pi = 3.14159265358979323846, theta = pi * (u - 1), phi = pi * v;
     return {std::sin(phi) * std::sin(theta), std::cos(phi), -std::sin(phi) * std::cos(theta)};
@@ -61,7 +62,7 @@ TEST(LatLong, LandmarksOfTheConvention) {
     EXPECT_EQ(st({0, 0, 1}), glm::vec2(0.0f, 0.5f)) << "the seam is s = 0, never 1";
     EXPECT_EQ(st({0, 1, 0}).y, 0.0f);
     EXPECT_EQ(st({0, -1, 0}).y, 1.0f);
-    // The shared code is the lecture's formula, u in [0,2].
+    // The shared code is the lecture's formula (docs/techniques.md, section 3.1), u in [0,2].
     for (float u : {0.1f, 0.7f, 1.0f, 1.3f, 1.9f})
         for (float v : {0.05f, 0.5f, 0.8f}) {
             const glm::dvec3 want = lectureDirection(u, v);

@@ -223,8 +223,8 @@ TEST(BrdfHardCases, SmoothLobesApproachTheMirror) {
     // exactly 1 (Schlick's factor of a white metal). Just above it (roughness 0.0317, alpha
     // 1.005e-3, the narrowest lobe) the samples gather within a degree or two of the mirror and
     // their weights f cos / pdf average 1: the lobe meets the mirror without a jump. Blinn-Phong
-    // at the lecture's sharpest exponent, 500 (roughness 0.251), is a narrow lobe a few degrees
-    // wide.
+    // at the lecture's sharpest exponent, 500 (roughness 0.251; docs/techniques.md, section 5.9),
+    // is a narrow lobe a few degrees wide.
     auto d = test::ComputeDevice::create();
     ASSERT_TRUE(d);
     const size_t before = d->ctx->validationLog().count();

@@ -1,7 +1,8 @@
 // The environment: radiance arriving from infinitely far away, by direction. None (black),
 // a uniform colour, a procedural sky with a sun, or a lat-long (equirectangular) HDR map.
 // Directions are world space (right-handed, +y up); radiance is linear RGB. The lat-long
-// convention is the lecture's (shaders/shared/latlong.h, README "Environment maps").
+// convention is the lecture's (docs/techniques.md, section 3.1; shaders/shared/latlong.h,
+// README "Environment maps").
 #pragma once
 
 #include <cstdint>

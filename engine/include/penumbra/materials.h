@@ -1,5 +1,6 @@
-// The lecture's named materials (SEED-NOTES section 5): its metal table as presets, and its
-// Blinn-Phong exponents with the conversion to and from the roughness every material uses.
+// The lecture's named materials (docs/techniques.md, sections 5.8 and 5.9): its metal table as
+// presets, and its Blinn-Phong exponents with the conversion to and from the roughness every
+// material uses.
 #pragma once
 
 #include <optional>
@@ -11,7 +12,8 @@
 
 namespace penumbra {
 
-// The lecture's metals, by their Schlick k_s (linear RGB, the reflectance at normal incidence).
+// The lecture's metals (docs/techniques.md, section 5.8), by their Schlick k_s (linear RGB, the
+// reflectance at normal incidence).
 enum class MetalPreset { Iron, Copper, Gold, Aluminum, Silver };
 
 std::string_view toString(MetalPreset m);
@@ -24,7 +26,8 @@ glm::vec3 metalReflectance(MetalPreset m);
 // A glTF metallic-roughness material of that metal: base colour k_s, metallic 1.
 Material metalMaterial(MetalPreset m, float roughness);
 
-// The Blinn-Phong exponents the lecture shows, from rough to near mirror.
+// The Blinn-Phong exponents the lecture shows, from rough to near mirror (docs/techniques.md,
+// section 5.9).
 inline constexpr float kLectureBlinnPhongExponents[] = {1.0f, 10.0f, 50.0f, 500.0f};
 
 // `--brdf blinn-phong` gives a material of roughness r the exponent e = 2 / alpha^2 - 2 with

@@ -1,6 +1,7 @@
-// The built-in demo scene, built in code (no files): the lecture's five metals with their
-// Schlick k_s at two roughnesses, a dielectric and a Lambert object, on a plane with a
-// procedural normal map, under a sun; the camera has a lens focused on the middle row.
+// The built-in demo scene, built in code (no files): the lecture's five metals
+// (docs/techniques.md, section 5.8) with their Schlick k_s at two roughnesses, a dielectric and
+// a Lambert object, on a plane with a procedural normal map, under a sun; the camera has a lens
+// focused on the middle row.
 #include <cmath>
 
 #include "penumbra/materials.h"
@@ -123,7 +124,8 @@ Scene makeDemoScene() {
     s.images = {tileNormalMap()};
     s.meshes = {makeSphere("sphere", 0), makeCube(0), makeGround(400.0f, 0, 400.0f)};
 
-    // Two rows of metal spheres: polished in front, rough behind.
+    // Two rows of metal spheres: polished in front, rough behind. The metals are the lecture's
+    // table (docs/techniques.md, section 5.8).
     const float roughness[] = {0.15f, 0.55f};
     for (int row = 0; row < 2; ++row)
         for (int i = 0; i < 5; ++i) {
