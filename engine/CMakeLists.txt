@@ -11,6 +11,7 @@ add_library(penumbra STATIC
   src/vk/faults.cpp
   src/vk/memory.cpp
   src/vk/pipeline.cpp
+  src/vk/recorder.cpp
   src/vk/resources.cpp
   src/vk/timestamps.cpp
   src/vk/upload.cpp
@@ -28,22 +29,33 @@ add_library(penumbra STATIC
   src/scene/gltf_nodes.cpp
   src/scene/materials.cpp
   src/scene/mikktspace.cpp
+  src/scene/procedural_meshes.cpp
   src/scene/scene.cpp
   src/scene/tangents.cpp
   src/scene/world_triangles.cpp
-  src/render/environment_map.cpp
-  src/scene/procedural_meshes.cpp
+  src/precompute/alias_table.cpp
+  src/precompute/dfg_table.cpp
+  src/precompute/emitters.cpp
+  src/precompute/env_distribution.cpp
+  src/precompute/env_sphere.cpp
+  src/precompute/irradiance.cpp
+  src/precompute/texture_prep.cpp
+  src/precompute/view.cpp
   src/render/bvh_trace_kernel.cpp
+  src/render/environment_map.cpp
+  src/render/frame_submission.cpp
+  src/render/frame_targets.cpp
   src/render/gpu_bvh.cpp
-  src/render/alias_table.cpp
-  src/render/emitters.cpp
-  src/render/dfg_table.cpp
-  src/render/env_distribution.cpp
-  src/render/env_sphere.cpp
   src/render/gpu_scene.cpp
-  src/render/passes.cpp
+  src/render/passes/deferred.cpp
+  src/render/passes/dof_gather.cpp
+  src/render/passes/encode.cpp
+  src/render/passes/env_cube.cpp
+  src/render/passes/gbuffer.cpp
+  src/render/passes/path_trace.cpp
+  src/render/passes/prefilter.cpp
   src/render/renderer.cpp
-  src/render/texture_prep.cpp
+  src/render/scene_resources.cpp
   src/render/texture_set.cpp
   src/render/variants.cpp)
 # In-tree and installed consumers spell it the same (cmake/PenumbraInstall.cmake exports it).

@@ -1,8 +1,8 @@
 // Materials as the shaders read them: MaterialGpu from its texels (the including shader
 // declares `materialTexels`, a usamplerBuffer over MaterialGpu[]), and the base colour with
-// vertex colour, procedural pattern and texture. Specialisation constants 4 and 5 are this
-// file's (0..3 are lib/textures.glsl's): whether any material of the scene is alpha-masked
-// or has a pattern (engine/src/render/gpu_scene.h, MaterialFeatures), so that without them
+// vertex colour, procedural pattern and texture. Its specialisation constants (kSpecAnyAlphaMask
+// and kSpecAnyPattern, shared/spec_constants.h) say whether any material of the scene is
+// alpha-masked or has a pattern (engine/src/render/gpu_scene.h, MaterialFeatures), so that without them
 // there is no discard (the depth test then runs before shading) and no pattern code.
 #ifndef PENUMBRA_LIB_MATERIALS_GLSL
 #define PENUMBRA_LIB_MATERIALS_GLSL
@@ -10,8 +10,8 @@
 #include "shared/normal_mapping.h"
 #include "shared/scene_gpu.h"
 
-layout(constant_id = 4) const bool kAnyAlphaMask = true;
-layout(constant_id = 5) const bool kAnyPattern = true;
+layout(constant_id = kSpecAnyAlphaMask) const bool kAnyAlphaMask = true;
+layout(constant_id = kSpecAnyPattern) const bool kAnyPattern = true;
 
 // Two texels of a material: a texture slot (shared/textures.h gives the places).
 TextureSlotGpu loadSlot(int t) {

@@ -19,15 +19,17 @@
 // clamp-to-edge clamps to the centre of the edge texels of level 0, mirrored repeat mirrors;
 // filtering across a mirror seam or at coarse mips near a clamped edge reads the opposite
 // edge, an approximation kept for the fixed binding count.
-// Specialisation constants 0..3 are this file's.
+// Its specialisation constants are kSpecBaseColorClasses .. kSpecMetallicRoughnessClasses
+// (shared/spec_constants.h).
 #ifndef PENUMBRA_LIB_TEXTURES_GLSL
 #define PENUMBRA_LIB_TEXTURES_GLSL
+#include "shared/spec_constants.h"
 #include "shared/textures.h"
 
-layout(constant_id = 0) const uint kBaseColorClasses = 0x3Fu;
-layout(constant_id = 1) const uint kEmissiveClasses = 0x3Fu;
-layout(constant_id = 2) const uint kNormalClasses = 0x3Fu;
-layout(constant_id = 3) const uint kMetallicRoughnessClasses = 0x3Fu;
+layout(constant_id = kSpecBaseColorClasses) const uint kBaseColorClasses = 0x3Fu;
+layout(constant_id = kSpecEmissiveClasses) const uint kEmissiveClasses = 0x3Fu;
+layout(constant_id = kSpecNormalClasses) const uint kNormalClasses = 0x3Fu;
+layout(constant_id = kSpecMetallicRoughnessClasses) const uint kMetallicRoughnessClasses = 0x3Fu;
 
 layout(set = kTextureSet, binding = kBindTexturesSrgb + 0) uniform texture2DArray texSrgb0;
 layout(set = kTextureSet, binding = kBindTexturesSrgb + 1) uniform texture2DArray texSrgb1;

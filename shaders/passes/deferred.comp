@@ -11,13 +11,14 @@
 #include "shared/deferred.h"
 #include "shared/gbuffer.h"
 #include "shared/scene_gpu.h"
+#include "shared/spec_constants.h"
 #include "shared/env_lighting.h"
 
-layout(constant_id = 0) const uint kView = kViewShaded;
-layout(constant_id = 1) const uint kBrdfModel = kBrdfGgx;
-layout(constant_id = 2) const uint kEnvironmentLit = 0u;
-layout(constant_id = 3) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
-layout(constant_id = 4) const bool kSkybox = true; // the background reads the skybox (else: no environment, black)
+layout(constant_id = kSpecDeferredView) const uint kView = kViewShaded;
+layout(constant_id = kSpecDeferredBrdfModel) const uint kBrdfModel = kBrdfGgx;
+layout(constant_id = kSpecDeferredEnvironmentLit) const uint kEnvironmentLit = 0u;
+layout(constant_id = kSpecDeferredEnergyCompensation) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
+layout(constant_id = kSpecDeferredSkybox) const bool kSkybox = true; // the background reads the skybox (else: no environment, black)
 
 layout(local_size_x = kDeferredTile, local_size_y = kDeferredTile) in;
 layout(set = 0, binding = kBindDeferredGBuffer + kGBufferHit, rgba32ui) uniform readonly uimage2D hitImage;

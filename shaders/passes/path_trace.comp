@@ -2,7 +2,7 @@
 // camera ray (shared/lens.h) through the BVH (lib/bvh.glsl). At each surface: its emission,
 // next event estimation to every punctual light (a shadow ray each: delta lights need no
 // MIS), to the environment (shared/env_sampling.h) and to one emissive triangle chosen by
-// power (render/emitters.h), then a direction from the material's own sampler
+// power (precompute/emitters.h), then a direction from the material's own sampler
 // (shared/brdf_sampling.h). Paths that escape see the environment: the full one for camera
 // rays, the lighting one after a bounce (a sun that a directional light stands for is not
 // counted twice). Environment and emitter light found both ways is weighted by the power
@@ -14,11 +14,10 @@
 // (shared/gbuffer.h: the triangle and its barycentrics) instead of tracing the camera ray:
 // the rest of the path is the same code.
 // The BRDF model, the normal strategy, the hybrid start, the environment strategy (and its
-// sphere's size) and the light sampling mode are specialisation constants 6..11 (0..5 are
-// lib/textures.glsl's and lib/materials.glsl's); energy compensation, punctual lights,
-// emitter samples and the thin lens are 12..15: what the scene does not call for has no code
-// (features/feature_set.h decides); 16 picks the sampler (independent or Owen-scrambled
-// Sobol). A positive params.radianceClamp scales a path's radiance down to that largest
+// sphere's size), the light sampling mode, energy compensation, punctual lights, emitter
+// samples, the thin lens and the sampler (independent or Owen-scrambled Sobol) are
+// specialisation constants (kSpecPath*, shared/spec_constants.h, after the material code's):
+// what the scene does not call for has no code (features/feature_set.h decides). A positive params.radianceClamp scales a path's radiance down to that largest
 // component: fewer fireflies, but biased (off by default).
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -33,20 +32,21 @@
 #include "shared/random.h"
 #include "shared/ray_offset.h"
 #include "shared/scene_gpu.h"
+#include "shared/spec_constants.h"
 
 #include "shared/gbuffer.h"
 
-layout(constant_id = 6) const uint kBrdfModel = kBrdfGgx;
-layout(constant_id = 7) const uint kNormalStrategy = kNormalStrategyKeller;
-layout(constant_id = 8) const bool kFromGBuffer = false;
-layout(constant_id = 9) const uint kEnvSampling = kEnvSamplingTable;
-layout(constant_id = 10) const uint kEnvSphereN = 32u;
-layout(constant_id = 11) const uint kSampling = kSamplingMis;
-layout(constant_id = 12) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
-layout(constant_id = 13) const bool kPunctualLights = true;      // shadow rays to scene.lightCount lights
-layout(constant_id = 14) const bool kEmitterSampling = true;     // light samples toward params.emitterCount emitters
-layout(constant_id = 15) const bool kThinLens = true;            // camera rays from the lens (else the pinhole's)
-layout(constant_id = 16) const bool kSobol = false;              // Owen-scrambled Sobol samples (else independent)
+layout(constant_id = kSpecPathBrdfModel) const uint kBrdfModel = kBrdfGgx;
+layout(constant_id = kSpecPathNormalStrategy) const uint kNormalStrategy = kNormalStrategyKeller;
+layout(constant_id = kSpecPathFromGBuffer) const bool kFromGBuffer = false;
+layout(constant_id = kSpecPathEnvSampling) const uint kEnvSampling = kEnvSamplingTable;
+layout(constant_id = kSpecPathEnvSphereN) const uint kEnvSphereN = 32u;
+layout(constant_id = kSpecPathSampling) const uint kSampling = kSamplingMis;
+layout(constant_id = kSpecPathEnergyCompensation) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
+layout(constant_id = kSpecPathPunctualLights) const bool kPunctualLights = true;      // shadow rays to scene.lightCount lights
+layout(constant_id = kSpecPathEmitterSampling) const bool kEmitterSampling = true;     // light samples toward params.emitterCount emitters
+layout(constant_id = kSpecPathThinLens) const bool kThinLens = true;            // camera rays from the lens (else the pinhole's)
+layout(constant_id = kSpecPathSobol) const bool kSobol = false;              // Owen-scrambled Sobol samples (else independent)
 // Microfacet-based normal mapping (shared/microfacet_normal_mapping.h): the material is the
 // two-facet microsurface over ng, evaluated, sampled and weighted as one BRDF.
 const bool kMicrofacetNormals = kNormalStrategy == kNormalStrategyMicrofacet;

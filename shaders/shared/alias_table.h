@@ -1,4 +1,4 @@
-// Walker's alias method (with Vose's construction, engine/src/render/alias_table.h): a
+// Walker's alias method (with Vose's construction, engine/src/precompute/alias_table.h): a
 // discrete distribution over n items sampled in O(1) with one random number, no search. The
 // environment's texels and the emissive triangles are both chosen this way. The functions
 // are pure: each side fetches the entry itself (the CPU from an array, a shader from a

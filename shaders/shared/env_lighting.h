@@ -14,7 +14,7 @@ PENUMBRA_GPU_BEGIN
 const uint kPrefilterFaceSize = 128; // level 0 of the prefiltered cube; 8 levels down to 1 texel
 const uint kPrefilterSamples = 64;   // GGX samples per texel (levels above 0)
 // The split sum's second factor: the directional albedo of the specular lobe, F0 a + b,
-// tabulated over N.V and roughness for each BRDF model (render/dfg_table.cpp integrates it
+// tabulated over N.V and roughness for each BRDF model (precompute/dfg_table.cpp integrates it
 // from shared/brdf.h): kDfgSize x kDfgSize vec2 (a, b) per model, N.V fastest.
 const uint kDfgSize = 32;
 const uint kBindPrefilterSource = 0; // combined image sampler: the lighting cube with its mips
@@ -91,7 +91,7 @@ PENUMBRA_FN uint dfgIndex(uint model, uint r, uint c) {
 
 // Where (model, roughness, N.V) falls in the table for a bilinear read: the entries of the
 // cell's four corners and the weights toward N.V's and roughness's next entries. The shaders
-// (lib/dfg.glsl) and the CPU (render/dfg_table.cpp) read the table through it. `modelCount`
+// (lib/dfg.glsl) and the CPU (precompute/dfg_table.cpp) read the table through it. `modelCount`
 // clamps the model (kBrdfModelCount; this header does not know the models).
 struct DfgCell {
     uvec4 entries; // (r, c), (r, c + 1), (r + 1, c), (r + 1, c + 1)

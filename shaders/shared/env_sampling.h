@@ -7,7 +7,7 @@
 // as 0 (the sin weighting gives those directions no mass, and no sample lands exactly there
 // with a finite weight). Directions are in map space: the caller applies the environment's
 // rotation (rotateAboutY in shared/latlong.h), which leaves the pdf unchanged.
-// The table is built on the CPU by engine/src/render/env_distribution.h.
+// The table is built on the CPU by engine/src/precompute/env_distribution.h.
 #ifndef PENUMBRA_SHARED_ENV_SAMPLING_H
 #define PENUMBRA_SHARED_ENV_SAMPLING_H
 #include "shared/alias_table.h"

@@ -3,7 +3,7 @@
 // a regular octahedron |x| + |y| + |z| = 1 whose 8 faces are cut into an N x N triangular
 // grid (8 N^2 triangles), its vertices pushed onto the unit sphere; each triangle stays flat
 // between its three unit vertices and carries the environment's luminance integrated over
-// its solid angle (built on the CPU by engine/src/render/env_sphere.h).
+// its solid angle (built on the CPU by engine/src/precompute/env_sphere.h).
 //
 // Geometry is never stored. Triangle index <-> (face, row, column, up/down) is closed form
 // both ways, vertices are normalised integer lattice points, and the triangle a direction w

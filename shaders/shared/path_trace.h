@@ -21,7 +21,7 @@ const uint kBindPathLightingTable = 12; // uniform texel buffer R32G32B32A32_UIN
                                         // AliasEntry[]: by texel (shared/env_sampling.h), envTableSize
                                         // texels; or by sphere triangle (shared/env_sphere.h)
 const uint kBindPathEmitters = 13;      // uniform texel buffer R32G32B32A32_UINT: AliasEntry[emitterCount] by power,
-                                        // pad0 the emitter's world triangle (render/emitters.h)
+                                        // pad0 the emitter's world triangle (precompute/emitters.h)
 const uint kBindPathEmitterProbability = 14; // uniform texel buffer R32_SFLOAT: per world triangle, its
                                              // probability of being chosen (0: does not emit)
 const uint kBindPathGBufferHit = 15;         // storage image rgba32ui: the G-buffer's hit channel (hybrid)

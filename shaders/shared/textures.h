@@ -1,5 +1,5 @@
 // Texture binding (set 1): one 2D array per size class, viewed as _SRGB and as _UNORM,
-// and one sampler. See engine/src/render/texture_prep.h for why arrays per size class.
+// and one sampler. See engine/src/precompute/texture_prep.h for why arrays per size class.
 #ifndef PENUMBRA_SHARED_TEXTURES_H
 #define PENUMBRA_SHARED_TEXTURES_H
 #include "shared/compat.h"

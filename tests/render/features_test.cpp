@@ -17,6 +17,7 @@
 #include "penumbra/features.h"
 #include "penumbra/renderer.h"
 #include "render/variants.h"
+#include "shared/textures.h"
 
 using namespace penumbra;
 

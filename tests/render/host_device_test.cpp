@@ -79,10 +79,13 @@ struct HostTarget {
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {image.desc().width, image.desc().height, 1};
-        vkCmdCopyImageToBuffer(*cmd, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.handle(), 1,
-                               &region);
-        vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        {
+            // Where the render left the image (target()'s newLayout, after nextStages).
+            image.sync() = vk::SyncState::after(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT);
+            vk::Recorder rec(*d.ctx, *cmd);
+            rec.copy(image, readback, std::span(&region, 1));
+            rec.require(vk::Use::of(readback, vk::use::kHostRead));
+        }
         EXPECT_TRUE(d.submitter.submitAndWait(*cmd).ok());
         Image8 out(image.desc().width, image.desc().height);
         std::memcpy(out.pixels.data(), readback.mapped(), out.pixels.size());

@@ -11,8 +11,8 @@
 #include "vk/context.h"
 #include "vk/memory.h"
 #include "vk/pipeline.h"
+#include "vk/recorder.h"
 #include "vk/resources.h"
-#include "vk/sync.h"
 
 namespace penumbra::test {
 
@@ -60,14 +60,14 @@ struct ComputeDevice {
         auto cmd = submitter.begin();
         PENUMBRA_TRY(cmd);
         const uint32_t count = uint32_t(items.size());
-        vk::bindWithParams(*cmd, *pipeline, count);
-        vk::PushDescriptors descriptors;
-        descriptors.storageBuffer(0, buffer->handle());
-        if (table) descriptors.storageBuffer(1, tableBuffer.handle());
-        descriptors.push(*ctx, *cmd, *pipeline);
-        vkCmdDispatch(*cmd, (count + 63) / 64, 1, 1);
-        vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        {
+            vk::Recorder rec(*ctx, *cmd);
+            vk::Bindings b;
+            b.storageBuffer(0, *buffer, vk::use::kComputeReadWrite);
+            if (table) b.storageBuffer(1, tableBuffer, vk::use::kComputeRead);
+            rec.dispatch(*pipeline, count, b, {(count + 63) / 64, 1, 1});
+            rec.require(vk::Use::of(*buffer, vk::use::kHostRead));
+        }
         PENUMBRA_TRY(submitter.submitAndWait(*cmd));
         std::memcpy(items.data(), buffer->mapped(), bytes);
         return {};

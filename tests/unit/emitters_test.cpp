@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "chi_square.h"
-#include "render/alias_table.h"
-#include "render/emitters.h"
+#include "precompute/alias_table.h"
+#include "precompute/emitters.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -45,7 +45,7 @@ Scene emitterScene() {
 TEST(Emitters, OnlyEmissiveTrianglesByPower) {
     const Scene scene = emitterScene();
     const WorldTriangles world = flattenTriangles(scene);
-    const render::EmitterList list = render::buildEmitterList(scene, world);
+    const precompute::EmitterList list = precompute::buildEmitterList(scene, world);
     // Instances: dark quad (triangles 0-1), warm 2x2 (2-3), bright 0.5x0.5 (4-5), warm 4x4 (6-7).
     ASSERT_EQ(list.triangles, (std::vector<uint32_t>{2, 3, 4, 5, 6, 7}));
     const double warm = 0.2126 * 1.0 + 0.7152 * 0.5 + 0.0722 * 0.25, bright = 4.0;
@@ -66,7 +66,7 @@ TEST(Emitters, OnlyEmissiveTrianglesByPower) {
     std::vector<double> observed(list.triangles.size(), 0.0), expected;
     constexpr int kSamples = 600000;
     for (int i = 0; i < kSamples; ++i)
-        observed[render::sampleAlias(list.table, rng.uniform())] += 1.0;
+        observed[precompute::sampleAlias(list.table, rng.uniform())] += 1.0;
     for (double p : power)
         expected.push_back(p / total * kSamples);
     const test::ChiSquareResult r = test::chiSquare(observed, expected);
@@ -79,24 +79,24 @@ TEST(Emitters, NoEmissionNoList) {
     Scene scene = emitterScene();
     for (Material& m : scene.materials)
         m.emissiveFactor = glm::vec3(0.0f);
-    EXPECT_TRUE(render::buildEmitterList(scene, flattenTriangles(scene)).empty());
+    EXPECT_TRUE(precompute::buildEmitterList(scene, flattenTriangles(scene)).empty());
 }
 
 TEST(AliasTable, ZerosOneItemAndNothingPositive) {
     const std::vector<double> withZeros = {0.0, 3.0, 0.0, 1.0};
-    const auto t = render::buildAliasTable(withZeros);
+    const auto t = precompute::buildAliasTable(withZeros);
     test::TestRng rng{4};
     std::vector<int> counts(4, 0);
     for (int i = 0; i < 100000; ++i)
-        ++counts[render::sampleAlias(t, rng.uniform())];
+        ++counts[precompute::sampleAlias(t, rng.uniform())];
     EXPECT_EQ(counts[0] + counts[2], 0) << "zero weight is never chosen";
     EXPECT_NEAR(counts[1] / 100000.0, 0.75, 0.01);
     const std::vector<double> one = {5.0};
-    EXPECT_EQ(render::sampleAlias(render::buildAliasTable(one), 0.999f), 0u);
+    EXPECT_EQ(precompute::sampleAlias(precompute::buildAliasTable(one), 0.999f), 0u);
     const std::vector<double> none = {0.0, -1.0, NAN};
-    const auto uniform = render::buildAliasTable(none);
+    const auto uniform = precompute::buildAliasTable(none);
     for (const gpu::AliasEntry& e : uniform)
         EXPECT_FLOAT_EQ(e.pdf, 1.0f / 3.0f) << "nothing positive: uniform";
-    EXPECT_EQ(render::sampleAlias(uniform, 0.0f), 0u);
-    EXPECT_EQ(render::sampleAlias(uniform, 0.99999994f), 2u);
+    EXPECT_EQ(precompute::sampleAlias(uniform, 0.0f), 0u);
+    EXPECT_EQ(precompute::sampleAlias(uniform, 0.99999994f), 2u);
 }

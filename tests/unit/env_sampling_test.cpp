@@ -1,4 +1,4 @@
-// Environment importance sampling (shared/env_sampling.h, render/env_distribution.h): the
+// Environment importance sampling (shared/env_sampling.h, precompute/env_distribution.h): the
 // solid-angle pdf integrates to 1, sampled directions follow it (chi-square on the texel
 // quarters, whose probabilities are exact), the poles give no Inf or NaN, and the test
 // rejects a sampler that forgets the sin(theta) factor.
@@ -10,12 +10,12 @@
 #include "chi_square.h"
 #include "env_test_maps.h"
 #include "penumbra/environment.h"
-#include "render/alias_table.h"
-#include "render/env_distribution.h"
+#include "precompute/alias_table.h"
+#include "precompute/env_distribution.h"
 #include "test_util.h"
 
 using namespace penumbra;
-using render::EnvironmentDistribution;
+using precompute::EnvironmentDistribution;
 
 namespace {
 
@@ -75,7 +75,7 @@ std::vector<double> tableShares(const EnvironmentDistribution& d) {
 
 TEST(EnvSampling, ThePdfIntegratesToOne) {
     for (const NamedMap& m : maps()) {
-        const EnvironmentDistribution d = render::buildEnvironmentDistribution(m.map);
+        const EnvironmentDistribution d = precompute::buildEnvironmentDistribution(m.map);
         const uint32_t k = std::max(1u, 1024u / m.map.width);
         const double total = integral(d, k);
         std::printf("%s: integral of the pdf %.6f\n", m.name, total);
@@ -86,10 +86,10 @@ TEST(EnvSampling, ThePdfIntegratesToOne) {
 TEST(EnvSampling, TexelSharesFollowLuminanceTimesSine) {
     // The alias table's own probabilities (each slot's kept share plus what it lends) must
     // reproduce the texel shares; a bright texel's share is its luminance x sin(theta) share.
-    // The pdfs are the ones the 2^24 uniforms realise (render::realiseAliasPdfs): each slot's
+    // The pdfs are the ones the 2^24 uniforms realise (precompute::realiseAliasPdfs): each slot's
     // split is rounded to its 2^24 / n fractions, so they are within n / 2^24 of the ideal.
     const ImageF map = oneBrightTexel(16, 8, 5, 3);
-    const EnvironmentDistribution d = render::buildEnvironmentDistribution(map);
+    const EnvironmentDistribution d = precompute::buildEnvironmentDistribution(map);
     const double quantum = double(d.table.size()) / 16777216.0;
     std::vector<double> fromAlias(d.table.size(), 0.0);
     for (size_t i = 0; i < d.table.size(); ++i) {
@@ -117,7 +117,7 @@ TEST(EnvSampling, SamplesFollowThePdf) {
     uint64_t seed = 100;
     for (const NamedMap& m : maps()) {
         if (m.map.pixelCount() > 4096) continue; // the chi-square needs several samples per cell
-        const EnvironmentDistribution d = render::buildEnvironmentDistribution(m.map);
+        const EnvironmentDistribution d = precompute::buildEnvironmentDistribution(m.map);
         const test::ChiSquareResult r = quarterChiSquare(d, tableShares(d), 1000000, ++seed);
         std::printf("%s: chi-square %.1f with %d degrees of freedom, p = %.3f\n", m.name, r.statistic,
                     r.degreesOfFreedom, r.pValue);
@@ -128,7 +128,7 @@ TEST(EnvSampling, SamplesFollowThePdf) {
 TEST(EnvSampling, ChiSquareRejectsASamplerWithoutTheSine) {
     // Expectations from luminance alone (no sin(theta)): the sampler must fail against them.
     const ImageF map = randomMap(16, 8, 4);
-    const EnvironmentDistribution d = render::buildEnvironmentDistribution(map);
+    const EnvironmentDistribution d = precompute::buildEnvironmentDistribution(map);
     std::vector<double> luminanceOnly;
     double total = 0.0;
     for (size_t i = 0; i < map.pixelCount(); ++i) {
@@ -142,7 +142,7 @@ TEST(EnvSampling, ChiSquareRejectsASamplerWithoutTheSine) {
 }
 
 TEST(EnvSampling, ThePolesGiveNoInfOrNan) {
-    const EnvironmentDistribution d = render::buildEnvironmentDistribution(oneBrightTexel(16, 8, 11, 0));
+    const EnvironmentDistribution d = precompute::buildEnvironmentDistribution(oneBrightTexel(16, 8, 11, 0));
     EXPECT_EQ(d.pdf({0.0f, 1.0f, 0.0f}), 0.0f) << "the north pole has no mass";
     EXPECT_EQ(d.pdf({0.0f, -1.0f, 0.0f}), 0.0f) << "the south pole has no mass";
     // Samples at the very edges of the top and bottom rows, and in the bright top-row texel.
@@ -172,11 +172,11 @@ TEST(AliasTable, RealisedPdfsAreWhatTheUniformsPick) {
         std::vector<double> weights(n);
         for (double& w : weights)
             w = rng.uniform() < 0.2 ? 1e-7 * rng.uniform() : rng.uniform() * rng.uniform();
-        std::vector<gpu::AliasEntry> table = render::buildAliasTable(weights);
-        render::realiseAliasPdfs(table);
+        std::vector<gpu::AliasEntry> table = precompute::buildAliasTable(weights);
+        precompute::realiseAliasPdfs(table);
         std::vector<uint32_t> count(n, 0);
         for (uint32_t k = 0; k < (1u << 24); ++k)
-            ++count[render::sampleAlias(table, float(k) * (1.0f / 16777216.0f))];
+            ++count[precompute::sampleAlias(table, float(k) * (1.0f / 16777216.0f))];
         double worst = 0.0, sum = 0.0;
         for (uint32_t i = 0; i < n; ++i) {
             const double expected = count[i] / 16777216.0;

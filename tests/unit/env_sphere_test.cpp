@@ -1,4 +1,4 @@
-// The tessellated-sphere environment light (shared/env_sphere.h, render/env_sphere.h): the
+// The tessellated-sphere environment light (shared/env_sphere.h, precompute/env_sphere.h): the
 // index mapping and the locator invert each other, the triangles tile the sphere, the pdf
 // integrates to 1 and sampled directions follow it (chi-square on sub-triangles), the test
 // rejects samplers that drop the area-to-solid-angle Jacobian or the sqrt, and no direction
@@ -12,13 +12,13 @@
 #include "chi_square.h"
 #include "env_test_maps.h"
 #include "penumbra/environment.h"
-#include "render/alias_table.h"
-#include "render/env_sphere.h"
+#include "precompute/alias_table.h"
+#include "precompute/env_sphere.h"
 #include "shared/latlong.h"
 #include "test_util.h"
 
 using namespace penumbra;
-using render::EnvironmentSphere;
+using precompute::EnvironmentSphere;
 
 namespace {
 
@@ -62,7 +62,7 @@ glm::dvec3 centroid(const Triangle& t) {
 double integrateOver(const Triangle& tri, uint32_t k, const std::function<double(glm::vec3)>& density) {
     double sum = 0.0;
     forEachSubTriangle(tri, k, [&](uint32_t, const Triangle& s) {
-        sum += render::sphericalTriangleSolidAngle(s.a, s.b, s.c) * density(glm::vec3(glm::normalize(centroid(s))));
+        sum += precompute::sphericalTriangleSolidAngle(s.a, s.b, s.c) * density(glm::vec3(glm::normalize(centroid(s))));
     });
     return sum;
 }
@@ -138,12 +138,12 @@ TEST(EnvSphere, LocateInvertsTheIndexMapping) {
 }
 
 TEST(EnvSphere, SolidAnglesTileTheSphere) {
-    EXPECT_NEAR(render::sphericalTriangleSolidAngle({1, 0, 0}, {0, 1, 0}, {0, 0, 1}), M_PI / 2, 1e-12);
+    EXPECT_NEAR(precompute::sphericalTriangleSolidAngle({1, 0, 0}, {0, 1, 0}, {0, 0, 1}), M_PI / 2, 1e-12);
     for (uint32_t n : {1u, 2u, 3u, 7u, 32u}) {
         double sum = 0.0, smallest = INFINITY, largest = 0.0;
         for (uint32_t t = 0; t < gpu::envSphereTriangleCount(n); ++t) {
             const Triangle tri = triangle(t, n);
-            const double omega = render::sphericalTriangleSolidAngle(tri.a, tri.b, tri.c);
+            const double omega = precompute::sphericalTriangleSolidAngle(tri.a, tri.b, tri.c);
             sum += omega;
             smallest = std::min(smallest, omega);
             largest = std::max(largest, omega);
@@ -157,8 +157,8 @@ TEST(EnvSphere, SolidAnglesTileTheSphere) {
 
 TEST(EnvSphere, ThePdfIntegratesToOne) {
     for (const NamedMap& m : maps())
-        for (uint32_t n : {2u, render::kEnvSphereSubdivisions}) {
-            const EnvironmentSphere s = render::buildEnvironmentSphere(m.map, n);
+        for (uint32_t n : {2u, precompute::kEnvSphereSubdivisions}) {
+            const EnvironmentSphere s = precompute::buildEnvironmentSphere(m.map, n);
             // Per triangle: exact sub-triangle solid angles times the pdf at their centroids.
             double perTriangle = 0.0;
             for (uint32_t t = 0; t < gpu::envSphereTriangleCount(n); ++t)
@@ -182,8 +182,8 @@ TEST(EnvSphere, ThePdfIntegratesToOne) {
 TEST(EnvSphere, SamplesFollowThePdf) {
     uint64_t seed = 300; // one random stream per case
     for (const NamedMap& m : maps())
-        for (auto [n, k] : {std::pair{2u, 8u}, std::pair{render::kEnvSphereSubdivisions, 2u}}) {
-            const EnvironmentSphere s = render::buildEnvironmentSphere(m.map, n);
+        for (auto [n, k] : {std::pair{2u, 8u}, std::pair{precompute::kEnvSphereSubdivisions, 2u}}) {
+            const EnvironmentSphere s = precompute::buildEnvironmentSphere(m.map, n);
             const test::ChiSquareResult r =
                 subTriangleChiSquare(s, sphereSampler(s), sphereDensity(s), k, 1000000, ++seed);
             std::printf("%s, N = %u, %u sub-triangles each: chi-square %.1f with %d degrees of freedom, p = %.3f\n",
@@ -196,14 +196,14 @@ TEST(EnvSphere, ChiSquareRejectsWrongSamplers) {
     // At N = 2 the Jacobian |x|^2 / cos varies by a factor of about 2 over a triangle (at N = 32
     // by 0.1%), so dropping it, or the sqrt that makes points uniform in area, must show.
     const ImageF map = randomMap(16, 8, 4);
-    const EnvironmentSphere s = render::buildEnvironmentSphere(map, 2);
+    const EnvironmentSphere s = precompute::buildEnvironmentSphere(map, 2);
     const Density noJacobian = [&s](glm::vec3 d) { // P / A: the area density taken for solid angle
         const uint32_t t = gpu::envSphereLocate(d, 2);
         const Triangle tri = triangle(t, 2);
         return s.table[t].pdf / (0.5 * glm::length(glm::cross(tri.b - tri.a, tri.c - tri.a)));
     };
     const Sampler noSqrt = [&s](glm::vec3 u) { // barycentrics (1 - u, u (1 - v), u v): not uniform
-        const uint32_t t = render::sampleAlias(s.table, u.x);
+        const uint32_t t = precompute::sampleAlias(s.table, u.x);
         glm::vec3 a, b, c;
         gpu::envSphereTriangle(t, 2, a, b, c);
         return glm::normalize((1.0f - u.y) * a + u.y * (1.0f - u.z) * b + u.y * u.z * c);
@@ -227,8 +227,8 @@ TEST(EnvSphere, AxesEdgesAndVerticesGiveNoInfOrNan) {
     cases.push_back({"black", constantMap(8, 4, 0.0f)});
     cases.push_back({"one bright texel on black", oneBrightTexel(16, 8, 3, 5, 0.0f)});
     for (const NamedMap& m : cases)
-        for (uint32_t n : {1u, 2u, 5u, render::kEnvSphereSubdivisions}) {
-            const EnvironmentSphere s = render::buildEnvironmentSphere(m.map, n);
+        for (uint32_t n : {1u, 2u, 5u, precompute::kEnvSphereSubdivisions}) {
+            const EnvironmentSphere s = precompute::buildEnvironmentSphere(m.map, n);
             std::vector<glm::vec3> probes = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},         {0, -1, 0},
                                              {0, 0, 1}, {0, 0, -1}, {-0.0f, 1, -0.0f}, {0.70710678f, 0.70710678f, 0}};
             for (uint32_t t = 0; t < gpu::envSphereTriangleCount(n); ++t) {
@@ -262,8 +262,8 @@ TEST(EnvSphere, SamplePdfMatchesPdfOfTheDirection) {
     // and both match P |x|^2 / (A cos) in double precision, the formula before simplifying.
     uint64_t seed = 500;
     for (const NamedMap& m : maps())
-        for (uint32_t n : {3u, render::kEnvSphereSubdivisions}) {
-            const EnvironmentSphere s = render::buildEnvironmentSphere(m.map, n);
+        for (uint32_t n : {3u, precompute::kEnvSphereSubdivisions}) {
+            const EnvironmentSphere s = precompute::buildEnvironmentSphere(m.map, n);
             test::TestRng rng{++seed};
             double worstSelf = 0.0, worstFormula = 0.0;
             uint32_t onEdges = 0;
@@ -272,7 +272,7 @@ TEST(EnvSphere, SamplePdfMatchesPdfOfTheDirection) {
                 const glm::vec3 u(rng.uniform(), rng.uniform(), rng.uniform());
                 float pdf = 0.0f;
                 const glm::vec3 d = s.sample(u, pdf);
-                const uint32_t t = render::sampleAlias(s.table, u.x);
+                const uint32_t t = precompute::sampleAlias(s.table, u.x);
                 const Triangle tri = triangle(t, n);
                 const glm::dvec3 x = glm::dvec3(gpu::envSpherePoint(tri.a, tri.b, tri.c, {u.y, u.z}));
                 const glm::dvec3 areaNormal = glm::cross(tri.b - tri.a, tri.c - tri.a);
@@ -294,16 +294,16 @@ TEST(EnvSphere, SamplePdfMatchesPdfOfTheDirection) {
 }
 
 TEST(EnvSphere, LightingSphereFollowsTheEnvironmentKind) {
-    EXPECT_TRUE(render::buildLightingSphere(Environment{}).table.empty());
+    EXPECT_TRUE(precompute::buildLightingSphere(Environment{}).table.empty());
     // A uniform colour: probabilities are the solid angles, every average is the colour.
     Environment uniform;
     uniform.kind = EnvironmentKind::Uniform;
     uniform.color = {0.5f, 1.0f, 2.0f};
-    const EnvironmentSphere u = render::buildLightingSphere(uniform, 8);
+    const EnvironmentSphere u = precompute::buildLightingSphere(uniform, 8);
     double worstShare = 0.0, worstRadiance = 0.0;
     for (uint32_t t = 0; t < gpu::envSphereTriangleCount(8); ++t) {
         const Triangle tri = triangle(t, 8);
-        const double share = render::sphericalTriangleSolidAngle(tri.a, tri.b, tri.c) / (4 * M_PI);
+        const double share = precompute::sphericalTriangleSolidAngle(tri.a, tri.b, tri.c) / (4 * M_PI);
         worstShare = std::max(worstShare, std::fabs(u.table[t].pdf - share) / share);
         worstRadiance = std::max(worstRadiance, double(glm::length(u.averageRadiance[t] - uniform.color)));
     }
@@ -312,14 +312,15 @@ TEST(EnvSphere, LightingSphereFollowsTheEnvironmentKind) {
     // A sky: brighter up than down. A lat-long map: the same sphere as from the map itself.
     Environment sky;
     sky.kind = EnvironmentKind::Sky;
-    const EnvironmentSphere s = render::buildLightingSphere(sky, 8);
+    const EnvironmentSphere s = precompute::buildLightingSphere(sky, 8);
     EXPECT_GT(s.pdf({0, 1, 0}), s.pdf({0, -1, 0}));
     const ImageF map = randomMap(16, 8, 3);
     Environment latLong;
     latLong.kind = EnvironmentKind::LatLong;
     latLong.map = std::make_shared<ImageF>(map);
     latLong.rotationDegrees = 90.0f; // map space: the rotation is the caller's
-    const EnvironmentSphere a = render::buildLightingSphere(latLong, 8), b = render::buildEnvironmentSphere(map, 8);
+    const EnvironmentSphere a = precompute::buildLightingSphere(latLong, 8),
+                            b = precompute::buildEnvironmentSphere(map, 8);
     for (uint32_t t = 0; t < gpu::envSphereTriangleCount(8); ++t)
         ASSERT_EQ(a.table[t].pdf, b.table[t].pdf) << t;
 }

@@ -1,10 +1,10 @@
 // Texture preparation: size classes, the sRGB curve, and mips averaged in the right space.
 #include <gtest/gtest.h>
 
-#include "render/texture_prep.h"
+#include "precompute/texture_prep.h"
 
 using namespace penumbra;
-using namespace penumbra::render;
+using namespace penumbra::precompute;
 
 namespace {
 Image uniformImage(uint32_t w, uint32_t h, uint8_t v, uint8_t a = 255) {

@@ -17,7 +17,7 @@
 #include "brdf_sampling_check.comp.spv.h"
 #include "compute_device.h"
 #include "material_sample_check.comp.spv.h"
-#include "render/dfg_table.h"
+#include "precompute/dfg_table.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -155,7 +155,7 @@ TEST(BrdfHardCases, AWhiteMetalReflectsAtMostWhatArrives) {
                 for (int a = 0; a < kAngles; ++a) {
                     const float mu = (float(a) + 0.5f) / kAngles;
                     const vec3 v = atCosine(mu, 0.0f);
-                    const glm::vec2 ab = render::dfgLookup(model, roughness, mu);
+                    const glm::vec2 ab = precompute::dfgLookup(model, roughness, mu);
                     for (int i = 0; i < kGrid; ++i)
                         for (int j = 0; j < kGrid; ++j) {
                             samples.push_back(whiteMetalSample(model, roughness, n, v, i, j, kGrid));
@@ -330,7 +330,7 @@ TEST(BrdfHardCases, SampleWeightsMatchEvaluationAndModelsAreReciprocal) {
             // Compensation as the passes apply it: the boost for the view's N.V.
             auto boosted = [&](vec3 view) {
                 gpu::BrdfSurface c = s;
-                const glm::vec2 ab = render::dfgLookup(model, s.roughness, view.z);
+                const glm::vec2 ab = precompute::dfgLookup(model, s.roughness, view.z);
                 c.energyBoost = gpu::brdfEnergyBoost(ab.x + ab.y);
                 return c;
             };

@@ -1,4 +1,4 @@
-// The environment cube (render/passes.h EnvCubePass, shaders/passes/env_cube.comp and
+// The environment cube (render/passes/env_cube.h EnvCubePass, shaders/passes/env_cube.comp and
 // cube_downsample.comp) against the CPU reference: every level-0 texel of every face equals
 // penumbra::environmentRadiance (Penumbra's lat-long mapping, rotation, intensity) averaged
 // over the same sub-texel directions, for OrientationLatLong.exr turned 30 degrees and for
@@ -14,9 +14,9 @@
 #include "penumbra/environment.h"
 #include "render/environment_map.h"
 #include "render/gpu_scene.h"
-#include "render/passes.h"
+#include "render/passes/env_cube.h"
 #include "shared/cubemap.h"
-#include "vk/sync.h"
+#include "vk/recorder.h"
 #include "vk/upload.h"
 
 using namespace penumbra;
@@ -38,7 +38,7 @@ Result<CubeLevels> buildAndRead(test::ComputeDevice& d, const Environment& env, 
     auto map = render::EnvironmentMap::upload(*d.ctx, *d.alloc, d.submitter, env);
     PENUMBRA_TRY(map);
     scene.environmentMap = std::move(*map);
-    auto pass = render::EnvCubePass::create(*d.ctx);
+    auto pass = render::EnvCubePass::create(render::PassContext{*d.ctx, VK_NULL_HANDLE}, {});
     PENUMBRA_TRY(pass);
     auto cube = render::EnvironmentCube::create(*d.ctx, *d.alloc, size);
     PENUMBRA_TRY(cube);
@@ -51,9 +51,8 @@ Result<CubeLevels> buildAndRead(test::ComputeDevice& d, const Environment& env, 
     PENUMBRA_TRY(readback);
     auto cmd = d.submitter.begin();
     PENUMBRA_TRY(cmd);
-    pass->record(*d.ctx, *cmd, scene.environment, scene.environmentMap, *cube, samples);
-    vk::transition(*cmd, cube->image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kSampledByShaders, vk::kCopySource,
-                   cube->levels(), 6);
+    vk::Recorder rec(*d.ctx, *cmd);
+    pass->record(rec, scene.environment, scene.environmentMap, *cube, samples);
     std::vector<VkBufferImageCopy> regions;
     VkDeviceSize offset = 0;
     for (uint32_t l = 0; l < cube->levels(); ++l) {
@@ -65,10 +64,8 @@ Result<CubeLevels> buildAndRead(test::ComputeDevice& d, const Environment& env, 
         regions.push_back(r);
         offset += VkDeviceSize(s) * s * 6 * 16;
     }
-    vkCmdCopyImageToBuffer(*cmd, cube->image().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback->handle(),
-                           uint32_t(regions.size()), regions.data());
-    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                      VK_ACCESS_2_HOST_READ_BIT);
+    rec.copy(cube->image(), *readback, regions);
+    rec.require(vk::Use::of(*readback, vk::use::kHostRead));
     PENUMBRA_TRY(d.submitter.submitAndWait(*cmd));
     CubeLevels out;
     out.size = size;

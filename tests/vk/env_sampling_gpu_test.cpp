@@ -1,5 +1,5 @@
 // shared/env_sampling.h compiled as GLSL (tests/shaders/env_sampling_check.comp) against the
-// same header compiled as C++ (render::EnvironmentDistribution::sample): within float
+// same header compiled as C++ (precompute::EnvironmentDistribution::sample): within float
 // rounding, the same directions and pdfs.
 #include <cmath>
 #include <cstdio>
@@ -10,7 +10,7 @@
 #include "../shaders/env_sampling_check.h"
 #include "compute_device.h"
 #include "env_sampling_check.comp.spv.h"
-#include "render/env_distribution.h"
+#include "precompute/env_distribution.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -23,7 +23,7 @@ TEST(EnvSamplingGpu, GlslAgreesWithCpp) {
     test::TestRng rng{17};
     for (size_t i = 0; i < map.pixels.size(); ++i)
         map.pixels[i] = i % 4 == 3 ? 1.0f : 10.0f * rng.uniform() * rng.uniform() * rng.uniform();
-    const render::EnvironmentDistribution dist = render::buildEnvironmentDistribution(map);
+    const precompute::EnvironmentDistribution dist = precompute::buildEnvironmentDistribution(map);
     std::vector<gpu::EnvSamplingCase> cases;
     for (int i = 0; i < 4096; ++i)
         cases.push_back({{rng.uniform(), rng.uniform(), rng.uniform()}, map.width, map.height, {}, 0.0f});

@@ -1,5 +1,5 @@
 // shared/env_sphere.h compiled as GLSL (tests/shaders/env_sphere_check.comp) against the same
-// header compiled as C++ (render::EnvironmentSphere): within float rounding, the same sampled
+// header compiled as C++ (precompute::EnvironmentSphere): within float rounding, the same sampled
 // directions and pdfs, and the same triangle and pdf for probe directions (random ones, the
 // axes, triangle vertices and edge midpoints).
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "../shaders/env_sphere_check.h"
 #include "compute_device.h"
 #include "env_sphere_check.comp.spv.h"
-#include "render/env_sphere.h"
+#include "precompute/env_sphere.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -41,8 +41,8 @@ TEST(EnvSphereGpu, GlslAgreesWithCpp) {
     test::TestRng rng{23};
     for (size_t i = 0; i < map.pixels.size(); ++i)
         map.pixels[i] = i % 4 == 3 ? 1.0f : 10.0f * rng.uniform() * rng.uniform() * rng.uniform();
-    for (uint32_t n : {5u, render::kEnvSphereSubdivisions}) {
-        const render::EnvironmentSphere sphere = render::buildEnvironmentSphere(map, n);
+    for (uint32_t n : {5u, precompute::kEnvSphereSubdivisions}) {
+        const precompute::EnvironmentSphere sphere = precompute::buildEnvironmentSphere(map, n);
         std::vector<gpu::EnvSphereCase> cases;
         for (glm::vec3 probe : probes(n, rng))
             cases.push_back({{rng.uniform(), rng.uniform(), rng.uniform()}, n, probe, 0u, {}, 0.0f, 0.0f});

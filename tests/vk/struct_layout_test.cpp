@@ -6,6 +6,7 @@
 // shared/scene_gpu.h and shared/textures.h instead.)
 #include <cstring>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@
 #include "lens_check.comp.spv.h"
 #include "path_trace.comp.spv.h"
 #include "random_check.comp.spv.h"
+#include "render/passes/deferred.h"
+#include "render/passes/pass.h"
+#include "render/passes/path_trace.h"
 #include "shared/bvh_trace.h"
 #include "shared/cubemap.h"
 #include "shared/deferred.h"
@@ -46,6 +50,7 @@
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
 #include "shared/sky.h"
+#include "shared/spec_constants.h"
 #include "shared/textures.h"
 
 namespace {
@@ -216,4 +221,89 @@ TEST(StructLayout, ReflectionSeesADeliberateMismatch) {
     wrong["normal"] = 16; // std430 would put a vec3 after a vec3 at 16, scalar at 12
     EXPECT_NE(layouts.at("VertexGpu"), wrong);
     EXPECT_EQ(layouts.at("VertexGpu").at("normal"), 12u);
+}
+
+namespace {
+
+using SpecIds = std::map<std::string, uint32_t>; // specialisation constant name -> SpecId
+
+// Every SpecId decoration of one SPIR-V module, by the decorated constant's name.
+SpecIds reflectSpecIds(const uint32_t* words, size_t count) {
+    constexpr uint32_t kOpName = 5, kOpDecorate = 71, kDecorationSpecId = 1;
+    std::map<uint32_t, std::string> names;
+    std::map<uint32_t, uint32_t> ids;
+    for (size_t i = 5; i < count;) {
+        const uint32_t op = words[i] & 0xFFFF, len = words[i] >> 16;
+        if (len == 0 || i + len > count) break;
+        const uint32_t* a = &words[i + 1];
+        if (op == kOpName) names[a[0]] = reinterpret_cast<const char*>(a + 1);
+        if (op == kOpDecorate && a[1] == kDecorationSpecId) ids[a[0]] = a[2];
+        i += len;
+    }
+    SpecIds out;
+    for (const auto& [id, spec] : ids)
+        out[names[id]] = spec;
+    return out;
+}
+
+// The ids a pass sets, as the C++ side builds them.
+std::set<uint32_t> idsOf(const std::vector<penumbra::vk::SpecConstant>& constants) {
+    std::set<uint32_t> out;
+    for (const penumbra::vk::SpecConstant& c : constants)
+        EXPECT_TRUE(out.insert(c.id).second) << "id " << c.id << " set twice";
+    return out;
+}
+
+std::set<uint32_t> idsOf(const SpecIds& ids) {
+    std::set<uint32_t> out;
+    for (const auto& [name, id] : ids)
+        out.insert(id);
+    return out;
+}
+
+} // namespace
+
+// Each shader's constant_id decorations are the ids shared/spec_constants.h names, under the
+// constants' own names, and the passes set exactly those ids.
+TEST(StructLayout, SpecConstantIdsMatchTheSharedNames) {
+    using namespace penumbra;
+    const SpecIds material = {{"kBaseColorClasses", gpu::kSpecBaseColorClasses},
+                              {"kEmissiveClasses", gpu::kSpecEmissiveClasses},
+                              {"kNormalClasses", gpu::kSpecNormalClasses},
+                              {"kMetallicRoughnessClasses", gpu::kSpecMetallicRoughnessClasses},
+                              {"kAnyAlphaMask", gpu::kSpecAnyAlphaMask},
+                              {"kAnyPattern", gpu::kSpecAnyPattern}};
+    SpecIds path = material;
+    path.insert({{"kBrdfModel", gpu::kSpecPathBrdfModel},
+                 {"kNormalStrategy", gpu::kSpecPathNormalStrategy},
+                 {"kFromGBuffer", gpu::kSpecPathFromGBuffer},
+                 {"kEnvSampling", gpu::kSpecPathEnvSampling},
+                 {"kEnvSphereN", gpu::kSpecPathEnvSphereN},
+                 {"kSampling", gpu::kSpecPathSampling},
+                 {"kEnergyCompensation", gpu::kSpecPathEnergyCompensation},
+                 {"kPunctualLights", gpu::kSpecPathPunctualLights},
+                 {"kEmitterSampling", gpu::kSpecPathEmitterSampling},
+                 {"kThinLens", gpu::kSpecPathThinLens},
+                 {"kSobol", gpu::kSpecPathSobol}});
+    const SpecIds deferred = {{"kView", gpu::kSpecDeferredView},
+                              {"kBrdfModel", gpu::kSpecDeferredBrdfModel},
+                              {"kEnvironmentLit", gpu::kSpecDeferredEnvironmentLit},
+                              {"kEnergyCompensation", gpu::kSpecDeferredEnergyCompensation},
+                              {"kSkybox", gpu::kSpecDeferredSkybox}};
+    EXPECT_EQ(reflectSpecIds(kSpirv_path_trace_comp, sizeof(kSpirv_path_trace_comp) / 4), path);
+    EXPECT_EQ(reflectSpecIds(kSpirv_gbuffer_frag, sizeof(kSpirv_gbuffer_frag) / 4), material);
+    EXPECT_EQ(reflectSpecIds(kSpirv_deferred_comp, sizeof(kSpirv_deferred_comp) / 4), deferred);
+    EXPECT_EQ(idsOf(render::PathTracePass::constants({})), idsOf(path));
+    EXPECT_EQ(idsOf(render::materialConstants({})), idsOf(material));
+    EXPECT_EQ(idsOf(render::DeferredPass::constants({})), idsOf(deferred));
+    // The passes without specialisation constants have none in their shaders.
+    const Module plain[] = {
+        {"gbuffer.vert", kSpirv_gbuffer_vert, sizeof(kSpirv_gbuffer_vert) / 4},
+        {"encode.frag", kSpirv_encode_frag, sizeof(kSpirv_encode_frag) / 4},
+        {"env_cube.comp", kSpirv_env_cube_comp, sizeof(kSpirv_env_cube_comp) / 4},
+        {"cube_downsample.comp", kSpirv_cube_downsample_comp, sizeof(kSpirv_cube_downsample_comp) / 4},
+        {"env_prefilter.comp", kSpirv_env_prefilter_comp, sizeof(kSpirv_env_prefilter_comp) / 4},
+        {"dof_gather.comp", kSpirv_dof_gather_comp, sizeof(kSpirv_dof_gather_comp) / 4}};
+    for (const Module& m : plain)
+        EXPECT_TRUE(reflectSpecIds(m.words, m.count).empty()) << m.name << " has specialisation constants";
 }

@@ -76,3 +76,11 @@ private:
     do {                                                                                                               \
         if (auto&& penumbraTryResult_ = (expr); !penumbraTryResult_.ok()) return penumbraTryResult_.error();           \
     } while (0)
+
+// Assigns the value of an expression returning Result<T> to `target`, or propagates its error.
+#define PENUMBRA_ASSIGN(target, expr)                                                                                  \
+    do {                                                                                                               \
+        auto&& penumbraAssignResult_ = (expr);                                                                         \
+        if (!penumbraAssignResult_.ok()) return penumbraAssignResult_.error();                                         \
+        (target) = std::move(*penumbraAssignResult_);                                                                  \
+    } while (0)

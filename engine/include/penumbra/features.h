@@ -14,10 +14,11 @@
 #include <string>
 #include <string_view>
 
+#include "penumbra/settings.h"
+
 namespace penumbra {
 
 struct Scene;
-struct RenderSettings;
 
 enum class Effect : uint32_t {
     NormalMapping,       // normal textures read and applied (G-buffer and path pass code)
@@ -62,6 +63,9 @@ struct EffectDecision {
 // Every effect's decision, indexed by Effect.
 struct FeatureSet {
     std::array<EffectDecision, kEffectCount> effects{};
+    // How light samples pick environment directions when EnvironmentSampling is active:
+    // Uniform, Table or Sphere (Auto resolved). Its mode is the same choice in words.
+    EnvironmentSampling environmentSampling = EnvironmentSampling::Table;
 
     const EffectDecision& operator[](Effect e) const { return effects[uint32_t(e)]; }
     EffectDecision& operator[](Effect e) { return effects[uint32_t(e)]; }

@@ -194,21 +194,18 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
 
     // Light samples toward the environment: only path tracing takes them.
     {
-        std::string mode;
-        switch (s.environmentSampling) {
-        case EnvironmentSampling::Auto:
-            mode = scene.environment == EnvironmentKind::Uniform && !forced(Effect::EnvironmentSampling) ? "uniform"
-                                                                                                         : "table";
-            break;
-        case EnvironmentSampling::Uniform: mode = "uniform"; break;
-        case EnvironmentSampling::Table: mode = "table"; break;
-        case EnvironmentSampling::Sphere: mode = "sphere"; break;
-        }
+        EnvironmentSampling how = s.environmentSampling;
+        if (how == EnvironmentSampling::Auto)
+            how = scene.environment == EnvironmentKind::Uniform && !forced(Effect::EnvironmentSampling)
+                      ? EnvironmentSampling::Uniform
+                      : EnvironmentSampling::Table;
+        f.environmentSampling = how;
+        const std::string mode(toString(how));
         const bool lightSamples = s.sampling != LightSampling::Brdf;
         std::string no = !traced        ? "raster quality takes no light samples"
                          : !environment ? "there is no environment to sample"
                                         : "--sampling brdf takes material samples only";
-        std::string yes = mode == "uniform" && s.environmentSampling == EnvironmentSampling::Auto
+        std::string yes = how == EnvironmentSampling::Uniform && s.environmentSampling == EnvironmentSampling::Auto
                               ? "a uniform environment is sampled exactly by uniform directions: no table is built"
                               : "light samples follow the environment's radiance (" + mode + ")";
         // Forcing it can only change a uniform environment's strategy: with nothing to

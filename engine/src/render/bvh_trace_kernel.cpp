@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "vk/context.h"
-#include "vk/sync.h"
+#include "vk/recorder.h"
 
 namespace penumbra::render {
 
@@ -23,16 +23,16 @@ Result<BvhTraceKernel> BvhTraceKernel::create(vk::Context& ctx, vk::SpirvCode co
     return k;
 }
 
-void BvhTraceKernel::record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuBvh& bvh, const vk::Buffer& rays,
-                            const vk::Buffer& hits, const vk::Buffer& counters, uint32_t rayCount, bool anyHit) const {
-    vk::bindWithParams(cmd, m_pipeline, gpu::BvhTraceParams{rayCount, anyHit ? 1u : 0u});
-    vk::PushDescriptors d;
-    d.storageBuffer(gpu::kBindBvhTraceRays, rays.handle())
-        .storageBuffer(gpu::kBindBvhTraceHits, hits.handle())
-        .storageBuffer(gpu::kBindBvhTraceCounters, counters.handle());
-    bvh.push(d, gpu::kBindBvhTraceBvh);
-    d.push(ctx, cmd, m_pipeline);
-    vkCmdDispatch(cmd, (rayCount + gpu::kBvhTraceGroupSize - 1) / gpu::kBvhTraceGroupSize, 1, 1);
+void BvhTraceKernel::record(vk::Recorder& rec, const GpuBvh& bvh, const vk::Buffer& rays, const vk::Buffer& hits,
+                            const vk::Buffer& counters, uint32_t rayCount, bool anyHit) const {
+    using namespace vk::use;
+    vk::Bindings b;
+    b.storageBuffer(gpu::kBindBvhTraceRays, rays, kComputeRead)
+        .storageBuffer(gpu::kBindBvhTraceHits, hits, kComputeWrite)
+        .storageBuffer(gpu::kBindBvhTraceCounters, counters, kComputeReadWrite);
+    bvh.bind(b, gpu::kBindBvhTraceBvh, kComputeTexels);
+    rec.dispatch(m_pipeline, gpu::BvhTraceParams{rayCount, anyHit ? 1u : 0u}, b,
+                 {(rayCount + gpu::kBvhTraceGroupSize - 1) / gpu::kBvhTraceGroupSize, 1, 1});
 }
 
 Result<BvhTraceResult> BvhTraceKernel::run(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
@@ -53,9 +53,12 @@ Result<BvhTraceResult> BvhTraceKernel::run(vk::Context& ctx, vk::MemoryAllocator
     counters->upload(&zero, sizeof(zero));
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
-    record(ctx, *cmd, bvh, *rayBuffer, *hits, *counters, uint32_t(rays.size()), anyHit);
-    vk::memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    {
+        vk::Recorder rec(ctx, *cmd);
+        record(rec, bvh, *rayBuffer, *hits, *counters, uint32_t(rays.size()), anyHit);
+        const vk::Use read[] = {vk::Use::of(*hits, vk::use::kHostRead), vk::Use::of(*counters, vk::use::kHostRead)};
+        rec.require(read);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     PENUMBRA_TRY(submitter.submitAndWait(*cmd));
     out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -22,9 +22,9 @@ public:
 
     // rays: gpu::BvhRayGpu[rayCount]; hits: gpu::BvhHitGpu[rayCount]; counters:
     // gpu::BvhTraceCounters, incremented (the caller clears it). One dispatch of rayCount / 64
-    // groups, so rayCount <= 64 * maxComputeWorkGroupCount[0] (4M on lavapipe). No barriers.
-    void record(const vk::Context& ctx, VkCommandBuffer cmd, const GpuBvh& bvh, const vk::Buffer& rays,
-                const vk::Buffer& hits, const vk::Buffer& counters, uint32_t rayCount, bool anyHit) const;
+    // groups, so rayCount <= 64 * maxComputeWorkGroupCount[0] (4M on lavapipe).
+    void record(vk::Recorder& rec, const GpuBvh& bvh, const vk::Buffer& rays, const vk::Buffer& hits,
+                const vk::Buffer& counters, uint32_t rayCount, bool anyHit) const;
 
     // Traces host rays and waits: rays in upload memory, hits read back from readback memory.
     Result<BvhTraceResult> run(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,

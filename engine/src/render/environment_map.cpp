@@ -7,7 +7,7 @@
 #include "scene/environment.h"
 #include "vk/check.h"
 #include "vk/context.h"
-#include "vk/sync.h"
+#include "vk/recorder.h"
 
 namespace penumbra::render {
 
@@ -52,13 +52,12 @@ Result<EnvironmentMap> EnvironmentMap::upload(vk::Context& ctx, vk::MemoryAlloca
     staging->upload(image.pixels.data(), bytes);
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
-    vk::transition(*cmd, m.m_image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kFreshImage, vk::kCopyDestination);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {image.width, image.height, 1};
-    vkCmdCopyBufferToImage(*cmd, staging->handle(), m.m_image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                           &region);
-    vk::transition(*cmd, m.m_image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, vk::kCopyDestination, vk::kSampledByShaders);
+    vk::Recorder rec(ctx, *cmd);
+    rec.copy(*staging, m.m_image, std::span(&region, 1), true);
+    rec.require(vk::Use::of(m.m_image, vk::use::kSampled));
     PENUMBRA_TRY(submitter.submitAndWait(*cmd)); // the staging buffer dies with this scope
 
     VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};

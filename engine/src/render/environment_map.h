@@ -2,7 +2,7 @@
 // description) and the lat-long map as an rgba32f texture with a sampler that repeats
 // across the seam (s) and clamps at the poles (t), like the CPU reference. Scenes without
 // a map get a 1x1 placeholder so the binding is always valid; it is sampled at level 0, by
-// the pass that turns the environment into the cube below (EnvCubePass, passes.h).
+// the pass that turns the environment into the cube below (EnvCubePass, render/passes/env_cube.h).
 #pragma once
 
 #include <vector>
@@ -28,6 +28,7 @@ public:
     ~EnvironmentMap();
     EnvironmentMap(EnvironmentMap&& o) noexcept { *this = std::move(o); }
     EnvironmentMap& operator=(EnvironmentMap&& o) noexcept;
+    const vk::Image& image() const { return m_image; }
     VkImageView view() const { return m_image.view(); }
     VkSampler sampler() const { return m_sampler; }
 

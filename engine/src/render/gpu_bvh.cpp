@@ -35,9 +35,9 @@ void GpuBvh::addBindings(std::vector<vk::BindingDesc>& out, uint32_t first, VkSh
         out.push_back({first + i, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, stages});
 }
 
-void GpuBvh::push(vk::PushDescriptors& d, uint32_t first) const {
-    d.uniformTexelBuffer(first + gpu::kBvhBindNodes, nodeTexels.handle())
-        .uniformTexelBuffer(first + gpu::kBvhBindTriangles, triangleTexels.handle());
+void GpuBvh::bind(vk::Bindings& b, uint32_t first, vk::Access a) const {
+    b.texelBuffer(first + gpu::kBvhBindNodes, nodes, nodeTexels, a)
+        .texelBuffer(first + gpu::kBvhBindTriangles, triangles, triangleTexels, a);
 }
 
 } // namespace penumbra::render

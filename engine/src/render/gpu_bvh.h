@@ -8,6 +8,7 @@
 #include "accel/bvh_flatten.h"
 #include "vk/commands.h"
 #include "vk/pipeline.h"
+#include "vk/recorder.h"
 #include "vk/resources.h"
 
 namespace penumbra::render {
@@ -23,8 +24,8 @@ struct GpuBvh {
 
     // The kBvhBindingCount bindings starting at `first`, for a pipeline's layout.
     static void addBindings(std::vector<vk::BindingDesc>& out, uint32_t first, VkShaderStageFlags stages);
-    // Pushes the views at `first` + kBvhBind*.
-    void push(vk::PushDescriptors& d, uint32_t first) const;
+    // Binds the views at `first` + kBvhBind*, read as `a`.
+    void bind(vk::Bindings& b, uint32_t first, vk::Access a) const;
 };
 
 // The same check upload() makes, for callers that want to know before flattening.

@@ -1,9 +1,9 @@
 // Scene upload: flatten meshes into one vertex and one index buffer, copy via staging.
 #include "render/gpu_scene.h"
 
-#include "render/dfg_table.h"
-#include "render/emitters.h"
-#include "render/env_distribution.h"
+#include "precompute/dfg_table.h"
+#include "precompute/emitters.h"
+#include "precompute/env_distribution.h"
 #include "vk/context.h"
 
 #include <vector>
@@ -41,7 +41,7 @@ uint32_t wrapBits(WrapMode m) {
     return m == WrapMode::ClampToEdge ? 1u : m == WrapMode::MirroredRepeat ? 2u : 0u;
 }
 
-gpu::TextureSlotGpu slotFor(const Scene& scene, const PreparedTextures& prepared, const TextureRef& t) {
+gpu::TextureSlotGpu slotFor(const Scene& scene, const precompute::PreparedTextures& prepared, const TextureRef& t) {
     gpu::TextureSlotGpu g{gpu::kNoTexture, 0, glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)};
     if (!t.present()) return g;
     const Sampler& s = scene.samplers[t.sampler];
@@ -56,7 +56,7 @@ gpu::TextureSlotGpu slotFor(const Scene& scene, const PreparedTextures& prepared
     return g;
 }
 
-gpu::MaterialGpu materialFor(const Scene& scene, const PreparedTextures& prepared, const Material& m) {
+gpu::MaterialGpu materialFor(const Scene& scene, const precompute::PreparedTextures& prepared, const Material& m) {
     gpu::MaterialGpu g{};
     g.baseColorFactor = m.baseColorFactor;
     g.emissive = m.emissiveFactor * m.emissiveStrength;
@@ -122,7 +122,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         return unsupported("scene: " + std::to_string(triangles) + " triangles, more than " + ctx.deviceInfo().name +
                            "'s texel buffers hold (maxTexelBufferElements " +
                            std::to_string(limits.maxTexelBufferElements) + ")");
-    const PreparedTextures prepared = prepareTextures(scene);
+    const precompute::PreparedTextures prepared = precompute::prepareTextures(scene);
     // Instances are flattened into world space: one vertex buffer for all, in the order of
     // `world`, whose indices (the BVH's triangle order) index it as they index its positions.
     std::vector<gpu::VertexGpu> vertices;
@@ -140,11 +140,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     const Environment lightingEnvironment = lightingEnvironmentOf(scene.environment);
     const gpu::EnvironmentGpu lighting = environmentUniforms(lightingEnvironment);
     const gpu::SceneUniforms uniforms{scene.ambient.sky, lightCount, scene.ambient.ground, 0u};
-    // The lighting table is the renderer's to make, when a render first samples it; until then
-    // one entry stands in (a view needs texels).
-    const std::vector<gpu::AliasEntry> noLightingTable(1);
 
-    const EmitterList emitters = buildEmitterList(scene, world);
+    const precompute::EmitterList emitters = precompute::buildEmitterList(scene, world);
     std::vector<gpu::AliasEntry> emitterTable = emitters.table;
     for (size_t i = 0; i < emitterTable.size(); ++i)
         emitterTable[i].pad0 = emitters.triangles[i];
@@ -180,9 +177,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
          &g.environment},
         {&lighting, sizeof(lighting), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
          &g.environmentLighting},
-        {dfgTable().data(), dfgTable().size() * sizeof(glm::vec2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
-        {noLightingTable.data(), noLightingTable.size() * sizeof(gpu::AliasEntry),
-         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.lightingTable},
+        {precompute::dfgTable().data(), precompute::dfgTable().size() * sizeof(glm::vec2),
+         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
         {emitterTable.data(), emitterTable.size() * sizeof(gpu::AliasEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
          &g.emitterTable},
         {emitterProbability.data(), emitterProbability.size() * sizeof(float), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
@@ -196,7 +192,6 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         vk::BufferView* view;
     } views[] = {{&g.materials, VK_FORMAT_R32G32B32A32_UINT, &g.materialTexels},
                  {&g.lights, VK_FORMAT_R32G32B32A32_UINT, &g.lightTexels},
-                 {&g.lightingTable, VK_FORMAT_R32G32B32A32_UINT, &g.lightingTableTexels},
                  {&g.emitterTable, VK_FORMAT_R32G32B32A32_UINT, &g.emitterTableTexels},
                  {&g.emitterProbability, VK_FORMAT_R32_SFLOAT, &g.emitterProbabilityTexels}};
     for (const auto& v : views) {

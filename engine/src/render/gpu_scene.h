@@ -1,5 +1,7 @@
-// The scene in GPU buffers: vertices, indices, materials (storage buffers) and lighting
-// uniforms, uploaded through one staging buffer.
+// The scene in GPU buffers as it is uploaded once: vertices, indices, materials, lights,
+// environment uniforms and map, textures, emitter tables. What frames build from it only for
+// some effects (skybox, lighting cubes, sampling tables, BVH) is SceneResources'
+// (render/scene_resources.h), which owns this too.
 #pragma once
 
 #include "penumbra/scene.h"
@@ -38,25 +40,8 @@ struct GpuScene {
     EnvironmentMap environmentMap;
     vk::Buffer environmentLighting; // gpu::EnvironmentGpu: the environment as a light (without a sun
                                     // a directional light stands for, SkyDescription::sunIsLight)
-    // Made by the renderer (EnvCubePass, PrefilterPass) from the above when a render first needs
-    // them (features/feature_set.h): the skybox; the lighting environment GGX-prefiltered per
-    // mip; its irradiance (SH9). The small lighting cube both come from lives only while they
-    // are made.
-    EnvironmentCube environmentCube;
-    EnvironmentCube prefilteredCube;
-    vk::Buffer irradiance; // gpu::IrradianceGpu
-    vk::Buffer dfg;        // vec2[2 kDfgSize^2]: the split sum's table (dfg_table.h)
-    // The lighting environment's sampling distribution (env_distribution.h), an alias table
-    // read as one R32G32B32A32_UINT texel per entry, made by the renderer when a render first
-    // samples it; size 0 x 0 until then (one placeholder entry).
-    vk::Buffer lightingTable;
-    vk::BufferView lightingTableTexels;
-    glm::uvec2 lightingTableSize{0, 0};
-    // The same environment as a tessellated sphere (env_sphere.h): AliasEntry per triangle,
-    // made by the renderer when a render first samples it that way.
-    vk::Buffer lightingSphere;
-    vk::BufferView lightingSphereTexels;
-    // The emissive triangles (emitters.h): an alias table by power whose entries carry their
+    vk::Buffer dfg;                 // vec2[2 kDfgSize^2]: the split sum's table (precompute/dfg_table.h)
+    // The emissive triangles (precompute/emitters.h): an alias table by power whose entries carry their
     // world triangle id in pad0, and each world triangle's probability of being chosen (0 for
     // those that do not emit), both read as texel buffers; emitterCount 0 without emitters.
     vk::Buffer emitterTable, emitterProbability;

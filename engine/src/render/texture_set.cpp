@@ -6,14 +6,13 @@
 #include "shared/textures.h"
 #include "vk/check.h"
 #include "vk/context.h"
-#include "vk/sync.h"
 
 namespace penumbra::render {
 
 Result<TextureSetLayout> TextureSetLayout::create(vk::Context& ctx) {
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     const VkShaderStageFlags stages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
-    for (uint32_t c = 0; c < kTextureClassCount; ++c) {
+    for (uint32_t c = 0; c < precompute::kTextureClassCount; ++c) {
         bindings.push_back({gpu::kBindTexturesSrgb + c, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 1, stages, nullptr});
         bindings.push_back({gpu::kBindTexturesLinear + c, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 1, stages, nullptr});
     }
@@ -42,12 +41,9 @@ namespace {
 // Copies every level of every layer from `staging` (starting at `offset`, layers one after
 // another, levels within a layer one after another) into `image`, then makes it
 // shader-readable.
-void recordUpload(VkCommandBuffer cmd, const vk::Buffer& staging, VkDeviceSize offset, const vk::Image& image,
-                  const TextureArrayData& a) {
-    const uint32_t layers = std::max<uint32_t>(uint32_t(a.layers.size()), 1);
+void recordUpload(vk::Recorder& rec, const vk::Buffer& staging, VkDeviceSize offset, const vk::Image& image,
+                  const precompute::TextureArrayData& a) {
     const VkImageAspectFlags color = VK_IMAGE_ASPECT_COLOR_BIT;
-    const uint32_t levels = image.desc().levels;
-    vk::transition(cmd, image.handle(), color, vk::kFreshImage, vk::kCopyDestination, levels, layers);
     std::vector<VkBufferImageCopy> regions;
     for (uint32_t layer = 0; layer < a.layers.size(); ++layer)
         for (uint32_t level = 0, side = a.side; level < a.levels; ++level, side = std::max(side / 2, 1u)) {
@@ -58,18 +54,15 @@ void recordUpload(VkCommandBuffer cmd, const vk::Buffer& staging, VkDeviceSize o
             regions.push_back(r);
             offset += VkDeviceSize(side) * side * 4;
         }
-    if (!regions.empty())
-        vkCmdCopyBufferToImage(cmd, staging.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                               uint32_t(regions.size()), regions.data());
     // An empty class's placeholder is never written: it goes to the sampled layout as it is.
-    vk::transition(cmd, image.handle(), color, regions.empty() ? vk::kFreshImage : vk::kCopyDestination,
-                   vk::kSampledByShaders, levels, layers);
+    if (!regions.empty()) rec.copy(staging, image, regions, true);
+    rec.require(vk::Use::of(image, vk::use::kSampled));
 }
 
 } // namespace
 
 Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
-                                      const TextureSetLayout& layout, const PreparedTextures& textures) {
+                                      const TextureSetLayout& layout, const precompute::PreparedTextures& textures) {
     TextureSet t;
     t.m_device = ctx.device();
     VkDeviceSize total = 0;
@@ -81,9 +74,10 @@ Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& all
     PENUMBRA_TRY(staging);
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
+    vk::Recorder rec(ctx, *cmd);
     VkDeviceSize offset = 0;
-    for (uint32_t c = 0; c < kTextureClassCount; ++c) {
-        const TextureArrayData& a = textures.arrays[c];
+    for (uint32_t c = 0; c < precompute::kTextureClassCount; ++c) {
+        const precompute::TextureArrayData& a = textures.arrays[c];
         // An empty class gets a 1x1 single-level placeholder so that its bindings are valid.
         const bool empty = a.layers.empty();
         vk::ImageDesc desc{empty ? 1 : a.side, empty ? 1 : a.side, VK_FORMAT_R8G8B8A8_UNORM,
@@ -95,7 +89,7 @@ Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& all
         auto image = vk::Image::create(ctx.device(), alloc, desc);
         PENUMBRA_TRY(image);
         t.m_arrays[c] = std::move(*image);
-        recordUpload(*cmd, *staging, offset, t.m_arrays[c], a);
+        recordUpload(rec, *staging, offset, t.m_arrays[c], a);
         for (const auto& layer : a.layers) {
             staging->upload(layer.data(), layer.size(), offset);
             offset += layer.size();
@@ -103,7 +97,7 @@ Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& all
     }
     PENUMBRA_TRY(submitter.submitAndWait(*cmd)); // the staging buffer dies with this scope
     PENUMBRA_TRY(t.createViewsAndSamplers(ctx));
-    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 2 * kTextureClassCount},
+    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 2 * precompute::kTextureClassCount},
                                     {VK_DESCRIPTOR_TYPE_SAMPLER, 2}};
     VkDescriptorPoolCreateInfo pool{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool.maxSets = 1;
@@ -120,8 +114,13 @@ Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& all
     return t;
 }
 
+void TextureSet::declare(vk::Bindings& b, vk::Access a) const {
+    for (const vk::Image& image : m_arrays)
+        b.also(vk::Use::of(image, a));
+}
+
 Result<void> TextureSet::createViewsAndSamplers(const vk::Context& ctx) {
-    for (uint32_t c = 0; c < kTextureClassCount; ++c) {
+    for (uint32_t c = 0; c < precompute::kTextureClassCount; ++c) {
         auto srgb = m_arrays[c].createView(VK_FORMAT_R8G8B8A8_SRGB);
         PENUMBRA_TRY(srgb);
         m_srgbViews[c] = *srgb;
@@ -138,8 +137,8 @@ Result<void> TextureSet::createViewsAndSamplers(const vk::Context& ctx) {
 }
 
 void TextureSet::writeDescriptors() const {
-    std::array<VkDescriptorImageInfo, 2 * kTextureClassCount + 1> infos{};
-    std::array<VkWriteDescriptorSet, 2 * kTextureClassCount + 1> writes{};
+    std::array<VkDescriptorImageInfo, 2 * precompute::kTextureClassCount + 1> infos{};
+    std::array<VkWriteDescriptorSet, 2 * precompute::kTextureClassCount + 1> writes{};
     auto write = [&](size_t i, uint32_t binding, VkDescriptorType type, VkDescriptorImageInfo info) {
         infos[i] = info;
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -150,12 +149,13 @@ void TextureSet::writeDescriptors() const {
         writes[i].pImageInfo = &infos[i];
     };
     const VkImageLayout readOnly = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    for (uint32_t c = 0; c < kTextureClassCount; ++c) {
+    for (uint32_t c = 0; c < precompute::kTextureClassCount; ++c) {
         write(2 * c, gpu::kBindTexturesSrgb + c, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, {nullptr, m_srgbViews[c], readOnly});
         write(2 * c + 1, gpu::kBindTexturesLinear + c, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
               {nullptr, m_linearViews[c], readOnly});
     }
-    write(2 * kTextureClassCount, gpu::kBindSamplerLinear, VK_DESCRIPTOR_TYPE_SAMPLER, {m_linear, nullptr, {}});
+    write(2 * precompute::kTextureClassCount, gpu::kBindSamplerLinear, VK_DESCRIPTOR_TYPE_SAMPLER,
+          {m_linear, nullptr, {}});
     vkUpdateDescriptorSets(m_device, uint32_t(writes.size()), writes.data(), 0, nullptr);
 }
 

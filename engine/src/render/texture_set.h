@@ -7,8 +7,9 @@
 
 #include <array>
 
-#include "render/texture_prep.h"
+#include "precompute/texture_prep.h"
 #include "vk/commands.h"
+#include "vk/recorder.h"
 #include "vk/resources.h"
 
 namespace penumbra::vk {
@@ -35,21 +36,24 @@ private:
 class TextureSet {
 public:
     static Result<TextureSet> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
-                                     const TextureSetLayout& layout, const PreparedTextures& textures);
+                                     const TextureSetLayout& layout, const precompute::PreparedTextures& textures);
     TextureSet() = default;
     ~TextureSet();
     TextureSet(TextureSet&& o) noexcept { *this = std::move(o); }
     TextureSet& operator=(TextureSet&& o) noexcept;
     VkDescriptorSet set() const { return m_set; }
+    // Adds every image of the set, used as `a`, to a command's bindings (the set is bound
+    // beside them).
+    void declare(vk::Bindings& b, vk::Access a) const;
 
 private:
     Result<void> createViewsAndSamplers(const vk::Context& ctx);
     void writeDescriptors() const;
 
     VkDevice m_device = VK_NULL_HANDLE;
-    std::array<vk::Image, kTextureClassCount> m_arrays;
-    std::array<VkImageView, kTextureClassCount> m_srgbViews{};
-    std::array<VkImageView, kTextureClassCount> m_linearViews{};
+    std::array<vk::Image, precompute::kTextureClassCount> m_arrays;
+    std::array<VkImageView, precompute::kTextureClassCount> m_srgbViews{};
+    std::array<VkImageView, precompute::kTextureClassCount> m_linearViews{};
     VkSampler m_linear = VK_NULL_HANDLE;
     VkDescriptorPool m_pool = VK_NULL_HANDLE;
     VkDescriptorSet m_set = VK_NULL_HANDLE;

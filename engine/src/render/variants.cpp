@@ -1,6 +1,9 @@
 // FeatureSet to pipeline variants (variants.h).
 #include "render/variants.h"
 
+#include "shared/spec_constants.h"
+#include "shared/textures.h"
+
 namespace penumbra::render {
 
 // The enum numbers its values as the shader's constants do.
@@ -16,11 +19,14 @@ MaterialFeatures materialFeaturesFor(MaterialFeatures m, const FeatureSet& f) {
 }
 
 uint32_t envSamplingOf(const FeatureSet& f) {
-    const EffectDecision& d = f[Effect::EnvironmentSampling];
-    if (!d.active) return gpu::kEnvSamplingNone;
-    return d.mode == "uniform"  ? gpu::kEnvSamplingUniform
-           : d.mode == "sphere" ? gpu::kEnvSamplingSphere
-                                : gpu::kEnvSamplingTable;
+    if (!f.active(Effect::EnvironmentSampling)) return gpu::kEnvSamplingNone;
+    switch (f.environmentSampling) {
+    case EnvironmentSampling::Uniform: return gpu::kEnvSamplingUniform;
+    case EnvironmentSampling::Sphere: return gpu::kEnvSamplingSphere;
+    case EnvironmentSampling::Auto: // resolved by the decision: never here
+    case EnvironmentSampling::Table: break;
+    }
+    return gpu::kEnvSamplingTable;
 }
 
 PathVariant pathVariantFor(MaterialFeatures scene, const FeatureSet& f, const RenderSettings& s, bool fromGBuffer) {

@@ -1,11 +1,12 @@
-// The pipelines' code follows the FeatureSet: which specialisation constants (passes.h's
-// variants) a frame's effects and settings select. What the scene does not call for is left
+// The pipelines' code follows the FeatureSet: which specialisation constants (the passes'
+// variants, render/passes/) a frame's effects and settings select. What the scene does not call for is left
 // out here, so the compiler drops it.
 #pragma once
 
 #include "penumbra/features.h"
 #include "penumbra/settings.h"
-#include "render/passes.h"
+#include "render/passes/deferred.h"
+#include "render/passes/path_trace.h"
 
 namespace penumbra::render {
 

@@ -36,17 +36,21 @@ VkPipelineShaderStageCreateInfo stage(VkShaderStageFlagBits s, VkShaderModule m)
     return info;
 }
 
-// Specialisation constants 0..n-1 as 32-bit values; `entries` must outlive the info's use.
-VkSpecializationInfo specialization(std::span<const uint32_t> constants,
-                                    std::vector<VkSpecializationMapEntry>& entries) {
+// Specialisation constants by id as 32-bit values; `entries` and `values` must outlive the
+// info's use.
+VkSpecializationInfo specialization(std::span<const SpecConstant> constants,
+                                    std::vector<VkSpecializationMapEntry>& entries, std::vector<uint32_t>& values) {
     entries.clear();
-    for (uint32_t i = 0; i < constants.size(); ++i)
-        entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    values.clear();
+    for (const SpecConstant& c : constants) {
+        entries.push_back({c.id, uint32_t(values.size() * sizeof(uint32_t)), sizeof(uint32_t)});
+        values.push_back(c.value);
+    }
     VkSpecializationInfo info{};
     info.mapEntryCount = uint32_t(entries.size());
     info.pMapEntries = entries.data();
-    info.dataSize = constants.size_bytes();
-    info.pData = constants.data();
+    info.dataSize = values.size() * sizeof(uint32_t);
+    info.pData = values.data();
     return info;
 }
 
@@ -76,7 +80,7 @@ Result<void> Pipeline::createLayout(std::span<const BindingDesc> bindings, uint3
 }
 
 Result<Pipeline> Pipeline::compute(Context& ctx, SpirvCode code, std::span<const BindingDesc> bindings,
-                                   uint32_t pushConstantBytes, std::span<const uint32_t> constants,
+                                   uint32_t pushConstantBytes, std::span<const SpecConstant> constants,
                                    std::span<const VkDescriptorSetLayout> extraSets) {
     Pipeline p;
     p.m_device = ctx.device();
@@ -87,7 +91,8 @@ Result<Pipeline> Pipeline::compute(Context& ctx, SpirvCode code, std::span<const
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = stage(VK_SHADER_STAGE_COMPUTE_BIT, module.module);
     std::vector<VkSpecializationMapEntry> entries;
-    const VkSpecializationInfo spec = specialization(constants, entries);
+    std::vector<uint32_t> values;
+    const VkSpecializationInfo spec = specialization(constants, entries, values);
     if (!constants.empty()) info.stage.pSpecializationInfo = &spec;
     info.layout = p.m_layout;
     PENUMBRA_VK_CHECK(vkCreateComputePipelines(p.m_device, VK_NULL_HANDLE, 1, &info, nullptr, &p.m_pipeline));
@@ -105,7 +110,8 @@ Result<Pipeline> Pipeline::graphics(Context& ctx, const GraphicsDesc& d) {
     VkPipelineShaderStageCreateInfo stages[] = {stage(VK_SHADER_STAGE_VERTEX_BIT, vs.module),
                                                 stage(VK_SHADER_STAGE_FRAGMENT_BIT, fs.module)};
     std::vector<VkSpecializationMapEntry> entries;
-    const VkSpecializationInfo spec = specialization(d.fragmentConstants, entries);
+    std::vector<uint32_t> values;
+    const VkSpecializationInfo spec = specialization(d.fragmentConstants, entries, values);
     if (!d.fragmentConstants.empty()) stages[1].pSpecializationInfo = &spec;
 
     VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
@@ -190,41 +196,43 @@ VkWriteDescriptorSet& PushDescriptors::next(uint32_t binding, VkDescriptorType t
 
 PushDescriptors& PushDescriptors::storageBuffer(uint32_t binding, VkBuffer buffer) {
     m_buffers[m_count] = {buffer, 0, VK_WHOLE_SIZE};
-    next(binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo = &m_buffers[m_count];
-    ++m_count;
-    return *this;
-}
-
-PushDescriptors& PushDescriptors::uniformBuffer(uint32_t binding, VkBuffer buffer) {
-    m_buffers[m_count] = {buffer, 0, VK_WHOLE_SIZE};
-    next(binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).pBufferInfo = &m_buffers[m_count];
+    next(binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     ++m_count;
     return *this;
 }
 
 PushDescriptors& PushDescriptors::uniformTexelBuffer(uint32_t binding, VkBufferView view) {
     m_texelViews[m_count] = view;
-    next(binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER).pTexelBufferView = &m_texelViews[m_count];
+    next(binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
     ++m_count;
     return *this;
 }
 
 PushDescriptors& PushDescriptors::storageImage(uint32_t binding, VkImageView view) {
     m_images[m_count] = {VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
-    next(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE).pImageInfo = &m_images[m_count];
+    next(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
     ++m_count;
     return *this;
 }
 
 PushDescriptors& PushDescriptors::sampledImage(uint32_t binding, VkImageView view, VkSampler sampler) {
     m_images[m_count] = {sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    next(binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER).pImageInfo = &m_images[m_count];
+    next(binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
     ++m_count;
     return *this;
 }
 
 void PushDescriptors::push(const Context& ctx, VkCommandBuffer cmd, const Pipeline& p) const {
-    ctx.cmdPushDescriptorSet(cmd, p.bindPoint(), p.layout(), 0, uint32_t(m_count), m_writes.data());
+    // The writes point into this object's arrays only now, so copies and moves stay valid.
+    std::array<VkWriteDescriptorSet, kMax> writes = m_writes;
+    for (size_t i = 0; i < m_count; ++i) {
+        switch (writes[i].descriptorType) {
+        case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: writes[i].pBufferInfo = &m_buffers[i]; break;
+        case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: writes[i].pTexelBufferView = &m_texelViews[i]; break;
+        default: writes[i].pImageInfo = &m_images[i]; break;
+        }
+    }
+    ctx.cmdPushDescriptorSet(cmd, p.bindPoint(), p.layout(), 0, uint32_t(m_count), writes.data());
 }
 
 } // namespace penumbra::vk

@@ -32,6 +32,13 @@ struct BindingDesc {
     VkShaderStageFlags stages;
 };
 
+// One specialisation constant: the shader's constant_id (named in shaders/shared/spec_constants.h)
+// and its 32-bit value.
+struct SpecConstant {
+    uint32_t id;
+    uint32_t value;
+};
+
 struct GraphicsDesc {
     SpirvCode vertex;
     SpirvCode fragment;
@@ -44,16 +51,16 @@ struct GraphicsDesc {
     std::vector<VkDescriptorSetLayout> extraSets; // sets 1, 2, ...: bound with vkCmdBindDescriptorSets
     uint32_t pushConstantBytes = 0;
     VkShaderStageFlags pushConstantStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    std::vector<uint32_t> fragmentConstants; // specialisation constants 0, 1, ... of the fragment stage
+    std::vector<SpecConstant> fragmentConstants; // the fragment stage's specialisation constants
 };
 
 class Pipeline {
 public:
     Pipeline() = default;
-    // `constants` are the shader's specialisation constants 0, 1, ... (32-bit each).
+    // `constants` are the shader's specialisation constants by id.
     // `extraSets` are sets 1, 2, ... (bound with vkCmdBindDescriptorSets).
     static Result<Pipeline> compute(Context& ctx, SpirvCode code, std::span<const BindingDesc> bindings,
-                                    uint32_t pushConstantBytes, std::span<const uint32_t> constants = {},
+                                    uint32_t pushConstantBytes, std::span<const SpecConstant> constants = {},
                                     std::span<const VkDescriptorSetLayout> extraSets = {});
     static Result<Pipeline> graphics(Context& ctx, const GraphicsDesc& desc);
     ~Pipeline() { reset(); }
@@ -83,7 +90,6 @@ private:
 class PushDescriptors {
 public:
     PushDescriptors& storageBuffer(uint32_t binding, VkBuffer buffer);
-    PushDescriptors& uniformBuffer(uint32_t binding, VkBuffer buffer);
     PushDescriptors& uniformTexelBuffer(uint32_t binding, VkBufferView view);
     PushDescriptors& storageImage(uint32_t binding, VkImageView view);                    // layout GENERAL
     PushDescriptors& sampledImage(uint32_t binding, VkImageView view, VkSampler sampler); // SHADER_READ_ONLY
@@ -98,11 +104,5 @@ private:
     std::array<VkBufferView, kMax> m_texelViews{};
     size_t m_count = 0;
 };
-
-// Binds the pipeline and pushes `params` as its push constants.
-template <typename Params> void bindWithParams(VkCommandBuffer cmd, const Pipeline& p, const Params& params) {
-    vkCmdBindPipeline(cmd, p.bindPoint(), p.handle());
-    vkCmdPushConstants(cmd, p.layout(), p.pushStages(), 0, sizeof(Params), &params);
-}
 
 } // namespace penumbra::vk

@@ -51,6 +51,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         std::swap(m_buffer, o.m_buffer);
         std::swap(m_size, o.m_size);
         std::swap(m_allocation, o.m_allocation);
+        std::swap(m_sync, o.m_sync);
     }
     return *this;
 }
@@ -61,6 +62,7 @@ void Buffer::reset() {
     m_buffer = VK_NULL_HANDLE;
     m_allocation = {};
     m_size = 0;
+    m_sync = {};
 }
 
 Result<Image> Image::create(VkDevice device, MemoryAllocator& alloc, const ImageDesc& desc) {
@@ -135,6 +137,7 @@ Image& Image::operator=(Image&& o) noexcept {
         std::swap(m_view, o.m_view);
         std::swap(m_desc, o.m_desc);
         std::swap(m_allocation, o.m_allocation);
+        std::swap(m_sync, o.m_sync);
     }
     return *this;
 }
@@ -146,6 +149,7 @@ void Image::reset() {
     m_view = VK_NULL_HANDLE;
     m_image = VK_NULL_HANDLE;
     m_allocation = {};
+    m_sync = {};
 }
 
 } // namespace penumbra::vk

@@ -10,6 +10,7 @@
 
 #include "penumbra/error.h"
 #include "vk/memory.h"
+#include "vk/sync.h"
 
 namespace penumbra::vk {
 
@@ -27,6 +28,8 @@ public:
     VkBuffer handle() const { return m_buffer; }
     VkDeviceSize size() const { return m_size; }
     void* mapped() const { return m_allocation.mapped; } // null unless host-visible
+    // What the frame recorder knows of its uses (vk/recorder.h): not part of its value.
+    SyncState& sync() const { return m_sync; }
     void upload(const void* data, size_t bytes, size_t offset = 0) const {
         std::memcpy(static_cast<char*>(m_allocation.mapped) + offset, data, bytes);
     }
@@ -38,6 +41,7 @@ private:
     VkBuffer m_buffer = VK_NULL_HANDLE;
     VkDeviceSize m_size = 0;
     Allocation m_allocation;
+    mutable SyncState m_sync;
 };
 
 // A typed view of a buffer (or a range of it) for texel-buffer descriptors.
@@ -96,6 +100,9 @@ public:
     VkImageView view() const { return m_view; }
     const ImageDesc& desc() const { return m_desc; }
     VkExtent2D extent() const { return {m_desc.width, m_desc.height}; }
+    VkImageSubresourceRange wholeRange() const { return {m_desc.aspect, 0, m_desc.levels, 0, m_desc.layers}; }
+    // What the frame recorder knows of its uses and layout (vk/recorder.h): not part of its value.
+    SyncState& sync() const { return m_sync; }
     // A further view of all levels and layers in `format`; the caller destroys it.
     Result<VkImageView> createView(VkFormat format) const;
     // A 2D-array view of one mip level, every layer (for storage writes); the caller destroys it.
@@ -109,6 +116,7 @@ private:
     VkImageView m_view = VK_NULL_HANDLE;
     ImageDesc m_desc;
     Allocation m_allocation;
+    mutable SyncState m_sync;
 };
 
 } // namespace penumbra::vk

@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "vk/context.h"
-#include "vk/sync.h"
+#include "vk/recorder.h"
 
 namespace penumbra::vk {
 
@@ -25,6 +25,7 @@ Result<void> uploadBuffers(Context& ctx, MemoryAllocator& alloc, Submitter& subm
     PENUMBRA_TRY(staging);
     auto cmd = submitter.begin();
     PENUMBRA_TRY(cmd);
+    Recorder rec(ctx, *cmd);
     VkDeviceSize offset = 0;
     for (const BufferUpload& p : parts) {
         auto b = Buffer::create(ctx.device(), alloc, std::max(VkDeviceSize(p.bytes), kMinBufferBytes),
@@ -33,12 +34,15 @@ Result<void> uploadBuffers(Context& ctx, MemoryAllocator& alloc, Submitter& subm
         *p.target = std::move(*b);
         if (p.bytes == 0) continue;
         staging->upload(p.data, p.bytes, offset);
-        VkBufferCopy region{offset, 0, p.bytes};
-        vkCmdCopyBuffer(*cmd, staging->handle(), p.target->handle(), 1, &region);
+        const VkBufferCopy region{offset, 0, p.bytes};
+        rec.copy(*staging, *p.target, std::span(&region, 1));
         offset += aligned16(p.bytes);
     }
-    memoryBarrier(*cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+    // Whatever reads the buffers later sees the copies.
+    std::vector<Use> published;
+    for (const BufferUpload& p : parts)
+        published.push_back(Use::of(*p.target, use::kAnyRead));
+    rec.require(published);
     return submitter.submitAndWait(*cmd);
 }
 

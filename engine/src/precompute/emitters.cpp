@@ -1,11 +1,11 @@
 // Emissive triangles by power (see emitters.h).
-#include "render/emitters.h"
+#include "precompute/emitters.h"
 
 #include <algorithm>
 
-#include "render/alias_table.h"
+#include "precompute/alias_table.h"
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 EmitterList buildEmitterList(const Scene& scene, const WorldTriangles& world) {
     EmitterList list;
@@ -42,4 +42,4 @@ float EmitterList::selectionProbability(uint32_t t) const {
     return it != triangles.end() && *it == t ? table[size_t(it - triangles.begin())].pdf : 0.0f;
 }
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

@@ -1,11 +1,11 @@
 // Texture preparation: size classes, separable resampling, sRGB-correct mip chains.
-#include "render/texture_prep.h"
+#include "precompute/texture_prep.h"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 namespace {
 
@@ -164,4 +164,4 @@ PreparedTextures prepareTextures(const Scene& scene) {
     return p;
 }
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

@@ -1,11 +1,11 @@
 // Vose's alias method (see alias_table.h).
-#include "render/alias_table.h"
+#include "precompute/alias_table.h"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 std::vector<gpu::AliasEntry> buildAliasTable(std::span<const double> weights) {
     const size_t n = weights.size();
@@ -74,4 +74,4 @@ void realiseAliasPdfs(std::span<gpu::AliasEntry> table) {
     }
 }
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

@@ -3,7 +3,7 @@
 // by 512 GGX-distributed half vectors (Hammersley), each weighted by lobe N.L / pdf(l) with
 // pdf(l) = D_ggx(H) N.H / (4 V.H): unbiased for both models (Blinn-Phong's lobe is sampled
 // with the GGX distribution of the same alpha, which has the wider tails).
-#include "render/dfg_table.h"
+#include "precompute/dfg_table.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "shared/brdf.h"
 #include "shared/env_lighting.h"
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 namespace {
 
@@ -63,4 +63,4 @@ glm::vec2 dfgLookup(uint32_t model, float roughness, float nv) {
     return glm::mix(low, high, c.weights.y);
 }
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

@@ -12,7 +12,7 @@
 #include "scene/world_triangles.h"
 #include "shared/alias_table.h"
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 struct EmitterList {
     std::vector<uint32_t> triangles;    // world triangle ids of the emitters, ascending
@@ -27,4 +27,4 @@ struct EmitterList {
 
 EmitterList buildEmitterList(const Scene& scene, const WorldTriangles& world);
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

@@ -15,7 +15,7 @@
 
 #include "penumbra/scene.h"
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 constexpr uint32_t kTextureClassCount = 6; // sides 128, 256, ..., 4096
 constexpr uint32_t kTextureMinSideLog2 = 7;
@@ -56,4 +56,4 @@ std::vector<uint8_t> halveRgba8(const std::vector<uint8_t>& level, uint32_t side
 float srgbToLinear(uint8_t v);
 uint8_t linearToSrgb(float v);
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

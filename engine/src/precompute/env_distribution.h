@@ -13,7 +13,7 @@
 #include "penumbra/image.h"
 #include "shared/env_sampling.h"
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 struct EnvironmentDistribution {
     uint32_t width = 0, height = 0;
@@ -43,4 +43,4 @@ EnvironmentDistribution buildLightingDistribution(const Environment& env);
 // map itself, copied, when it is that small already): what the lighting distributions steer by.
 ImageF boxAveragedLightingMap(const ImageF& map);
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

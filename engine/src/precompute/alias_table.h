@@ -7,7 +7,7 @@
 
 #include "shared/alias_table.h"
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 std::vector<gpu::AliasEntry> buildAliasTable(std::span<const double> weights);
 
@@ -23,4 +23,4 @@ uint32_t sampleAlias(std::span<const gpu::AliasEntry> table, float u);
 // Thresholds that no uniform passes become 0, so off-grid u agree.
 void realiseAliasPdfs(std::span<gpu::AliasEntry> table);
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

@@ -1,12 +1,12 @@
 // The environment's texel weights and its alias table (see env_distribution.h).
-#include "render/env_distribution.h"
+#include "precompute/env_distribution.h"
 
-#include "render/alias_table.h"
+#include "precompute/alias_table.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 EnvironmentDistribution buildEnvironmentDistribution(const ImageF& map) {
     EnvironmentDistribution d;
@@ -86,4 +86,4 @@ float EnvironmentDistribution::pdf(glm::vec3 d) const {
     return gpu::envSolidAnglePdf(table[texel].pdf, width, height, sinTheta);
 }
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

@@ -1,15 +1,15 @@
 // The tessellated sphere's triangle weights and alias table (see env_sphere.h).
-#include "render/env_sphere.h"
+#include "precompute/env_sphere.h"
 
-#include "render/alias_table.h"
-#include "render/env_distribution.h"
+#include "precompute/alias_table.h"
+#include "precompute/env_distribution.h"
 #include "shared/env_sampling.h"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 namespace {
 
@@ -112,4 +112,4 @@ float EnvironmentSphere::pdf(glm::vec3 d) const {
     return gpu::envSpherePdf(table[tri].pdf, a, b, c, d);
 }
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

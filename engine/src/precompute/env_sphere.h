@@ -15,12 +15,12 @@
 #include "penumbra/image.h"
 #include "shared/env_sphere.h"
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 struct EnvironmentSphere {
     uint32_t subdivisions = 0;              // N: each octahedron face is an N x N triangle grid
     std::vector<gpu::AliasEntry> table;     // 8 N^2, by triangle index; pdf = P(triangle), realised
-                                            // (render/alias_table.h realiseAliasPdfs)
+                                            // (precompute/alias_table.h realiseAliasPdfs)
     std::vector<glm::vec3> averageRadiance; // 8 N^2: mean linear RGB over each triangle's solid angle
 
     // A map-space direction from u in [0, 1)^3 (u.x picks the triangle, u.yz the point in it),
@@ -55,4 +55,4 @@ EnvironmentSphere buildLightingSphere(const Environment& env, uint32_t subdivisi
 // (b . c)|a| + (c . a)|b|).
 double sphericalTriangleSolidAngle(glm::dvec3 a, glm::dvec3 b, glm::dvec3 c);
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

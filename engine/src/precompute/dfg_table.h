@@ -6,7 +6,7 @@
 
 #include <glm/glm.hpp>
 
-namespace penumbra::render {
+namespace penumbra::precompute {
 
 // (a, b) with directional albedo F0 a + b of the lobe at (roughness, N.V), entry
 // gpu::dfgIndex(model, r, c) at roughness r / (kDfgSize - 1) and N.V c / (kDfgSize - 1)
@@ -16,4 +16,4 @@ const std::vector<glm::vec2>& dfgTable();
 // The table bilinear in N.V and roughness, as lib/dfg.glsl's specularAlbedo reads it.
 glm::vec2 dfgLookup(uint32_t model, float roughness, float nv);
 
-} // namespace penumbra::render
+} // namespace penumbra::precompute

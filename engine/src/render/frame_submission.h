@@ -1,0 +1,45 @@
+// How a frame's commands reach the device: its samples kSamplesPerSubmit to a command buffer
+// (which bounds one command buffer's length), at most two in flight, each with its own
+// timestamp pool; then one last command buffer (the resolve) that the frame waits for. Every
+// pass's GPU time lands in the frame's FrameTimings.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <span>
+
+#include "penumbra/timings.h"
+#include "penumbra/vulkan_host.h"
+#include "render/device.h"
+#include "vk/recorder.h"
+#include "vk/timestamps.h"
+
+namespace penumbra::render {
+
+class FrameSubmission {
+public:
+    static constexpr uint32_t kSamplesPerSubmit = 32;
+    // Timestamps for the passes of one command buffer: two per pass, the G-buffer and a
+    // shading or path pass per sample, plus the resolve's.
+    static constexpr uint32_t kTimestampsPerPool = 4 * kSamplesPerSubmit + 8;
+    using Pools = std::array<vk::TimestampQueries, 2>;
+
+    FrameSubmission(RenderDevice& device, Pools& pools, FrameTimings& timings)
+        : m_device(device), m_pools(pools), m_timings(timings) {}
+
+    // Records perSample(rec, i) for every sample i in first .. first + count - 1, in order.
+    Result<void> samples(uint32_t first, uint32_t count, const std::function<void(vk::Recorder&, uint32_t)>& perSample);
+    // Records `record` in one more command buffer, submitted after `waits` and signalling
+    // `signals` too; returns when the device has finished it (and so every sample before).
+    Result<void> finish(const std::function<void(vk::Recorder&)>& record, std::span<const HostSemaphore> waits = {},
+                        std::span<const HostSemaphore> signals = {});
+
+private:
+    RenderDevice& m_device;
+    Pools& m_pools;
+    FrameTimings& m_timings;
+    uint32_t m_batches = 0;   // command buffers submitted; batch b times into pool b % 2
+    uint64_t m_submitted = 0; // the timeline value of the last one
+};
+
+} // namespace penumbra::render

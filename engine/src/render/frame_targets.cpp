@@ -1,0 +1,174 @@
+// Frame targets, their reuse and their readbacks (frame_targets.h).
+#include "render/frame_targets.h"
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "shared/path_trace.h"
+#include "vk/context.h"
+
+namespace penumbra::render {
+
+namespace {
+
+Result<FrameTargets> createTargets(RenderDevice& device, uint32_t w, uint32_t h, VkFormat displayFormat) {
+    FrameTargets t;
+    t.width = w;
+    t.height = h;
+    VkDevice d = device.ctx.device();
+    PENUMBRA_ASSIGN(t.gbuffer, GBuffer::create(d, device.alloc, w, h));
+    PENUMBRA_ASSIGN(t.display,
+                    vk::Image::create(
+                        d, device.alloc,
+                        {w, h, displayFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}));
+    const VkDeviceSize floatBytes = VkDeviceSize(w) * h * 16, byteBytes = VkDeviceSize(w) * h * 4;
+    struct BufferSpec {
+        vk::Buffer* buffer;
+        VkDeviceSize size;
+        VkBufferUsageFlags usage;
+        vk::MemoryUsage memory;
+    };
+    const VkBufferUsageFlags accum = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    const BufferSpec buffers[] = {
+        {&t.mean, floatBytes, accum, vk::MemoryUsage::GpuOnly},
+        {&t.pathCounters, floatBytes, accum, vk::MemoryUsage::GpuOnly},
+        {&t.pathCountersReadback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
+        {&t.m2, floatBytes, accum, vk::MemoryUsage::GpuOnly},
+        {&t.displayReadback, byteBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
+    };
+    for (const BufferSpec& spec : buffers)
+        PENUMBRA_ASSIGN(*spec.buffer, vk::Buffer::create(d, device.alloc, spec.size, spec.usage, spec.memory));
+    return t;
+}
+
+// The host-visible copies a frame's settings ask for, made the first time a frame of these
+// targets needs them (so asking for them later keeps the accumulation going).
+Result<void> addReadbacks(RenderDevice& device, FrameTargets& t, const RenderSettings& s) {
+    std::vector<vk::Buffer*> wanted;
+    if (s.readBackRadiance && !t.meanReadback.handle()) wanted.insert(wanted.end(), {&t.meanReadback, &t.m2Readback});
+    if (s.readBackGBuffer && !t.gbufferReadback[0].handle())
+        for (vk::Buffer& b : t.gbufferReadback)
+            wanted.push_back(&b);
+    for (vk::Buffer* buffer : wanted)
+        PENUMBRA_ASSIGN(*buffer, vk::Buffer::create(device.ctx.device(), device.alloc, t.mean.size(),
+                                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback));
+    return {};
+}
+
+} // namespace
+
+Result<const DofTargets*> FrameTargets::gatherTargets(RenderDevice& device) {
+    if (!dof) PENUMBRA_ASSIGN(dof, DofTargets::create(device.ctx.device(), device.alloc, width, height));
+    return &*dof;
+}
+
+Result<void> checkTargetLimits(const vk::Context& ctx, const RenderSettings& s) {
+    const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
+    const std::string& name = ctx.deviceInfo().name;
+    const uint32_t maxSide =
+        std::min({limits.maxImageDimension2D, limits.maxFramebufferWidth, limits.maxFramebufferHeight});
+    if (s.width > maxSide || s.height > maxSide)
+        return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " exceeds " +
+                           name + "'s limit of " + std::to_string(maxSide) + " pixels per side");
+    // Mean and M2 are one storage buffer each, 16 bytes per pixel, bound whole.
+    const uint64_t bytes = uint64_t(s.width) * s.height * 16;
+    if (bytes > limits.maxStorageBufferRange)
+        return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " needs " +
+                           std::to_string(bytes >> 20) + " MiB per accumulation buffer; " + name + " binds at most " +
+                           std::to_string(limits.maxStorageBufferRange >> 20) + " MiB (maxStorageBufferRange)");
+    return {};
+}
+
+Result<FrameTargets*> TargetCache::get(RenderDevice& device, const RenderSettings& s, VkFormat displayFormat) {
+    if (!m_targets || m_targets->width != s.width || m_targets->height != s.height || m_format != displayFormat) {
+        m_targets.reset(); // free the old ones first
+        m_accumulated.reset();
+        PENUMBRA_ASSIGN(m_targets, createTargets(device, s.width, s.height, displayFormat));
+        m_format = displayFormat;
+    }
+    PENUMBRA_TRY(addReadbacks(device, *m_targets, s));
+    return &*m_targets;
+}
+
+RenderSettings TargetCache::keyOf(const RenderSettings& s, const Camera& camera) {
+    RenderSettings key = s;
+    key.spp = 0;
+    key.readBackRadiance = key.readBackGBuffer = false; // what is copied out changes no sample
+    key.view = camera, key.camera = 0;                  // the camera, however it was given
+    return key;
+}
+
+uint32_t TargetCache::firstSample(uint64_t scene, const RenderSettings& s, const Camera& camera) const {
+    if (s.accumulate && m_accumulated && m_accumulated->scene == scene && m_accumulated->settings == keyOf(s, camera) &&
+        m_accumulated->samples <= UINT32_MAX - s.spp)
+        return m_accumulated->samples;
+    return 0;
+}
+
+void TargetCache::finished(uint64_t scene, const RenderSettings& s, const Camera& camera, uint32_t samples) {
+    if (s.accumulate) m_accumulated = Accumulated{scene, keyOf(s, camera), samples};
+}
+
+void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const vk::Buffer& radiance, const RenderSettings& s,
+                     bool hostImage) {
+    std::vector<vk::Use> copies;
+    const auto copy = [&](const vk::Buffer& from, const vk::Buffer& to) {
+        rec.copy(from, to);
+        copies.push_back(vk::Use::of(to, vk::use::kHostRead));
+    };
+    if (s.readBackRadiance) {
+        copy(radiance, t.meanReadback);
+        copy(t.m2, t.m2Readback);
+    }
+    if (s.quality != Quality::Raster) copy(t.pathCounters, t.pathCountersReadback);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {s.width, s.height, 1};
+    const auto copyImage = [&](const vk::Image& from, const vk::Buffer& to) {
+        rec.copy(from, to, std::span(&region, 1));
+        copies.push_back(vk::Use::of(to, vk::use::kHostRead));
+    };
+    if (!hostImage) copyImage(t.display, t.displayReadback);
+    if (s.readBackGBuffer)
+        for (size_t i = 0; i < gpu::kGBufferAttachments; ++i)
+            copyImage(t.gbuffer.channels[i], t.gbufferReadback[i]);
+    rec.require(copies);
+}
+
+void unpackReadbacks(const FrameTargets& t, const RenderSettings& s, bool hostImage, RenderOutput& out) {
+    if (!hostImage) {
+        out.display = Image8(s.width, s.height);
+        std::memcpy(out.display.pixels.data(), t.displayReadback.mapped(), out.display.pixels.size());
+    }
+    if (s.readBackRadiance) {
+        out.mean = ImageF(s.width, s.height);
+        out.variance = ImageF(s.width, s.height);
+        std::memcpy(out.mean.pixels.data(), t.meanReadback.mapped(), out.mean.pixels.size() * sizeof(float));
+        const float* m2 = static_cast<const float*>(t.m2Readback.mapped());
+        const float toVariance = out.spp > 1 ? 1.0f / float(out.spp - 1) : 0.0f; // unbiased sample variance
+        for (size_t i = 0; i < out.variance.pixels.size(); ++i)
+            out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
+    }
+    if (s.quality != Quality::Raster) {
+        const auto* c = static_cast<const gpu::PathCountersGpu*>(t.pathCountersReadback.mapped());
+        PathStats& p = out.paths;
+        p.paths = uint64_t(s.width) * s.height * out.spp;
+        for (size_t i = 0; i < size_t(s.width) * s.height; ++i) {
+            p.rays += c[i].rays;
+            p.nodeVisits += c[i].nodeVisits;
+            p.interactions += c[i].interactions;
+            p.rejected += c[i].rejected;
+        }
+    }
+    if (s.readBackGBuffer) {
+        ImageU32* channels[] = {&out.gbuffer.hit, &out.gbuffer.surface, &out.gbuffer.albedo, &out.gbuffer.emission};
+        static_assert(std::size(channels) == gpu::kGBufferAttachments);
+        for (size_t i = 0; i < gpu::kGBufferAttachments; ++i) {
+            *channels[i] = ImageU32(s.width, s.height);
+            std::memcpy(channels[i]->pixels.data(), t.gbufferReadback[i].mapped(), channels[i]->pixels.size() * 4);
+        }
+    }
+}
+
+} // namespace penumbra::render

@@ -1,0 +1,73 @@
+// What one frame writes, kept for the next frame of the same size and display format (an
+// interactive viewer's): the G-buffer, the running mean and M2, the path counters, the
+// display image, the host-visible copies a frame asks for, the gather's buffers. TargetCache
+// also knows what the mean holds, so a frame of the same scene and settings goes on from it.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include "penumbra/renderer.h"
+#include "penumbra/settings.h"
+#include "render/device.h"
+#include "render/passes/dof_gather.h"
+#include "render/passes/gbuffer.h"
+#include "vk/recorder.h"
+#include "vk/resources.h"
+
+namespace penumbra::render {
+
+struct FrameTargets {
+    GBuffer gbuffer;
+    vk::Image display;       // Penumbra's own (a host's image replaces it)
+    vk::Buffer mean, m2;     // one vec4 per pixel each
+    vk::Buffer pathCounters; // gpu::PathCountersGpu per pixel (path tracing)
+    vk::Buffer displayReadback, pathCountersReadback;
+    vk::Buffer meanReadback, m2Readback;                              // RenderSettings::readBackRadiance
+    std::array<vk::Buffer, gpu::kGBufferAttachments> gbufferReadback; // RenderSettings::readBackGBuffer
+    std::optional<DofTargets> dof;                                    // DepthOfField::Gather
+    uint32_t width = 0, height = 0;
+
+    // The gather's buffers, made the first time a frame of these targets needs them.
+    Result<const DofTargets*> gatherTargets(RenderDevice& device);
+};
+
+// What the device can bind for these settings' targets, checked before anything is allocated.
+Result<void> checkTargetLimits(const vk::Context& ctx, const RenderSettings& s);
+
+class TargetCache {
+public:
+    // The targets for this frame: the last frame's when the size and display format are the
+    // same (else made anew, and the accumulation starts again), with the readbacks `s` asks for.
+    Result<FrameTargets*> get(RenderDevice& device, const RenderSettings& s, VkFormat displayFormat);
+    // The sample this frame starts at: the samples the mean holds when it was made from the
+    // same scene with the same settings (all but spp and what is read back) and camera; else 0.
+    uint32_t firstSample(uint64_t scene, const RenderSettings& s, const Camera& camera) const;
+    // After a frame that finished: what the mean holds now (when `s` accumulates).
+    void finished(uint64_t scene, const RenderSettings& s, const Camera& camera, uint32_t samples);
+    // Before a frame: until it has finished, the mean holds nothing to go on from.
+    void startFrame() { m_accumulated.reset(); }
+
+private:
+    struct Accumulated {
+        uint64_t scene = 0;
+        RenderSettings settings; // spp aside
+        uint32_t samples = 0;
+    };
+    static RenderSettings keyOf(const RenderSettings& s, const Camera& camera);
+    std::optional<FrameTargets> m_targets;
+    VkFormat m_format = VK_FORMAT_UNDEFINED;
+    std::optional<Accumulated> m_accumulated;
+};
+
+// The copies to the host a frame's settings ask for: the display image (unless a host's image
+// took it), `radiance` (the mean, or the gather's image) and M2, the path counters, the
+// G-buffer; then makes them visible to the host.
+void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const vk::Buffer& radiance, const RenderSettings& s,
+                     bool hostImage);
+
+// The frame's results into `out`, from the host-visible copies: the display image (unless a
+// host's image took it), mean and variance, the path counters, the G-buffer.
+void unpackReadbacks(const FrameTargets& t, const RenderSettings& s, bool hostImage, RenderOutput& out);
+
+} // namespace penumbra::render

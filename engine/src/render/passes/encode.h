@@ -1,0 +1,53 @@
+// The encode pass: linear radiance (or the path counters' heat ramp) to display values in an
+// 8-bit target, Penumbra's own image or a host's (passes/encode.frag, shared/encode.h).
+#pragma once
+
+#include "penumbra/settings.h"
+#include "penumbra/vulkan_host.h"
+#include "render/passes/pass.h"
+#include "shared/encode.h"
+#include "vk/recorder.h"
+
+namespace penumbra::render {
+
+// The 8-bit image a frame is encoded into: its use (layout included), view and size.
+struct EncodeTarget {
+    vk::Use use;
+    VkImageView view = VK_NULL_HANDLE;
+    VkExtent2D extent{};
+    // Penumbra's display image, kept in GENERAL.
+    static EncodeTarget of(const vk::Image& image);
+    // A host's image, in COLOR_ATTACHMENT_OPTIMAL while it is written; `state` says how the
+    // host left it.
+    static EncodeTarget host(VkImage image, VkImageView view, VkExtent2D extent, vk::SyncState& state);
+};
+
+bool isSrgbFormat(VkFormat f);
+
+// A host's image against the frame's settings (penumbra/vulkan_host.h): size, format and
+// encoding, layouts.
+Result<void> checkHostImage(const HostImage& t, const RenderSettings& s);
+
+// The format of Penumbra's own display image for these settings: _SRGB where the hardware
+// encodes (srgb-framebuffer), UNORM for the shader's encodings and for data views.
+VkFormat displayFormatFor(const RenderSettings& s);
+
+// What the encode pass does for these settings into a target of `format`, for a mean of
+// `samples` samples: the exposure, the tone mapping and the encoding mode.
+gpu::EncodeParams encodeParams(const RenderSettings& s, VkFormat format, uint32_t samples);
+
+class EncodePass {
+public:
+    using Variant = VkFormat; // the target's
+    static constexpr const char* kName = "encode";
+    static Result<EncodePass> create(const PassContext& pc, const Variant& targetFormat);
+    // Reads `radiance` (one vec4 per pixel) and, for the path-length view, `counters`
+    // (gpu::PathCountersGpu per pixel); writes every pixel of `target`.
+    void record(vk::Recorder& rec, const vk::Buffer& radiance, const vk::Buffer& counters, const EncodeTarget& target,
+                const gpu::EncodeParams& params) const;
+
+private:
+    vk::Pipeline m_pipeline;
+};
+
+} // namespace penumbra::render

@@ -1,0 +1,173 @@
+// A prepared scene's device data (scene_resources.h).
+#include "render/scene_resources.h"
+
+#include <cmath>
+
+#include "accel/bvh.h"
+#include "accel/bvh_flatten.h"
+#include "precompute/env_distribution.h"
+#include "precompute/env_sphere.h"
+#include "precompute/irradiance.h"
+#include "precompute/view.h"
+#include "render/passes/env_cube.h"
+#include "render/passes/prefilter.h"
+#include "render/variants.h"
+#include "vk/recorder.h"
+#include "vk/upload.h"
+
+namespace penumbra::render {
+
+Result<SceneResources> SceneResources::prepare(RenderDevice& device, const TextureSetLayout& textures,
+                                               const Scene& scene) {
+    SceneResources r;
+    r.m_world = flattenTriangles(scene);
+    PENUMBRA_ASSIGN(r.m_gpu, GpuScene::upload(device.ctx, device.alloc, device.submitter, textures, scene, r.m_world));
+    r.m_traits = features::sceneTraits(scene);
+    r.m_cameras = scene.cameras;
+    r.m_environment = scene.environment;
+    PENUMBRA_TRY(r.createStandIns(device));
+    return r;
+}
+
+Result<void> SceneResources::ensure(RenderDevice& device, PassCache& passes, const FeatureSet& f,
+                                    const RenderSettings& s, const Camera& camera) {
+    if (f.active(Effect::Skybox) || f.active(Effect::EnvironmentLighting)) {
+        auto envCube = passes.get<EnvCubePass>();
+        PENUMBRA_TRY(envCube);
+        if (f.active(Effect::Skybox)) {
+            const uint32_t face =
+                s.environmentCubeSize ? s.environmentCubeSize : precompute::automaticCubeSize(camera, s.height);
+            PENUMBRA_TRY(buildSkybox(device, **envCube, face));
+        }
+        if (f.active(Effect::EnvironmentLighting) && !m_prefiltered.image().handle()) {
+            auto prefilter = passes.get<PrefilterPass>();
+            PENUMBRA_TRY(prefilter);
+            PENUMBRA_TRY(buildLighting(device, **envCube, **prefilter));
+        }
+    }
+    const uint32_t envSampling = envSamplingOf(f);
+    const Environment lighting = lightingEnvironmentOf(m_environment);
+    if (envSampling == gpu::kEnvSamplingTable && m_tableSize.x == 0) {
+        precompute::EnvironmentDistribution d = precompute::buildLightingDistribution(lighting);
+        if (!d.table.empty()) { // without an environment nothing samples it
+            PENUMBRA_TRY(buildTable(device, m_table, m_tableTexels, std::move(d.table)));
+            m_tableSize = {d.width, d.height};
+        }
+    }
+    if (envSampling == gpu::kEnvSamplingSphere && !m_sphere.handle()) {
+        precompute::EnvironmentSphere sphere = precompute::buildLightingSphere(lighting);
+        if (sphere.table.empty()) sphere.table.push_back({}); // a view needs texels (nothing samples it)
+        PENUMBRA_TRY(buildTable(device, m_sphere, m_sphereTexels, std::move(sphere.table)));
+    }
+    if (f.active(Effect::Bvh)) PENUMBRA_TRY(buildBvh(device, s.bvhQuality));
+    return {};
+}
+
+DeferredLighting SceneResources::deferredLighting(const DeferredVariant& v) const {
+    return {v.skybox ? &m_skybox : &m_noCube, v.environmentLit ? &m_prefiltered : &m_noCube,
+            v.environmentLit ? &m_irradiance : &m_noIrradiance};
+}
+
+LightingTable SceneResources::lightingTable(uint32_t envSampling) const {
+    if (envSampling == gpu::kEnvSamplingSphere && m_sphere.handle()) return {&m_sphere, &m_sphereTexels};
+    if (envSampling == gpu::kEnvSamplingTable && m_table.handle()) return {&m_table, &m_tableTexels};
+    return {&m_noTable, &m_noTableTexels};
+}
+
+// The skybox cube at this face size (kept for the next frame that asks for the same size).
+Result<void> SceneResources::buildSkybox(RenderDevice& device, const EnvCubePass& envCube, uint32_t face) {
+    if (m_skyboxFace == face) return {};
+    auto sky = EnvironmentCube::create(device.ctx, device.alloc, face);
+    PENUMBRA_TRY(sky);
+    auto cmd = device.submitter.begin();
+    PENUMBRA_TRY(cmd);
+    {
+        vk::Recorder rec(device.ctx, *cmd);
+        envCube.record(rec, m_gpu.environment, m_gpu.environmentMap, *sky,
+                       EnvCubePass::samplesFor(m_environment, face));
+    }
+    PENUMBRA_TRY(device.submitter.submitAndWait(*cmd));
+    m_skybox = std::move(*sky);
+    m_skyboxFace = face;
+    return {};
+}
+
+// The lighting environment (without a sun a directional light stands for) as a small cube,
+// its GGX-prefiltered twin, and its irradiance coefficients from a 16-texel level read back.
+Result<void> SceneResources::buildLighting(RenderDevice& device, const EnvCubePass& envCube,
+                                           const PrefilterPass& prefilter) {
+    constexpr uint32_t kLightingFace = gpu::kPrefilterFaceSize, kIrradianceFace = 16;
+    auto lightingCube = EnvironmentCube::create(device.ctx, device.alloc, kLightingFace);
+    PENUMBRA_TRY(lightingCube);
+    auto prefiltered = EnvironmentCube::create(device.ctx, device.alloc, kLightingFace);
+    PENUMBRA_TRY(prefiltered);
+    const uint32_t irradianceLevel = uint32_t(std::log2(double(kLightingFace / kIrradianceFace)));
+    const VkDeviceSize bytes = VkDeviceSize(kIrradianceFace) * kIrradianceFace * 6 * 16;
+    auto readback = vk::Buffer::create(device.ctx.device(), device.alloc, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                       vk::MemoryUsage::Readback);
+    PENUMBRA_TRY(readback);
+    auto cmd = device.submitter.begin();
+    PENUMBRA_TRY(cmd);
+    {
+        vk::Recorder rec(device.ctx, *cmd);
+        envCube.record(rec, m_gpu.environmentLighting, m_gpu.environmentMap, *lightingCube,
+                       EnvCubePass::samplesFor(m_environment, kLightingFace));
+        prefilter.record(rec, *lightingCube, *prefiltered);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, irradianceLevel, 0, 6};
+        region.imageExtent = {kIrradianceFace, kIrradianceFace, 1};
+        rec.copy(lightingCube->image(), *readback, std::span(&region, 1));
+        rec.require(vk::Use::of(*readback, vk::use::kHostRead));
+    }
+    PENUMBRA_TRY(device.submitter.submitAndWait(*cmd));
+    const gpu::IrradianceGpu irradiance =
+        precompute::irradianceFromCube(static_cast<const float*>(readback->mapped()), kIrradianceFace);
+    const vk::BufferUpload parts[] = {
+        {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &m_irradiance}};
+    PENUMBRA_TRY(vk::uploadBuffers(device.ctx, device.alloc, device.submitter, parts));
+    m_prefiltered = std::move(*prefiltered);
+    return {};
+}
+
+// An alias table as R32G32B32A32_UINT texels (one per entry).
+Result<void> SceneResources::buildTable(RenderDevice& device, vk::Buffer& buffer, vk::BufferView& texels,
+                                        std::vector<gpu::AliasEntry> entries) {
+    const vk::BufferUpload parts[] = {
+        {entries.data(), entries.size() * sizeof(gpu::AliasEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &buffer}};
+    PENUMBRA_TRY(vk::uploadBuffers(device.ctx, device.alloc, device.submitter, parts));
+    PENUMBRA_ASSIGN(texels, vk::BufferView::create(device.ctx.device(), buffer, VK_FORMAT_R32G32B32A32_UINT));
+    return {};
+}
+
+// The BVH over the world triangles at this quality (kept until a frame asks for another).
+Result<void> SceneResources::buildBvh(RenderDevice& device, BvhQuality quality) {
+    if (m_bvh && m_bvhQuality == quality) return {};
+    m_bvh.reset();
+    accel::BvhBuildOptions options;
+    if (quality == BvhQuality::Fast) {
+        options.binCount = 4;
+        options.maxLeafSize = gpu::kBvhMaxLeafSize;
+    }
+    auto bvh = accel::buildBvh(m_world.positions, m_world.indices, options);
+    PENUMBRA_TRY(bvh);
+    auto flat = accel::flattenBvh(*bvh, m_world.positions, m_world.indices);
+    PENUMBRA_TRY(flat);
+    PENUMBRA_ASSIGN(m_bvh, GpuBvh::upload(device.ctx, device.alloc, device.submitter, *flat));
+    m_bvhQuality = quality;
+    return {};
+}
+
+Result<void> SceneResources::createStandIns(RenderDevice& device) {
+    PENUMBRA_ASSIGN(m_noCube, EnvironmentCube::create(device.ctx, device.alloc, 1));
+    const gpu::IrradianceGpu zero{};
+    const gpu::AliasEntry noEntry{};
+    const vk::BufferUpload parts[] = {
+        {&zero, sizeof(zero), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &m_noIrradiance},
+        {&noEntry, sizeof(noEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &m_noTable}};
+    PENUMBRA_TRY(vk::uploadBuffers(device.ctx, device.alloc, device.submitter, parts));
+    PENUMBRA_ASSIGN(m_noTableTexels,
+                    vk::BufferView::create(device.ctx.device(), m_noTable, VK_FORMAT_R32G32B32A32_UINT));
+    return {};
+}
+
+} // namespace penumbra::render
