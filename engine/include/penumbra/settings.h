@@ -1,17 +1,31 @@
 // RenderSettings: everything that says how to render, independent of what is rendered.
 // Filled by the CLI, the viewer or a host application; validated by Renderer::render.
+// Each settings enum's values and names are one table (namedValues): the command line, its
+// messages and the viewer's panel all read it, so a new value is one row there.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 
 #include <glm/glm.hpp>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "penumbra/camera.h"
 
 namespace penumbra {
+
+// One value of a settings enum with its name (as the command line, the viewer and stats spell it).
+template <typename E> struct NamedValue {
+    E value;
+    std::string_view name;
+};
+
+// Every value of settings enum E with its name, value i at index i. Specialised for each
+// settings enum after the last of them; any other type does not compile.
+template <typename E> std::span<const NamedValue<E>> namedValues() = delete;
 
 // How linear radiance becomes display values (SEED-NOTES section 1).
 enum class OutputEncoding {
@@ -155,6 +169,41 @@ std::string_view toString(DebugView v);
 std::optional<DebugView> parseDebugView(std::string_view s);
 // Whether a view shows data as it is (no exposure, tone mapping or encoding).
 bool isDataView(DebugView v);
+
+// The settings enums' tables (engine/src/settings/settings.cpp), one per enum.
+template <> std::span<const NamedValue<OutputEncoding>> namedValues<OutputEncoding>();
+template <> std::span<const NamedValue<Tonemap>> namedValues<Tonemap>();
+template <> std::span<const NamedValue<BrdfModel>> namedValues<BrdfModel>();
+template <> std::span<const NamedValue<NormalStrategy>> namedValues<NormalStrategy>();
+template <> std::span<const NamedValue<Quality>> namedValues<Quality>();
+template <> std::span<const NamedValue<LightSampling>> namedValues<LightSampling>();
+template <> std::span<const NamedValue<EnvironmentSampling>> namedValues<EnvironmentSampling>();
+template <> std::span<const NamedValue<SampleSequence>> namedValues<SampleSequence>();
+template <> std::span<const NamedValue<DepthOfField>> namedValues<DepthOfField>();
+template <> std::span<const NamedValue<BvhQuality>> namedValues<BvhQuality>();
+template <> std::span<const NamedValue<DebugView>> namedValues<DebugView>();
+
+// A type with a namedValues table: one of the enums above.
+template <typename E>
+concept SettingsEnum = requires { namedValues<E>(); };
+
+// The value of E named `s`, if any.
+template <SettingsEnum E> std::optional<E> parseEnum(std::string_view s) {
+    for (const NamedValue<E>& n : namedValues<E>())
+        if (n.name == s) return n.value;
+    return std::nullopt;
+}
+
+// Words as an English list for messages: "a", "a or b", "a, b or c" (`last` joins the last two).
+std::string englishList(std::span<const std::string_view> words, std::string_view last = "or");
+
+// The names of E's values as an English list, in the table's order: "raster, hybrid or reference".
+template <SettingsEnum E> std::string nameList(std::string_view last = "or") {
+    std::vector<std::string_view> names;
+    for (const NamedValue<E>& n : namedValues<E>())
+        names.push_back(n.name);
+    return englishList(names, last);
+}
 
 struct RenderSettings {
     uint32_t width = 512;

@@ -1,5 +1,5 @@
-// Settings: each enum's values with their names (toString and the parse functions read the
-// same tables), and the check of a whole RenderSettings before anything is rendered.
+// Settings: each enum's values with their names (namedValues hands the tables out; toString and
+// the parse functions read them), and the check of a whole RenderSettings before anything is rendered.
 #include "settings/settings.h"
 
 #include <cmath>
@@ -14,137 +14,182 @@ namespace penumbra {
 
 namespace {
 
-// Each settings enum's values and their names, once: toString and the parse functions both
-// read these tables.
-template <typename E> struct Named {
-    E value;
-    std::string_view name;
-};
-
-constexpr Named<OutputEncoding> kEncodings[] = {{OutputEncoding::SrgbFramebuffer, "srgb-framebuffer"},
-                                                {OutputEncoding::SrgbExact, "srgb-exact"},
-                                                {OutputEncoding::Pow22, "pow22"},
-                                                {OutputEncoding::Linear, "linear"}};
-constexpr Named<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"},
-                                            {BrdfModel::BlinnPhong, "blinn-phong"},
-                                            {BrdfModel::Beckmann, "beckmann"},
-                                            {BrdfModel::GgxCorrelated, "ggx-correlated"},
-                                            {BrdfModel::GgxCookTorrance, "ggx-cook-torrance"},
-                                            {BrdfModel::BeckmannCookTorrance, "beckmann-cook-torrance"},
-                                            {BrdfModel::BeckmannCorrelated, "beckmann-correlated"}};
-constexpr Named<NormalStrategy> kNormalStrategies[] = {{NormalStrategy::None, "none"},
-                                                       {NormalStrategy::Flip, "flip"},
-                                                       {NormalStrategy::Keller, "keller"},
-                                                       {NormalStrategy::Switch, "switch"},
-                                                       {NormalStrategy::Microfacet, "microfacet"}};
-constexpr Named<Tonemap> kTonemaps[] = {
+// Each settings enum's values and their names, once, in the enums' order (checked below):
+// namedValues hands them out, toString and the parse functions read them.
+constexpr NamedValue<OutputEncoding> kEncodings[] = {{OutputEncoding::SrgbFramebuffer, "srgb-framebuffer"},
+                                                     {OutputEncoding::SrgbExact, "srgb-exact"},
+                                                     {OutputEncoding::Pow22, "pow22"},
+                                                     {OutputEncoding::Linear, "linear"}};
+constexpr NamedValue<BrdfModel> kBrdfModels[] = {{BrdfModel::Ggx, "ggx"},
+                                                 {BrdfModel::BlinnPhong, "blinn-phong"},
+                                                 {BrdfModel::Beckmann, "beckmann"},
+                                                 {BrdfModel::GgxCorrelated, "ggx-correlated"},
+                                                 {BrdfModel::GgxCookTorrance, "ggx-cook-torrance"},
+                                                 {BrdfModel::BeckmannCookTorrance, "beckmann-cook-torrance"},
+                                                 {BrdfModel::BeckmannCorrelated, "beckmann-correlated"}};
+constexpr NamedValue<NormalStrategy> kNormalStrategies[] = {{NormalStrategy::None, "none"},
+                                                            {NormalStrategy::Flip, "flip"},
+                                                            {NormalStrategy::Keller, "keller"},
+                                                            {NormalStrategy::Switch, "switch"},
+                                                            {NormalStrategy::Microfacet, "microfacet"}};
+constexpr NamedValue<Tonemap> kTonemaps[] = {
     {Tonemap::None, "none"}, {Tonemap::Reinhard, "reinhard"}, {Tonemap::Aces, "aces"}};
-constexpr Named<Quality> kQualities[] = {
+constexpr NamedValue<Quality> kQualities[] = {
     {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
-constexpr Named<LightSampling> kLightSamplings[] = {
+constexpr NamedValue<LightSampling> kLightSamplings[] = {
     {LightSampling::Mis, "mis"}, {LightSampling::Brdf, "brdf"}, {LightSampling::Nee, "nee"}};
-constexpr Named<EnvironmentSampling> kEnvironmentSamplings[] = {{EnvironmentSampling::Auto, "auto"},
-                                                                {EnvironmentSampling::Uniform, "uniform"},
-                                                                {EnvironmentSampling::Table, "table"},
-                                                                {EnvironmentSampling::Sphere, "sphere"}};
-constexpr Named<DepthOfField> kDepthOfFields[] = {{DepthOfField::ThinLens, "thin-lens"},
-                                                  {DepthOfField::Gather, "gather"}};
-constexpr Named<SampleSequence> kSampleSequences[] = {{SampleSequence::Independent, "independent"},
-                                                      {SampleSequence::Sobol, "sobol"}};
-constexpr Named<BvhQuality> kBvhQualities[] = {{BvhQuality::Sah, "sah"}, {BvhQuality::Fast, "fast"}};
-constexpr Named<DebugView> kDebugViews[] = {{DebugView::None, "none"},
-                                            {DebugView::Depth, "depth"},
-                                            {DebugView::ShadingNormal, "shading-normal"},
-                                            {DebugView::GeometricNormal, "geometric-normal"},
-                                            {DebugView::BaseColor, "base-color"},
-                                            {DebugView::Metallic, "metallic"},
-                                            {DebugView::Roughness, "roughness"},
-                                            {DebugView::Specular, "specular"},
-                                            {DebugView::Emission, "emission"},
-                                            {DebugView::MaterialId, "material-id"},
-                                            {DebugView::TriangleId, "triangle-id"},
-                                            {DebugView::Barycentrics, "barycentrics"},
-                                            {DebugView::PathLength, "path-length"}};
+constexpr NamedValue<EnvironmentSampling> kEnvironmentSamplings[] = {{EnvironmentSampling::Auto, "auto"},
+                                                                     {EnvironmentSampling::Uniform, "uniform"},
+                                                                     {EnvironmentSampling::Table, "table"},
+                                                                     {EnvironmentSampling::Sphere, "sphere"}};
+constexpr NamedValue<DepthOfField> kDepthOfFields[] = {{DepthOfField::ThinLens, "thin-lens"},
+                                                       {DepthOfField::Gather, "gather"}};
+constexpr NamedValue<SampleSequence> kSampleSequences[] = {{SampleSequence::Independent, "independent"},
+                                                           {SampleSequence::Sobol, "sobol"}};
+constexpr NamedValue<BvhQuality> kBvhQualities[] = {{BvhQuality::Sah, "sah"}, {BvhQuality::Fast, "fast"}};
+constexpr NamedValue<DebugView> kDebugViews[] = {{DebugView::None, "none"},
+                                                 {DebugView::Depth, "depth"},
+                                                 {DebugView::ShadingNormal, "shading-normal"},
+                                                 {DebugView::GeometricNormal, "geometric-normal"},
+                                                 {DebugView::BaseColor, "base-color"},
+                                                 {DebugView::Metallic, "metallic"},
+                                                 {DebugView::Roughness, "roughness"},
+                                                 {DebugView::Specular, "specular"},
+                                                 {DebugView::Emission, "emission"},
+                                                 {DebugView::MaterialId, "material-id"},
+                                                 {DebugView::TriangleId, "triangle-id"},
+                                                 {DebugView::Barycentrics, "barycentrics"},
+                                                 {DebugView::PathLength, "path-length"}};
 
-template <typename E, size_t N> std::string_view nameIn(const Named<E> (&table)[N], E v) {
-    for (const Named<E>& n : table)
-        if (n.value == v) return n.name;
-    return "?";
+// Value i at index i: what lets nameOf index the table, and what namedValues promises.
+template <typename E, size_t N> constexpr bool inOrder(const NamedValue<E> (&table)[N]) {
+    for (size_t i = 0; i < N; ++i)
+        if (table[i].value != E(i)) return false;
+    return true;
 }
+static_assert(inOrder(kEncodings) && inOrder(kBrdfModels) && inOrder(kNormalStrategies) && inOrder(kTonemaps) &&
+              inOrder(kQualities) && inOrder(kLightSamplings) && inOrder(kEnvironmentSamplings) &&
+              inOrder(kDepthOfFields) && inOrder(kSampleSequences) && inOrder(kBvhQualities) &&
+              inOrder(kDebugViews));
 
-template <typename E, size_t N> std::optional<E> valueIn(const Named<E> (&table)[N], std::string_view s) {
-    for (const Named<E>& n : table)
-        if (n.name == s) return n.value;
-    return std::nullopt;
+template <SettingsEnum E> std::string_view nameOf(E v) {
+    const std::span<const NamedValue<E>> table = namedValues<E>();
+    return size_t(v) < table.size() ? table[size_t(v)].name : "?";
 }
 
 } // namespace
 
+template <> std::span<const NamedValue<OutputEncoding>> namedValues<OutputEncoding>() {
+    return kEncodings;
+}
+template <> std::span<const NamedValue<Tonemap>> namedValues<Tonemap>() {
+    return kTonemaps;
+}
+template <> std::span<const NamedValue<BrdfModel>> namedValues<BrdfModel>() {
+    return kBrdfModels;
+}
+template <> std::span<const NamedValue<NormalStrategy>> namedValues<NormalStrategy>() {
+    return kNormalStrategies;
+}
+template <> std::span<const NamedValue<Quality>> namedValues<Quality>() {
+    return kQualities;
+}
+template <> std::span<const NamedValue<LightSampling>> namedValues<LightSampling>() {
+    return kLightSamplings;
+}
+template <> std::span<const NamedValue<EnvironmentSampling>> namedValues<EnvironmentSampling>() {
+    return kEnvironmentSamplings;
+}
+template <> std::span<const NamedValue<SampleSequence>> namedValues<SampleSequence>() {
+    return kSampleSequences;
+}
+template <> std::span<const NamedValue<DepthOfField>> namedValues<DepthOfField>() {
+    return kDepthOfFields;
+}
+template <> std::span<const NamedValue<BvhQuality>> namedValues<BvhQuality>() {
+    return kBvhQualities;
+}
+template <> std::span<const NamedValue<DebugView>> namedValues<DebugView>() {
+    return kDebugViews;
+}
+
+std::string englishList(std::span<const std::string_view> words, std::string_view last) {
+    std::string list;
+    for (size_t i = 0; i < words.size(); ++i) {
+        if (i + 1 == words.size() && i > 0)
+            list.append(" ").append(last).append(" ");
+        else if (i > 0)
+            list += ", ";
+        list += words[i];
+    }
+    return list;
+}
+
 std::string_view toString(OutputEncoding e) {
-    return nameIn(kEncodings, e);
+    return nameOf(e);
 }
 std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
-    return valueIn(kEncodings, s);
+    return parseEnum<OutputEncoding>(s);
 }
 std::string_view toString(BrdfModel m) {
-    return nameIn(kBrdfModels, m);
+    return nameOf(m);
 }
 std::optional<BrdfModel> parseBrdfModel(std::string_view s) {
-    return valueIn(kBrdfModels, s);
+    return parseEnum<BrdfModel>(s);
 }
 std::string_view toString(NormalStrategy n) {
-    return nameIn(kNormalStrategies, n);
+    return nameOf(n);
 }
 std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
-    return valueIn(kNormalStrategies, s);
+    return parseEnum<NormalStrategy>(s);
 }
 std::string_view toString(Tonemap t) {
-    return nameIn(kTonemaps, t);
+    return nameOf(t);
 }
 std::optional<Tonemap> parseTonemap(std::string_view s) {
-    return valueIn(kTonemaps, s);
+    return parseEnum<Tonemap>(s);
 }
 std::string_view toString(Quality q) {
-    return nameIn(kQualities, q);
+    return nameOf(q);
 }
 std::optional<Quality> parseQuality(std::string_view s) {
-    return valueIn(kQualities, s);
+    return parseEnum<Quality>(s);
 }
 std::string_view toString(LightSampling l) {
-    return nameIn(kLightSamplings, l);
+    return nameOf(l);
 }
 std::optional<LightSampling> parseLightSampling(std::string_view s) {
-    return valueIn(kLightSamplings, s);
+    return parseEnum<LightSampling>(s);
 }
 std::string_view toString(EnvironmentSampling e) {
-    return nameIn(kEnvironmentSamplings, e);
+    return nameOf(e);
 }
 std::optional<EnvironmentSampling> parseEnvironmentSampling(std::string_view s) {
-    return valueIn(kEnvironmentSamplings, s);
+    return parseEnum<EnvironmentSampling>(s);
 }
 std::string_view toString(DepthOfField d) {
-    return nameIn(kDepthOfFields, d);
+    return nameOf(d);
 }
 std::optional<DepthOfField> parseDepthOfField(std::string_view s) {
-    return valueIn(kDepthOfFields, s);
+    return parseEnum<DepthOfField>(s);
 }
 std::string_view toString(SampleSequence v) {
-    return nameIn(kSampleSequences, v);
+    return nameOf(v);
 }
 std::optional<SampleSequence> parseSampleSequence(std::string_view v) {
-    return valueIn(kSampleSequences, v);
+    return parseEnum<SampleSequence>(v);
 }
 std::string_view toString(BvhQuality b) {
-    return nameIn(kBvhQualities, b);
+    return nameOf(b);
 }
 std::optional<BvhQuality> parseBvhQuality(std::string_view s) {
-    return valueIn(kBvhQualities, s);
+    return parseEnum<BvhQuality>(s);
 }
 std::string_view toString(DebugView v) {
-    return nameIn(kDebugViews, v);
+    return nameOf(v);
 }
 std::optional<DebugView> parseDebugView(std::string_view s) {
-    return valueIn(kDebugViews, s);
+    return parseEnum<DebugView>(s);
 }
 
 bool isDataView(DebugView v) {
