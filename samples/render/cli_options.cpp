@@ -60,6 +60,26 @@ template <typename T> Result<void> assign(T& target, Result<T> value) {
     return {};
 }
 
+// An option naming one value of a settings enum by its name in penumbra/settings.h's table,
+// which its error message lists: a new value needs no edit here.
+template <SettingsEnum E> Option enumOption(const char* name, E RenderSettings::*member) {
+    auto apply = [name, member](CliOptions& o, std::string_view v) -> Result<void> {
+        const std::optional<E> e = parseEnum<E>(v);
+        if (!e) return badInput(std::string(name) + ": expected " + nameList<E>() + ", got '" + std::string(v) + "'");
+        o.settings.*member = *e;
+        return {};
+    };
+    return {name, true, apply};
+}
+
+// The effects --force-effect may name (isForceable), as an English list.
+std::string forceableEffects() {
+    std::vector<std::string_view> names;
+    for (uint32_t e = 0; e < kEffectCount; ++e)
+        if (isForceable(Effect(e))) names.push_back(toString(Effect(e)));
+    return englishList(names);
+}
+
 const std::vector<Option>& options() {
     constexpr uint32_t kMaxDim = RenderSettings::kMaxDimension;
     static const std::vector<Option> table = {
@@ -96,9 +116,7 @@ const std::vector<Option>& options() {
                  const std::optional<Effect> e = parseEffect(name);
                  if (!e || !isForceable(*e))
                      return badInput("--force-effect: '" + std::string(name) +
-                                     "' is not an effect that can be forced (normal-mapping, alpha-mask, "
-                                     "procedural-patterns, environment-sampling, skybox, punctual-lights, "
-                                     "emitter-sampling, thin-lens)");
+                                     "' is not an effect that can be forced (" + forceableEffects() + ")");
                  o.settings.forcedEffects |= effectBit(*e);
                  if (comma == std::string_view::npos) break;
                  rest = rest.substr(comma + 1);
@@ -129,20 +147,8 @@ const std::vector<Option>& options() {
              o.gltfLimits.urisOutsideFolder = true;
              return Result<void>();
          }},
-        {"--sampler", true,
-         [](CliOptions& o, std::string_view v) -> Result<void> {
-             auto x = parseSampleSequence(v);
-             if (!x) return badInput("--sampler: expected independent or sobol, got '" + std::string(v) + "'");
-             o.settings.sampleSequence = *x;
-             return Result<void>();
-         }},
-        {"--bvh-quality", true,
-         [](CliOptions& o, std::string_view v) -> Result<void> {
-             auto b = parseBvhQuality(v);
-             if (!b) return badInput("--bvh-quality: expected sah or fast, got '" + std::string(v) + "'");
-             o.settings.bvhQuality = *b;
-             return Result<void>();
-         }},
+        enumOption("--sampler", &RenderSettings::sampleSequence),
+        enumOption("--bvh-quality", &RenderSettings::bvhQuality),
         {"--roulette-depth", true,
          [](CliOptions& o, std::string_view v) {
              return assign(o.settings.rouletteDepth,
@@ -231,27 +237,8 @@ const std::vector<Option>& options() {
          [](CliOptions& o, std::string_view v) {
              return assign(o.settings.exposure, parseFloat("--exposure", v, -64.0f, 64.0f));
          }},
-        {"--output-encoding", true,
-         [](CliOptions& o, std::string_view v) {
-             auto e = parseOutputEncoding(v);
-             if (!e)
-                 return Result<void>(badInput("--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
-                                              "linear, got '" +
-                                              std::string(v) + "'"));
-             o.settings.encoding = *e;
-             return Result<void>();
-         }},
-        {"--brdf", true,
-         [](CliOptions& o, std::string_view v) {
-             auto m = parseBrdfModel(v);
-             if (!m)
-                 return Result<void>(
-                     badInput("--brdf: expected ggx, ggx-correlated, ggx-cook-torrance, beckmann, beckmann-correlated, "
-                              "beckmann-cook-torrance or blinn-phong, got '" +
-                              std::string(v) + "'"));
-             o.settings.brdf = *m;
-             return Result<void>();
-         }},
+        enumOption("--output-encoding", &RenderSettings::encoding),
+        enumOption("--brdf", &RenderSettings::brdf),
         {"--energy-compensation", false,
          [](CliOptions& o, std::string_view) {
              o.settings.energyCompensation = true;
@@ -268,46 +255,14 @@ const std::vector<Option>& options() {
              o.settings.environmentCubeSize = n;
              return Result<void>();
          }},
-        {"--tonemap", true,
-         [](CliOptions& o, std::string_view v) {
-             auto t = parseTonemap(v);
-             if (!t)
-                 return Result<void>(
-                     badInput("--tonemap: expected none, reinhard or aces, got '" + std::string(v) + "'"));
-             o.settings.tonemap = *t;
-             return Result<void>();
-         }},
-        {"--normal-strategy", true,
-         [](CliOptions& o, std::string_view v) {
-             auto n = parseNormalStrategy(v);
-             if (!n)
-                 return Result<void>(
-                     badInput("--normal-strategy: expected none, flip, keller, switch or microfacet, got '" +
-                              std::string(v) + "'"));
-             o.settings.normalStrategy = *n;
-             return Result<void>();
-         }},
-        {"--quality", true,
-         [](CliOptions& o, std::string_view v) {
-             auto q = parseQuality(v);
-             if (!q)
-                 return Result<void>(
-                     badInput("--quality: expected raster, hybrid or reference, got '" + std::string(v) + "'"));
-             o.settings.quality = *q;
-             return Result<void>();
-         }},
+        enumOption("--tonemap", &RenderSettings::tonemap),
+        enumOption("--normal-strategy", &RenderSettings::normalStrategy),
+        enumOption("--quality", &RenderSettings::quality),
         {"--max-depth", true,
          [](CliOptions& o, std::string_view v) {
              return assign(o.settings.maxDepth, parseInteger<uint32_t>("--max-depth", v, 1, RenderSettings::kMaxDepth));
          }},
-        {"--sampling", true,
-         [](CliOptions& o, std::string_view v) {
-             auto l = parseLightSampling(v);
-             if (!l)
-                 return Result<void>(badInput("--sampling: expected mis, brdf or nee, got '" + std::string(v) + "'"));
-             o.settings.sampling = *l;
-             return Result<void>();
-         }},
+        enumOption("--sampling", &RenderSettings::sampling),
         {"--aperture", true,
          [](CliOptions& o, std::string_view v) -> Result<void> {
              auto x = parseFloat("--aperture", v, 0.0f, 1e4f);
@@ -338,15 +293,7 @@ const std::vector<Option>& options() {
              o.settings.radianceClamp = *x;
              return Result<void>();
          }},
-        {"--env-sampling", true,
-         [](CliOptions& o, std::string_view v) -> Result<void> {
-             auto e = parseEnvironmentSampling(v);
-             if (!e)
-                 return badInput("--env-sampling: expected auto, uniform, table or sphere, got '" + std::string(v) +
-                                 "'");
-             o.settings.environmentSampling = *e;
-             return Result<void>();
-         }},
+        enumOption("--env-sampling", &RenderSettings::environmentSampling),
         {"--focus-at", true,
          [](CliOptions& o, std::string_view v) -> Result<void> {
              const size_t comma = v.find(',');
@@ -359,24 +306,8 @@ const std::vector<Option>& options() {
              o.settings.focusAt = glm::uvec2(*x, *y);
              return Result<void>();
          }},
-        {"--dof", true,
-         [](CliOptions& o, std::string_view v) -> Result<void> {
-             auto d = parseDepthOfField(v);
-             if (!d) return badInput("--dof: expected thin-lens or gather, got '" + std::string(v) + "'");
-             o.settings.depthOfField = *d;
-             return Result<void>();
-         }},
-        {"--debug-view", true,
-         [](CliOptions& o, std::string_view v) {
-             auto d = parseDebugView(v);
-             if (!d)
-                 return Result<void>(badInput("--debug-view: expected none, depth, shading-normal, geometric-normal, "
-                                              "base-color, metallic, roughness, specular, emission, material-id, "
-                                              "triangle-id, barycentrics or path-length, got '" +
-                                              std::string(v) + "'"));
-             o.settings.debugView = *d;
-             return Result<void>();
-         }},
+        enumOption("--dof", &RenderSettings::depthOfField),
+        enumOption("--debug-view", &RenderSettings::debugView),
     };
     return table;
 }

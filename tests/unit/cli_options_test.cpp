@@ -77,12 +77,18 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
          "linear, got 'srgb'"},
         {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
         {{"r", "--brdf", "phong"},
-         "--brdf: expected ggx, ggx-correlated, ggx-cook-torrance, beckmann, beckmann-correlated, "
-         "beckmann-cook-torrance or blinn-phong, got 'phong'"},
+         "--brdf: expected ggx, blinn-phong, beckmann, ggx-correlated, ggx-cook-torrance, beckmann-cook-torrance "
+         "or beckmann-correlated, got 'phong'"},
         {{"r", "--tonemap", "filmic"}, "--tonemap: expected none, reinhard or aces, got 'filmic'"},
         {{"r", "--normal-strategy", "bend"},
          "--normal-strategy: expected none, flip, keller, switch or microfacet, got 'bend'"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},
+        {{"r", "--debug-view", "normals"},
+         "--debug-view: expected none, depth, shading-normal, geometric-normal, base-color, metallic, roughness, "
+         "specular, emission, material-id, triangle-id, barycentrics or path-length, got 'normals'"},
+        {{"r", "--force-effect", "skybox,bvh"},
+         "--force-effect: 'bvh' is not an effect that can be forced (normal-mapping, alpha-mask, procedural-patterns, "
+         "environment-sampling, skybox, punctual-lights, emitter-sampling or thin-lens)"},
     };
     for (const Case& c : cases) {
         auto o = parse(int(c.args.size()), c.args.data());
