@@ -12,15 +12,15 @@ namespace penumbra::viewer {
 
 namespace {
 
-// A combo over an enum's values 0..count-1, named by toString.
-template <typename E> bool enumCombo(const char* label, E& value, int count) {
+// A combo over every value of a settings enum, from its table (penumbra/settings.h): a new
+// value appears here without an edit.
+template <SettingsEnum E> bool enumCombo(const char* label, E& value) {
     bool changed = false;
     const std::string current(toString(value));
     if (ImGui::BeginCombo(label, current.c_str())) {
-        for (int i = 0; i < count; ++i) {
-            const E e = E(i);
-            const std::string name(toString(e));
-            if (ImGui::Selectable(name.c_str(), e == value) && e != value) value = e, changed = true;
+        for (const NamedValue<E>& n : namedValues<E>()) {
+            const std::string name(n.name);
+            if (ImGui::Selectable(name.c_str(), n.value == value) && n.value != value) value = n.value, changed = true;
         }
         ImGui::EndCombo();
     }
@@ -68,14 +68,14 @@ OverlayActions drawOverlay(OverlayState& st) {
     if (!st.lastError.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", st.lastError.c_str());
 
     if (ImGui::CollapsingHeader("Rendering", ImGuiTreeNodeFlags_DefaultOpen)) {
-        enumCombo("quality", s.quality, 3);
+        enumCombo("quality", s.quality);
         sliderU32("spp per frame", s.spp, 1, 64);
         sliderU32("max depth", s.maxDepth, 1, 16);
-        enumCombo("light sampling", s.sampling, 3);
-        enumCombo("BRDF", s.brdf, 7);
-        enumCombo("normal strategy", s.normalStrategy, 5);
+        enumCombo("light sampling", s.sampling);
+        enumCombo("BRDF", s.brdf);
+        enumCombo("normal strategy", s.normalStrategy);
         ImGui::Checkbox("energy compensation", &s.energyCompensation);
-        enumCombo("debug view", s.debugView, int(DebugView::PathLength) + 1);
+        enumCombo("debug view", s.debugView);
         if (s.debugView == DebugView::PathLength && s.quality == Quality::Raster)
             ImGui::TextDisabled("path-length traces paths: shown in hybrid quality");
         else if (s.debugView != DebugView::None && s.debugView != DebugView::PathLength && s.quality != Quality::Raster)
@@ -83,8 +83,8 @@ OverlayActions drawOverlay(OverlayState& st) {
     }
     if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::SliderFloat("exposure (EV)", &s.exposure, -8.0f, 8.0f, "%.2f");
-        enumCombo("tone mapping", s.tonemap, 3);
-        enumCombo("output encoding", s.encoding, 4);
+        enumCombo("tone mapping", s.tonemap);
+        enumCombo("output encoding", s.encoding);
         ImGui::TextDisabled("swapchain %s, %s", st.swapchainFormat.c_str(), st.presentMode.c_str());
         if (ImGui::Checkbox("vsync", &st.vsync)) act.vsyncChanged = true;
     }
@@ -98,7 +98,7 @@ OverlayActions drawOverlay(OverlayState& st) {
             s.focusDistance = focus, s.focusAt.reset();
         int blades = int(s.apertureBlades);
         if (ImGui::SliderInt("blades", &blades, 0, 12)) s.apertureBlades = blades < 3 ? 0u : uint32_t(blades);
-        enumCombo("method", s.depthOfField, 2);
+        enumCombo("method", s.depthOfField);
         ImGui::TextDisabled("ctrl+click: focus on the surface under the cursor");
     }
     if (st.hasEnvironment && ImGui::CollapsingHeader("Environment", ImGuiTreeNodeFlags_DefaultOpen)) {
