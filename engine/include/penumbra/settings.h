@@ -170,6 +170,16 @@ std::optional<DebugView> parseDebugView(std::string_view s);
 // Whether a view shows data as it is (no exposure, tone mapping or encoding).
 bool isDataView(DebugView v);
 
+// Whether quality `q` shows debug view `v`: path-length counts the path tracer's interactions
+// (hybrid or reference); the G-buffer channel views are drawn by the raster G-buffer's shading
+// (raster: path tracing writes its radiance instead); none, the shaded image, shows at every quality.
+bool showsDebugView(Quality q, DebugView v);
+// The quality to render debug view `v` at in place of `q`: `q` where it shows `v`, else the
+// first quality that does (hybrid for path-length, raster for the G-buffer channels).
+Quality qualityForDebugView(DebugView v, Quality q);
+// Why quality `q` cannot show debug view `v`, one line naming both; empty where it can.
+std::string explainDebugViewQuality(DebugView v, Quality q);
+
 // The settings enums' tables (engine/src/settings/settings.cpp), one per enum.
 template <> std::span<const NamedValue<OutputEncoding>> namedValues<OutputEncoding>();
 template <> std::span<const NamedValue<Tonemap>> namedValues<Tonemap>();
@@ -281,5 +291,14 @@ struct RenderSettings {
     static constexpr uint32_t kMaxSpp = 1u << 20;
     static constexpr uint32_t kMaxDepth = 1024;
 };
+
+// What RenderSettings::environmentCubeSize may be, for messages.
+inline constexpr std::string_view kEnvironmentCubeSizeRange = "0 (automatic) or a power of two in 16..4096";
+// Whether `size` is a valid RenderSettings::environmentCubeSize (kEnvironmentCubeSizeRange).
+bool isValidEnvironmentCubeSize(uint32_t size);
+// What RenderSettings::apertureBlades may be, for messages.
+inline constexpr std::string_view kApertureBladesRange = "0 (a disc) or 3..64";
+// Whether `blades` is a valid RenderSettings::apertureBlades (kApertureBladesRange).
+bool isValidApertureBlades(uint32_t blades);
 
 } // namespace penumbra

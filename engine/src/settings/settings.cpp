@@ -3,6 +3,7 @@
 #include "settings/settings.h"
 
 #include <cmath>
+#include <vector>
 
 #include "penumbra/features.h"
 #include "shared/brdf.h"
@@ -196,6 +197,37 @@ bool isDataView(DebugView v) {
     return v != DebugView::None && v != DebugView::BaseColor && v != DebugView::Specular && v != DebugView::Emission;
 }
 
+bool showsDebugView(Quality q, DebugView v) {
+    if (v == DebugView::None) return true;
+    const bool traced = q != Quality::Raster;
+    return v == DebugView::PathLength ? traced : !traced;
+}
+
+Quality qualityForDebugView(DebugView v, Quality q) {
+    if (showsDebugView(q, v)) return q;
+    for (const NamedValue<Quality>& n : kQualities)
+        if (showsDebugView(n.value, v)) return n.value;
+    return q; // every view shows at some quality
+}
+
+std::string explainDebugViewQuality(DebugView v, Quality q) {
+    if (showsDebugView(q, v)) return "";
+    std::vector<std::string_view> shown;
+    for (const NamedValue<Quality>& n : kQualities)
+        if (showsDebugView(n.value, v)) shown.push_back(n.name);
+    const char* const needs = v == DebugView::PathLength ? " needs path tracing" : " shows the raster G-buffer";
+    return "debug view " + std::string(toString(v)) + needs + ": quality " + englishList(shown) + ", not " +
+           std::string(toString(q));
+}
+
+bool isValidEnvironmentCubeSize(uint32_t size) {
+    return size == 0 || (size >= 16 && size <= 4096 && (size & (size - 1)) == 0);
+}
+
+bool isValidApertureBlades(uint32_t blades) {
+    return blades == 0 || (blades >= 3 && blades <= 64);
+}
+
 // The enums number their values as the shaders' constants do.
 static_assert(uint32_t(NormalStrategy::None) == gpu::kNormalStrategyNone &&
               uint32_t(NormalStrategy::Flip) == gpu::kNormalStrategyFlip &&
@@ -244,8 +276,9 @@ Result<void> validateSettings(const RenderSettings& s) {
         return badInput("aperture radius must be a number of metres in 0..1e4");
     if (s.focusDistance && !(*s.focusDistance > 0.0f && *s.focusDistance < 1e7f))
         return badInput("focus distance must be a number of metres in (0, 1e7)");
-    if (s.apertureBlades == 1 || s.apertureBlades == 2 || s.apertureBlades > 64)
-        return badInput("aperture blades " + std::to_string(s.apertureBlades) + " is not 0 (a disc) or 3..64");
+    if (!isValidApertureBlades(s.apertureBlades))
+        return badInput("aperture blades " + std::to_string(s.apertureBlades) + " is not " +
+                        std::string(kApertureBladesRange));
     if (s.focusAt && (s.focusAt->x >= s.width || s.focusAt->y >= s.height))
         return badInput("focus-at pixel (" + std::to_string(s.focusAt->x) + ", " + std::to_string(s.focusAt->y) +
                         ") is outside the " + std::to_string(s.width) + "x" + std::to_string(s.height) + " image");
@@ -255,12 +288,12 @@ Result<void> validateSettings(const RenderSettings& s) {
         if (!isForceable(Effect(e)))
             return badInput("effect " + std::string(toString(Effect(e))) + " cannot be forced on");
     }
-    if (s.debugView == DebugView::PathLength && s.quality == Quality::Raster)
-        return badInput("debug view path-length needs path tracing: quality hybrid or reference");
-    const uint32_t c = s.environmentCubeSize;
-    if (c != 0 && (c < 16 || c > 4096 || (c & (c - 1)) != 0))
-        return badInput("environment cube size " + std::to_string(c) +
-                        " is not 0 (automatic) or a power of two in 16..4096");
+    // A G-buffer view in hybrid or reference quality would show the path-traced image instead,
+    // written as data when the view is a data view: refused, not shown as something it is not.
+    if (!showsDebugView(s.quality, s.debugView)) return badInput(explainDebugViewQuality(s.debugView, s.quality));
+    if (!isValidEnvironmentCubeSize(s.environmentCubeSize))
+        return badInput("environment cube size " + std::to_string(s.environmentCubeSize) + " is not " +
+                        std::string(kEnvironmentCubeSizeRange));
     return {};
 }
 
