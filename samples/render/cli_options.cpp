@@ -22,6 +22,16 @@ template <typename T> Result<T> parseInteger(std::string_view opt, std::string_v
     return x;
 }
 
+// An integer that penumbra/settings.h's `valid` accepts; the error says `range`, its text.
+template <typename T>
+Result<T> parseSetting(std::string_view opt, std::string_view v, bool (*valid)(T), std::string_view range) {
+    T x{};
+    auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+    if (ec != std::errc() || end != v.data() + v.size() || v.empty() || !valid(x))
+        return badInput(std::string(opt) + ": expected " + std::string(range) + ", got '" + std::string(v) + "'");
+    return x;
+}
+
 Result<float> parseFloat(std::string_view opt, std::string_view v, float lo, float hi) {
     float x = 0;
     auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
@@ -246,14 +256,9 @@ const std::vector<Option>& options() {
          }},
         {"--env-cube-size", true,
          [](CliOptions& o, std::string_view v) {
-             uint32_t n = 0;
-             auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
-             if (ec != std::errc() || end != v.data() + v.size() || (n != 0 && (n < 16 || n > 4096 || (n & (n - 1)))))
-                 return Result<void>(badInput("--env-cube-size: expected 0 (automatic) or a power of two in 16..4096, "
-                                              "got '" +
-                                              std::string(v) + "'"));
-             o.settings.environmentCubeSize = n;
-             return Result<void>();
+             return assign(o.settings.environmentCubeSize,
+                           parseSetting<uint32_t>("--env-cube-size", v, isValidEnvironmentCubeSize,
+                                                  kEnvironmentCubeSizeRange));
          }},
         enumOption("--tonemap", &RenderSettings::tonemap),
         enumOption("--normal-strategy", &RenderSettings::normalStrategy),
@@ -278,13 +283,9 @@ const std::vector<Option>& options() {
              return Result<void>();
          }},
         {"--aperture-blades", true,
-         [](CliOptions& o, std::string_view v) -> Result<void> {
-             auto n = parseInteger<uint32_t>("--aperture-blades", v, 0, 64);
-             PENUMBRA_TRY(n);
-             if (*n == 1 || *n == 2)
-                 return badInput("--aperture-blades: expected 0 (a disc) or 3..64, got '" + std::string(v) + "'");
-             o.settings.apertureBlades = *n;
-             return Result<void>();
+         [](CliOptions& o, std::string_view v) {
+             return assign(o.settings.apertureBlades,
+                           parseSetting<uint32_t>("--aperture-blades", v, isValidApertureBlades, kApertureBladesRange));
          }},
         {"--clamp", true,
          [](CliOptions& o, std::string_view v) -> Result<void> {
@@ -445,12 +446,12 @@ usage: penumbra-render [options]
   --sampling S           path tracing, how the environment is found: mis (default: light and
                          material samples, power heuristic), brdf (material samples only) or
                          nee (light samples only)
-  --debug-view V         show one G-buffer channel instead of the shaded image: depth,
-                         shading-normal, geometric-normal, metallic, roughness, material-id,
-                         triangle-id, barycentrics (data, shown as they are) or base-color,
-                         specular, emission (colours, encoded like the image); path-length
-                         (path tracing: mean interactions per path as a heat ramp to max
-                         depth); none (default)
+  --debug-view V         show one G-buffer channel instead of the shaded image (raster quality):
+                         depth, shading-normal, geometric-normal, metallic, roughness,
+                         material-id, triangle-id, barycentrics (data, shown as they are) or
+                         base-color, specular, emission (colours, encoded like the image);
+                         path-length (hybrid or reference quality: mean interactions per path
+                         as a heat ramp to max depth); none (default)
   --device NAME|INDEX    Vulkan device by index or name substring (also PENUMBRA_DEVICE)
   --list-devices         print every Vulkan device and why Penumbra would reject it
   --validation           enable the Khronos validation layer (also PENUMBRA_VALIDATION=1);

@@ -83,6 +83,9 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
         {{"r", "--normal-strategy", "bend"},
          "--normal-strategy: expected none, flip, keller, switch or microfacet, got 'bend'"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},
+        {{"r", "--aperture-blades", "2"}, "--aperture-blades: expected 0 (a disc) or 3..64, got '2'"},
+        {{"r", "--env-cube-size", "100"},
+         "--env-cube-size: expected 0 (automatic) or a power of two in 16..4096, got '100'"},
         {{"r", "--debug-view", "normals"},
          "--debug-view: expected none, depth, shading-normal, geometric-normal, base-color, metallic, roughness, "
          "specular, emission, material-id, triangle-id, barycentrics or path-length, got 'normals'"},
