@@ -76,10 +76,13 @@ OverlayActions drawOverlay(OverlayState& st) {
         enumCombo("normal strategy", s.normalStrategy);
         ImGui::Checkbox("energy compensation", &s.energyCompensation);
         enumCombo("debug view", s.debugView);
-        if (s.debugView == DebugView::PathLength && s.quality == Quality::Raster)
-            ImGui::TextDisabled("path-length traces paths: shown in hybrid quality");
-        else if (s.debugView != DebugView::None && s.debugView != DebugView::PathLength && s.quality != Quality::Raster)
-            ImGui::TextDisabled("debug views show the raster G-buffer");
+        if (!showsDebugView(s.quality, s.debugView)) { // the viewer renders it at a quality that shows it
+            const std::string why = explainDebugViewQuality(s.debugView, s.quality) + "; shown in " +
+                                    std::string(toString(qualityForDebugView(s.debugView, s.quality))) + " quality";
+            ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+            ImGui::TextWrapped("%s", why.c_str());
+            ImGui::PopStyleColor();
+        }
     }
     if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::SliderFloat("exposure (EV)", &s.exposure, -8.0f, 8.0f, "%.2f");

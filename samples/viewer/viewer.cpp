@@ -489,10 +489,7 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     s.accumulate = true;
     s.readBackRadiance = screenshot; // the EXR of the linear accumulation
     s.readBackGBuffer = false;
-    if (s.debugView == DebugView::PathLength && s.quality == Quality::Raster)
-        s.quality = Quality::Hybrid; // counts paths: a path-traced view
-    else if (s.debugView != DebugView::None && s.debugView != DebugView::PathLength)
-        s.quality = Quality::Raster; // the other views are G-buffer channels
+    s.quality = qualityForDebugView(s.debugView, s.quality); // one that shows the view (the panel says so)
     if (s.focusAt && (s.focusAt->x >= s.width || s.focusAt->y >= s.height)) s.focusAt.reset();
 
     HostImage target;
