@@ -1,5 +1,6 @@
 // The settings enums' name tables (penumbra/settings.h): every value once, in order, with a
-// unique name that round-trips, that penumbra-render's option accepts and its --help lists.
+// unique name that round-trips, that penumbra-render's option accepts and its --help lists; and
+// the rules said once there: which quality shows which debug view, cube sizes, aperture blades.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -132,6 +133,75 @@ TEST(SettingsTables, ForceEffectHelpNamesEveryForceableEffect) {
         EXPECT_TRUE(mentions(help, name)) << "--force-effect's --help entry does not name " << name;
         EXPECT_EQ(o->settings.forcedEffects, effectBit(e)) << name;
     }
+}
+
+// Which quality shows which debug view, said once: validateSettings refuses the rest naming
+// both, and qualityForDebugView gives what the viewer switches to.
+TEST(SettingsRules, EachDebugViewShowsAtTheQualitiesThatDrawIt) {
+    for (const NamedValue<DebugView>& v : namedValues<DebugView>()) {
+        for (const NamedValue<Quality>& q : namedValues<Quality>()) {
+            SCOPED_TRACE(std::string(v.name) + " at " + std::string(q.name));
+            const bool traced = q.value != Quality::Raster;
+            const bool shows = v.value == DebugView::None || (v.value == DebugView::PathLength) == traced;
+            EXPECT_EQ(showsDebugView(q.value, v.value), shows);
+            RenderSettings s;
+            s.debugView = v.value, s.quality = q.value;
+            const Result<void> valid = validateSettings(s);
+            EXPECT_EQ(valid.ok(), shows);
+            const std::string why = explainDebugViewQuality(v.value, q.value);
+            EXPECT_EQ(why.empty(), shows);
+            const Quality switched = qualityForDebugView(v.value, q.value);
+            EXPECT_TRUE(showsDebugView(switched, v.value));
+            if (shows) {
+                EXPECT_EQ(switched, q.value);
+                continue;
+            }
+            EXPECT_EQ(switched, v.value == DebugView::PathLength ? Quality::Hybrid : Quality::Raster);
+            EXPECT_EQ(valid.error().kind, ErrorKind::BadInput);
+            EXPECT_EQ(valid.error().message, why);
+            EXPECT_TRUE(mentions(why, v.name) && mentions(why, q.name)) << why;
+        }
+    }
+    EXPECT_EQ(explainDebugViewQuality(DebugView::PathLength, Quality::Raster),
+              "debug view path-length needs path tracing: quality hybrid or reference, not raster");
+    EXPECT_EQ(explainDebugViewQuality(DebugView::Depth, Quality::Hybrid),
+              "debug view depth shows the raster G-buffer: quality raster, not hybrid");
+}
+
+TEST(SettingsRules, CubeSizesAndBladesAreCheckedOnceForTheEngineAndTheCommandLine) {
+    for (uint32_t n : {0u, 16u, 32u, 1024u, 4096u})
+        EXPECT_TRUE(isValidEnvironmentCubeSize(n)) << n;
+    for (uint32_t n : {1u, 8u, 15u, 24u, 100u, 8192u, 0x80000000u})
+        EXPECT_FALSE(isValidEnvironmentCubeSize(n)) << n;
+    for (uint32_t n : {0u, 3u, 6u, 64u})
+        EXPECT_TRUE(isValidApertureBlades(n)) << n;
+    for (uint32_t n : {1u, 2u, 65u, 1000u})
+        EXPECT_FALSE(isValidApertureBlades(n)) << n;
+
+    RenderSettings s;
+    s.environmentCubeSize = 100;
+    auto cube = validateSettings(s);
+    ASSERT_FALSE(cube);
+    EXPECT_EQ(cube.error().message, "environment cube size 100 is not " + std::string(kEnvironmentCubeSizeRange));
+    s = RenderSettings{};
+    s.apertureBlades = 2;
+    auto blades = validateSettings(s);
+    ASSERT_FALSE(blades);
+    EXPECT_EQ(blades.error().message, "aperture blades 2 is not " + std::string(kApertureBladesRange));
+
+    const char* const cubeArgs[] = {"penumbra-render", "--env-cube-size", "100"};
+    auto o = cli::parse(3, cubeArgs);
+    ASSERT_FALSE(o);
+    EXPECT_EQ(o.error().message, "--env-cube-size: expected " + std::string(kEnvironmentCubeSizeRange) + ", got '100'");
+    const char* const bladeArgs[] = {"penumbra-render", "--aperture-blades", "65"};
+    o = cli::parse(3, bladeArgs);
+    ASSERT_FALSE(o);
+    EXPECT_EQ(o.error().message, "--aperture-blades: expected " + std::string(kApertureBladesRange) + ", got '65'");
+    const char* const good[] = {"penumbra-render", "--env-cube-size", "256", "--aperture-blades", "5"};
+    o = cli::parse(5, good);
+    ASSERT_TRUE(o) << o.error().message;
+    EXPECT_EQ(o->settings.environmentCubeSize, 256u);
+    EXPECT_EQ(o->settings.apertureBlades, 5u);
 }
 
 } // namespace
