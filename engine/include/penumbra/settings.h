@@ -1,17 +1,31 @@
 // RenderSettings: everything that says how to render, independent of what is rendered.
 // Filled by the CLI, the viewer or a host application; validated by Renderer::render.
+// Each settings enum's values and names are one table (namedValues): the command line, its
+// messages and the viewer's panel all read it, so a new value is one row there.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 
 #include <glm/glm.hpp>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "penumbra/camera.h"
 
 namespace penumbra {
+
+// One value of a settings enum with its name (as the command line, the viewer and stats spell it).
+template <typename E> struct NamedValue {
+    E value;
+    std::string_view name;
+};
+
+// Every value of settings enum E with its name, value i at index i. Specialised for each
+// settings enum after the last of them; any other type does not compile.
+template <typename E> std::span<const NamedValue<E>> namedValues() = delete;
 
 // How linear radiance becomes display values (SEED-NOTES section 1).
 enum class OutputEncoding {
@@ -156,6 +170,51 @@ std::optional<DebugView> parseDebugView(std::string_view s);
 // Whether a view shows data as it is (no exposure, tone mapping or encoding).
 bool isDataView(DebugView v);
 
+// Whether quality `q` shows debug view `v`: path-length counts the path tracer's interactions
+// (hybrid or reference); the G-buffer channel views are drawn by the raster G-buffer's shading
+// (raster: path tracing writes its radiance instead); none, the shaded image, shows at every quality.
+bool showsDebugView(Quality q, DebugView v);
+// The quality to render debug view `v` at in place of `q`: `q` where it shows `v`, else the
+// first quality that does (hybrid for path-length, raster for the G-buffer channels).
+Quality qualityForDebugView(DebugView v, Quality q);
+// Why quality `q` cannot show debug view `v`, one line naming both; empty where it can.
+std::string explainDebugViewQuality(DebugView v, Quality q);
+
+// The settings enums' tables (engine/src/settings/settings.cpp), one per enum.
+template <> std::span<const NamedValue<OutputEncoding>> namedValues<OutputEncoding>();
+template <> std::span<const NamedValue<Tonemap>> namedValues<Tonemap>();
+template <> std::span<const NamedValue<BrdfModel>> namedValues<BrdfModel>();
+template <> std::span<const NamedValue<NormalStrategy>> namedValues<NormalStrategy>();
+template <> std::span<const NamedValue<Quality>> namedValues<Quality>();
+template <> std::span<const NamedValue<LightSampling>> namedValues<LightSampling>();
+template <> std::span<const NamedValue<EnvironmentSampling>> namedValues<EnvironmentSampling>();
+template <> std::span<const NamedValue<SampleSequence>> namedValues<SampleSequence>();
+template <> std::span<const NamedValue<DepthOfField>> namedValues<DepthOfField>();
+template <> std::span<const NamedValue<BvhQuality>> namedValues<BvhQuality>();
+template <> std::span<const NamedValue<DebugView>> namedValues<DebugView>();
+
+// A type with a namedValues table: one of the enums above.
+template <typename E>
+concept SettingsEnum = requires { namedValues<E>(); };
+
+// The value of E named `s`, if any.
+template <SettingsEnum E> std::optional<E> parseEnum(std::string_view s) {
+    for (const NamedValue<E>& n : namedValues<E>())
+        if (n.name == s) return n.value;
+    return std::nullopt;
+}
+
+// Words as an English list for messages: "a", "a or b", "a, b or c" (`last` joins the last two).
+std::string englishList(std::span<const std::string_view> words, std::string_view last = "or");
+
+// The names of E's values as an English list, in the table's order: "raster, hybrid or reference".
+template <SettingsEnum E> std::string nameList(std::string_view last = "or") {
+    std::vector<std::string_view> names;
+    for (const NamedValue<E>& n : namedValues<E>())
+        names.push_back(n.name);
+    return englishList(names, last);
+}
+
 struct RenderSettings {
     uint32_t width = 512;
     uint32_t height = 512;
@@ -232,5 +291,14 @@ struct RenderSettings {
     static constexpr uint32_t kMaxSpp = 1u << 20;
     static constexpr uint32_t kMaxDepth = 1024;
 };
+
+// What RenderSettings::environmentCubeSize may be, for messages.
+inline constexpr std::string_view kEnvironmentCubeSizeRange = "0 (automatic) or a power of two in 16..4096";
+// Whether `size` is a valid RenderSettings::environmentCubeSize (kEnvironmentCubeSizeRange).
+bool isValidEnvironmentCubeSize(uint32_t size);
+// What RenderSettings::apertureBlades may be, for messages.
+inline constexpr std::string_view kApertureBladesRange = "0 (a disc) or 3..64";
+// Whether `blades` is a valid RenderSettings::apertureBlades (kApertureBladesRange).
+bool isValidApertureBlades(uint32_t blades);
 
 } // namespace penumbra
