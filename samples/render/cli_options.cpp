@@ -256,9 +256,9 @@ const std::vector<Option>& options() {
          }},
         {"--env-cube-size", true,
          [](CliOptions& o, std::string_view v) {
-             return assign(o.settings.environmentCubeSize,
-                           parseSetting<uint32_t>("--env-cube-size", v, isValidEnvironmentCubeSize,
-                                                  kEnvironmentCubeSizeRange));
+             return assign(
+                 o.settings.environmentCubeSize,
+                 parseSetting<uint32_t>("--env-cube-size", v, isValidEnvironmentCubeSize, kEnvironmentCubeSizeRange));
          }},
         enumOption("--tonemap", &RenderSettings::tonemap),
         enumOption("--normal-strategy", &RenderSettings::normalStrategy),
@@ -404,7 +404,7 @@ usage: penumbra-render [options]
                          the exposure and before the encoding; EXR output is never tone mapped
   --brdf MODEL           ggx (default: GGX D, separable Smith G, Schlick F, as glTF),
                          ggx-correlated (height-correlated Smith G), beckmann (Beckmann D,
-                         Smith G), blinn-phong (the lecture's Blinn-Phong D, Cook-Torrance G),
+                         Smith G), blinn-phong (Blinn-Phong D, Cook-Torrance G; docs/techniques.md),
                          or another pairing: ggx-cook-torrance, beckmann-cook-torrance,
                          beckmann-correlated
   --energy-compensation  rough lobes keep what single scattering among their facets loses

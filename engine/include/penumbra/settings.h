@@ -27,7 +27,7 @@ template <typename E> struct NamedValue {
 // settings enum after the last of them; any other type does not compile.
 template <typename E> std::span<const NamedValue<E>> namedValues() = delete;
 
-// How linear radiance becomes display values (SEED-NOTES section 1).
+// How linear radiance becomes display values (docs/techniques.md, section 1).
 enum class OutputEncoding {
     SrgbFramebuffer, // write linear values to an _SRGB attachment: the hardware applies the exact sRGB curve
     SrgbExact,       // UNORM attachment, the exact piecewise sRGB curve applied in the shader
@@ -49,10 +49,10 @@ enum class Tonemap {
 std::string_view toString(Tonemap t);
 std::optional<Tonemap> parseTonemap(std::string_view s);
 
-// The microfacet model every material's specular lobe uses (shared/brdf.h).
+// The microfacet model every material's specular lobe uses (shared/brdf.h; docs/techniques.md, section 5).
 enum class BrdfModel {
     Ggx,           // GGX D, Smith G, Schlick F: glTF's model (alpha = roughness^2)
-    BlinnPhong,    // the lecture's Blinn-Phong D, Cook-Torrance G, Schlick F, width matched to GGX
+    BlinnPhong,    // the lecture's Blinn-Phong D, Cook-Torrance G, Schlick F, peak matched to GGX
     Beckmann,      // Beckmann D, Smith G for Beckmann, Schlick F
     GgxCorrelated, // GGX D, the height-correlated Smith G (less darkening when rough), Schlick F
     // The other pairings of a D with a G, to compare the terms one at a time:
@@ -65,7 +65,7 @@ std::string_view toString(BrdfModel m);
 std::optional<BrdfModel> parseBrdfModel(std::string_view s);
 
 // What becomes of a shading normal (interpolated or normal-mapped) that would let the view
-// direction's reflection fall below the geometric surface (SEED-NOTES section 4).
+// direction's reflection fall below the geometric surface (docs/techniques.md, section 4).
 enum class NormalStrategy {
     None,   // nothing: such pixels may go dark or leak light
     Flip,   // a shading normal facing away from the viewer is mirrored to face it
@@ -195,7 +195,9 @@ template <> std::span<const NamedValue<DebugView>> namedValues<DebugView>();
 
 // A type with a namedValues table: one of the enums above.
 template <typename E>
-concept SettingsEnum = requires { namedValues<E>(); };
+concept SettingsEnum = requires {
+    namedValues<E>();
+};
 
 // The value of E named `s`, if any.
 template <SettingsEnum E> std::optional<E> parseEnum(std::string_view s) {
