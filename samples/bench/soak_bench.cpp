@@ -3,7 +3,6 @@
 #include "soak_bench.h"
 
 #include <malloc.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "core/process_memory.h"
 #include "penumbra/gltf.h"
 #include "penumbra/renderer.h"
 #include "vk/context.h"
@@ -39,16 +39,6 @@ constexpr double kMaxZ = 4.0;             // standard errors the two image means
 // A pass's GPU time lies inside the render call that waited for it; a wrapped or garbage
 // timestamp difference would not. Slack for the two clocks' granularity, ms.
 constexpr double kTimingSlackMs = 1.0;
-
-// Resident set of this process, bytes (/proc/self/statm's second field, in pages).
-double residentBytes() {
-    std::FILE* f = std::fopen("/proc/self/statm", "r");
-    if (!f) return 0.0;
-    unsigned long pages = 0, resident = 0;
-    const int n = std::fscanf(f, "%lu %lu", &pages, &resident);
-    std::fclose(f);
-    return n == 2 ? double(resident) * double(sysconf(_SC_PAGESIZE)) : 0.0;
-}
 
 // Bytes malloc has handed out and not had back (main arena and mmapped blocks; the driver's
 // worker threads use other arenas): a diagnostic beside the RSS, which pages already touched hide.

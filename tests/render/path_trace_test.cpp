@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/process_memory.h"
 #include "gpu_test.h"
 #include "image_compare.h"
 #include "penumbra/environment.h"
@@ -728,20 +729,6 @@ TEST_F(PathTrace, DemoReferenceMatchesGolden) {
     expectDemoGolden(Quality::Reference, "demo_reference_128x72");
 }
 
-namespace {
-
-// Resident memory of this process, bytes (Linux /proc/self/statm).
-size_t residentBytes() {
-    std::FILE* f = std::fopen("/proc/self/statm", "r");
-    if (!f) return 0;
-    unsigned long pages = 0, resident = 0;
-    const int n = std::fscanf(f, "%lu %lu", &pages, &resident);
-    std::fclose(f);
-    return n == 2 ? size_t(resident) * 4096 : 0;
-}
-
-} // namespace
-
 // Many samples keep memory flat: a path dispatch must not leave anything behind. (On lavapipe
 // a pushed uniform buffer whose values decide branches made the driver compile and keep a
 // shader variant per dispatch: 2.2 MB a sample, 1.1 GB over these 512.)
@@ -755,12 +742,12 @@ TEST_F(PathTrace, ManySamplesKeepMemoryFlat) {
     auto prepared = test::renderer().prepare(scene);
     ASSERT_TRUE(prepared) << prepared.error().message;
     ASSERT_TRUE(test::renderer().render(*prepared, s));
-    const size_t before = residentBytes();
-    ASSERT_GT(before, 0u);
+    const double before = residentBytes();
+    ASSERT_GT(before, 0.0);
     s.spp = 512;
     auto out = test::renderer().render(*prepared, s);
     ASSERT_TRUE(out) << out.error().message;
-    const double grownMiB = (double(residentBytes()) - double(before)) / (1024.0 * 1024.0);
+    const double grownMiB = (residentBytes() - before) / (1024.0 * 1024.0);
     std::printf("resident memory grew by %.1f MiB over 512 path samples\n", grownMiB);
     EXPECT_LT(grownMiB, 64.0);
 }

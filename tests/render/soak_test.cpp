@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/process_memory.h"
 #include "gpu_test.h"
 #include "penumbra/gltf.h"
 #include "penumbra/renderer.h"
@@ -23,16 +24,6 @@ constexpr double kMiB = 1024.0 * 1024.0;
 // Growth allowed after the warm-up: 1% of a process of about 200 MiB (the validation layer
 // included) is 2 MiB, well above what repeated readings of a flat run differ by (0 to 0.8 MiB).
 constexpr double kMaxGrowthPercent = 1.0;
-
-// Resident memory of this process, bytes (Linux /proc/self/statm).
-double residentBytes() {
-    std::FILE* f = std::fopen("/proc/self/statm", "r");
-    if (!f) return 0.0;
-    unsigned long pages = 0, resident = 0;
-    const int n = std::fscanf(f, "%lu %lu", &pages, &resident);
-    std::fclose(f);
-    return n == 2 ? double(resident) * 4096.0 : 0.0;
-}
 
 // The least of the `window` readings up to `last` (1-based, inclusive). Lavapipe holds a
 // transient block (about 17 MiB in raster quality) for a few frames at a time, which one
