@@ -45,12 +45,8 @@ Result<std::unique_ptr<Device>> createDevice(const std::string& override) {
     PENUMBRA_TRY(ctx);
     d->ctx = std::move(*ctx);
     d->alloc = std::make_unique<vk::MemoryAllocator>(d->ctx->physicalDevice(), d->ctx->device());
-    auto s = vk::Submitter::create(*d->ctx);
-    PENUMBRA_TRY(s);
-    d->submitter = std::move(*s);
-    auto k = render::BvhTraceKernel::create(*d->ctx, PENUMBRA_SPIRV(kSpirv_bvh_trace_comp));
-    PENUMBRA_TRY(k);
-    d->kernel = std::move(*k);
+    PENUMBRA_ASSIGN(d->submitter, vk::Submitter::create(*d->ctx));
+    PENUMBRA_ASSIGN(d->kernel, render::BvhTraceKernel::create(*d->ctx, PENUMBRA_SPIRV(kSpirv_bvh_trace_comp)));
     return d;
 }
 

@@ -220,12 +220,8 @@ Result<void> App::start() {
     wo.device = !m_o.render.device.empty()       ? m_o.render.device
                 : std::getenv("PENUMBRA_DEVICE") ? std::getenv("PENUMBRA_DEVICE")
                                                  : "";
-    auto device = WindowDevice::create(m_window, wo);
-    PENUMBRA_TRY(device);
-    m_device = std::move(*device);
-    auto renderer = Renderer::createOnHostDevice(m_device->host());
-    PENUMBRA_TRY(renderer);
-    m_renderer = std::move(*renderer);
+    PENUMBRA_ASSIGN(m_device, WindowDevice::create(m_window, wo));
+    PENUMBRA_ASSIGN(m_renderer, Renderer::createOnHostDevice(m_device->host()));
     PENUMBRA_TRY(createFrameObjects());
     PENUMBRA_TRY(recreateSwapchain());
 
@@ -353,10 +349,8 @@ Result<void> App::loadScene(const std::string& path) {
     } else {
         return badInput(path + ": not a scene or environment (.gltf, .glb or .exr)");
     }
-    auto prepared = m_renderer->prepare(next);
-    PENUMBRA_TRY(prepared);
     const bool newScene = ext != ".exr";
-    m_prepared = std::move(*prepared);
+    PENUMBRA_ASSIGN(m_prepared, m_renderer->prepare(next));
     m_scene = std::move(next);
     if (newScene) {
         m_sceneName = path.empty() ? "demo scene" : std::filesystem::path(path).filename().string();
@@ -379,9 +373,7 @@ Result<void> App::prepare() {
     m_scene.environment.intensity = m_overlay.envIntensity;
     m_scene.environment.rotationDegrees = m_overlay.envRotation;
     PENUMBRA_TRY(validateEnvironment(m_scene.environment));
-    auto prepared = m_renderer->prepare(m_scene);
-    PENUMBRA_TRY(prepared);
-    m_prepared = std::move(*prepared);
+    PENUMBRA_ASSIGN(m_prepared, m_renderer->prepare(m_scene));
     return {};
 }
 

@@ -35,9 +35,7 @@ Result<CubeLevels> buildAndRead(test::ComputeDevice& d, const Environment& env, 
     const vk::BufferUpload parts[] = {
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &scene.environment}};
     PENUMBRA_TRY(vk::uploadBuffers(*d.ctx, *d.alloc, d.submitter, parts));
-    auto map = render::EnvironmentMap::upload(*d.ctx, *d.alloc, d.submitter, env);
-    PENUMBRA_TRY(map);
-    scene.environmentMap = std::move(*map);
+    PENUMBRA_ASSIGN(scene.environmentMap, render::EnvironmentMap::upload(*d.ctx, *d.alloc, d.submitter, env));
     auto pass = render::EnvCubePass::create(render::PassContext{*d.ctx, VK_NULL_HANDLE}, {});
     PENUMBRA_TRY(pass);
     auto cube = render::EnvironmentCube::create(*d.ctx, *d.alloc, size);

@@ -16,10 +16,8 @@ Result<BvhTraceKernel> BvhTraceKernel::create(vk::Context& ctx, vk::SpirvCode co
                                              {gpu::kBindBvhTraceHits, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                              {gpu::kBindBvhTraceCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}};
     GpuBvh::addBindings(bindings, gpu::kBindBvhTraceBvh, kStage);
-    auto pipeline = vk::Pipeline::compute(ctx, code, bindings, sizeof(gpu::BvhTraceParams));
-    PENUMBRA_TRY(pipeline);
     BvhTraceKernel k;
-    k.m_pipeline = std::move(*pipeline);
+    PENUMBRA_ASSIGN(k.m_pipeline, vk::Pipeline::compute(ctx, code, bindings, sizeof(gpu::BvhTraceParams)));
     return k;
 }
 

@@ -42,9 +42,7 @@ Result<EnvironmentMap> EnvironmentMap::upload(vk::Context& ctx, vk::MemoryAlloca
                            std::to_string(maxSide));
     vk::ImageDesc desc{image.width, image.height, VK_FORMAT_R32G32B32A32_SFLOAT,
                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT};
-    auto img = vk::Image::create(ctx.device(), alloc, desc);
-    PENUMBRA_TRY(img);
-    m.m_image = std::move(*img);
+    PENUMBRA_ASSIGN(m.m_image, vk::Image::create(ctx.device(), alloc, desc));
     const VkDeviceSize bytes = image.pixels.size() * sizeof(float);
     auto staging =
         vk::Buffer::create(ctx.device(), alloc, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
@@ -93,9 +91,7 @@ Result<EnvironmentCube> EnvironmentCube::create(vk::Context& ctx, vk::MemoryAllo
     desc.layers = 6;
     desc.levels = levels;
     desc.cube = true;
-    auto img = vk::Image::create(ctx.device(), alloc, desc);
-    PENUMBRA_TRY(img);
-    c.m_image = std::move(*img);
+    PENUMBRA_ASSIGN(c.m_image, vk::Image::create(ctx.device(), alloc, desc));
     for (uint32_t l = 0; l < levels; ++l) {
         auto v = c.m_image.createLevelView(l);
         PENUMBRA_TRY(v);

@@ -21,12 +21,8 @@ Result<GpuBvh> GpuBvh::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::
         {flat.triangles.data(), flat.triangles.size() * sizeof(gpu::BvhTriangleGpu), kUsage, &g.triangles},
     };
     PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
-    auto nodeView = vk::BufferView::create(ctx.device(), g.nodes, VK_FORMAT_R32G32B32A32_UINT);
-    PENUMBRA_TRY(nodeView);
-    auto triangleView = vk::BufferView::create(ctx.device(), g.triangles, VK_FORMAT_R32G32B32A32_UINT);
-    PENUMBRA_TRY(triangleView);
-    g.nodeTexels = std::move(*nodeView);
-    g.triangleTexels = std::move(*triangleView);
+    PENUMBRA_ASSIGN(g.nodeTexels, vk::BufferView::create(ctx.device(), g.nodes, VK_FORMAT_R32G32B32A32_UINT));
+    PENUMBRA_ASSIGN(g.triangleTexels, vk::BufferView::create(ctx.device(), g.triangles, VK_FORMAT_R32G32B32A32_UINT));
     return g;
 }
 

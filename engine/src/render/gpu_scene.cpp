@@ -195,16 +195,10 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
                  {&g.emitterTable, VK_FORMAT_R32G32B32A32_UINT, &g.emitterTableTexels},
                  {&g.emitterProbability, VK_FORMAT_R32_SFLOAT, &g.emitterProbabilityTexels}};
     for (const auto& v : views) {
-        auto view = vk::BufferView::create(ctx.device(), *v.buffer, v.format);
-        PENUMBRA_TRY(view);
-        *v.view = std::move(*view);
+        PENUMBRA_ASSIGN(*v.view, vk::BufferView::create(ctx.device(), *v.buffer, v.format));
     }
-    auto textures = TextureSet::upload(ctx, alloc, submitter, textureLayout, prepared);
-    PENUMBRA_TRY(textures);
-    g.textures = std::move(*textures);
-    auto environmentMap = EnvironmentMap::upload(ctx, alloc, submitter, scene.environment);
-    PENUMBRA_TRY(environmentMap);
-    g.environmentMap = std::move(*environmentMap);
+    PENUMBRA_ASSIGN(g.textures, TextureSet::upload(ctx, alloc, submitter, textureLayout, prepared));
+    PENUMBRA_ASSIGN(g.environmentMap, EnvironmentMap::upload(ctx, alloc, submitter, scene.environment));
     return g;
 }
 

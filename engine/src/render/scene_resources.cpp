@@ -79,14 +79,10 @@ Result<void> SceneResources::buildSkybox(RenderDevice& device, const EnvCubePass
     if (m_skyboxFace == face) return {};
     auto sky = EnvironmentCube::create(device.ctx, device.alloc, face);
     PENUMBRA_TRY(sky);
-    auto cmd = device.submitter.begin();
-    PENUMBRA_TRY(cmd);
-    {
-        vk::Recorder rec(device.ctx, *cmd);
+    PENUMBRA_TRY(device.runAndWait([&](vk::Recorder& rec) {
         envCube.record(rec, m_gpu.environment, m_gpu.environmentMap, *sky,
                        EnvCubePass::samplesFor(m_environment, face));
-    }
-    PENUMBRA_TRY(device.submitter.submitAndWait(*cmd));
+    }));
     m_skybox = std::move(*sky);
     m_skyboxFace = face;
     return {};
@@ -106,10 +102,7 @@ Result<void> SceneResources::buildLighting(RenderDevice& device, const EnvCubePa
     auto readback = vk::Buffer::create(device.ctx.device(), device.alloc, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                        vk::MemoryUsage::Readback);
     PENUMBRA_TRY(readback);
-    auto cmd = device.submitter.begin();
-    PENUMBRA_TRY(cmd);
-    {
-        vk::Recorder rec(device.ctx, *cmd);
+    PENUMBRA_TRY(device.runAndWait([&](vk::Recorder& rec) {
         envCube.record(rec, m_gpu.environmentLighting, m_gpu.environmentMap, *lightingCube,
                        EnvCubePass::samplesFor(m_environment, kLightingFace));
         prefilter.record(rec, *lightingCube, *prefiltered);
@@ -118,8 +111,7 @@ Result<void> SceneResources::buildLighting(RenderDevice& device, const EnvCubePa
         region.imageExtent = {kIrradianceFace, kIrradianceFace, 1};
         rec.copy(lightingCube->image(), *readback, std::span(&region, 1));
         rec.require(vk::Use::of(*readback, vk::use::kHostRead));
-    }
-    PENUMBRA_TRY(device.submitter.submitAndWait(*cmd));
+    }));
     const gpu::IrradianceGpu irradiance =
         precompute::irradianceFromCube(static_cast<const float*>(readback->mapped()), kIrradianceFace);
     const vk::BufferUpload parts[] = {

@@ -86,9 +86,7 @@ Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& all
         desc.levels = empty ? 1 : a.levels;
         desc.arrayView = true;
         desc.srgbAlias = true;
-        auto image = vk::Image::create(ctx.device(), alloc, desc);
-        PENUMBRA_TRY(image);
-        t.m_arrays[c] = std::move(*image);
+        PENUMBRA_ASSIGN(t.m_arrays[c], vk::Image::create(ctx.device(), alloc, desc));
         recordUpload(rec, *staging, offset, t.m_arrays[c], a);
         for (const auto& layer : a.layers) {
             staging->upload(layer.data(), layer.size(), offset);

@@ -28,10 +28,8 @@ Result<void> uploadBuffers(Context& ctx, MemoryAllocator& alloc, Submitter& subm
     Recorder rec(ctx, *cmd);
     VkDeviceSize offset = 0;
     for (const BufferUpload& p : parts) {
-        auto b = Buffer::create(ctx.device(), alloc, std::max(VkDeviceSize(p.bytes), kMinBufferBytes),
-                                p.usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::GpuOnly);
-        PENUMBRA_TRY(b);
-        *p.target = std::move(*b);
+        PENUMBRA_ASSIGN(*p.target, Buffer::create(ctx.device(), alloc, std::max(VkDeviceSize(p.bytes), kMinBufferBytes),
+                                                  p.usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::GpuOnly));
         if (p.bytes == 0) continue;
         staging->upload(p.data, p.bytes, offset);
         const VkBufferCopy region{offset, 0, p.bytes};

@@ -9,18 +9,16 @@ namespace penumbra::render {
 Result<GBuffer> GBuffer::create(VkDevice device, vk::MemoryAllocator& alloc, uint32_t width, uint32_t height) {
     GBuffer g;
     for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i) {
-        auto img = vk::Image::create(
-            device, alloc,
-            {width, height, kGBufferFormat,
-             VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
-        PENUMBRA_TRY(img);
-        g.channels[i] = std::move(*img);
+        PENUMBRA_ASSIGN(g.channels[i],
+                        vk::Image::create(device, alloc,
+                                          {width, height, kGBufferFormat,
+                                           VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
+                                               VK_IMAGE_USAGE_TRANSFER_SRC_BIT}));
     }
-    auto depth = vk::Image::create(
-        device, alloc,
-        {width, height, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT});
-    PENUMBRA_TRY(depth);
-    g.depth = std::move(*depth);
+    PENUMBRA_ASSIGN(g.depth,
+                    vk::Image::create(device, alloc,
+                                      {width, height, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                                       VK_IMAGE_ASPECT_DEPTH_BIT}));
     return g;
 }
 
