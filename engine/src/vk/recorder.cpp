@@ -43,54 +43,38 @@ void afterRead(SyncState& st, VkPipelineStageFlags2 stages) {
     if (stages != VK_PIPELINE_STAGE_2_HOST_BIT) st.readStages |= stages; // the host reads after its wait
 }
 
-// The barriers one command needs: the buffers' and same-layout images' dependencies merged into
-// one memory barrier, a barrier per image transition.
-class Batch {
-public:
-    void memory(VkPipelineStageFlags2 srcStages, VkAccessFlags2 srcAccess, Access dst) {
-        if (srcStages == VK_PIPELINE_STAGE_2_NONE) return; // nothing earlier to wait for
-        m_memory.srcStageMask |= srcStages;
-        m_memory.srcAccessMask |= srcAccess;
-        m_memory.dstStageMask |= dst.stages;
-        m_memory.dstAccessMask |= dst.access;
-        m_anyMemory = true;
-    }
-    void transition(const Use& u, const SyncState& st, Access dst) {
-        VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        b.srcStageMask = st.writeStages | st.readStages;
-        b.srcAccessMask = st.writeAccess;
-        b.dstStageMask = dst.stages;
-        b.dstAccessMask = dst.access;
-        b.oldLayout = u.discard ? VK_IMAGE_LAYOUT_UNDEFINED : st.layout;
-        b.newLayout = dst.layout;
-        b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        b.image = u.image;
-        b.subresourceRange = u.range;
-        m_images.push_back(b);
-    }
-    void emit(VkCommandBuffer cmd) const {
-        if (!m_anyMemory && m_images.empty()) return;
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.memoryBarrierCount = m_anyMemory ? 1 : 0;
-        dep.pMemoryBarriers = &m_memory;
-        dep.imageMemoryBarrierCount = uint32_t(m_images.size());
-        dep.pImageMemoryBarriers = m_images.data();
-        vkCmdPipelineBarrier2(cmd, &dep);
-    }
+// Adds one resource's dependencies to `out`: the buffers' and same-layout images' merged
+// into the one memory barrier, an image barrier per transition.
+void addMemory(Barriers& out, VkPipelineStageFlags2 srcStages, VkAccessFlags2 srcAccess, Access dst) {
+    if (srcStages == VK_PIPELINE_STAGE_2_NONE) return; // nothing earlier to wait for
+    if (!out.memory) out.memory = VkMemoryBarrier2{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    out.memory->srcStageMask |= srcStages;
+    out.memory->srcAccessMask |= srcAccess;
+    out.memory->dstStageMask |= dst.stages;
+    out.memory->dstAccessMask |= dst.access;
+}
 
-private:
-    VkMemoryBarrier2 m_memory{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    bool m_anyMemory = false;
-    std::vector<VkImageMemoryBarrier2> m_images;
-};
+void addTransition(Barriers& out, const Use& u, const SyncState& st, Access dst) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = st.writeStages | st.readStages;
+    b.srcAccessMask = st.writeAccess;
+    b.dstStageMask = dst.stages;
+    b.dstAccessMask = dst.access;
+    b.oldLayout = u.discard ? VK_IMAGE_LAYOUT_UNDEFINED : st.layout;
+    b.newLayout = dst.layout;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = u.image;
+    b.subresourceRange = u.range;
+    out.images.push_back(b);
+}
 
 // One resource's use, against what its state says of the uses before; updates the state.
-void order(const Use& u, Batch& batch) {
+void order(const Use& u, Barriers& out) {
     SyncState& st = *u.state;
     const Access a = u.access;
     const VkAccessFlags2 writes = a.access & kWriteAccesses, reads = a.access & ~kWriteAccesses;
     if (u.image && a.layout != VK_IMAGE_LAYOUT_UNDEFINED && a.layout != st.layout) {
-        batch.transition(u, st, a);
+        addTransition(out, u, st, a);
         st.layout = a.layout;
         // The transition is a write that the use's stages see; later uses order after them.
         afterWrite(st, a.stages, writes);
@@ -102,12 +86,12 @@ void order(const Use& u, Batch& batch) {
     }
     if (writes) {
         // After a write: wait for it and make it visible; after reads only: wait for them.
-        batch.memory(st.writeStages | st.readStages, st.writeAccess, a);
+        addMemory(out, st.writeStages | st.readStages, st.writeAccess, a);
         afterWrite(st, a.stages, writes);
         return;
     }
     if (st.pendingWrite() && !visibleTo(st, a.stages, reads)) {
-        batch.memory(st.writeStages, st.writeAccess, a);
+        addMemory(out, st.writeStages, st.writeAccess, a);
         addVisible(st, a.stages, reads);
     }
     afterRead(st, a.stages);
@@ -155,7 +139,7 @@ void Recorder::endPass() {
     m_passOpen = false;
 }
 
-void Recorder::require(std::span<const Use> uses) {
+Barriers planBarriers(std::span<const Use> uses) {
     // One use per resource: a command that binds a resource twice uses it both ways.
     std::vector<Use> merged;
     merged.reserve(uses.size());
@@ -172,10 +156,22 @@ void Recorder::require(std::span<const Use> uses) {
         same->access.access |= u.access.access;
         same->discard = same->discard && u.discard;
     }
-    Batch batch;
+    Barriers out;
     for (const Use& u : merged)
-        order(u, batch);
-    batch.emit(m_cmd);
+        order(u, out);
+    return out;
+}
+
+void Recorder::require(std::span<const Use> uses) {
+    const Barriers b = planBarriers(uses);
+    if (!b.empty()) {
+        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.memoryBarrierCount = b.memory ? 1 : 0;
+        dep.pMemoryBarriers = b.memory ? &*b.memory : nullptr;
+        dep.imageMemoryBarrierCount = uint32_t(b.images.size());
+        dep.pImageMemoryBarriers = b.images.data();
+        vkCmdPipelineBarrier2(m_cmd, &dep);
+    }
     if (m_pendingPass) {
         if (m_timer) m_timer->begin(m_cmd, m_pendingPass);
         m_pendingPass = nullptr;

@@ -69,6 +69,16 @@ private:
     std::vector<Use> m_uses;
 };
 
+// The barriers that order a command's uses after the earlier uses of their resources: one
+// memory barrier for the buffers and the images that keep their layout, one image barrier per
+// transition. planBarriers() updates the uses' SyncStates as if they were recorded.
+struct Barriers {
+    std::optional<VkMemoryBarrier2> memory;
+    std::vector<VkImageMemoryBarrier2> images;
+    bool empty() const { return !memory && images.empty(); }
+};
+Barriers planBarriers(std::span<const Use> uses);
+
 // One attachment of a draw: its Use's layout is the attachment layout.
 struct Attachment {
     Use use;
