@@ -47,6 +47,11 @@ public:
     void finished(uint64_t scene, const RenderSettings& s, const Camera& camera, uint32_t samples);
     // Before a frame: until it has finished, the mean holds nothing to go on from.
     void startFrame() { m_accumulated.reset(); }
+    // After a frame that failed: the next frame makes its targets anew (the device is idle).
+    void drop() {
+        m_targets.reset();
+        m_accumulated.reset();
+    }
 
 private:
     struct Accumulated {

@@ -164,9 +164,15 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
     out.spp = first + s.spp;
     const Frame frame{scene, s, camera, out.features, precompute::lensCamera(camera, s, out.focusDistance), *t};
     render::FrameSubmission submission(*device, timers, out.timings);
-    PENUMBRA_TRY(s.quality == Quality::Raster ? rasterSamples(submission, frame, first)
-                                              : tracedSamples(submission, frame, first));
-    PENUMBRA_TRY(resolve(submission, frame, out.spp, host));
+    Result<void> recorded = s.quality == Quality::Raster ? rasterSamples(submission, frame, first)
+                                                         : tracedSamples(submission, frame, first);
+    if (recorded) recorded = resolve(submission, frame, out.spp, host);
+    if (!recorded) {
+        // What the targets' SyncStates say was recorded may never have run: make them anew.
+        (void)submitter.waitIdle();
+        targets.drop();
+        return recorded.error();
+    }
     out.timings.renderMs = msSince(t0);
     targets.finished(prepared.serial, s, camera, out.spp);
 

@@ -151,6 +151,10 @@ Result<void> SceneResources::buildBvh(RenderDevice& device, BvhQuality quality) 
 
 Result<void> SceneResources::createStandIns(RenderDevice& device) {
     PENUMBRA_ASSIGN(m_noCube, EnvironmentCube::create(device.ctx, device.alloc, 1));
+    // Never written: in the layout the passes bind it in, in a submission of its own, like
+    // everything a scene holds.
+    PENUMBRA_TRY(
+        device.runAndWait([&](vk::Recorder& rec) { rec.require(vk::Use::of(m_noCube.image(), vk::use::kSampled)); }));
     const gpu::IrradianceGpu zero{};
     const gpu::AliasEntry noEntry{};
     const vk::BufferUpload parts[] = {

@@ -7,6 +7,8 @@
 //   EnvironmentSampling  the lighting environment's alias table by texel or by sphere triangle
 //   Bvh                  the BVH over the world triangles, at the frame's build quality
 // Where a frame's pipelines bind something they never read, the stand-ins are here too.
+// Everything here is ready for its readers when its own submission has finished, so a frame
+// that fails leaves a scene's resources as they were.
 #pragma once
 
 #include <cstdint>

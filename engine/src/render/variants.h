@@ -1,6 +1,6 @@
 // The pipelines' code follows the FeatureSet: which specialisation constants (the passes'
-// variants, render/passes/) a frame's effects and settings select. What the scene does not call for is left
-// out here, so the compiler drops it.
+// variants, render/passes/) a frame's effects and settings select. What the scene does not
+// call for is left out here, so the compiler drops it.
 #pragma once
 
 #include "penumbra/features.h"

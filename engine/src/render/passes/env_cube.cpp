@@ -50,6 +50,7 @@ void EnvCubePass::record(vk::Recorder& rec, const vk::Buffer& environment, const
         rec.dispatch(m_downsample, gpu::EnvCubeParams{size, 1, 0, 0}, down,
                      {(size + g - 1) / g, (size + g - 1) / g, 6});
     }
+    rec.require(vk::Use::of(cube.image(), vk::use::kSampled)); // ready where it is read, in this submission
 }
 
 } // namespace penumbra::render

@@ -20,7 +20,7 @@ public:
     static Result<EnvCubePass> create(const PassContext& pc, const Variant&);
     // Reads `environment` (a storage buffer of gpu::EnvironmentGpu: the scene's, or its
     // lighting one) and `map`; writes every level of `cube` (samples x samples directions per
-    // texel of level 0).
+    // texel of level 0) and leaves it sampled by fragment and compute shaders.
     void record(vk::Recorder& rec, const vk::Buffer& environment, const EnvironmentMap& map,
                 const EnvironmentCube& cube, uint32_t samples) const;
     // Supersampling that keeps level 0 from aliasing the environment: a lat-long map of width

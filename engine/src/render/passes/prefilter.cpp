@@ -29,6 +29,7 @@ void PrefilterPass::record(vk::Recorder& rec, const EnvironmentCube& source, con
         rec.dispatch(m_pipeline, gpu::PrefilterParams{size, roughness, float(source.faceSize()), source.levels()}, b,
                      {(size + g - 1) / g, (size + g - 1) / g, 6});
     }
+    rec.require(vk::Use::of(target.image(), vk::use::kSampled)); // ready where it is read, in this submission
 }
 
 } // namespace penumbra::render

@@ -17,7 +17,8 @@ public:
     using Variant = std::monostate;
     static constexpr const char* kName = "prefilter";
     static Result<PrefilterPass> create(const PassContext& pc, const Variant&);
-    // Samples `source` (a cube with its mips); writes every level of `target`.
+    // Samples `source` (a cube with its mips); writes every level of `target` and leaves it
+    // sampled by fragment and compute shaders.
     void record(vk::Recorder& rec, const EnvironmentCube& source, const EnvironmentCube& target) const;
 
 private:
