@@ -1,4 +1,4 @@
-// Microfacet BRDFs, f = F G D / (4 (N.L)(N.V)) (docs/techniques.md, section 5), in the two models
+// Microfacet BRDFs, f = F G D / (4 (N.L)(N.V)) (docs/techniques.md, section 5), in the models
 // `--brdf` selects, and glTF's metallic-roughness material built on them (glTF 2.0
 // Appendix B, with KHR_materials_specular). Shared by the raster shading, the path tracer
 // and the CPU tests that check both against the formulas.
@@ -6,7 +6,8 @@
 //                    Smith G for GGX (the form glTF's Appendix B writes), Schlick F.
 //   kBrdfBlinnPhong: the lecture's Blinn-Phong D, (e + 2) / (2 pi) (N.H)^e, with the
 //                    exponent matched to the same roughness, e = 2 / alpha^2 - 2 (Walter
-//                    et al. 2007), the Cook-Torrance G, Schlick F.
+//                    et al. 2007's Phong-Beckmann relation: the peak (e + 2) / (2 pi) is
+//                    GGX's and Beckmann's 1 / (pi alpha^2)), the Cook-Torrance G, Schlick F.
 //   kBrdfBeckmann:   Beckmann D, exp(-tan^2 / alpha^2) / (pi alpha^2 cos^4), with Smith's
 //                    separable G for Beckmann (Walter et al.'s rational fit), Schlick F.
 //   kBrdfGgxCorrelated: GGX D with the height-correlated Smith G, 1 / (1 + Lambda(v) +

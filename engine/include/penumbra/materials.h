@@ -31,7 +31,7 @@ Material metalMaterial(MetalPreset m, float roughness);
 inline constexpr float kLectureBlinnPhongExponents[] = {1.0f, 10.0f, 50.0f, 500.0f};
 
 // `--brdf blinn-phong` gives a material of roughness r the exponent e = 2 / alpha^2 - 2 with
-// alpha = r^2 (the exponent whose lobe is as wide as GGX's of that alpha, Walter et al. 2007);
+// alpha = r^2 (Walter et al. 2007's Phong-Beckmann relation: the lobe's peak equals GGX's of that alpha);
 // these convert both ways. Exponents 1, 10, 50 and 500 are roughness 0.904, 0.639, 0.443 and
 // 0.251. An exponent at or below 0 is roughness 1 (e = 0 is reached at roughness 1).
 float blinnPhongExponent(float roughness);
