@@ -75,18 +75,15 @@ struct HostTarget {
 
     // The host's own copy out (after the render returned), as RGBA.
     Image8 read(test::ComputeDevice& d) const {
-        auto cmd = d.submitter.begin();
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {image.desc().width, image.desc().height, 1};
-        {
-            // Where the render left the image (target()'s newLayout, after nextStages).
-            image.sync() = vk::SyncState::after(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT);
-            vk::Recorder rec(*d.ctx, *cmd);
-            rec.copy(image, readback, std::span(&region, 1));
-            rec.require(vk::Use::of(readback, vk::use::kHostRead));
-        }
-        EXPECT_TRUE(d.submitter.submitAndWait(*cmd).ok());
+        // Where the render left the image (target()'s newLayout, after nextStages).
+        image.sync() = vk::SyncState::after(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT);
+        EXPECT_TRUE(vk::recordAndWait(*d.ctx, d.submitter, [&](vk::Recorder& rec) {
+                        rec.copy(image, readback, std::span(&region, 1));
+                        rec.require(vk::Use::of(readback, vk::use::kHostRead));
+                    }).ok());
         Image8 out(image.desc().width, image.desc().height);
         std::memcpy(out.pixels.data(), readback.mapped(), out.pixels.size());
         const VkFormat f = image.desc().format;

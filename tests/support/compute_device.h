@@ -57,18 +57,14 @@ struct ComputeDevice {
             b->upload(table->data(), table->size() * sizeof(U));
             tableBuffer = std::move(*b);
         }
-        auto cmd = submitter.begin();
-        PENUMBRA_TRY(cmd);
         const uint32_t count = uint32_t(items.size());
-        {
-            vk::Recorder rec(*ctx, *cmd);
-            vk::Bindings b;
-            b.storageBuffer(0, *buffer, vk::use::kComputeReadWrite);
-            if (table) b.storageBuffer(1, tableBuffer, vk::use::kComputeRead);
+        vk::Bindings b;
+        b.storageBuffer(0, *buffer, vk::use::kComputeReadWrite);
+        if (table) b.storageBuffer(1, tableBuffer, vk::use::kComputeRead);
+        PENUMBRA_TRY(vk::recordAndWait(*ctx, submitter, [&](vk::Recorder& rec) {
             rec.dispatch(*pipeline, count, b, {(count + 63) / 64, 1, 1});
             rec.require(vk::Use::of(*buffer, vk::use::kHostRead));
-        }
-        PENUMBRA_TRY(submitter.submitAndWait(*cmd));
+        }));
         std::memcpy(items.data(), buffer->mapped(), bytes);
         return {};
     }

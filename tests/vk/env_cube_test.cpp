@@ -47,10 +47,6 @@ Result<CubeLevels> buildAndRead(test::ComputeDevice& d, const Environment& env, 
     auto readback = vk::Buffer::create(d.ctx->device(), *d.alloc, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                        vk::MemoryUsage::Readback);
     PENUMBRA_TRY(readback);
-    auto cmd = d.submitter.begin();
-    PENUMBRA_TRY(cmd);
-    vk::Recorder rec(*d.ctx, *cmd);
-    pass->record(rec, scene.environment, scene.environmentMap, *cube, samples);
     std::vector<VkBufferImageCopy> regions;
     VkDeviceSize offset = 0;
     for (uint32_t l = 0; l < cube->levels(); ++l) {
@@ -62,9 +58,11 @@ Result<CubeLevels> buildAndRead(test::ComputeDevice& d, const Environment& env, 
         regions.push_back(r);
         offset += VkDeviceSize(s) * s * 6 * 16;
     }
-    rec.copy(cube->image(), *readback, regions);
-    rec.require(vk::Use::of(*readback, vk::use::kHostRead));
-    PENUMBRA_TRY(d.submitter.submitAndWait(*cmd));
+    PENUMBRA_TRY(vk::recordAndWait(*d.ctx, d.submitter, [&](vk::Recorder& rec) {
+        pass->record(rec, scene.environment, scene.environmentMap, *cube, samples);
+        rec.copy(cube->image(), *readback, regions);
+        rec.require(vk::Use::of(*readback, vk::use::kHostRead));
+    }));
     CubeLevels out;
     out.size = size;
     const float* p = static_cast<const float*>(readback->mapped());

@@ -18,13 +18,7 @@ struct RenderDevice {
     // Records `commands` in a command buffer of their own, submits it and waits for it: a
     // one-time build whose inputs die with the caller.
     Result<void> runAndWait(const std::function<void(vk::Recorder&)>& commands) {
-        auto cmd = submitter.begin();
-        PENUMBRA_TRY(cmd);
-        {
-            vk::Recorder rec(ctx, *cmd);
-            commands(rec);
-        }
-        return submitter.submitAndWait(*cmd);
+        return vk::recordAndWait(ctx, submitter, commands);
     }
 };
 

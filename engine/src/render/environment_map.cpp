@@ -48,15 +48,13 @@ Result<EnvironmentMap> EnvironmentMap::upload(vk::Context& ctx, vk::MemoryAlloca
         vk::Buffer::create(ctx.device(), alloc, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
     PENUMBRA_TRY(staging);
     staging->upload(image.pixels.data(), bytes);
-    auto cmd = submitter.begin();
-    PENUMBRA_TRY(cmd);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {image.width, image.height, 1};
-    vk::Recorder rec(ctx, *cmd);
-    rec.copy(*staging, m.m_image, std::span(&region, 1), true);
-    rec.require(vk::Use::of(m.m_image, vk::use::kSampled));
-    PENUMBRA_TRY(submitter.submitAndWait(*cmd)); // the staging buffer dies with this scope
+    PENUMBRA_TRY(vk::recordAndWait(ctx, submitter, [&](vk::Recorder& rec) { // the staging buffer dies with this scope
+        rec.copy(*staging, m.m_image, std::span(&region, 1), true);
+        rec.require(vk::Use::of(m.m_image, vk::use::kSampled));
+    }));
 
     VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     s.magFilter = s.minFilter = VK_FILTER_LINEAR;

@@ -72,10 +72,6 @@ Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& all
     auto staging = vk::Buffer::create(ctx.device(), alloc, std::max<VkDeviceSize>(total, 16),
                                       VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
     PENUMBRA_TRY(staging);
-    auto cmd = submitter.begin();
-    PENUMBRA_TRY(cmd);
-    vk::Recorder rec(ctx, *cmd);
-    VkDeviceSize offset = 0;
     for (uint32_t c = 0; c < precompute::kTextureClassCount; ++c) {
         const precompute::TextureArrayData& a = textures.arrays[c];
         // An empty class gets a 1x1 single-level placeholder so that its bindings are valid.
@@ -87,13 +83,18 @@ Result<TextureSet> TextureSet::upload(vk::Context& ctx, vk::MemoryAllocator& all
         desc.arrayView = true;
         desc.srgbAlias = true;
         PENUMBRA_ASSIGN(t.m_arrays[c], vk::Image::create(ctx.device(), alloc, desc));
-        recordUpload(rec, *staging, offset, t.m_arrays[c], a);
-        for (const auto& layer : a.layers) {
-            staging->upload(layer.data(), layer.size(), offset);
-            offset += layer.size();
-        }
     }
-    PENUMBRA_TRY(submitter.submitAndWait(*cmd)); // the staging buffer dies with this scope
+    PENUMBRA_TRY(vk::recordAndWait(ctx, submitter, [&](vk::Recorder& rec) { // the staging buffer dies with this scope
+        VkDeviceSize offset = 0;
+        for (uint32_t c = 0; c < precompute::kTextureClassCount; ++c) {
+            const precompute::TextureArrayData& a = textures.arrays[c];
+            recordUpload(rec, *staging, offset, t.m_arrays[c], a);
+            for (const auto& layer : a.layers) {
+                staging->upload(layer.data(), layer.size(), offset);
+                offset += layer.size();
+            }
+        }
+    }));
     PENUMBRA_TRY(t.createViewsAndSamplers(ctx));
     VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 2 * precompute::kTextureClassCount},
                                     {VK_DESCRIPTOR_TYPE_SAMPLER, 2}};

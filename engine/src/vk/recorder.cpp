@@ -3,6 +3,7 @@
 
 #include <cassert>
 
+#include "vk/commands.h"
 #include "vk/context.h"
 #include "vk/timestamps.h"
 
@@ -261,6 +262,16 @@ void Recorder::copy(const Image& src, const Buffer& dst, std::span<const VkBuffe
     require(uses);
     vkCmdCopyImageToBuffer(m_cmd, src.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst.handle(),
                            uint32_t(regions.size()), regions.data());
+}
+
+Result<void> recordAndWait(const Context& ctx, Submitter& submitter, const std::function<void(Recorder&)>& commands) {
+    auto cmd = submitter.begin();
+    PENUMBRA_TRY(cmd);
+    {
+        Recorder rec(ctx, *cmd);
+        commands(rec);
+    }
+    return submitter.submitAndWait(*cmd);
 }
 
 } // namespace penumbra::vk

@@ -17,6 +17,7 @@
 //   rec.endPass();
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -31,6 +32,7 @@
 namespace penumbra::vk {
 
 class Context;
+class Submitter;
 class TimestampQueries;
 
 // One resource and how a command uses it.
@@ -147,5 +149,9 @@ private:
     const char* m_pendingPass = nullptr; // named, its first timestamp not written yet
     bool m_passOpen = false;
 };
+
+// Records `commands` into a command buffer of their own, submits it and waits for it: an
+// upload or a one-time build whose inputs die with the caller.
+Result<void> recordAndWait(const Context& ctx, Submitter& submitter, const std::function<void(Recorder&)>& commands);
 
 } // namespace penumbra::vk

@@ -23,25 +23,22 @@ Result<void> uploadBuffers(Context& ctx, MemoryAllocator& alloc, Submitter& subm
     auto staging = Buffer::create(ctx.device(), alloc, std::max(total, kMinBufferBytes),
                                   VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::Upload);
     PENUMBRA_TRY(staging);
-    auto cmd = submitter.begin();
-    PENUMBRA_TRY(cmd);
-    Recorder rec(ctx, *cmd);
-    VkDeviceSize offset = 0;
-    for (const BufferUpload& p : parts) {
+    for (const BufferUpload& p : parts)
         PENUMBRA_ASSIGN(*p.target, Buffer::create(ctx.device(), alloc, std::max(VkDeviceSize(p.bytes), kMinBufferBytes),
                                                   p.usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::GpuOnly));
-        if (p.bytes == 0) continue;
-        staging->upload(p.data, p.bytes, offset);
-        const VkBufferCopy region{offset, 0, p.bytes};
-        rec.copy(*staging, *p.target, std::span(&region, 1));
-        offset += aligned16(p.bytes);
-    }
-    // Whatever reads the buffers later sees the copies.
-    std::vector<Use> published;
-    for (const BufferUpload& p : parts)
-        published.push_back(Use::of(*p.target, use::kAnyRead));
-    rec.require(published);
-    return submitter.submitAndWait(*cmd);
+    return recordAndWait(ctx, submitter, [&](Recorder& rec) {
+        VkDeviceSize offset = 0;
+        std::vector<Use> published;
+        for (const BufferUpload& p : parts) {
+            published.push_back(Use::of(*p.target, use::kAnyRead));
+            if (p.bytes == 0) continue;
+            staging->upload(p.data, p.bytes, offset);
+            const VkBufferCopy region{offset, 0, p.bytes};
+            rec.copy(*staging, *p.target, std::span(&region, 1));
+            offset += aligned16(p.bytes);
+        }
+        rec.require(published); // whatever reads the buffers later sees the copies
+    });
 }
 
 } // namespace penumbra::vk
