@@ -12,6 +12,28 @@
 
 namespace penumbra::precompute {
 
+namespace {
+
+// The axial depth of the first surface the pinhole ray through pixel's centre meets, or nothing.
+std::optional<float> depthUnderPixel(const WorldTriangles& world, const gpu::LensCameraGpu& lens, glm::uvec2 pixel,
+                                     glm::uvec2 size) {
+    const glm::vec2 ndc = (glm::vec2(pixel) + 0.5f) / glm::vec2(size) * 2.0f - 1.0f;
+    const glm::vec3 offset = gpu::focalOffset(lens, ndc);
+    const glm::vec3 dir = glm::normalize(offset);
+    const gpu::RayShear shear = gpu::rayShear(dir);
+    float nearest = std::numeric_limits<float>::infinity();
+    for (size_t i = 0; i + 2 < world.indices.size(); i += 3) {
+        const gpu::TriangleHit h = gpu::intersectTriangle(lens.position, shear, world.positions[world.indices[i]],
+                                                          world.positions[world.indices[i + 1]],
+                                                          world.positions[world.indices[i + 2]], 0.0f, nearest);
+        if (h.hit) nearest = h.t;
+    }
+    if (!std::isfinite(nearest)) return std::nullopt;
+    return nearest * glm::dot(dir, lens.forward);
+}
+
+} // namespace
+
 glm::mat4 clipFromWorld(const Camera& cam, float aspect) {
     glm::mat4 proj = glm::perspectiveRH_ZO(cam.yFov, aspect, cam.zNear, cam.zFar);
     proj[1][1] *= -1.0f;
@@ -53,21 +75,15 @@ gpu::LensCameraGpu lensCamera(const Camera& camera, const RenderSettings& s, flo
     return c;
 }
 
-std::optional<float> depthUnderPixel(const WorldTriangles& world, const gpu::LensCameraGpu& lens, glm::uvec2 pixel,
-                                     glm::uvec2 size) {
-    const glm::vec2 ndc = (glm::vec2(pixel) + 0.5f) / glm::vec2(size) * 2.0f - 1.0f;
-    const glm::vec3 offset = gpu::focalOffset(lens, ndc);
-    const glm::vec3 dir = glm::normalize(offset);
-    const gpu::RayShear shear = gpu::rayShear(dir);
-    float nearest = std::numeric_limits<float>::infinity();
-    for (size_t i = 0; i + 2 < world.indices.size(); i += 3) {
-        const gpu::TriangleHit h = gpu::intersectTriangle(lens.position, shear, world.positions[world.indices[i]],
-                                                          world.positions[world.indices[i + 1]],
-                                                          world.positions[world.indices[i + 2]], 0.0f, nearest);
-        if (h.hit) nearest = h.t;
-    }
-    if (!std::isfinite(nearest)) return std::nullopt;
-    return nearest * glm::dot(dir, lens.forward);
+Result<float> focusDistance(const WorldTriangles& world, const Camera& camera, const RenderSettings& s) {
+    const float focus = s.focusDistance.value_or(camera.focusDistance);
+    if (!s.focusAt) return focus;
+    const std::optional<float> depth =
+        depthUnderPixel(world, lensCamera(camera, s, focus), *s.focusAt, {s.width, s.height});
+    if (!depth)
+        return badInput("focus-at pixel (" + std::to_string(s.focusAt->x) + ", " + std::to_string(s.focusAt->y) +
+                        ") shows no surface to focus on");
+    return std::max(*depth, 1e-4f);
 }
 
 glm::vec2 jitter(uint64_t seed, uint32_t i, const RenderSettings& s) {

@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include "penumbra/camera.h"
+#include "penumbra/error.h"
 #include "penumbra/settings.h"
 #include "scene/world_triangles.h"
 #include "shared/deferred.h"
@@ -28,10 +29,10 @@ gpu::DeferredParams deferredParams(const Camera& camera, const RenderSettings& s
 // The thin lens the camera and settings describe, focused at `focus` metres.
 gpu::LensCameraGpu lensCamera(const Camera& camera, const RenderSettings& s, float focus);
 
-// The axial depth of the first surface the pinhole ray through pixel's centre meets (every
-// triangle tested: one ray, no BVH needed), or nothing.
-std::optional<float> depthUnderPixel(const WorldTriangles& world, const gpu::LensCameraGpu& lens, glm::uvec2 pixel,
-                                     glm::uvec2 size);
+// The thin lens's focus distance: the settings' or the camera's, or (RenderSettings::focusAt)
+// the axial depth of the first surface the pinhole ray through that pixel's centre meets
+// (every triangle tested: one ray, no BVH needed), which must exist.
+Result<float> focusDistance(const WorldTriangles& world, const Camera& camera, const RenderSettings& s);
 
 // Sub-pixel offset of sample i, in pixels: the centre for a single sample (not accumulated),
 // otherwise uniform in the pixel (an unbiased box-filter estimate).

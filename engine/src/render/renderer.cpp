@@ -78,6 +78,7 @@ struct Renderer::Impl {
     vk::Submitter submitter;
     std::optional<render::RenderDevice> device;
     render::TextureSetLayout textureLayout;
+    render::StandIns standIns; // bound where a pipeline reads nothing
     std::optional<render::PassCache> passes;
     render::FrameSubmission::Pools timers; // one timestamp pool per command buffer in flight
     render::TargetCache targets;
@@ -105,6 +106,10 @@ struct Renderer::Impl {
         gpu::LensCameraGpu lens;
         render::FrameTargets& t;
     };
+    // The G-buffer pass for the frame's materials: raster and hybrid samples, the gather's pinhole.
+    Result<const render::GBufferPass*> gbufferPass(const Frame& frame) {
+        return passes->get<render::GBufferPass>(render::materialFeaturesFor(frame.scene.gpu().features, frame.f));
+    }
     Result<void> rasterSamples(render::FrameSubmission& submission, const Frame& frame, uint32_t first);
     Result<void> tracedSamples(render::FrameSubmission& submission, const Frame& frame, uint32_t first);
     Result<void> resolve(render::FrameSubmission& submission, const Frame& frame, uint32_t samples,
@@ -128,7 +133,7 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
     PENUMBRA_TRY(validateScene(scene));
     const auto t0 = Clock::now();
     PreparedScene::Impl p;
-    PENUMBRA_ASSIGN(p.scene, render::SceneResources::prepare(*device, textureLayout, scene));
+    PENUMBRA_ASSIGN(p.scene, render::SceneResources::prepare(*device, textureLayout, standIns, scene));
     p.prepareMs = msSince(t0);
     p.serial = nextSceneSerial++;
     return p;
@@ -140,15 +145,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
     PENUMBRA_TRY(check(s, scene.cameras().size(), host));
     const Camera& camera = s.view ? *s.view : scene.cameras()[s.camera];
     RenderOutput out;
-    out.focusDistance = s.focusDistance.value_or(camera.focusDistance);
-    if (s.focusAt) {
-        const std::optional<float> depth = precompute::depthUnderPixel(
-            scene.world(), precompute::lensCamera(camera, s, out.focusDistance), *s.focusAt, {s.width, s.height});
-        if (!depth)
-            return badInput("focus-at pixel (" + std::to_string(s.focusAt->x) + ", " + std::to_string(s.focusAt->y) +
-                            ") shows no surface to focus on");
-        out.focusDistance = std::max(*depth, 1e-4f);
-    }
+    PENUMBRA_ASSIGN(out.focusDistance, precompute::focusDistance(scene.world(), camera, s));
     out.features = features::decideFeatures(scene.traits(), s, camera);
 
     // Only what this frame's effects need is made: each once per scene, kept for later frames.
@@ -187,7 +184,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
 Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, const Frame& frame, uint32_t first) {
     const auto& [scene, s, camera, f, lens, t] = frame;
     const render::GBufferPass* gbuffer = nullptr;
-    PENUMBRA_ASSIGN(gbuffer, passes->get<render::GBufferPass>(render::materialFeaturesFor(scene.gpu().features, f)));
+    PENUMBRA_ASSIGN(gbuffer, gbufferPass(frame));
     const render::DeferredVariant variant = render::deferredVariantFor(f, s);
     const render::DeferredPass* deferred = nullptr;
     PENUMBRA_ASSIGN(deferred, passes->get<render::DeferredPass>(variant));
@@ -212,9 +209,7 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
     const render::PathTracePass* path = nullptr;
     PENUMBRA_ASSIGN(path, passes->get<render::PathTracePass>(variant));
     const render::GBufferPass* gbuffer = nullptr;
-    if (hybrid)
-        PENUMBRA_ASSIGN(gbuffer,
-                        passes->get<render::GBufferPass>(render::materialFeaturesFor(scene.gpu().features, f)));
+    if (hybrid) PENUMBRA_ASSIGN(gbuffer, gbufferPass(frame));
     gpu::PathTraceParams params{};
     params.camera = lens;
     if (f.active(Effect::DepthOfFieldGather)) params.camera.apertureRadius = 0.0f; // the gather blurs a pinhole image
@@ -251,8 +246,7 @@ Result<void> Renderer::Impl::resolve(render::FrameSubmission& submission, const 
     const render::DofGatherPass* dof = nullptr;
     const render::DofTargets* dofTargets = nullptr;
     if (gather) {
-        PENUMBRA_ASSIGN(gbuffer,
-                        passes->get<render::GBufferPass>(render::materialFeaturesFor(scene.gpu().features, f)));
+        PENUMBRA_ASSIGN(gbuffer, gbufferPass(frame));
         PENUMBRA_ASSIGN(dof, passes->get<render::DofGatherPass>());
         PENUMBRA_ASSIGN(dofTargets, t.gatherTargets(*device));
     }
@@ -319,6 +313,7 @@ Result<Renderer> Renderer::Impl::onContext(std::unique_ptr<vk::Context> ctx) {
     impl->device.emplace(render::RenderDevice{*impl->ctx, *impl->alloc, impl->submitter});
     PENUMBRA_ASSIGN(impl->textureLayout, render::TextureSetLayout::create(*impl->ctx));
     impl->passes.emplace(render::PassContext{*impl->ctx, impl->textureLayout.handle()});
+    PENUMBRA_ASSIGN(impl->standIns, render::StandIns::create(*impl->device));
     for (vk::TimestampQueries& timer : impl->timers)
         PENUMBRA_ASSIGN(timer, vk::TimestampQueries::create(*impl->ctx, render::FrameSubmission::kTimestampsPerPool));
     impl->report = reportOf(impl->ctx->deviceIndex(), impl->ctx->deviceInfo());

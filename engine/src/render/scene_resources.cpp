@@ -18,14 +18,14 @@
 namespace penumbra::render {
 
 Result<SceneResources> SceneResources::prepare(RenderDevice& device, const TextureSetLayout& textures,
-                                               const Scene& scene) {
+                                               const StandIns& standIns, const Scene& scene) {
     SceneResources r;
     r.m_world = flattenTriangles(scene);
     PENUMBRA_ASSIGN(r.m_gpu, GpuScene::upload(device.ctx, device.alloc, device.submitter, textures, scene, r.m_world));
     r.m_traits = features::sceneTraits(scene);
     r.m_cameras = scene.cameras;
     r.m_environment = scene.environment;
-    PENUMBRA_TRY(r.createStandIns(device));
+    r.m_standIns = &standIns;
     return r;
 }
 
@@ -46,16 +46,16 @@ Result<void> SceneResources::ensure(RenderDevice& device, PassCache& passes, con
         }
     }
     const uint32_t envSampling = envSamplingOf(f);
-    const Environment lighting = lightingEnvironmentOf(m_environment);
     if (envSampling == gpu::kEnvSamplingTable && m_tableSize.x == 0) {
-        precompute::EnvironmentDistribution d = precompute::buildLightingDistribution(lighting);
+        precompute::EnvironmentDistribution d =
+            precompute::buildLightingDistribution(lightingEnvironmentOf(m_environment));
         if (!d.table.empty()) { // without an environment nothing samples it
             PENUMBRA_TRY(buildTable(device, m_table, m_tableTexels, std::move(d.table)));
             m_tableSize = {d.width, d.height};
         }
     }
     if (envSampling == gpu::kEnvSamplingSphere && !m_sphere.handle()) {
-        precompute::EnvironmentSphere sphere = precompute::buildLightingSphere(lighting);
+        precompute::EnvironmentSphere sphere = precompute::buildLightingSphere(lightingEnvironmentOf(m_environment));
         if (sphere.table.empty()) sphere.table.push_back({}); // a view needs texels (nothing samples it)
         PENUMBRA_TRY(buildTable(device, m_sphere, m_sphereTexels, std::move(sphere.table)));
     }
@@ -64,14 +64,15 @@ Result<void> SceneResources::ensure(RenderDevice& device, PassCache& passes, con
 }
 
 DeferredLighting SceneResources::deferredLighting(const DeferredVariant& v) const {
-    return {v.skybox ? &m_skybox : &m_noCube, v.environmentLit ? &m_prefiltered : &m_noCube,
-            v.environmentLit ? &m_irradiance : &m_noIrradiance};
+    const StandIns& none = *m_standIns;
+    return {v.skybox ? &m_skybox : &none.cube, v.environmentLit ? &m_prefiltered : &none.cube,
+            v.environmentLit ? &m_irradiance : &none.irradiance};
 }
 
 LightingTable SceneResources::lightingTable(uint32_t envSampling) const {
     if (envSampling == gpu::kEnvSamplingSphere && m_sphere.handle()) return {&m_sphere, &m_sphereTexels};
     if (envSampling == gpu::kEnvSamplingTable && m_table.handle()) return {&m_table, &m_tableTexels};
-    return {&m_noTable, &m_noTableTexels};
+    return {&m_standIns->table, &m_standIns->tableTexels};
 }
 
 // The skybox cube at this face size (kept for the next frame that asks for the same size).
@@ -149,21 +150,19 @@ Result<void> SceneResources::buildBvh(RenderDevice& device, BvhQuality quality) 
     return {};
 }
 
-Result<void> SceneResources::createStandIns(RenderDevice& device) {
-    PENUMBRA_ASSIGN(m_noCube, EnvironmentCube::create(device.ctx, device.alloc, 1));
-    // Never written: in the layout the passes bind it in, in a submission of its own, like
-    // everything a scene holds.
+Result<StandIns> StandIns::create(RenderDevice& device) {
+    StandIns s;
+    PENUMBRA_ASSIGN(s.cube, EnvironmentCube::create(device.ctx, device.alloc, 1));
+    // Never written: in the layout the passes bind it in, in a submission of its own.
     PENUMBRA_TRY(
-        device.runAndWait([&](vk::Recorder& rec) { rec.require(vk::Use::of(m_noCube.image(), vk::use::kSampled)); }));
+        device.runAndWait([&](vk::Recorder& rec) { rec.require(vk::Use::of(s.cube.image(), vk::use::kSampled)); }));
     const gpu::IrradianceGpu zero{};
     const gpu::AliasEntry noEntry{};
-    const vk::BufferUpload parts[] = {
-        {&zero, sizeof(zero), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &m_noIrradiance},
-        {&noEntry, sizeof(noEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &m_noTable}};
+    const vk::BufferUpload parts[] = {{&zero, sizeof(zero), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &s.irradiance},
+                                      {&noEntry, sizeof(noEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &s.table}};
     PENUMBRA_TRY(vk::uploadBuffers(device.ctx, device.alloc, device.submitter, parts));
-    PENUMBRA_ASSIGN(m_noTableTexels,
-                    vk::BufferView::create(device.ctx.device(), m_noTable, VK_FORMAT_R32G32B32A32_UINT));
-    return {};
+    PENUMBRA_ASSIGN(s.tableTexels, vk::BufferView::create(device.ctx.device(), s.table, VK_FORMAT_R32G32B32A32_UINT));
+    return s;
 }
 
 } // namespace penumbra::render

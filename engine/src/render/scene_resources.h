@@ -6,7 +6,7 @@
 //                        irradiance coefficients, from a small cube read back
 //   EnvironmentSampling  the lighting environment's alias table by texel or by sphere triangle
 //   Bvh                  the BVH over the world triangles, at the frame's build quality
-// Where a frame's pipelines bind something they never read, the stand-ins are here too.
+// Where a frame's pipelines bind something they never read, they bind the renderer's StandIns.
 // Everything here is ready for its readers when its own submission has finished, so a frame
 // that fails leaves a scene's resources as they were.
 #pragma once
@@ -32,9 +32,20 @@
 
 namespace penumbra::render {
 
+// What a pipeline binds where its variant reads none of it: a 1-texel cube, zero irradiance
+// and a one-entry alias table. One set per renderer, shared by its scenes.
+struct StandIns {
+    EnvironmentCube cube;
+    vk::Buffer irradiance, table;
+    vk::BufferView tableTexels;
+    static Result<StandIns> create(RenderDevice& device);
+};
+
 class SceneResources {
 public:
-    static Result<SceneResources> prepare(RenderDevice& device, const TextureSetLayout& textures, const Scene& scene);
+    // `standIns` must outlive the scene (the renderer's do).
+    static Result<SceneResources> prepare(RenderDevice& device, const TextureSetLayout& textures,
+                                          const StandIns& standIns, const Scene& scene);
 
     // Builds what a frame with these effects and settings needs and is not built yet.
     Result<void> ensure(RenderDevice& device, PassCache& passes, const FeatureSet& f, const RenderSettings& s,
@@ -59,7 +70,6 @@ private:
     Result<void> buildTable(RenderDevice& device, vk::Buffer& buffer, vk::BufferView& texels,
                             std::vector<gpu::AliasEntry> entries);
     Result<void> buildBvh(RenderDevice& device, BvhQuality quality);
-    Result<void> createStandIns(RenderDevice& device);
 
     GpuScene m_gpu;
     WorldTriangles m_world; // the BVH's source, and what focus-at picks from
@@ -76,12 +86,7 @@ private:
     glm::uvec2 m_tableSize{0, 0};
     std::optional<GpuBvh> m_bvh;
     BvhQuality m_bvhQuality = BvhQuality::Sah; // what m_bvh was built with
-
-    // Bound where a pipeline's variant reads none of them: a 1-texel cube, zero irradiance and
-    // a one-entry alias table.
-    EnvironmentCube m_noCube;
-    vk::Buffer m_noIrradiance, m_noTable;
-    vk::BufferView m_noTableTexels;
+    const StandIns* m_standIns = nullptr;
 };
 
 } // namespace penumbra::render
