@@ -13,23 +13,29 @@ namespace penumbra::cli {
 
 namespace {
 
-template <typename T> Result<T> parseInteger(std::string_view opt, std::string_view v, T lo, T hi) {
+// The whole of `v` as an integer, or nothing.
+template <typename T> std::optional<T> readInteger(std::string_view v) {
     T x{};
     auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (ec != std::errc() || end != v.data() + v.size() || v.empty() || x < lo || x > hi)
+    if (ec != std::errc() || end != v.data() + v.size() || v.empty()) return std::nullopt;
+    return x;
+}
+
+template <typename T> Result<T> parseInteger(std::string_view opt, std::string_view v, T lo, T hi) {
+    const std::optional<T> x = readInteger<T>(v);
+    if (!x || *x < lo || *x > hi)
         return badInput(std::string(opt) + ": expected an integer in " + std::to_string(lo) + ".." +
                         std::to_string(hi) + ", got '" + std::string(v) + "'");
-    return x;
+    return *x;
 }
 
 // An integer that penumbra/settings.h's `valid` accepts; the error says `range`, its text.
 template <typename T>
 Result<T> parseSetting(std::string_view opt, std::string_view v, bool (*valid)(T), std::string_view range) {
-    T x{};
-    auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (ec != std::errc() || end != v.data() + v.size() || v.empty() || !valid(x))
+    const std::optional<T> x = readInteger<T>(v);
+    if (!x || !valid(*x))
         return badInput(std::string(opt) + ": expected " + std::string(range) + ", got '" + std::string(v) + "'");
-    return x;
+    return *x;
 }
 
 Result<float> parseFloat(std::string_view opt, std::string_view v, float lo, float hi) {

@@ -70,8 +70,7 @@ template <typename E, size_t N> constexpr bool inOrder(const NamedValue<E> (&tab
 }
 static_assert(inOrder(kEncodings) && inOrder(kBrdfModels) && inOrder(kNormalStrategies) && inOrder(kTonemaps) &&
               inOrder(kQualities) && inOrder(kLightSamplings) && inOrder(kEnvironmentSamplings) &&
-              inOrder(kDepthOfFields) && inOrder(kSampleSequences) && inOrder(kBvhQualities) &&
-              inOrder(kDebugViews));
+              inOrder(kDepthOfFields) && inOrder(kSampleSequences) && inOrder(kBvhQualities) && inOrder(kDebugViews));
 
 template <SettingsEnum E> std::string_view nameOf(E v) {
     const std::span<const NamedValue<E>> table = namedValues<E>();
@@ -79,40 +78,6 @@ template <SettingsEnum E> std::string_view nameOf(E v) {
 }
 
 } // namespace
-
-template <> std::span<const NamedValue<OutputEncoding>> namedValues<OutputEncoding>() {
-    return kEncodings;
-}
-template <> std::span<const NamedValue<Tonemap>> namedValues<Tonemap>() {
-    return kTonemaps;
-}
-template <> std::span<const NamedValue<BrdfModel>> namedValues<BrdfModel>() {
-    return kBrdfModels;
-}
-template <> std::span<const NamedValue<NormalStrategy>> namedValues<NormalStrategy>() {
-    return kNormalStrategies;
-}
-template <> std::span<const NamedValue<Quality>> namedValues<Quality>() {
-    return kQualities;
-}
-template <> std::span<const NamedValue<LightSampling>> namedValues<LightSampling>() {
-    return kLightSamplings;
-}
-template <> std::span<const NamedValue<EnvironmentSampling>> namedValues<EnvironmentSampling>() {
-    return kEnvironmentSamplings;
-}
-template <> std::span<const NamedValue<SampleSequence>> namedValues<SampleSequence>() {
-    return kSampleSequences;
-}
-template <> std::span<const NamedValue<DepthOfField>> namedValues<DepthOfField>() {
-    return kDepthOfFields;
-}
-template <> std::span<const NamedValue<BvhQuality>> namedValues<BvhQuality>() {
-    return kBvhQualities;
-}
-template <> std::span<const NamedValue<DebugView>> namedValues<DebugView>() {
-    return kDebugViews;
-}
 
 std::string englishList(std::span<const std::string_view> words, std::string_view last) {
     std::string list;
@@ -126,72 +91,29 @@ std::string englishList(std::span<const std::string_view> words, std::string_vie
     return list;
 }
 
-std::string_view toString(OutputEncoding e) {
-    return nameOf(e);
-}
-std::optional<OutputEncoding> parseOutputEncoding(std::string_view s) {
-    return parseEnum<OutputEncoding>(s);
-}
-std::string_view toString(BrdfModel m) {
-    return nameOf(m);
-}
-std::optional<BrdfModel> parseBrdfModel(std::string_view s) {
-    return parseEnum<BrdfModel>(s);
-}
-std::string_view toString(NormalStrategy n) {
-    return nameOf(n);
-}
-std::optional<NormalStrategy> parseNormalStrategy(std::string_view s) {
-    return parseEnum<NormalStrategy>(s);
-}
-std::string_view toString(Tonemap t) {
-    return nameOf(t);
-}
-std::optional<Tonemap> parseTonemap(std::string_view s) {
-    return parseEnum<Tonemap>(s);
-}
-std::string_view toString(Quality q) {
-    return nameOf(q);
-}
-std::optional<Quality> parseQuality(std::string_view s) {
-    return parseEnum<Quality>(s);
-}
-std::string_view toString(LightSampling l) {
-    return nameOf(l);
-}
-std::optional<LightSampling> parseLightSampling(std::string_view s) {
-    return parseEnum<LightSampling>(s);
-}
-std::string_view toString(EnvironmentSampling e) {
-    return nameOf(e);
-}
-std::optional<EnvironmentSampling> parseEnvironmentSampling(std::string_view s) {
-    return parseEnum<EnvironmentSampling>(s);
-}
-std::string_view toString(DepthOfField d) {
-    return nameOf(d);
-}
-std::optional<DepthOfField> parseDepthOfField(std::string_view s) {
-    return parseEnum<DepthOfField>(s);
-}
-std::string_view toString(SampleSequence v) {
-    return nameOf(v);
-}
-std::optional<SampleSequence> parseSampleSequence(std::string_view v) {
-    return parseEnum<SampleSequence>(v);
-}
-std::string_view toString(BvhQuality b) {
-    return nameOf(b);
-}
-std::optional<BvhQuality> parseBvhQuality(std::string_view s) {
-    return parseEnum<BvhQuality>(s);
-}
-std::string_view toString(DebugView v) {
-    return nameOf(v);
-}
-std::optional<DebugView> parseDebugView(std::string_view s) {
-    return parseEnum<DebugView>(s);
-}
+// Each settings enum's table handed out, and its toString and parse function read from it.
+#define PENUMBRA_NAMED_ENUM(E, table, parse)                                                                           \
+    template <> std::span<const NamedValue<E>> namedValues<E>() {                                                      \
+        return table;                                                                                                  \
+    }                                                                                                                  \
+    std::string_view toString(E v) {                                                                                   \
+        return nameOf(v);                                                                                              \
+    }                                                                                                                  \
+    std::optional<E> parse(std::string_view s) {                                                                       \
+        return parseEnum<E>(s);                                                                                        \
+    }
+PENUMBRA_NAMED_ENUM(OutputEncoding, kEncodings, parseOutputEncoding)
+PENUMBRA_NAMED_ENUM(Tonemap, kTonemaps, parseTonemap)
+PENUMBRA_NAMED_ENUM(BrdfModel, kBrdfModels, parseBrdfModel)
+PENUMBRA_NAMED_ENUM(NormalStrategy, kNormalStrategies, parseNormalStrategy)
+PENUMBRA_NAMED_ENUM(Quality, kQualities, parseQuality)
+PENUMBRA_NAMED_ENUM(LightSampling, kLightSamplings, parseLightSampling)
+PENUMBRA_NAMED_ENUM(EnvironmentSampling, kEnvironmentSamplings, parseEnvironmentSampling)
+PENUMBRA_NAMED_ENUM(SampleSequence, kSampleSequences, parseSampleSequence)
+PENUMBRA_NAMED_ENUM(DepthOfField, kDepthOfFields, parseDepthOfField)
+PENUMBRA_NAMED_ENUM(BvhQuality, kBvhQualities, parseBvhQuality)
+PENUMBRA_NAMED_ENUM(DebugView, kDebugViews, parseDebugView)
+#undef PENUMBRA_NAMED_ENUM
 
 bool isDataView(DebugView v) {
     return v != DebugView::None && v != DebugView::BaseColor && v != DebugView::Specular && v != DebugView::Emission;

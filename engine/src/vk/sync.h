@@ -41,6 +41,7 @@ constexpr Access kComputeSampled{kCompute, kSampledRead, VK_IMAGE_LAYOUT_SHADER_
 constexpr Access kVertexRead{kVertex, kStorageRead};
 constexpr Access kFragmentRead{kFragment, kStorageRead};
 constexpr Access kFragmentTexels{kFragment, kSampledRead};
+constexpr Access kFragmentSampled{kFragment, kSampledRead, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
 // Sampled by fragment and compute shaders: where uploads and builds leave their images.
 constexpr Access kSampled{kFragment | kCompute, kSampledRead, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
 constexpr Access kColorAttachment{VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,

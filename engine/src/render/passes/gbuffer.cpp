@@ -47,7 +47,7 @@ void GBufferPass::record(vk::Recorder& rec, const GpuScene& scene, const GBuffer
     b.storageBuffer(gpu::kBindRasterVertices, scene.vertices, vk::use::kVertexRead)
         .storageBuffer(gpu::kBindRasterIndices, scene.indices, vk::use::kVertexRead)
         .texelBuffer(gpu::kBindRasterMaterials, scene.materials, scene.materialTexels, vk::use::kFragmentTexels);
-    scene.textures.declare(b, {vk::use::kFragment, vk::use::kSampledRead, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+    scene.textures.declare(b, vk::use::kFragmentSampled);
     vk::RenderTargets targets;
     VkClearValue noHit{};
     noHit.color.uint32[0] = noHit.color.uint32[3] = gpu::kGBufferNoHit; // hit.x and surface.w
