@@ -32,7 +32,6 @@ uint32_t EnvCubePass::samplesFor(const Environment& env, uint32_t faceSize) {
 void EnvCubePass::record(vk::Recorder& rec, const vk::Buffer& environment, const EnvironmentMap& map,
                          const EnvironmentCube& cube, uint32_t samples) const {
     using namespace vk::use;
-    const uint32_t g = gpu::kEnvCubeGroupSize;
     uint32_t size = cube.faceSize();
     // The whole cube is one resource to the recorder: each level's dispatch reads the level
     // above and writes its own, after the one before.
@@ -41,14 +40,14 @@ void EnvCubePass::record(vk::Recorder& rec, const vk::Buffer& environment, const
         .sampledImage(gpu::kBindEnvironmentMap, map.image(), map.view(), map.sampler(), kComputeSampled)
         .storageImage(gpu::kBindEnvCubeTarget, cube.image(), kComputeWrite, cube.levelView(0));
     rec.dispatch(m_convert, gpu::EnvCubeParams{size, samples, 0, 0}, convert,
-                 {(size + g - 1) / g, (size + g - 1) / g, 6});
+                 groupsFor({size, size}, gpu::kEnvCubeGroupSize, 6));
     for (uint32_t level = 1; level < cube.levels(); ++level) {
         size = std::max(size / 2, 1u);
         vk::Bindings down;
         down.storageImage(gpu::kBindEnvCubeSource, cube.image(), kComputeRead, cube.levelView(level - 1))
             .storageImage(gpu::kBindEnvCubeTarget, cube.image(), kComputeWrite, cube.levelView(level));
         rec.dispatch(m_downsample, gpu::EnvCubeParams{size, 1, 0, 0}, down,
-                     {(size + g - 1) / g, (size + g - 1) / g, 6});
+                     groupsFor({size, size}, gpu::kEnvCubeGroupSize, 6));
     }
     rec.require(vk::Use::of(cube.image(), vk::use::kSampled)); // ready where it is read, in this submission
 }

@@ -28,9 +28,9 @@ struct PassContext {
     VkDescriptorSetLayout textures; // set gpu::kTextureSet of the passes that read materials
 };
 
-// Workgroups covering `size` with tile x tile threads each.
-inline glm::uvec3 groupsFor(glm::uvec2 size, uint32_t tile) {
-    return {(size.x + tile - 1) / tile, (size.y + tile - 1) / tile, 1};
+// Workgroups covering `size` with tile x tile threads each, for each of `layers` (a cube's faces).
+inline glm::uvec3 groupsFor(glm::uvec2 size, uint32_t tile, uint32_t layers = 1) {
+    return {(size.x + tile - 1) / tile, (size.y + tile - 1) / tile, layers};
 }
 
 // The material code's specialisation constants (lib/textures.glsl, lib/materials.glsl) for

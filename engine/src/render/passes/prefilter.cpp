@@ -19,7 +19,6 @@ Result<PrefilterPass> PrefilterPass::create(const PassContext& pc, const Variant
 
 void PrefilterPass::record(vk::Recorder& rec, const EnvironmentCube& source, const EnvironmentCube& target) const {
     using namespace vk::use;
-    const uint32_t g = gpu::kEnvCubeGroupSize;
     for (uint32_t level = 0; level < target.levels(); ++level) {
         const uint32_t size = std::max(target.faceSize() >> level, 1u);
         const float roughness = target.levels() > 1 ? float(level) / float(target.levels() - 1) : 0.0f;
@@ -27,7 +26,7 @@ void PrefilterPass::record(vk::Recorder& rec, const EnvironmentCube& source, con
         b.sampledImage(gpu::kBindPrefilterSource, source.image(), source.cubeView(), source.sampler(), kComputeSampled)
             .storageImage(gpu::kBindPrefilterTarget, target.image(), kComputeWrite, target.levelView(level));
         rec.dispatch(m_pipeline, gpu::PrefilterParams{size, roughness, float(source.faceSize()), source.levels()}, b,
-                     {(size + g - 1) / g, (size + g - 1) / g, 6});
+                     groupsFor({size, size}, gpu::kEnvCubeGroupSize, 6));
     }
     rec.require(vk::Use::of(target.image(), vk::use::kSampled)); // ready where it is read, in this submission
 }
