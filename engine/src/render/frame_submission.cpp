@@ -5,17 +5,25 @@
 
 namespace penumbra::render {
 
+// A command buffer for the next batch, with this batch's timestamp pool reset in it: the pool's
+// previous batch (two back) has finished, so it is read first.
+Result<VkCommandBuffer> FrameSubmission::beginBatch(vk::TimestampQueries*& timer) {
+    auto cmd = m_device.submitter.begin();
+    PENUMBRA_TRY(cmd);
+    timer = &m_pools[m_batches % 2];
+    PENUMBRA_TRY(timer->drain(m_timings));
+    timer->reset(*cmd);
+    return *cmd;
+}
+
 Result<void> FrameSubmission::samples(uint32_t first, uint32_t count,
                                       const std::function<void(vk::Recorder&, uint32_t)>& perSample) {
     for (uint32_t done = 0; done < count; done += kSamplesPerSubmit, ++m_batches) {
-        auto cmd = m_device.submitter.begin();
+        vk::TimestampQueries* timer = nullptr;
+        auto cmd = beginBatch(timer);
         PENUMBRA_TRY(cmd);
-        // This pool's previous batch (two back) has finished: read it, then reuse it.
-        vk::TimestampQueries& timer = m_pools[m_batches % 2];
-        PENUMBRA_TRY(timer.drain(m_timings));
-        timer.reset(*cmd);
         {
-            vk::Recorder rec(m_device.ctx, *cmd, &timer);
+            vk::Recorder rec(m_device.ctx, *cmd, timer);
             for (uint32_t i = done; i < std::min(count, done + kSamplesPerSubmit); ++i)
                 perSample(rec, first + i);
         }
@@ -28,13 +36,11 @@ Result<void> FrameSubmission::samples(uint32_t first, uint32_t count,
 
 Result<void> FrameSubmission::finish(const std::function<void(vk::Recorder&)>& record,
                                      std::span<const HostSemaphore> waits, std::span<const HostSemaphore> signals) {
-    auto cmd = m_device.submitter.begin();
+    vk::TimestampQueries* timer = nullptr;
+    auto cmd = beginBatch(timer);
     PENUMBRA_TRY(cmd);
-    vk::TimestampQueries& timer = m_pools[m_batches % 2]; // its last batch has finished
-    PENUMBRA_TRY(timer.drain(m_timings));
-    timer.reset(*cmd);
     {
-        vk::Recorder rec(m_device.ctx, *cmd, &timer);
+        vk::Recorder rec(m_device.ctx, *cmd, timer);
         record(rec);
     }
     auto value = m_device.submitter.submit(*cmd, waits, signals);

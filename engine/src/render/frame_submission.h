@@ -35,6 +35,7 @@ public:
                         std::span<const HostSemaphore> signals = {});
 
 private:
+    Result<VkCommandBuffer> beginBatch(vk::TimestampQueries*& timer);
     RenderDevice& m_device;
     Pools& m_pools;
     FrameTimings& m_timings;
