@@ -53,6 +53,7 @@ add_library(penumbra STATIC
   src/render/passes/env_cube.cpp
   src/render/passes/gbuffer.cpp
   src/render/passes/path_trace.cpp
+  src/render/passes/wavefront.cpp
   src/render/passes/prefilter.cpp
   src/render/renderer.cpp
   src/render/scene_resources.cpp

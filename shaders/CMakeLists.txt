@@ -4,6 +4,12 @@ penumbra_add_shaders(penumbra_shaders
   passes/gbuffer.frag
   passes/deferred.comp
   passes/path_trace.comp
+  passes/wavefront_start.comp
+  passes/wavefront_extend.comp
+  passes/wavefront_shade.comp
+  passes/wavefront_shadow.comp
+  passes/wavefront_escape.comp
+  passes/wavefront_finish.comp
   passes/dof_gather.comp
   passes/fullscreen.vert
   passes/encode.frag

@@ -59,7 +59,7 @@ penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_lay
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
-              render/path_trace_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
+              render/path_trace_test.cpp render/wavefront_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
               render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
               render/device_fault_test.cpp render/soak_test.cpp)
 

@@ -71,6 +71,18 @@ void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput&
                     static_cast<unsigned long long>(p.paths), static_cast<unsigned long long>(p.rays),
                     static_cast<unsigned long long>(p.nodeVisits), double(p.interactions) / double(p.paths),
                     static_cast<unsigned long long>(p.rejected));
+    if (!p.kernels.empty()) {
+        std::printf("  \"kernels\": [");
+        for (size_t i = 0; i < p.kernels.size(); ++i) {
+            const KernelStats& k = p.kernels[i];
+            std::printf("%s\n    {\"name\": %s, \"key\": %s, \"dispatches\": %llu, \"items\": %llu, \"lanes\": %llu, "
+                        "\"occupancy\": %.4f}",
+                        i ? "," : "", jsonString(k.name).c_str(), jsonString(k.key).c_str(),
+                        static_cast<unsigned long long>(k.dispatches), static_cast<unsigned long long>(k.items),
+                        static_cast<unsigned long long>(k.lanes), k.occupancy());
+        }
+        std::printf("\n  ],\n");
+    }
     std::printf("  \"cpu_ms\": {\"upload\": %.3f, \"render\": %.3f, \"readback\": %.3f, \"total\": %.3f},\n",
                 t.uploadMs, t.renderMs, t.readbackMs, totalMs);
     std::printf("  \"features\": %s\n}\n", out.features.json(2).c_str());

@@ -241,6 +241,14 @@ PENUMBRA_FN vec3 materialBrdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
     return mix(dielectric, metal, clamp(s.metallic, 0.0f, 1.0f));
 }
 
+// materialBrdf of a Lambert surface (metallic 0, specularWeight 0), to the bit: what a
+// kernel that knows its surfaces are Lambert runs instead (the specular lobe's code costs
+// every lane on lavapipe, taken or not).
+PENUMBRA_FN vec3 lambertBrdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
+    if (dot(n, l) <= 0.0f || dot(n, v) <= 0.0f) return vec3(0.0f);
+    return s.baseColor / kBrdfPi;
+}
+
 // What the mirror lobe reflects of the light from the mirror direction, at N.V = nv (the
 // half vector is n): the weight of a mirror sample, the delta's integral over directions.
 PENUMBRA_FN vec3 mirrorReflectance(BrdfSurface s, float nv) {

@@ -119,6 +119,13 @@ PENUMBRA_FN float materialPdf(BrdfSurface s, vec3 n, vec3 v, vec3 l) {
     return (1.0f - pSpecular) * diffuse + pSpecular * specular;
 }
 
+// materialPdf of a Lambert surface with some base colour (specularLobeProbability 0), to the bit.
+PENUMBRA_FN float lambertPdf(vec3 n, vec3 v, vec3 l) {
+    float nl = dot(n, l);
+    if (dot(n, v) <= 0.0f || nl <= 0.0f) return 0.0f;
+    return nl / kBrdfPi;
+}
+
 // A direction from the material's lobes and what it carries: the estimator's factor
 // f cos / pdf for a lobe with a density, the reflectance over the choice's probability for
 // the mirror's delta (delta true, pdf that probability: a discrete choice, not a density,
@@ -176,6 +183,28 @@ PENUMBRA_FN MaterialSample sampleMaterialWeighted(BrdfSurface s, vec3 n, vec3 v,
     r.l = normalize(l);
     r.pdf = materialPdf(s, n, v, r.l);
     if (r.pdf > 0.0f) r.weight = materialBrdf(s, n, v, r.l) * dot(n, r.l) / r.pdf;
+    return r;
+}
+
+// sampleMaterialWeighted of a Lambert surface with some base colour (specularLobeProbability
+// 0: a black one's is 1/2, so the lobe choice differs there, with weight 0 either way), to the bit.
+PENUMBRA_FN MaterialSample sampleLambertWeighted(BrdfSurface s, vec3 n, vec3 v, vec3 u) {
+    MaterialSample r;
+    r.l = n;
+    r.pdf = 0.0f;
+    r.weight = vec3(0.0f);
+    r.delta = false;
+    float vv = dot(v, v);
+    if (!(vv > 1e-30f)) return r;
+    if (abs(vv - 1.0f) > 1e-6f) v = v * (1.0f / sqrt(vv));
+    float nv = dot(n, v);
+    if (nv <= 0.0f) return r;
+    vec3 t, b;
+    orthonormalBasis(n, t, b);
+    vec3 c = cosineHemisphere(vec2(u.y, u.z));
+    r.l = normalize(c.x * t + c.y * b + c.z * n);
+    r.pdf = lambertPdf(n, v, r.l);
+    if (r.pdf > 0.0f) r.weight = lambertBrdf(s, n, v, r.l) * dot(n, r.l) / r.pdf;
     return r;
 }
 

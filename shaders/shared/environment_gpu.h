@@ -14,6 +14,7 @@ const uint kEnvironmentNone = 0;
 const uint kEnvironmentUniform = 1;
 const uint kEnvironmentSky = 2;
 const uint kEnvironmentLatLong = 3;
+const uint kEnvironmentAnyKind = 0xFFu; // a specialisation constant's "read the kind at run time"
 
 const uint kBindEnvironment = 0;    // storage buffer, EnvironmentGpu (the cube pass)
 const uint kBindEnvironmentMap = 1; // combined image sampler: lat-long rgba32f, repeat in s, clamp in t

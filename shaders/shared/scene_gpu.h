@@ -44,7 +44,7 @@ struct MaterialGpu {
     float patternScale;   // Procedural::Checker: cell size, metres
     uint pattern;         // kPattern*
     uint flags;           // kMaterial*
-    uint pad0;
+    uint shadeKey;        // which shade kernel of the wavefront path tracer shades it (shared/wavefront.h)
     uint pad1;
     TextureSlotGpu baseColorTexture;
     TextureSlotGpu metallicRoughnessTexture;
@@ -69,6 +69,7 @@ PENUMBRA_GPU_OFFSET(MaterialGpu, patternColor, 64);
 PENUMBRA_GPU_OFFSET(MaterialGpu, patternScale, 76);
 PENUMBRA_GPU_OFFSET(MaterialGpu, pattern, 80);
 PENUMBRA_GPU_OFFSET(MaterialGpu, flags, 84);
+PENUMBRA_GPU_OFFSET(MaterialGpu, shadeKey, 88);
 PENUMBRA_GPU_OFFSET(MaterialGpu, baseColorTexture, 96);
 PENUMBRA_GPU_OFFSET(MaterialGpu, metallicRoughnessTexture, 128);
 PENUMBRA_GPU_OFFSET(MaterialGpu, normalTexture, 160);
@@ -107,9 +108,9 @@ const uint kLightTexels = 4;
 
 // Lighting for the frame. 32 bytes.
 struct SceneUniforms {
-    vec3 ambientSky;     // radiance of the upper hemisphere
-    uint lightCount;     // LightGpu entries
-    vec3 ambientGround;  // radiance of the lower hemisphere
+    vec3 ambientSky;    // radiance of the upper hemisphere
+    uint lightCount;    // LightGpu entries
+    vec3 ambientGround; // radiance of the lower hemisphere
     uint pad0;
 };
 PENUMBRA_GPU_SIZE(SceneUniforms, 32);

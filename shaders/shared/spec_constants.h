@@ -20,24 +20,28 @@ const uint kSpecAnyAlphaMask = 4; // some material cuts out (alphaMode MASK)
 const uint kSpecAnyPattern = 5;   // some material has a procedural pattern
 
 // The path tracer (passes/path_trace.comp), after the material constants.
-const uint kSpecPathBrdfModel = 6;         // kBrdf*
-const uint kSpecPathNormalStrategy = 7;    // kNormalStrategy*
-const uint kSpecPathFromGBuffer = 8;       // hybrid: paths start at the G-buffer's hits
-const uint kSpecPathEnvSampling = 9;       // kEnvSampling*
-const uint kSpecPathEnvSphereN = 10;       // the tessellated sphere's subdivisions (shared/env_sphere.h)
-const uint kSpecPathSampling = 11;         // kSampling*
+const uint kSpecPathBrdfModel = 6;      // kBrdf*
+const uint kSpecPathNormalStrategy = 7; // kNormalStrategy*
+const uint kSpecPathFromGBuffer = 8;    // hybrid: paths start at the G-buffer's hits
+const uint kSpecPathEnvSampling = 9;    // kEnvSampling*
+const uint kSpecPathEnvSphereN = 10;    // the tessellated sphere's subdivisions (shared/env_sphere.h)
+const uint kSpecPathSampling = 11;      // kSampling*
 const uint kSpecPathEnergyCompensation = 12;
-const uint kSpecPathPunctualLights = 13;   // shadow rays toward the scene's punctual lights
-const uint kSpecPathEmitterSampling = 14;  // light samples toward emissive triangles
-const uint kSpecPathThinLens = 15;         // camera rays from the lens (else the pinhole's)
-const uint kSpecPathSobol = 16;            // Owen-scrambled Sobol samples (else independent)
+const uint kSpecPathPunctualLights = 13;  // shadow rays toward the scene's punctual lights
+const uint kSpecPathEmitterSampling = 14; // light samples toward emissive triangles
+const uint kSpecPathThinLens = 15;        // camera rays from the lens (else the pinhole's)
+const uint kSpecPathSobol = 16;           // Owen-scrambled Sobol samples (else independent)
+// The wavefront kernels (passes/wavefront_*.comp), after the path tracer's.
+const uint kSpecWfShadeKeys = 17;         // the scene's shade keys (shared/wavefront.h)
+const uint kSpecWfShadeBits = 18;         // a shade kernel's key: kShade* bits
+const uint kSpecPathEnvironmentKind = 19; // kEnvironment* of the scene (kEnvironmentAnyKind: read at run time)
 
 // The deferred pass (passes/deferred.comp).
-const uint kSpecDeferredView = 0;               // kView*
-const uint kSpecDeferredBrdfModel = 1;          // kBrdf*
-const uint kSpecDeferredEnvironmentLit = 2;     // the prefiltered environment and irradiance light it
+const uint kSpecDeferredView = 0;           // kView*
+const uint kSpecDeferredBrdfModel = 1;      // kBrdf*
+const uint kSpecDeferredEnvironmentLit = 2; // the prefiltered environment and irradiance light it
 const uint kSpecDeferredEnergyCompensation = 3;
-const uint kSpecDeferredSkybox = 4;             // the background reads the skybox (else black)
+const uint kSpecDeferredSkybox = 4; // the background reads the skybox (else black)
 
 PENUMBRA_GPU_END
 #endif

@@ -97,6 +97,7 @@ TEST(SettingsTables, EveryEnumHasEveryValueOnceNamedUniquelyAndEveryNameParsesTh
     checkEnum("--sampling", &RenderSettings::sampling, parseLightSampling);
     checkEnum("--env-sampling", &RenderSettings::environmentSampling, parseEnvironmentSampling);
     checkEnum("--sampler", &RenderSettings::sampleSequence, parseSampleSequence);
+    checkEnum("--path-kernel", &RenderSettings::pathKernel, parsePathKernel);
     checkEnum("--dof", &RenderSettings::depthOfField, parseDepthOfField);
     checkEnum("--bvh-quality", &RenderSettings::bvhQuality, parseBvhQuality);
     checkEnum("--debug-view", &RenderSettings::debugView, parseDebugView);

@@ -52,6 +52,13 @@
 #include "shared/sky.h"
 #include "shared/spec_constants.h"
 #include "shared/textures.h"
+#include "shared/wavefront.h"
+#include "wavefront_escape.comp.spv.h"
+#include "wavefront_extend.comp.spv.h"
+#include "wavefront_finish.comp.spv.h"
+#include "wavefront_shade.comp.spv.h"
+#include "wavefront_shadow.comp.spv.h"
+#include "wavefront_start.comp.spv.h"
 
 namespace {
 
@@ -149,6 +156,31 @@ const std::map<std::string, Layout>& hostLayouts() {
           MEMBER(PathTraceParams, radianceClamp), MEMBER(PathTraceParams, emitterCount)}},
         {"DofParams",
          {MEMBER(DofParams, camera), MEMBER(DofParams, size), MEMBER(DofParams, phase), MEMBER(DofParams, scale)}},
+        {"WavefrontParams", {MEMBER(WavefrontParams, size),          MEMBER(WavefrontParams, sampleIndex),
+                             MEMBER(WavefrontParams, seed),          MEMBER(WavefrontParams, maxDepth),
+                             MEMBER(WavefrontParams, rouletteDepth), MEMBER(WavefrontParams, jitterNdc),
+                             MEMBER(WavefrontParams, envTableSize),  MEMBER(WavefrontParams, radianceClamp),
+                             MEMBER(WavefrontParams, emitterCount),  MEMBER(WavefrontParams, depth),
+                             MEMBER(WavefrontParams, pathBase),      MEMBER(WavefrontParams, pathCount),
+                             MEMBER(WavefrontParams, capacity),      MEMBER(WavefrontParams, shadowSlots),
+                             MEMBER(WavefrontParams, kernel),        MEMBER(WavefrontParams, pad0),
+                             MEMBER(WavefrontParams, pad1),          MEMBER(WavefrontParams, pad2),
+                             MEMBER(WavefrontParams, pad3),          MEMBER(WavefrontParams, pad4),
+                             MEMBER(WavefrontParams, pad5)}},
+        {"WavefrontStartParams",
+         {MEMBER(WavefrontStartParams, camera), MEMBER(WavefrontStartParams, size),
+          MEMBER(WavefrontStartParams, sampleIndex), MEMBER(WavefrontStartParams, seed),
+          MEMBER(WavefrontStartParams, jitterNdc), MEMBER(WavefrontStartParams, pathBase),
+          MEMBER(WavefrontStartParams, pathCount), MEMBER(WavefrontStartParams, maxDepth),
+          MEMBER(WavefrontStartParams, capacity), MEMBER(WavefrontStartParams, pad0),
+          MEMBER(WavefrontStartParams, pad1)}},
+        {"QueueHeadGpu",
+         {MEMBER(QueueHeadGpu, groupsX), MEMBER(QueueHeadGpu, groupsY), MEMBER(QueueHeadGpu, groupsZ),
+          MEMBER(QueueHeadGpu, count)}},
+        {"KernelStatsGpu",
+         {MEMBER(KernelStatsGpu, dispatches), MEMBER(KernelStatsGpu, itemsLow), MEMBER(KernelStatsGpu, itemsHigh),
+          MEMBER(KernelStatsGpu, lanesLow), MEMBER(KernelStatsGpu, lanesHigh), MEMBER(KernelStatsGpu, pad0),
+          MEMBER(KernelStatsGpu, pad1), MEMBER(KernelStatsGpu, pad2)}},
         {"PathCountersGpu",
          {MEMBER(PathCountersGpu, rays), MEMBER(PathCountersGpu, nodeVisits), MEMBER(PathCountersGpu, interactions),
           MEMBER(PathCountersGpu, rejected)}},
@@ -192,6 +224,12 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_brdf_sampling_check_comp),
                            SPIRV(kSpirv_random_check_comp),
                            SPIRV(kSpirv_path_trace_comp),
+                           SPIRV(kSpirv_wavefront_start_comp),
+                           SPIRV(kSpirv_wavefront_extend_comp),
+                           SPIRV(kSpirv_wavefront_escape_comp),
+                           SPIRV(kSpirv_wavefront_shade_comp),
+                           SPIRV(kSpirv_wavefront_shadow_comp),
+                           SPIRV(kSpirv_wavefront_finish_comp),
                            SPIRV(kSpirv_dof_gather_comp)};
 #undef SPIRV
 
@@ -284,13 +322,24 @@ TEST(StructLayout, SpecConstantIdsMatchTheSharedNames) {
                  {"kPunctualLights", gpu::kSpecPathPunctualLights},
                  {"kEmitterSampling", gpu::kSpecPathEmitterSampling},
                  {"kThinLens", gpu::kSpecPathThinLens},
-                 {"kSobol", gpu::kSpecPathSobol}});
+                 {"kSobol", gpu::kSpecPathSobol},
+                 {"kEnvironmentKind", gpu::kSpecPathEnvironmentKind}});
+    SpecIds wavefront = path;
+    wavefront.insert({"kShadeKeys", gpu::kSpecWfShadeKeys});
+    SpecIds shade = wavefront;
+    shade.insert({"kShadeBits", gpu::kSpecWfShadeBits});
     const SpecIds deferred = {{"kView", gpu::kSpecDeferredView},
                               {"kBrdfModel", gpu::kSpecDeferredBrdfModel},
                               {"kEnvironmentLit", gpu::kSpecDeferredEnvironmentLit},
                               {"kEnergyCompensation", gpu::kSpecDeferredEnergyCompensation},
                               {"kSkybox", gpu::kSpecDeferredSkybox}};
     EXPECT_EQ(reflectSpecIds(kSpirv_path_trace_comp, sizeof(kSpirv_path_trace_comp) / 4), path);
+    for (const Module& m : kModules) { // the wavefront's kernels: the path code's and their own
+        const std::string name = m.name;
+        if (name.find("wavefront_") == std::string::npos) continue;
+        EXPECT_EQ(reflectSpecIds(m.words, m.count), name.find("_shade_") != std::string::npos ? shade : wavefront)
+            << name;
+    }
     EXPECT_EQ(reflectSpecIds(kSpirv_gbuffer_frag, sizeof(kSpirv_gbuffer_frag) / 4), material);
     EXPECT_EQ(reflectSpecIds(kSpirv_deferred_comp, sizeof(kSpirv_deferred_comp) / 4), deferred);
     EXPECT_EQ(idsOf(render::PathTracePass::constants({})), idsOf(path));

@@ -38,8 +38,9 @@ enum class Effect : uint32_t {
     ShadingNormals,      // the normal strategy in use (its code)
     GBuffer,             // the raster G-buffer pass (raster and hybrid quality)
     Bvh,                 // the BVH (built and uploaded for path tracing only)
+    Wavefront,           // path tracing by the wavefront's kernels and queues (else the megakernel)
 };
-constexpr uint32_t kEffectCount = uint32_t(Effect::Bvh) + 1;
+constexpr uint32_t kEffectCount = uint32_t(Effect::Wavefront) + 1;
 
 constexpr uint32_t effectBit(Effect e) {
     return 1u << uint32_t(e);

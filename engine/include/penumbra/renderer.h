@@ -54,13 +54,24 @@ struct GBufferOutput {
     ImageU32 emission; // emitted radiance, roughness (float bits)
 };
 
+// What one kernel of the wavefront path tracer did over a render call: the dispatches that
+// ran, the paths they worked on and the lanes they launched (workgroups x their size). Its
+// occupancy, items over lanes, says how full its lanes were.
+struct KernelStats {
+    std::string name; // start, extend, escape, shade, shadow, finish
+    std::string key;  // shade kernels: what their materials have (emissive, normal map, ...)
+    uint64_t dispatches = 0, items = 0, lanes = 0;
+    double occupancy() const { return lanes ? double(items) / double(lanes) : 0.0; }
+};
+
 // What path tracing cost, summed over the samples in the mean (zero in raster quality).
 struct PathStats {
-    uint64_t paths = 0;        // pixels x samples
-    uint64_t rays = 0;         // traced: camera, continuation and shadow rays
-    uint64_t nodeVisits = 0;   // BVH nodes read
-    uint64_t interactions = 0; // surface interactions; over `paths`, the mean path length
-    uint64_t rejected = 0;     // samples with a non-finite radiance, dropped (0 in a healthy render)
+    uint64_t paths = 0;               // pixels x samples
+    uint64_t rays = 0;                // traced: camera, continuation and shadow rays
+    uint64_t nodeVisits = 0;          // BVH nodes read
+    uint64_t interactions = 0;        // surface interactions; over `paths`, the mean path length
+    uint64_t rejected = 0;            // samples with a non-finite radiance, dropped (0 in a healthy render)
+    std::vector<KernelStats> kernels; // this render call's, in the order they run
 };
 
 // What one render call gives back.

@@ -124,6 +124,18 @@ enum class SampleSequence {
 std::string_view toString(SampleSequence s);
 std::optional<SampleSequence> parseSampleSequence(std::string_view s);
 
+// How the path tracer runs on the device (docs/techniques.md, "Path tracer kernels"): the
+// same paths, the same numbers to the bit, either way.
+enum class PathKernel {
+    Auto,       // the default: the one measured faster on the device's type (FeatureSet says which)
+    Megakernel, // one shader follows each path through all its bounces
+    Wavefront,  // a kernel per stage (start, extend, escape, shade per material key, shadow,
+                // finish) with queues between them, so each runs only the paths with its work
+};
+
+std::string_view toString(PathKernel k);
+std::optional<PathKernel> parsePathKernel(std::string_view s);
+
 // How an open aperture's depth of field is made.
 enum class DepthOfField {
     ThinLens, // camera rays from points on the lens (path tracing; raster quality has none)
@@ -189,6 +201,7 @@ template <> std::span<const NamedValue<Quality>> namedValues<Quality>();
 template <> std::span<const NamedValue<LightSampling>> namedValues<LightSampling>();
 template <> std::span<const NamedValue<EnvironmentSampling>> namedValues<EnvironmentSampling>();
 template <> std::span<const NamedValue<SampleSequence>> namedValues<SampleSequence>();
+template <> std::span<const NamedValue<PathKernel>> namedValues<PathKernel>();
 template <> std::span<const NamedValue<DepthOfField>> namedValues<DepthOfField>();
 template <> std::span<const NamedValue<BvhQuality>> namedValues<BvhQuality>();
 template <> std::span<const NamedValue<DebugView>> namedValues<DebugView>();
@@ -249,6 +262,7 @@ struct RenderSettings {
     uint32_t rouletteDepth = 3;
     LightSampling sampling = LightSampling::Mis;
     SampleSequence sampleSequence = SampleSequence::Sobol;
+    PathKernel pathKernel = PathKernel::Auto;
     // Path tracing: scale each path's radiance down to at most this largest component, which
     // tames fireflies at the price of bias (energy is lost). 0: off, the default.
     float radianceClamp = 0.0f;

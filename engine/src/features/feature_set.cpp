@@ -35,6 +35,7 @@ constexpr EffectName kEffects[] = {
     {Effect::ShadingNormals, "shading-normals", false},
     {Effect::GBuffer, "gbuffer", false},
     {Effect::Bvh, "bvh", false},
+    {Effect::Wavefront, "wavefront", false},
 };
 static_assert(std::size(kEffects) == kEffectCount);
 
@@ -155,7 +156,8 @@ SceneTraits sceneTraits(const Scene& scene) {
     return t;
 }
 
-FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, const Camera& camera) {
+FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, const Camera& camera,
+                          std::optional<bool> cpuDevice) {
     FeatureSet f;
     for (uint32_t i = 0; i < kEffectCount; ++i)
         f.effects[i].effect = Effect(i);
@@ -286,6 +288,23 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
     decide(Effect::Bvh, traced,
            std::string(toString(s.bvhQuality)) + ", " + plural(scene.triangles, "triangle", "triangles"),
            "path tracing walks it", "raster quality traces no rays: no BVH is built");
+    // Both kernels trace the same paths to the bit; which is faster depends on the device.
+    const bool cpu = cpuDevice.value_or(true);
+    const bool wavefront = s.pathKernel == PathKernel::Wavefront || (s.pathKernel == PathKernel::Auto && !cpu);
+    const std::string device = cpuDevice ? (cpu ? "this CPU device" : "this GPU") : "a CPU device (lavapipe)";
+    decide(Effect::Wavefront, traced && wavefront, "",
+           s.pathKernel == PathKernel::Wavefront
+               ? "--path-kernel wavefront: a kernel per stage, queues between them"
+               : "auto on " + device +
+                     ": a kernel per stage with queues between them, so each runs full lanes of one kind of "
+                     "work (not yet measured against the megakernel on a GPU)",
+           !traced ? "raster quality traces no paths"
+           : s.pathKernel == PathKernel::Megakernel
+               ? "--path-kernel megakernel: one shader follows each path"
+               : "auto on " + device +
+                     ": the megakernel, measured faster than the wavefront on lavapipe (its per-stage state "
+                     "traffic costs more than the divergence it saves)",
+           false);
     return f;
 }
 

@@ -7,6 +7,8 @@
 #include <cstdint>
 
 #include "penumbra/features.h"
+#include <optional>
+
 #include "penumbra/scene.h"
 #include "penumbra/settings.h"
 
@@ -27,6 +29,9 @@ struct SceneTraits {
 SceneTraits sceneTraits(const Scene& scene);
 
 // `camera` is the camera the render uses (its aperture matters unless the settings override it).
-FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& settings, const Camera& camera);
+// `cpuDevice`: whether the device is a CPU (lavapipe), which decides PathKernel::Auto; unknown
+// (no device yet, as for --explain) decides as for a CPU, the device every machine has.
+FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& settings, const Camera& camera,
+                          std::optional<bool> cpuDevice = std::nullopt);
 
 } // namespace penumbra::features

@@ -63,6 +63,16 @@ Result<const DofTargets*> FrameTargets::gatherTargets(RenderDevice& device) {
     return &*dof;
 }
 
+Result<const WavefrontTargets*> FrameTargets::wavefrontTargets(RenderDevice& device, uint32_t capacity,
+                                                               uint32_t shadowSlots, uint32_t keys) {
+    if (!wavefront || wavefront->capacity != capacity || wavefront->shadowSlots != shadowSlots ||
+        wavefront->keys != keys) {
+        wavefront.reset(); // free the old ones first
+        PENUMBRA_ASSIGN(wavefront, WavefrontTargets::create(device, capacity, shadowSlots, keys));
+    }
+    return &*wavefront;
+}
+
 Result<void> checkTargetLimits(const vk::Context& ctx, const RenderSettings& s) {
     const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
     const std::string& name = ctx.deviceInfo().name;

@@ -12,6 +12,7 @@
 #include "render/device.h"
 #include "render/passes/dof_gather.h"
 #include "render/passes/gbuffer.h"
+#include "render/passes/wavefront.h"
 #include "vk/recorder.h"
 #include "vk/resources.h"
 
@@ -26,10 +27,14 @@ struct FrameTargets {
     vk::Buffer meanReadback, m2Readback;                              // RenderSettings::readBackRadiance
     std::array<vk::Buffer, gpu::kGBufferAttachments> gbufferReadback; // RenderSettings::readBackGBuffer
     std::optional<DofTargets> dof;                                    // DepthOfField::Gather
+    std::optional<WavefrontTargets> wavefront;                        // path tracing
     uint32_t width = 0, height = 0;
 
     // The gather's buffers, made the first time a frame of these targets needs them.
     Result<const DofTargets*> gatherTargets(RenderDevice& device);
+    // The wavefront's path state for this shape (made anew when it changes).
+    Result<const WavefrontTargets*> wavefrontTargets(RenderDevice& device, uint32_t capacity, uint32_t shadowSlots,
+                                                     uint32_t keys);
 };
 
 // What the device can bind for these settings' targets, checked before anything is allocated.

@@ -6,10 +6,13 @@
 #include "precompute/env_distribution.h"
 #include "vk/context.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "scene/world_triangles.h"
+#include "shared/brdf.h"
 #include "shared/scene_gpu.h"
+#include "shared/wavefront.h"
 #include "vk/upload.h"
 
 namespace penumbra::render {
@@ -100,6 +103,53 @@ void appendVertices(const Mesh& m, const glm::mat4& worldFromLocal, std::vector<
     }
 }
 
+// A material's own features and shade key bits (shared/wavefront.h).
+ShadeKey shadeKeyOf(const gpu::MaterialGpu& m) {
+    auto classOf = [](const gpu::TextureSlotGpu& t) {
+        return t.location == gpu::kNoTexture ? 0u : 1u << (t.location >> 16);
+    };
+    ShadeKey k;
+    k.features.baseColorClasses = classOf(m.baseColorTexture);
+    k.features.emissiveClasses = classOf(m.emissiveTexture);
+    k.features.normalClasses = classOf(m.normalTexture);
+    k.features.metallicRoughnessClasses = classOf(m.metallicRoughnessTexture);
+    k.features.anyAlphaMask = (m.flags & gpu::kMaterialAlphaMask) != 0;
+    k.features.anyPattern = m.pattern != gpu::kPatternPlain;
+    const bool normalMap = m.normalTexture.location != gpu::kNoTexture;
+    if (m.emissive != glm::vec3(0.0f)) k.bits |= gpu::kShadeEmissive;
+    if (normalMap) k.bits |= gpu::kShadeNormalMap;
+    if (k.features.anyAlphaMask) k.bits |= gpu::kShadeAlphaMask;
+    if (k.features.anyPattern) k.bits |= gpu::kShadePattern;
+    // Metallic and roughness are the factors exactly without their texture; a normal map
+    // could turn the surface into Lambert (the switch strategy).
+    if (m.metallic >= 1.0f && gpu::brdfIsMirror(m.roughness) &&
+        m.metallicRoughnessTexture.location == gpu::kNoTexture && !normalMap)
+        k.bits |= gpu::kShadeMirror;
+    if (m.metallic == 0.0f && m.specularFactor == 0.0f) k.bits |= gpu::kShadeLambert;
+    return k;
+}
+
+// The shade keys the materials have, in order of their bits, each with the union of its
+// materials' features; writes each material's key index into MaterialGpu::shadeKey.
+std::vector<ShadeKey> assignShadeKeys(std::vector<gpu::MaterialGpu>& materials) {
+    std::vector<ShadeKey> keys;
+    std::vector<uint32_t> bits;
+    for (const gpu::MaterialGpu& m : materials)
+        bits.push_back(shadeKeyOf(m).bits);
+    std::vector<uint32_t> distinct = bits;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    keys.resize(std::max<size_t>(distinct.size(), 1));
+    for (size_t i = 0; i < distinct.size(); ++i)
+        keys[i].bits = distinct[i];
+    for (size_t i = 0; i < materials.size(); ++i) {
+        const uint32_t index = uint32_t(std::lower_bound(distinct.begin(), distinct.end(), bits[i]) - distinct.begin());
+        materials[i].shadeKey = index;
+        keys[index].features |= shadeKeyOf(materials[i]).features;
+    }
+    return keys;
+}
+
 } // namespace
 
 Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
@@ -153,17 +203,11 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     GpuScene g;
     g.indexCount = uint32_t(indices.size());
     g.emitterCount = uint32_t(emitters.triangles.size());
-    auto classOf = [](const gpu::TextureSlotGpu& t) {
-        return t.location == gpu::kNoTexture ? 0u : 1u << (t.location >> 16);
-    };
-    for (const gpu::MaterialGpu& m : materials) {
-        g.features.baseColorClasses |= classOf(m.baseColorTexture);
-        g.features.emissiveClasses |= classOf(m.emissiveTexture);
-        g.features.normalClasses |= classOf(m.normalTexture);
-        g.features.metallicRoughnessClasses |= classOf(m.metallicRoughnessTexture);
-        g.features.anyAlphaMask |= (m.flags & gpu::kMaterialAlphaMask) != 0;
-        g.features.anyPattern |= m.pattern != gpu::kPatternPlain;
-    }
+    g.lightCount = lightCount;
+    g.environmentKind = environment.kind;
+    g.shadeKeys = assignShadeKeys(materials);
+    for (const ShadeKey& k : g.shadeKeys)
+        g.features |= k.features;
     const vk::BufferUpload parts[] = {
         {vertices.data(), vertices.size() * sizeof(gpu::VertexGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.vertices},
         {indices.data(), indices.size() * sizeof(uint32_t),

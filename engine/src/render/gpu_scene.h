@@ -25,6 +25,24 @@ struct MaterialFeatures {
     bool anyAlphaMask = false; // some material cuts out (alphaMode MASK)
     bool anyPattern = false;   // some material has a procedural pattern
     auto operator<=>(const MaterialFeatures&) const = default;
+    // What these materials and those need together.
+    MaterialFeatures& operator|=(const MaterialFeatures& o) {
+        baseColorClasses |= o.baseColorClasses;
+        emissiveClasses |= o.emissiveClasses;
+        normalClasses |= o.normalClasses;
+        metallicRoughnessClasses |= o.metallicRoughnessClasses;
+        anyAlphaMask |= o.anyAlphaMask;
+        anyPattern |= o.anyPattern;
+        return *this;
+    }
+};
+
+// A shade key of the wavefront path tracer (shared/wavefront.h): what of its materials
+// decides a shade kernel's code (kShade* bits), and the material code those materials need.
+struct ShadeKey {
+    uint32_t bits = 0;
+    MaterialFeatures features;
+    auto operator<=>(const ShadeKey&) const = default;
 };
 
 struct GpuScene {
@@ -47,8 +65,11 @@ struct GpuScene {
     vk::Buffer emitterTable, emitterProbability;
     vk::BufferView emitterTableTexels, emitterProbabilityTexels;
     uint32_t emitterCount = 0;
+    uint32_t lightCount = 0;      // punctual lights
+    uint32_t environmentKind = 0; // gpu::kEnvironment*
     uint32_t indexCount = 0;
-    MaterialFeatures features;
+    MaterialFeatures features;       // of all materials
+    std::vector<ShadeKey> shadeKeys; // the ones its materials have (MaterialGpu::shadeKey indexes them)
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
                                    const TextureSetLayout& textureLayout, const Scene& scene,

@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <functional>
 
 #include "features/feature_set.h"
 #include "precompute/view.h"
@@ -25,6 +26,7 @@
 #include "render/passes/encode.h"
 #include "render/passes/gbuffer.h"
 #include "render/passes/path_trace.h"
+#include "render/passes/wavefront.h"
 #include "render/scene_resources.h"
 #include "render/variants.h"
 #include "settings/settings.h"
@@ -82,6 +84,8 @@ struct Renderer::Impl {
     std::optional<render::PassCache> passes;
     render::FrameSubmission::Pools timers; // one timestamp pool per command buffer in flight
     render::TargetCache targets;
+    // The wavefront's kernel statistics of the frame being rendered, read once it finished.
+    std::function<std::vector<render::WavefrontKernelStats>()> kernelStats;
     DeviceReport report;
     uint64_t nextSceneSerial = 1;
 
@@ -146,7 +150,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
     const Camera& camera = s.view ? *s.view : scene.cameras()[s.camera];
     RenderOutput out;
     PENUMBRA_ASSIGN(out.focusDistance, precompute::focusDistance(scene.world(), camera, s));
-    out.features = features::decideFeatures(scene.traits(), s, camera);
+    out.features = features::decideFeatures(scene.traits(), s, camera, ctx->deviceInfo().kind == vk::DeviceKind::Cpu);
 
     // Only what this frame's effects need is made: each once per scene, kept for later frames.
     auto t0 = Clock::now();
@@ -158,6 +162,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
     PENUMBRA_ASSIGN(t, targets.get(*device, s, host ? host->format : render::displayFormatFor(s)));
     const uint32_t first = targets.firstSample(prepared.serial, s, camera); // progressive: go on
     targets.startFrame();
+    kernelStats = nullptr;
     out.spp = first + s.spp;
     const Frame frame{scene, s, camera, out.features, precompute::lensCamera(camera, s, out.focusDistance), *t};
     render::FrameSubmission submission(*device, timers, out.timings);
@@ -167,6 +172,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
     if (!recorded) {
         // What the targets' SyncStates say was recorded may never have run: make them anew.
         (void)submitter.waitIdle();
+        kernelStats = nullptr;
         targets.drop();
         return recorded.error();
     }
@@ -175,6 +181,12 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
 
     t0 = Clock::now();
     render::unpackReadbacks(*t, s, host != nullptr, out);
+    if (kernelStats) {
+        for (const render::WavefrontKernelStats& k : kernelStats())
+            out.paths.kernels.push_back(
+                {k.name, k.shade ? render::shadeKeyName(k.shadeBits) : "", k.dispatches, k.items, k.lanes});
+        kernelStats = nullptr;
+    }
     out.timings.readbackMs = msSince(t0);
     return out;
 }
@@ -205,9 +217,23 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
 Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, const Frame& frame, uint32_t first) {
     const auto& [scene, s, camera, f, lens, t] = frame;
     const bool hybrid = s.quality == Quality::Hybrid && f.active(Effect::GBuffer);
-    const render::PathVariant variant = render::pathVariantFor(scene.gpu().features, f, s, hybrid);
+    render::PathVariant variant = render::pathVariantFor(scene.gpu().features, f, s, hybrid);
+    variant.environmentKind = scene.gpu().environmentKind;
+    const bool megakernel = !f.active(Effect::Wavefront);
     const render::PathTracePass* path = nullptr;
-    PENUMBRA_ASSIGN(path, passes->get<render::PathTracePass>(variant));
+    const render::WavefrontPass* wavefront = nullptr;
+    const render::WavefrontTargets* state = nullptr;
+    if (megakernel) {
+        PENUMBRA_ASSIGN(path, passes->get<render::PathTracePass>(variant));
+    } else {
+        const render::WavefrontVariant wv{variant, scene.gpu().shadeKeys};
+        PENUMBRA_ASSIGN(wavefront, passes->get<render::WavefrontPass>(wv));
+        const uint32_t slots = render::WavefrontPass::shadowSlots(wv, scene.gpu().lightCount);
+        const uint32_t keys = uint32_t(wv.keys.size());
+        const uint32_t capacity = render::WavefrontPass::capacityFor(*ctx, uint64_t(s.width) * s.height, slots, keys);
+        PENUMBRA_ASSIGN(state, t.wavefrontTargets(*device, capacity, slots, keys));
+        kernelStats = [wavefront, state] { return wavefront->stats(*state); };
+    }
     const render::GBufferPass* gbuffer = nullptr;
     if (hybrid) PENUMBRA_ASSIGN(gbuffer, gbufferPass(frame));
     gpu::PathTraceParams params{};
@@ -229,7 +255,11 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
             raster.jitterNdc = params.jitterNdc = precompute::jitter(s.seed, i, s) * pixelToNdc;
             gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
         }
-        path->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, t.mean, t.m2, t.pathCounters, params);
+        if (wavefront)
+            wavefront->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, t.mean, t.m2, t.pathCounters, *state,
+                              params, i == first);
+        else
+            path->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, t.mean, t.m2, t.pathCounters, params);
     });
 }
 

@@ -47,6 +47,8 @@ constexpr NamedValue<DepthOfField> kDepthOfFields[] = {{DepthOfField::ThinLens, 
                                                        {DepthOfField::Gather, "gather"}};
 constexpr NamedValue<SampleSequence> kSampleSequences[] = {{SampleSequence::Independent, "independent"},
                                                            {SampleSequence::Sobol, "sobol"}};
+constexpr NamedValue<PathKernel> kPathKernels[] = {
+    {PathKernel::Auto, "auto"}, {PathKernel::Megakernel, "megakernel"}, {PathKernel::Wavefront, "wavefront"}};
 constexpr NamedValue<BvhQuality> kBvhQualities[] = {{BvhQuality::Sah, "sah"}, {BvhQuality::Fast, "fast"}};
 constexpr NamedValue<DebugView> kDebugViews[] = {{DebugView::None, "none"},
                                                  {DebugView::Depth, "depth"},
@@ -70,7 +72,8 @@ template <typename E, size_t N> constexpr bool inOrder(const NamedValue<E> (&tab
 }
 static_assert(inOrder(kEncodings) && inOrder(kBrdfModels) && inOrder(kNormalStrategies) && inOrder(kTonemaps) &&
               inOrder(kQualities) && inOrder(kLightSamplings) && inOrder(kEnvironmentSamplings) &&
-              inOrder(kDepthOfFields) && inOrder(kSampleSequences) && inOrder(kBvhQualities) && inOrder(kDebugViews));
+              inOrder(kDepthOfFields) && inOrder(kSampleSequences) && inOrder(kPathKernels) && inOrder(kBvhQualities) &&
+              inOrder(kDebugViews));
 
 template <SettingsEnum E> std::string_view nameOf(E v) {
     const std::span<const NamedValue<E>> table = namedValues<E>();
@@ -110,6 +113,7 @@ PENUMBRA_NAMED_ENUM(Quality, kQualities, parseQuality)
 PENUMBRA_NAMED_ENUM(LightSampling, kLightSamplings, parseLightSampling)
 PENUMBRA_NAMED_ENUM(EnvironmentSampling, kEnvironmentSamplings, parseEnvironmentSampling)
 PENUMBRA_NAMED_ENUM(SampleSequence, kSampleSequences, parseSampleSequence)
+PENUMBRA_NAMED_ENUM(PathKernel, kPathKernels, parsePathKernel)
 PENUMBRA_NAMED_ENUM(DepthOfField, kDepthOfFields, parseDepthOfField)
 PENUMBRA_NAMED_ENUM(BvhQuality, kBvhQualities, parseBvhQuality)
 PENUMBRA_NAMED_ENUM(DebugView, kDebugViews, parseDebugView)

@@ -197,6 +197,16 @@ void Recorder::dispatchRaw(const Pipeline& p, const void* params, uint32_t bytes
     vkCmdDispatch(m_cmd, groups.x, groups.y, groups.z);
 }
 
+void Recorder::dispatchIndirectRaw(const Pipeline& p, const void* params, uint32_t bytes, const Bindings& b,
+                                   const Buffer& args, VkDeviceSize offset,
+                                   std::span<const VkDescriptorSet> extraSets) {
+    std::vector<Use> uses(b.uses().begin(), b.uses().end());
+    uses.push_back(Use::of(args, use::kIndirectRead));
+    require(uses);
+    bind(p, params, bytes, b, extraSets);
+    vkCmdDispatchIndirect(m_cmd, args.handle(), offset);
+}
+
 void Recorder::drawRaw(const Pipeline& p, const void* params, uint32_t bytes, const Bindings& b,
                        const RenderTargets& targets, uint32_t vertices, std::span<const VkDescriptorSet> extraSets) {
     std::vector<Use> uses(b.uses().begin(), b.uses().end());

@@ -122,6 +122,13 @@ public:
                   std::span<const VkDescriptorSet> extraSets = {}) {
         dispatchRaw(p, &params, sizeof(Params), b, groups, extraSets);
     }
+    // A dispatch whose group counts the device reads from `args` at `offset` (a
+    // VkDispatchIndirectCommand a shader wrote).
+    template <typename Params>
+    void dispatchIndirect(const Pipeline& p, const Params& params, const Bindings& b, const Buffer& args,
+                          VkDeviceSize offset, std::span<const VkDescriptorSet> extraSets = {}) {
+        dispatchIndirectRaw(p, &params, sizeof(Params), b, args, offset, extraSets);
+    }
     // A draw of `vertices` vertices (no vertex buffers) into `targets`, inside one rendering.
     template <typename Params>
     void draw(const Pipeline& p, const Params& params, const Bindings& b, const RenderTargets& targets,
@@ -138,6 +145,8 @@ public:
 private:
     void dispatchRaw(const Pipeline& p, const void* params, uint32_t bytes, const Bindings& b, glm::uvec3 groups,
                      std::span<const VkDescriptorSet> extraSets);
+    void dispatchIndirectRaw(const Pipeline& p, const void* params, uint32_t bytes, const Bindings& b,
+                             const Buffer& args, VkDeviceSize offset, std::span<const VkDescriptorSet> extraSets);
     void drawRaw(const Pipeline& p, const void* params, uint32_t bytes, const Bindings& b, const RenderTargets& targets,
                  uint32_t vertices, std::span<const VkDescriptorSet> extraSets);
     void bind(const Pipeline& p, const void* params, uint32_t bytes, const Bindings& b,

@@ -19,7 +19,8 @@ std::vector<vk::SpecConstant> PathTracePass::constants(const Variant& variant) {
                        {gpu::kSpecPathPunctualLights, uint32_t(variant.punctualLights)},
                        {gpu::kSpecPathEmitterSampling, uint32_t(variant.emitterSampling)},
                        {gpu::kSpecPathThinLens, uint32_t(variant.thinLens)},
-                       {gpu::kSpecPathSobol, uint32_t(variant.sobol)}});
+                       {gpu::kSpecPathSobol, uint32_t(variant.sobol)},
+                       {gpu::kSpecPathEnvironmentKind, variant.environmentKind}});
     return c;
 }
 

@@ -8,6 +8,7 @@
 #include "render/passes/gbuffer.h"
 #include "render/passes/pass.h"
 #include "shared/brdf.h"
+#include "shared/environment_gpu.h"
 #include "shared/normal_mapping.h"
 #include "shared/path_trace.h"
 #include "vk/recorder.h"
@@ -27,6 +28,7 @@ struct PathVariant {
     bool emitterSampling = true;     // light samples toward emissive triangles
     bool thinLens = true;            // camera rays from the lens (false: the pinhole's, as at aperture 0)
     bool sobol = false;              // Owen-scrambled Sobol samples (shared/random.h)
+    uint32_t environmentKind = gpu::kEnvironmentAnyKind; // the scene's (shared/environment_gpu.h)
     auto operator<=>(const PathVariant&) const = default;
 };
 

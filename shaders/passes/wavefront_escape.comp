@@ -1,0 +1,33 @@
+// Wavefront path tracer, escape kernel: paths whose ray left the scene see the environment:
+// the full one for camera rays, the lighting one after a bounce (a sun that a directional
+// light stands for is not counted twice), weighted against the light sample that could have
+// found the same direction by the power heuristic (shared/mis.h), or counted one way only
+// (kSampling).
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shared/wavefront.h"
+#define PENUMBRA_PATH_PARAMS WavefrontParams
+#include "lib/path.glsl"
+#include "lib/wavefront.glsl"
+
+void main() {
+    uint count = headsB[kWfQueueEscape].count;
+    wfCount(kWfKernelEscape, count);
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= count) return;
+    uint p = queues[kWfEntryEscape * params.capacity + i];
+    vec3 dir = rayDir[p].xyz;
+    vec3 radiance = radiances[p].xyz;
+    if (params.depth == 0u) {
+        radiance += environmentRadianceOf(environment, dir);
+    } else {
+        vec4 throughput = throughputs[p];
+        bool lastDelta = (pathCounts[p].w & kWfFlagDelta) != 0u;
+        const bool envLight = kEnvSampling != kEnvSamplingNone;
+        float weight = 1.0;
+        if (envLight && kSampling == kSamplingNee && !lastDelta) weight = 0.0;
+        if (envLight && kSampling == kSamplingMis && !lastDelta) weight = powerHeuristic(throughput.w, lightingPdf(dir));
+        radiance += throughput.xyz * environmentRadianceOf(lighting, dir) * weight;
+    }
+    radiances[p].xyz = radiance;
+}

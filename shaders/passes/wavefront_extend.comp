@@ -1,0 +1,23 @@
+// Wavefront path tracer, extend kernel: the closest hit of each queued path's ray through the
+// BVH (lib/bvh.glsl), then its classification (lib/wavefront.glsl): the escape queue, its
+// material's shade queue, or the end of the path past the interaction limit. The ray leaving
+// the last interaction is traced too, for the environment it may escape to.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shared/wavefront.h"
+#define PENUMBRA_PATH_PARAMS WavefrontParams
+#define PENUMBRA_PATH_NO_LIGHT_SAMPLES
+#include "lib/path.glsl"
+#include "lib/wavefront.glsl"
+
+void main() {
+    uint count = headsA[kWfQueueExtend].count;
+    wfCount(kWfKernelExtend, count);
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= count) return;
+    uint p = queues[kWfEntryExtend * params.capacity + i];
+    BvhHitGpu hit = bvhClosestHit(BvhRayGpu(rayOrigin[p].xyz, 0.0, rayDir[p].xyz, kBvhInfinity));
+    hits[p] = uvec4(hit.triangle, floatBitsToUint(hit.t), floatBitsToUint(hit.barycentrics));
+    pathCounts[p].xy += uvec2(1u, bvhNodeVisits);
+    classify(p, hit.triangle, params.depth);
+}

@@ -1,0 +1,178 @@
+// The wavefront path tracer (engine/src/render/passes/wavefront.h) against the megakernel:
+// the same paths, so the same bits of the mean, the variance and every counter, across the
+// settings that change the path code (qualities, light sampling modes, environment
+// strategies, samplers, normal strategies, compensation, clamp, depth limits, alpha cut-outs,
+// emitters). Every statistical test of path_trace_test.cpp runs on the megakernel (the
+// default on lavapipe); these equalities carry them over to the wavefront. Its kernel
+// statistics account for every path.
+#include <cstring>
+#include <functional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "gpu_test.h"
+#include "penumbra/renderer.h"
+#include "penumbra/scene.h"
+
+using namespace penumbra;
+
+namespace {
+
+class Wavefront : public test::GpuTest {};
+
+RenderSettings small(Quality q) {
+    RenderSettings s;
+    s.width = 32;
+    s.height = 20;
+    s.spp = 3;
+    s.seed = 5;
+    s.quality = q;
+    s.maxDepth = 5;
+    s.rouletteDepth = 2;
+    s.encoding = OutputEncoding::Linear;
+    s.readBackRadiance = true;
+    return s;
+}
+
+// The demo with one object cut out (alphaMode MASK below its cutoff) and one that emits, so the
+// alpha and emitter code runs too.
+Scene demoWithCutOutAndEmitter() {
+    Scene scene = makeDemoScene();
+    EXPECT_GE(scene.materials.size(), 3u);
+    scene.materials[1].alphaMode = AlphaMode::Mask;
+    scene.materials[1].alphaCutoff = 0.5f;
+    scene.materials[1].baseColorFactor.a = 0.25f;
+    scene.materials[2].emissiveFactor = glm::vec3(3.0f, 2.0f, 1.0f);
+    return scene;
+}
+
+bool sameBits(const ImageF& a, const ImageF& b) {
+    return a.pixels.size() == b.pixels.size() &&
+           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
+}
+
+void expectSame(const Scene& scene, RenderSettings s, const std::string& what) {
+    SCOPED_TRACE(what);
+    s.pathKernel = PathKernel::Megakernel;
+    auto mega = test::renderer().render(scene, s);
+    ASSERT_TRUE(mega) << mega.error().message;
+    s.pathKernel = PathKernel::Wavefront;
+    auto wave = test::renderer().render(scene, s);
+    ASSERT_TRUE(wave) << wave.error().message;
+    EXPECT_FALSE(mega->features.active(Effect::Wavefront));
+    EXPECT_TRUE(wave->features.active(Effect::Wavefront));
+    EXPECT_TRUE(mega->paths.kernels.empty());
+    EXPECT_FALSE(wave->paths.kernels.empty());
+    EXPECT_TRUE(sameBits(mega->mean, wave->mean)) << "the means differ";
+    EXPECT_TRUE(sameBits(mega->variance, wave->variance)) << "the variances differ";
+    EXPECT_EQ(mega->paths.paths, wave->paths.paths);
+    EXPECT_EQ(mega->paths.rays, wave->paths.rays);
+    EXPECT_EQ(mega->paths.nodeVisits, wave->paths.nodeVisits);
+    EXPECT_EQ(mega->paths.interactions, wave->paths.interactions);
+    EXPECT_EQ(mega->paths.rejected, wave->paths.rejected);
+    double sum = 0.0;
+    for (float v : wave->mean.pixels)
+        sum += v;
+    EXPECT_GT(sum, 0.0) << "a lit image";
+}
+
+} // namespace
+
+TEST_F(Wavefront, TracesTheMegakernelsPathsToTheBit) {
+    const Scene demo = makeDemoScene();
+    const Scene cutOut = demoWithCutOutAndEmitter();
+    const struct {
+        const char* name;
+        const Scene* scene;
+        Quality quality;
+        std::function<void(RenderSettings&)> change;
+    } cases[] = {
+        {"reference, thin lens", &demo, Quality::Reference, [](RenderSettings&) {}},
+        {"hybrid from the G-buffer", &demo, Quality::Hybrid, [](RenderSettings& s) { s.apertureRadius = 0.0f; }},
+        {"material samples only", &demo, Quality::Reference,
+         [](RenderSettings& s) { s.sampling = LightSampling::Brdf; }},
+        {"light samples only, depth 1", &demo, Quality::Reference,
+         [](RenderSettings& s) {
+             s.sampling = LightSampling::Nee;
+             s.maxDepth = 1;
+         }},
+        {"sphere environment samples, independent sampler", &demo, Quality::Reference,
+         [](RenderSettings& s) {
+             s.environmentSampling = EnvironmentSampling::Sphere;
+             s.sampleSequence = SampleSequence::Independent;
+         }},
+        {"microfacet normals", &demo, Quality::Reference,
+         [](RenderSettings& s) { s.normalStrategy = NormalStrategy::Microfacet; }},
+        {"switch normals, compensation, clamp", &demo, Quality::Reference,
+         [](RenderSettings& s) {
+             s.normalStrategy = NormalStrategy::Switch;
+             s.energyCompensation = true;
+             s.radianceClamp = 2.0f;
+         }},
+        {"cut-out and emitter, reference", &cutOut, Quality::Reference, [](RenderSettings&) {}},
+        {"cut-out and emitter, hybrid, MIS off", &cutOut, Quality::Hybrid,
+         [](RenderSettings& s) {
+             s.apertureRadius = 0.0f;
+             s.sampling = LightSampling::Nee;
+         }},
+    };
+    for (const auto& c : cases) {
+        RenderSettings s = small(c.quality);
+        c.change(s);
+        expectSame(*c.scene, s, c.name);
+    }
+}
+
+// Samples rendered 1 + 2 + 3 at a time are the bits of 6 in one call, on the wavefront too.
+TEST_F(Wavefront, AccumulatesAcrossCallsAsInOne) {
+    const Scene scene = makeDemoScene();
+    RenderSettings s = small(Quality::Reference);
+    s.pathKernel = PathKernel::Wavefront;
+    s.accumulate = true;
+    s.spp = 6;
+    auto prepared = test::renderer().prepare(scene);
+    ASSERT_TRUE(prepared) << prepared.error().message;
+    auto once = test::renderer().render(*prepared, s);
+    ASSERT_TRUE(once) << once.error().message;
+    auto other = test::renderer().prepare(scene);
+    ASSERT_TRUE(other) << other.error().message;
+    std::optional<RenderOutput> last;
+    for (uint32_t spp : {1u, 2u, 3u}) {
+        s.spp = spp;
+        auto out = test::renderer().render(*other, s);
+        ASSERT_TRUE(out) << out.error().message;
+        last = std::move(*out);
+    }
+    EXPECT_EQ(last->spp, 6u);
+    EXPECT_TRUE(sameBits(once->mean, last->mean));
+}
+
+// Every path starts and finishes once per sample; the kernels between them work on what the
+// queues held, never on more lanes than they launched.
+TEST_F(Wavefront, ItsStatisticsAccountForEveryPath) {
+    RenderSettings s = small(Quality::Reference);
+    s.pathKernel = PathKernel::Wavefront;
+    auto out = test::renderer().render(demoWithCutOutAndEmitter(), s);
+    ASSERT_TRUE(out) << out.error().message;
+    const uint64_t paths = uint64_t(s.width) * s.height * s.spp;
+    uint64_t shaded = 0, extended = 0, escaped = 0;
+    bool sawCutOut = false, sawEmissive = false;
+    for (const KernelStats& k : out->paths.kernels) {
+        SCOPED_TRACE(k.name + " " + k.key);
+        EXPECT_LE(k.items, k.lanes);
+        EXPECT_GT(k.dispatches, 0u);
+        if (k.name == "start" || k.name == "finish") EXPECT_EQ(k.items, paths);
+        if (k.name == "shade") shaded += k.items;
+        if (k.name == "extend") extended += k.items;
+        if (k.name == "escape") escaped += k.items;
+        sawCutOut |= k.key.find("alpha-mask") != std::string::npos;
+        sawEmissive |= k.key.find("emissive") != std::string::npos;
+    }
+    EXPECT_TRUE(sawCutOut && sawEmissive) << "the cut-out and the emitter have shade kernels of their own";
+    EXPECT_EQ(out->paths.interactions, shaded) << "one shade item per interaction";
+    // Every traced ray hits (a shade item, or past the depth limit) or escapes.
+    EXPECT_LE(escaped + shaded, extended + paths);
+    EXPECT_GT(escaped, 0u);
+    EXPECT_EQ(out->paths.rejected, 0u);
+}
