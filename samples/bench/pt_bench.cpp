@@ -3,6 +3,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "bench_util.h"
 #include "penumbra/image_io.h"
@@ -157,15 +159,20 @@ Result<void> runPtBench(const PtBenchOptions& o) {
     std::printf("penumbra-bench pt: device %s, the demo scene, 640x360, 1 sample per pixel, depth 4, MIS; fastest "
                 "of %u frames\n\n",
                 renderer->device().name.c_str(), o.frames);
-    std::printf("  %-34s %9s %8s %8s %11s %11s %9s %8s\n", "quality", "frame ms", "gbuffer", "path", "samples/s",
-                "rays/s", "visits/ray", "length");
+    std::printf("  %-46s %9s %8s %8s %11s %11s %9s %8s\n", "quality, path kernel", "frame ms", "gbuffer", "path",
+                "samples/s", "rays/s", "visits/ray", "length");
     const struct {
         const char* name;
         Quality quality;
         const PreparedScene* scene;
     } runs[] = {{"hybrid (pinhole: from the G-buffer)", Quality::Hybrid, &*pinholeScene},
                 {"reference (the demo's lens)", Quality::Reference, &*lensScene}};
+    // Each quality with both path kernels, their frames interleaved so that a busy machine
+    // slows both alike; the fastest frame of each.
+    const PathKernel kernels[] = {PathKernel::Megakernel, PathKernel::Wavefront};
     double hybridMs = 0.0;
+    std::vector<std::string> ratios;
+    std::vector<KernelStats> wavefrontKernels;
     for (const auto& run : runs) {
         RenderSettings s;
         s.width = 640;
@@ -174,23 +181,44 @@ Result<void> runPtBench(const PtBenchOptions& o) {
         s.maxDepth = 4;
         s.quality = run.quality;
         s.readBackRadiance = false;
-        double best = 1e30;
-        FrameTimings bestTimings;
-        PathStats bestPaths;
-        for (uint32_t f = 0; f < o.frames; ++f) {
-            s.seed = f;
-            auto out = renderer->render(*run.scene, s);
-            PENUMBRA_TRY(out);
-            const double ms = out->timings.renderMs + out->timings.readbackMs;
-            if (ms < best) best = ms, bestTimings = out->timings, bestPaths = out->paths;
+        double best[2] = {1e30, 1e30};
+        FrameTimings bestTimings[2];
+        PathStats bestPaths[2];
+        for (uint32_t f = 0; f < o.frames; ++f)
+            for (int k = 0; k < 2; ++k) {
+                s.seed = f;
+                s.pathKernel = kernels[k];
+                auto out = renderer->render(*run.scene, s);
+                PENUMBRA_TRY(out);
+                const double ms = out->timings.renderMs + out->timings.readbackMs;
+                if (ms < best[k]) best[k] = ms, bestTimings[k] = out->timings, bestPaths[k] = out->paths;
+            }
+        for (int k = 0; k < 2; ++k) {
+            const double paths = double(bestPaths[k].paths);
+            const std::string name = std::string(run.name) + ", " + std::string(toString(kernels[k]));
+            std::printf("  %-46s %9.1f %8.1f %8.1f %11.0f %11.0f %9.1f %8.2f\n", name.c_str(), best[k],
+                        passMs(bestTimings[k], "gbuffer"), passMs(bestTimings[k], "path"), paths / (best[k] / 1000.0),
+                        double(bestPaths[k].rays) / (best[k] / 1000.0),
+                        double(bestPaths[k].nodeVisits) / double(bestPaths[k].rays),
+                        double(bestPaths[k].interactions) / paths);
         }
-        if (run.quality == Quality::Hybrid) hybridMs = best;
-        const double paths = double(bestPaths.paths);
-        std::printf("  %-34s %9.1f %8.1f %8.1f %11.0f %11.0f %9.1f %8.2f\n", run.name, best,
-                    passMs(bestTimings, "gbuffer"), passMs(bestTimings, "path"), paths / (best / 1000.0),
-                    double(bestPaths.rays) / (best / 1000.0), double(bestPaths.nodeVisits) / double(bestPaths.rays),
-                    double(bestPaths.interactions) / paths);
+        char line[160];
+        std::snprintf(line, sizeof line, "  %-36s path pass, megakernel / wavefront: %.2fx", run.name,
+                      passMs(bestTimings[0], "path") / std::max(passMs(bestTimings[1], "path"), 1e-9));
+        ratios.push_back(line);
+        if (run.quality == Quality::Hybrid) hybridMs = std::min(best[0], best[1]);
+        if (run.quality == Quality::Reference) wavefrontKernels = bestPaths[1].kernels;
     }
+    std::printf("\nThe wavefront against the megakernel (same frames, interleaved; target 3x):\n");
+    for (const std::string& r : ratios)
+        std::printf("%s\n", r.c_str());
+    std::printf("\nThe wavefront's kernels, reference quality (one frame): what each ran\n");
+    std::printf("  %-8s %-28s %10s %12s %12s %9s\n", "kernel", "shade key", "dispatches", "paths", "lanes",
+                "occupancy");
+    for (const KernelStats& k : wavefrontKernels)
+        std::printf("  %-8s %-28s %10llu %12llu %12llu %9.3f\n", k.name.c_str(), k.key.c_str(),
+                    static_cast<unsigned long long>(k.dispatches), static_cast<unsigned long long>(k.items),
+                    static_cast<unsigned long long>(k.lanes), k.occupancy());
     std::printf("\nTarget: hybrid 1 spp at 640x360 in at most 200 ms: %.1f ms (%s).\n", hybridMs,
                 hybridMs <= 200.0 ? "met" : "not met");
     PENUMBRA_TRY(materialCosts(*renderer, *pinholeScene, o.frames));
