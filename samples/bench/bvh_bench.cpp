@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <thread>
 
 #include <sys/resource.h>
@@ -63,7 +64,7 @@ double agreement(const std::vector<gpu::BvhHitGpu>& a, const std::vector<gpu::Bv
     return a.empty() ? 1.0 : double(same) / double(a.size());
 }
 
-Result<void> buildBoth(const scene::TriangleMesh& mesh, const BvhBenchOptions& o, const EmbreeDevice& embree, Row& row,
+Result<void> buildBoth(const scene::TriangleMesh& mesh, const BvhBenchOptions& o, const EmbreeDevice* embree, Row& row,
                        accel::Bvh& ours) {
     accel::BvhBuildOptions build;
     build.threads = o.threads;
@@ -71,7 +72,8 @@ Result<void> buildBoth(const scene::TriangleMesh& mesh, const BvhBenchOptions& o
         auto bvh = accel::buildBvh(mesh.positions, mesh.indices, build);
         PENUMBRA_TRY(bvh);
         if (r == 0 || bvh->stats.buildMs < ours.stats.buildMs) ours = std::move(*bvh);
-        auto e = embreeBuildBvh(embree, mesh, build);
+        if (!embree) continue;
+        auto e = embreeBuildBvh(*embree, mesh, build);
         PENUMBRA_TRY(e);
         if (r == 0 || e->tree.stats.buildMs < row.embree.buildMs) row.embree = e->tree.stats;
     }
@@ -79,8 +81,8 @@ Result<void> buildBoth(const scene::TriangleMesh& mesh, const BvhBenchOptions& o
     return {};
 }
 
-// Fastest of `repeat` traces on the device and with Embree; keeps the device's hits.
-Result<std::vector<gpu::BvhHitGpu>> traceBoth(Device& d, const render::GpuBvh& gpuBvh, const EmbreeScene& scene,
+// Fastest of `repeat` traces on the device and with Embree (unless `scene` is null); keeps the device's hits.
+Result<std::vector<gpu::BvhHitGpu>> traceBoth(Device& d, const render::GpuBvh& gpuBvh, const EmbreeScene* scene,
                                               const std::vector<gpu::BvhRayGpu>& rays, uint32_t threads,
                                               uint32_t repeat, Row& row, int kind) {
     std::vector<gpu::BvhHitGpu> deviceHits, embreeHits(rays.size());
@@ -93,15 +95,17 @@ Result<std::vector<gpu::BvhHitGpu>> traceBoth(Device& d, const render::GpuBvh& g
         if (t->stackOverflows) return renderFailure("BVH trace reported a stack overflow");
         keepLeast(row.deviceMs[kind], t->ms, r);
         deviceHits = std::move(t->hits);
+        if (!scene) continue;
         cpu0 = processCpuMs();
-        keepLeast(row.embreeMs[kind], scene.intersect(rays, embreeHits, threads), r);
+        keepLeast(row.embreeMs[kind], scene->intersect(rays, embreeHits, threads), r);
         keepLeast(row.embreeCpuMs[kind], processCpuMs() - cpu0, r);
     }
-    row.agreement[kind] = agreement(deviceHits, embreeHits);
+    if (scene) row.agreement[kind] = agreement(deviceHits, embreeHits);
     return deviceHits;
 }
 
-Result<Row> benchSize(uint32_t triangles, const BvhBenchOptions& o, Device& d, const EmbreeDevice& embree) {
+Result<Row> benchSize(uint32_t triangles, const BvhBenchOptions& o, Device& d, const EmbreeDevice* embree,
+                      std::FILE* hitsOut) {
     Row row;
     const scene::TriangleMesh mesh = makeBenchMesh(triangles);
     row.triangles = mesh.triangleCount();
@@ -119,14 +123,24 @@ Result<Row> benchSize(uint32_t triangles, const BvhBenchOptions& o, Device& d, c
     row.flattenMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     auto gpuBvh = render::GpuBvh::upload(*d.ctx, *d.alloc, d.submitter, *flat);
     PENUMBRA_TRY(gpuBvh);
-    auto scene = EmbreeScene::create(embree, mesh);
-    PENUMBRA_TRY(scene);
-    row.commitMs = scene->commitMs;
+    std::optional<EmbreeScene> scene;
+    if (embree) {
+        auto created = EmbreeScene::create(*embree, mesh);
+        PENUMBRA_TRY(created);
+        row.commitMs = created->commitMs;
+        scene.emplace(std::move(*created));
+    }
+    const EmbreeScene* reference = scene ? &*scene : nullptr;
     const std::vector<gpu::BvhRayGpu> primary = primaryRays(o.width, o.height);
-    auto hits = traceBoth(d, *gpuBvh, *scene, primary, o.threads, o.repeat, row, 0);
+    auto hits = traceBoth(d, *gpuBvh, reference, primary, o.threads, o.repeat, row, 0);
     PENUMBRA_TRY(hits);
     const std::vector<gpu::BvhRayGpu> bounces = bounceRays(mesh, primary, *hits, 99);
-    PENUMBRA_TRY(traceBoth(d, *gpuBvh, *scene, bounces, o.threads, o.repeat, row, 1));
+    auto bounceHits = traceBoth(d, *gpuBvh, reference, bounces, o.threads, o.repeat, row, 1);
+    PENUMBRA_TRY(bounceHits);
+    if (hitsOut) {
+        std::fwrite(hits->data(), sizeof(gpu::BvhHitGpu), hits->size(), hitsOut);
+        std::fwrite(bounceHits->data(), sizeof(gpu::BvhHitGpu), bounceHits->size(), hitsOut);
+    }
     return row;
 }
 
@@ -146,6 +160,11 @@ double mrays(size_t rays, double ms) {
     return ms > 0.0 ? double(rays) / ms / 1e3 : 0.0;
 }
 
+// a / b, 0 without a b (Embree skipped).
+double ratio(double a, double b) {
+    return b > 0.0 ? a / b : 0.0;
+}
+
 void printTables(const std::vector<Row>& rows, const std::string& device, uint32_t threads) {
     std::printf("\nBuild (binary BVH, binned SAH, leaves <= 4, traversal:intersection cost 1:1; %u CPU threads; "
                 "fastest run)\n",
@@ -155,9 +174,9 @@ void printTables(const std::vector<Row>& rows, const std::string& device, uint32
     for (const Row& r : rows)
         std::printf("%10u | %9.1f %8.2f %7.3f %9u %5u %6.1f | %9.1f %8.2f %7.3f %9u %5u | %7.2f %7.3f\n", r.triangles,
                     r.ours.buildMs, r.triangles / r.ours.buildMs / 1e3, r.ours.sahCost, r.ours.nodeCount,
-                    r.ours.maxDepth, r.bytesPerTriangle, r.embree.buildMs, r.triangles / r.embree.buildMs / 1e3,
-                    r.embree.sahCost, r.embree.nodeCount, r.embree.maxDepth, r.ours.buildMs / r.embree.buildMs,
-                    r.ours.sahCost / r.embree.sahCost);
+                    r.ours.maxDepth, r.bytesPerTriangle, r.embree.buildMs, ratio(r.triangles, r.embree.buildMs) / 1e3,
+                    r.embree.sahCost, r.embree.nodeCount, r.embree.maxDepth, ratio(r.ours.buildMs, r.embree.buildMs),
+                    ratio(r.ours.sahCost, r.embree.sahCost));
     std::printf("\nClosest-hit traversal, Mrays/s: %s vs Embree rtcIntersect1 on %u CPU threads (fastest run)\n",
                 device.c_str(), threads);
     std::printf("%10s | %8s %8s | %9s %9s | %9s %9s | %7s %7s | %7s %7s\n", "triangles", "coh rays", "inc rays",
@@ -170,7 +189,7 @@ void printTables(const std::vector<Row>& rows, const std::string& device, uint32
         const double dc = mrays(r.rays[0], r.deviceMs[0]), di = mrays(r.rays[1], r.deviceMs[1]);
         const double ec = mrays(r.rays[0], r.embreeMs[0]), ei = mrays(r.rays[1], r.embreeMs[1]);
         std::printf("%10u | %8zu %8zu | %9.2f %9.2f | %9.2f %9.2f | %7.3f %7.3f | %6.2f%% %6.2f%%\n", r.triangles,
-                    r.rays[0], r.rays[1], dc, di, ec, ei, dc / ec, di / ei, 100.0 * r.agreement[0],
+                    r.rays[0], r.rays[1], dc, di, ec, ei, ratio(dc, ec), ratio(di, ei), 100.0 * r.agreement[0],
                     100.0 * r.agreement[1]);
     }
     std::printf("\nThe same per CPU-second (all threads: robust when other work shares the cores)\n");
@@ -180,7 +199,8 @@ void printTables(const std::vector<Row>& rows, const std::string& device, uint32
         if (!r.skipped.empty()) continue;
         const double dc = mrays(r.rays[0], r.deviceCpuMs[0]), di = mrays(r.rays[1], r.deviceCpuMs[1]);
         const double ec = mrays(r.rays[0], r.embreeCpuMs[0]), ei = mrays(r.rays[1], r.embreeCpuMs[1]);
-        std::printf("%10u | %9.2f %9.2f | %9.2f %9.2f | %7.3f %7.3f\n", r.triangles, dc, di, ec, ei, dc / ec, di / ei);
+        std::printf("%10u | %9.2f %9.2f | %9.2f %9.2f | %7.3f %7.3f\n", r.triangles, dc, di, ec, ei, ratio(dc, ec),
+                    ratio(di, ei));
     }
     std::printf("\nTargets: build x <= 1.5, SAH x <= 1.05, traversal x >= 0.3 (device rate / Embree rate)\n");
 }
@@ -192,21 +212,29 @@ Result<void> runBvhBench(const BvhBenchOptions& options) {
     if (o.threads == 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
     auto device = createDevice(o.device);
     PENUMBRA_TRY(device);
-    const EmbreeDevice embree(o.threads);
-    PENUMBRA_TRY(embree.check("rtcNewDevice"));
+    std::optional<EmbreeDevice> embreeDevice;
+    if (!o.deviceOnly) {
+        embreeDevice.emplace(o.threads);
+        PENUMBRA_TRY(embreeDevice->check("rtcNewDevice"));
+    }
+    const EmbreeDevice* embree = embreeDevice ? &*embreeDevice : nullptr;
     const std::string deviceName = (*device)->ctx->deviceInfo().name;
     std::printf("penumbra-bench bvh: device %s, %u CPU threads, Embree %d.%d.%d, %ux%u primary rays\n",
                 deviceName.c_str(), o.threads, RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, o.width,
                 o.height);
+    std::FILE* hitsOut = nullptr;
+    if (!o.hitsFile.empty() && !(hitsOut = std::fopen(o.hitsFile.c_str(), "wb")))
+        return badInput("penumbra-bench bvh: cannot write " + o.hitsFile);
     std::vector<Row> rows;
     for (uint32_t n : o.sizes) {
-        auto row = benchSize(n, o, **device, embree);
+        auto row = benchSize(n, o, **device, embree, hitsOut);
         PENUMBRA_TRY(row);
         std::printf("  %u triangles: built in %.1f ms (Embree %.1f ms, scene commit %.1f ms), flattened in %.1f ms\n",
                     row->triangles, row->ours.buildMs, row->embree.buildMs, row->commitMs, row->flattenMs);
         std::fflush(stdout);
         rows.push_back(std::move(*row));
     }
+    if (hitsOut && std::fclose(hitsOut) != 0) return renderFailure("penumbra-bench bvh: cannot write " + o.hitsFile);
     printTables(rows, deviceName, o.threads);
     return {};
 }

@@ -18,6 +18,8 @@ struct BvhBenchOptions {
     uint32_t repeat = 3;                                          // runs per measurement; the fastest counts
     uint32_t threads = 0;                                         // CPU threads, both sides; 0: all cores
     std::string device;                                           // Vulkan device override
+    std::string hitsFile;    // if set: every device hit (BvhHitGpu, sizes then coherent, incoherent), to compare builds
+    bool deviceOnly = false; // no Embree: the device's build and traces alone (instruction counts under callgrind)
 };
 
 Result<void> runBvhBench(const BvhBenchOptions& options);

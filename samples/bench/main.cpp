@@ -1,5 +1,6 @@
 // penumbra-bench: benchmarks, not tests. Subcommands:
-//   bvh [--sizes 10k,100k,1m,4m] [--rays WxH] [--repeat N] [--threads N] [--device NAME|INDEX]
+//   bvh [--sizes 10k,100k,1m,4m] [--rays WxH] [--repeat N] [--threads N] [--device NAME|INDEX] [--device-only]
+//       [--hits FILE]
 //   load FILE.gltf|.glb   load, world triangles, BVH build and GPU layout: times and peak memory
 //   passes [--frames N] [--device NAME|INDEX]   the demo's raster frame, per pass, at 640x360 and 1280x720
 //   pt [--frames N] [--no-converge] [--device NAME|INDEX]   path tracing: frame time, time to relMSE 1e-2
@@ -24,7 +25,7 @@ namespace {
 
 void usage() {
     std::fprintf(stderr, "usage: penumbra-bench bvh [--sizes 10k,100k,1m,4m] [--rays 512x512] [--repeat 3] "
-                         "[--threads N] [--device NAME|INDEX]\n"
+                         "[--threads N] [--device NAME|INDEX] [--device-only] [--hits FILE]\n"
                          "       penumbra-bench load FILE.gltf|.glb\n"
                          "       penumbra-bench passes [--frames 5] [--device NAME|INDEX]\n"
                          "       penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n"
@@ -52,6 +53,10 @@ uint32_t parseCount(std::string_view s) {
 bool parseOptions(int argc, char** argv, penumbra::bench::BvhBenchOptions& o) {
     for (int i = 2; i < argc; ++i) {
         const std::string_view a = argv[i];
+        if (a == "--device-only") {
+            o.deviceOnly = true;
+            continue;
+        }
         const char* value = i + 1 < argc ? argv[i + 1] : nullptr;
         if (!value) return false;
         ++i;
@@ -76,6 +81,8 @@ bool parseOptions(int argc, char** argv, penumbra::bench::BvhBenchOptions& o) {
             if (o.threads == 0 || o.threads > 256) return false;
         } else if (a == "--device") {
             o.device = value;
+        } else if (a == "--hits") {
+            o.hitsFile = value;
         } else {
             return false;
         }
