@@ -119,6 +119,7 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     vec3 safe = mix(d, mix(vec3(kBvhTinyDirection), vec3(-kBvhTinyDirection), lessThan(d, vec3(0.0))),
                     lessThan(abs(d), vec3(kBvhTinyDirection)));
     vec3 invDir = 1.0 / safe;
+    bool negX = invDir.x < 0.0, negY = invDir.y < 0.0, negZ = invDir.z < 0.0; // the near plane is hi
     uint flags = 0u;
     // Children waiting, with their entry distances. Each visit pushes at most three, and a
     // node at level k is visited with at most 3k entries below it: never more than kBvhStackSize.
@@ -129,13 +130,21 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     while (link != kBvhNoHit) {
         while (link != kBvhNoHit && !bvhIsLeaf(link)) {
             BvhNodeGpu n = bvhLoadNode(link);
-            BvhChildBoxes b = bvhChildBoxes(n);
-            // The four slab tests side by side (component k: child k).
-            vec4 tx0 = (b.loX - s.origin.x) * invDir.x, tx1 = (b.hiX - s.origin.x) * invDir.x;
-            vec4 ty0 = (b.loY - s.origin.y) * invDir.y, ty1 = (b.hiY - s.origin.y) * invDir.y;
-            vec4 tz0 = (b.loZ - s.origin.z) * invDir.z, tz1 = (b.hiZ - s.origin.z) * invDir.z;
-            vec4 tNear = bvhMax(bvhMax(bvhMin(tx0, tx1), bvhMin(ty0, ty1)), bvhMax(bvhMin(tz0, tz1), vec4(s.tMin)));
-            vec4 tFar = bvhMin(bvhMin(bvhMax(tx0, tx1), bvhMax(ty0, ty1)), bvhMax(tz0, tz1));
+            // The four slab tests side by side (component k: child k), each axis's near and far
+            // plane picked by the direction's sign (negX...): the same values as min and max of
+            // the two, since a child's lo <= hi and rounding keeps their order.
+            float cx = bvhCellSize(n.exponents, 0u), cy = bvhCellSize(n.exponents, 1u), cz = bvhCellSize(n.exponents, 2u);
+            uint nearXq = negX ? n.planesA.w : n.planesA.x, farXq = negX ? n.planesA.x : n.planesA.w;
+            uint nearYq = negY ? n.planesB.x : n.planesA.y, farYq = negY ? n.planesA.y : n.planesB.x;
+            uint nearZq = negZ ? n.planesB.y : n.planesA.z, farZq = negZ ? n.planesA.z : n.planesB.y;
+            vec4 nearX = (bvhDequantize(nearXq, n.origin.x, cx) - s.origin.x) * invDir.x;
+            vec4 farX = (bvhDequantize(farXq, n.origin.x, cx) - s.origin.x) * invDir.x;
+            vec4 nearY = (bvhDequantize(nearYq, n.origin.y, cy) - s.origin.y) * invDir.y;
+            vec4 farY = (bvhDequantize(farYq, n.origin.y, cy) - s.origin.y) * invDir.y;
+            vec4 nearZ = (bvhDequantize(nearZq, n.origin.z, cz) - s.origin.z) * invDir.z;
+            vec4 farZ = (bvhDequantize(farZq, n.origin.z, cz) - s.origin.z) * invDir.z;
+            vec4 tNear = bvhMax(bvhMax(nearX, nearY), bvhMax(nearZ, vec4(s.tMin)));
+            vec4 tFar = bvhMin(bvhMin(farX, farY), farZ);
             tFar = bvhMin(tFar * mix(vec4(1.0 / kBvhFarSlack), vec4(kBvhFarSlack), greaterThanEqual(tFar, vec4(0.0))),
                           vec4(s.tBest));
             bvec4 enter = bvec4(uvec4(lessThanEqual(tNear, tFar)) & uvec4(notEqual(n.child, uvec4(kBvhEmptyChild))));
