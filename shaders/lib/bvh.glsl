@@ -5,8 +5,10 @@
 //   + kBvhBindNodes      bvhNodeTexels:     BvhNodeGpu, kBvhNodeTexels texels each
 //   + kBvhBindTriangles  bvhTriangleTexels: BvhTriangleGpu, kBvhTriangleTexels texels each
 // One 4-wide node read per visit, nearest child first; the others (inner nodes or leaves)
-// are pushed farthest first with their entry distances, and skipped on pop once a closer
-// hit is known.
+// are pushed farthest first. Entries carry no entry distance and are not culled on pop: on
+// lavapipe, storing the distances and looping over culled entries cost more than the node
+// visits the culling saved (a popped node beyond tBest enters no child: its far distances are
+// clamped to tBest).
 // PENUMBRA_BVH_STACK_SIZE (default kBvhStackSize) exists so a test can shrink the stack
 // and see overflows reported; with the default the builder's depth bound rules them out.
 // With PENUMBRA_BVH_COUNT_VISITS defined, every node read adds 1 to the invocation's
@@ -100,13 +102,13 @@ bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
     return found;
 }
 
-// Pops the nearest-pushed entry whose box starts no later than tBest, or kBvhNoHit. A macro
-// so the stack arrays are not copied in and out of a function.
+// Pops the top entry, or kBvhNoHit from an empty stack. A macro so the stack array is not
+// copied in and out of a function; straight-line code, not a loop (lavapipe runs a loop's
+// body once more than its lanes need).
 #define PENUMBRA_BVH_POP(link)                                                                                         \
-    link = kBvhNoHit;                                                                                                  \
-    while (link == kBvhNoHit && sp > 0u) {                                                                             \
-        --sp;                                                                                                          \
-        if (stackT[sp] <= s.tBest) link = stack[sp];                                                                   \
+    {                                                                                                                  \
+        link = sp > 0u ? stack[max(sp, 1u) - 1u] : kBvhNoHit;                                                          \
+        sp = max(sp, 1u) - 1u;                                                                                         \
     }
 
 // Closest hit, or (anyHit) the first hit found. Call with a constant anyHit: the
@@ -121,10 +123,9 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     vec3 invDir = 1.0 / safe;
     bool negX = invDir.x < 0.0, negY = invDir.y < 0.0, negZ = invDir.z < 0.0; // the near plane is hi
     uint flags = 0u;
-    // Children waiting, with their entry distances. Each visit pushes at most three, and a
-    // node at level k is visited with at most 3k entries below it: never more than kBvhStackSize.
+    // Children waiting. Each visit pushes at most three, and a node at level k is visited with
+    // at most 3k entries below it: never more than kBvhStackSize.
     uint stack[PENUMBRA_BVH_STACK_SIZE + 2];
-    float stackT[PENUMBRA_BVH_STACK_SIZE + 2];
     uint sp = 0u;
     uint link = 0u; // the root: an inner node
     while (link != kBvhNoHit) {
@@ -174,11 +175,8 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
                 flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
                 waiting = PENUMBRA_BVH_STACK_SIZE - sp;
             }
-            stackT[sp] = waiting == 3u ? t[3] : (waiting == 2u ? t[2] : t[1]);
             stack[sp] = waiting == 3u ? c[3] : (waiting == 2u ? c[2] : c[1]);
-            stackT[sp + 1u] = waiting == 3u ? t[2] : t[1];
             stack[sp + 1u] = waiting == 3u ? c[2] : c[1];
-            stackT[sp + 2u] = t[1];
             stack[sp + 2u] = c[1];
             sp += waiting;
             link = t[0] < kBvhInfinity ? c[0] : kBvhNoHit;
