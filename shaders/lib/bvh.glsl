@@ -87,7 +87,8 @@ bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
     uint first = link & kBvhFirstMask;
     uint end = first + ((link >> kBvhCountShift) & 7u);
     bool found = false;
-    for (uint i = first; i < end; ++i) {
+    uint i = first;
+    do { // a leaf holds at least one triangle
         vec3 v0 = uintBitsToFloat(bvhTriangleTexel(i, 0u).xyz);
         vec3 v1 = uintBitsToFloat(bvhTriangleTexel(i, 1u).xyz);
         vec3 v2 = uintBitsToFloat(bvhTriangleTexel(i, 2u).xyz);
@@ -98,7 +99,8 @@ bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
             s.barycentrics = h.barycentrics;
             found = true;
         }
-    }
+        ++i;
+    } while (i < end);
     return found;
 }
 
@@ -128,8 +130,11 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     uint stack[PENUMBRA_BVH_STACK_SIZE + 2];
     uint sp = 0u;
     uint link = 0u; // the root: an inner node
-    while (link != kBvhNoHit) {
-        while (link != kBvhNoHit && !bvhIsLeaf(link)) {
+    // Loops test at the end (do-while): lavapipe runs a loop until no lane is left in it, so a
+    // test at the start costs one more pass over the body, with every lane masked off.
+    do {
+        do {
+            if (link == kBvhNoHit || bvhIsLeaf(link)) continue; // a lane that starts at a leaf
             BvhNodeGpu n = bvhLoadNode(link);
             // The four slab tests side by side (component k: child k), each axis's near and far
             // plane picked by the direction's sign (negX...): the same values as min and max of
@@ -181,11 +186,11 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
             sp += waiting;
             link = t[0] < kBvhInfinity ? c[0] : kBvhNoHit;
             if (link == kBvhNoHit) PENUMBRA_BVH_POP(link)
-        }
+        } while (link != kBvhNoHit && !bvhIsLeaf(link));
         if (link == kBvhNoHit) break;
         if (bvhIntersectLeaf(link, s) && anyHit) break;
         PENUMBRA_BVH_POP(link)
-    }
+    } while (link != kBvhNoHit);
     uint triangle = s.index == kBvhNoHit ? kBvhNoHit : bvhTriangleTexel(s.index, 0u).w;
     return BvhHitGpu(triangle, s.index == kBvhNoHit ? ray.tMax : s.tBest, s.barycentrics, flags);
 }
