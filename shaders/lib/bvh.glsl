@@ -82,12 +82,12 @@ struct BvhTraceState {
     vec2 barycentrics;
 };
 
-// Tests a leaf's triangles; true when one of them is hit (and shortens tBest).
-bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
-    uint first = link & kBvhFirstMask;
-    uint end = first + ((link >> kBvhCountShift) & 7u);
+// Tests the triangles of leaf `a`, then those of leaf `b` (kBvhNoHit: none), in one loop;
+// true when one of them is hit (and shortens tBest).
+bool bvhIntersectLeaves(uint a, uint b, inout BvhTraceState s) {
+    uint i = a & kBvhFirstMask;
+    uint end = i + ((a >> kBvhCountShift) & 7u);
     bool found = false;
-    uint i = first;
     do { // a leaf holds at least one triangle
         vec3 v0 = uintBitsToFloat(bvhTriangleTexel(i, 0u).xyz);
         vec3 v1 = uintBitsToFloat(bvhTriangleTexel(i, 1u).xyz);
@@ -100,6 +100,11 @@ bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
             found = true;
         }
         ++i;
+        if (i == end && b != kBvhNoHit) {
+            i = b & kBvhFirstMask;
+            end = i + ((b >> kBvhCountShift) & 7u);
+            b = kBvhNoHit;
+        }
     } while (i < end);
     return found;
 }
@@ -115,8 +120,11 @@ bool bvhIntersectLeaf(uint link, inout BvhTraceState s) {
 
 // Closest hit, or (anyHit) the first hit found. Call with a constant anyHit: the
 // compiler then removes the other variant's code. "While-while" (Aila, Laine 2009): the
-// inner loop walks inner nodes until this ray reaches a leaf, so the 8 SIMD lanes of
-// lavapipe test their leaves together instead of each lane's leaf stalling the others.
+// inner loop walks inner nodes, putting off the first two leaves this ray reaches, so the
+// 8 SIMD lanes of lavapipe test their leaves together instead of each lane's leaf stalling
+// the others. Leaves are still tested in the order the walk reaches them; a put-off leaf
+// only lets the walk go on with an older (larger) tBest, so it may read nodes and test
+// leaves that a nearer hit would have ruled out, never fewer.
 BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     BvhTraceState s = BvhTraceState(ray.origin, rayShear(ray.direction), ray.tMin, ray.tMax, kBvhNoHit, vec2(0.0));
     vec3 d = ray.direction;
@@ -133,30 +141,45 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
     // Loops test at the end (do-while): lavapipe runs a loop until no lane is left in it, so a
     // test at the start costs one more pass over the body, with every lane masked off.
     do {
+        // Up to two leaves reached are put off while the walk goes on, and tested together
+        // when every lane has put off two (or is done): the lanes then test leaves side by
+        // side instead of each lane's leaf stopping the others' node visits (Aila, Laine
+        // 2009, "speculative traversal", here without a vote across lanes).
+        uint leafA = kBvhNoHit, leafB = kBvhNoHit;
+        bool walking;
         do {
-            if (link == kBvhNoHit || bvhIsLeaf(link)) continue; // a lane that starts at a leaf
-            BvhNodeGpu n = bvhLoadNode(link);
-            // The four slab tests side by side (component k: child k), each axis's near and far
-            // plane picked by the direction's sign (negX...): the same values as min and max of
-            // the two, since a child's lo <= hi and rounding keeps their order.
-            float cx = bvhCellSize(n.exponents, 0u), cy = bvhCellSize(n.exponents, 1u), cz = bvhCellSize(n.exponents, 2u);
-            uint nearXq = negX ? n.planesA.w : n.planesA.x, farXq = negX ? n.planesA.x : n.planesA.w;
-            uint nearYq = negY ? n.planesB.x : n.planesA.y, farYq = negY ? n.planesA.y : n.planesB.x;
-            uint nearZq = negZ ? n.planesB.y : n.planesA.z, farZq = negZ ? n.planesA.z : n.planesB.y;
-            vec4 nearX = (bvhDequantize(nearXq, n.origin.x, cx) - s.origin.x) * invDir.x;
-            vec4 farX = (bvhDequantize(farXq, n.origin.x, cx) - s.origin.x) * invDir.x;
-            vec4 nearY = (bvhDequantize(nearYq, n.origin.y, cy) - s.origin.y) * invDir.y;
-            vec4 farY = (bvhDequantize(farYq, n.origin.y, cy) - s.origin.y) * invDir.y;
-            vec4 nearZ = (bvhDequantize(nearZq, n.origin.z, cz) - s.origin.z) * invDir.z;
-            vec4 farZ = (bvhDequantize(farZq, n.origin.z, cz) - s.origin.z) * invDir.z;
-            vec4 tNear = bvhMax(bvhMax(nearX, nearY), bvhMax(nearZ, vec4(s.tMin)));
-            vec4 tFar = bvhMin(bvhMin(farX, farY), farZ);
-            tFar = bvhMin(tFar * mix(vec4(1.0 / kBvhFarSlack), vec4(kBvhFarSlack), greaterThanEqual(tFar, vec4(0.0))),
-                          vec4(s.tBest));
-            bvec4 enter = bvec4(uvec4(lessThanEqual(tNear, tFar)) & uvec4(notEqual(n.child, uvec4(kBvhEmptyChild))));
-            vec4 t = mix(vec4(kBvhInfinity), tNear, enter);
-            uvec4 c = n.child;
-            // Sort the four by entry distance (a miss, kBvhInfinity, sorts last): 5 exchanges.
+            if (link != kBvhNoHit && bvhIsLeaf(link) && leafB == kBvhNoHit) {
+                if (leafA == kBvhNoHit)
+                    leafA = link;
+                else
+                    leafB = link;
+                PENUMBRA_BVH_POP(link)
+            }
+            if (link != kBvhNoHit && !bvhIsLeaf(link)) {
+                BvhNodeGpu n = bvhLoadNode(link);
+                // The four slab tests side by side (component k: child k), each axis's near and far
+                // plane picked by the direction's sign (negX...): the same values as min and max of
+                // the two, since a child's lo <= hi and rounding keeps their order.
+                float cx = bvhCellSize(n.exponents, 0u), cy = bvhCellSize(n.exponents, 1u);
+                float cz = bvhCellSize(n.exponents, 2u);
+                uint nearXq = negX ? n.planesA.w : n.planesA.x, farXq = negX ? n.planesA.x : n.planesA.w;
+                uint nearYq = negY ? n.planesB.x : n.planesA.y, farYq = negY ? n.planesA.y : n.planesB.x;
+                uint nearZq = negZ ? n.planesB.y : n.planesA.z, farZq = negZ ? n.planesA.z : n.planesB.y;
+                vec4 nearX = (bvhDequantize(nearXq, n.origin.x, cx) - s.origin.x) * invDir.x;
+                vec4 farX = (bvhDequantize(farXq, n.origin.x, cx) - s.origin.x) * invDir.x;
+                vec4 nearY = (bvhDequantize(nearYq, n.origin.y, cy) - s.origin.y) * invDir.y;
+                vec4 farY = (bvhDequantize(farYq, n.origin.y, cy) - s.origin.y) * invDir.y;
+                vec4 nearZ = (bvhDequantize(nearZq, n.origin.z, cz) - s.origin.z) * invDir.z;
+                vec4 farZ = (bvhDequantize(farZq, n.origin.z, cz) - s.origin.z) * invDir.z;
+                vec4 tNear = bvhMax(bvhMax(nearX, nearY), bvhMax(nearZ, vec4(s.tMin)));
+                vec4 tFar = bvhMin(bvhMin(farX, farY), farZ);
+                vec4 slack = mix(vec4(1.0 / kBvhFarSlack), vec4(kBvhFarSlack), greaterThanEqual(tFar, vec4(0.0)));
+                tFar = bvhMin(tFar * slack, vec4(s.tBest));
+                uvec4 real = uvec4(notEqual(n.child, uvec4(kBvhEmptyChild)));
+                bvec4 enter = bvec4(uvec4(lessThanEqual(tNear, tFar)) & real);
+                vec4 t = mix(vec4(kBvhInfinity), tNear, enter);
+                uvec4 c = n.child;
+                // Sort the four by entry distance (a miss, kBvhInfinity, sorts last): 5 exchanges.
 #define PENUMBRA_BVH_SORT(i, j)                                                                                        \
     if (t[j] < t[i]) {                                                                                                 \
         float tt = t[i];                                                                                               \
@@ -166,30 +189,31 @@ BvhHitGpu bvhTrace(BvhRayGpu ray, bool anyHit) {
         c[i] = c[j];                                                                                                   \
         c[j] = cc;                                                                                                     \
     }
-            PENUMBRA_BVH_SORT(0, 1)
-            PENUMBRA_BVH_SORT(2, 3)
-            PENUMBRA_BVH_SORT(0, 2)
-            PENUMBRA_BVH_SORT(1, 3)
-            PENUMBRA_BVH_SORT(1, 2)
+                PENUMBRA_BVH_SORT(0, 1)
+                PENUMBRA_BVH_SORT(2, 3)
+                PENUMBRA_BVH_SORT(0, 2)
+                PENUMBRA_BVH_SORT(1, 3)
+                PENUMBRA_BVH_SORT(1, 2)
 #undef PENUMBRA_BVH_SORT
-            // Children 1..3 that are entered wait on the stack, farthest deepest, so the nearest
-            // is popped first. All three slots are written without branching (lavapipe stores
-            // per lane either way); sp then moves past the entered ones only.
-            uint waiting = uint(t[1] < kBvhInfinity) + uint(t[2] < kBvhInfinity) + uint(t[3] < kBvhInfinity);
-            if (sp + waiting > PENUMBRA_BVH_STACK_SIZE) {
-                flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
-                waiting = PENUMBRA_BVH_STACK_SIZE - sp;
+                // Children 1..3 that are entered wait on the stack, farthest deepest, so the nearest
+                // is popped first. All three slots are written without branching (lavapipe stores
+                // per lane either way); sp then moves past the entered ones only.
+                uint waiting = uint(t[1] < kBvhInfinity) + uint(t[2] < kBvhInfinity) + uint(t[3] < kBvhInfinity);
+                if (sp + waiting > PENUMBRA_BVH_STACK_SIZE) {
+                    flags |= kBvhFlagStackOverflow; // not reachable with the builder's depth bound
+                    waiting = PENUMBRA_BVH_STACK_SIZE - sp;
+                }
+                stack[sp] = waiting == 3u ? c[3] : (waiting == 2u ? c[2] : c[1]);
+                stack[sp + 1u] = waiting == 3u ? c[2] : c[1];
+                stack[sp + 2u] = c[1];
+                sp += waiting;
+                link = t[0] < kBvhInfinity ? c[0] : kBvhNoHit;
+                if (link == kBvhNoHit) PENUMBRA_BVH_POP(link)
             }
-            stack[sp] = waiting == 3u ? c[3] : (waiting == 2u ? c[2] : c[1]);
-            stack[sp + 1u] = waiting == 3u ? c[2] : c[1];
-            stack[sp + 2u] = c[1];
-            sp += waiting;
-            link = t[0] < kBvhInfinity ? c[0] : kBvhNoHit;
-            if (link == kBvhNoHit) PENUMBRA_BVH_POP(link)
-        } while (link != kBvhNoHit && !bvhIsLeaf(link));
-        if (link == kBvhNoHit) break;
-        if (bvhIntersectLeaf(link, s) && anyHit) break;
-        PENUMBRA_BVH_POP(link)
+            walking = link != kBvhNoHit && (!bvhIsLeaf(link) || leafB == kBvhNoHit);
+        } while (walking);
+        if (leafA == kBvhNoHit) break; // then link is kBvhNoHit: the walk is over
+        if (bvhIntersectLeaves(leafA, leafB, s) && anyHit) break;
     } while (link != kBvhNoHit);
     uint triangle = s.index == kBvhNoHit ? kBvhNoHit : bvhTriangleTexel(s.index, 0u).w;
     return BvhHitGpu(triangle, s.index == kBvhNoHit ? ray.tMax : s.tBest, s.barycentrics, flags);
