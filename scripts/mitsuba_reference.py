@@ -93,6 +93,36 @@ def ggx_conductor(name, roughness):
     return {"name": name, "kind": "ggx_conductor", "roughness": roughness}
 
 
+def lamp(name, radiance):
+    """An emitter: black Lambert (it reflects nothing) of emitted radiance `radiance` (linear
+    RGB): glTF emissiveFactor radiance / s with KHR_materials_emissive_strength s, the largest
+    component (factor and strength exact for these values)."""
+    return {"name": name, "kind": "lambert", "color": [0.0, 0.0, 0.0], "emission": list(radiance)}
+
+
+def room_walls(lo, hi, materials):
+    """The six walls of the box lo..hi as quads facing inward (corners counter-clockwise seen
+    from inside); materials: floor, ceiling, back (-z), front (+z), left (-x), right (+x)."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    corners = {
+        "floor": [[x0, y0, z0], [x0, y0, z1], [x1, y0, z1], [x1, y0, z0]],
+        "ceiling": [[x0, y1, z0], [x1, y1, z0], [x1, y1, z1], [x0, y1, z1]],
+        "back": [[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0]],
+        "front": [[x0, y0, z1], [x0, y1, z1], [x1, y1, z1], [x1, y0, z1]],
+        "left": [[x0, y0, z0], [x0, y1, z0], [x0, y1, z1], [x0, y0, z1]],
+        "right": [[x1, y0, z0], [x1, y0, z1], [x1, y1, z1], [x1, y1, z0]],
+    }
+    return [{"name": f"wall_{w}", "corners": c, "material": materials[w]} for w, c in corners.items()]
+
+
+def ceiling_lamp(center, half_x, half_z, material):
+    """A horizontal quad at center facing down (-y)."""
+    x, y, z = center
+    return {"name": "lamp", "corners": [[x - half_x, y, z - half_z], [x + half_x, y, z - half_z],
+                                        [x + half_x, y, z + half_z], [x - half_x, y, z + half_z]],
+            "material": material}
+
+
 STAGE_ENV = "../shared/assets/env/StageEnvLatLong.exr"  # relative to the repo root
 ORIENTATION_ENV = "tests/data/env/OrientationLatLong.exr"
 
@@ -147,6 +177,33 @@ SCENES = {
         ],
         "reference_spp": 16384, "sweep_max_spp": 4096,
     },
+    "cornell_box": {
+        "description": "A closed Cornell-style room (2 x 2 x 2 m, six Lambert walls: red left, green "
+                       "right, the others white) lit only by a 0.5 x 0.5 m lamp 2 cm below the ceiling "
+                       "facing down (radiance 16, 12, 8), with a pale blue Lambert sphere and a GGX "
+                       "conductor F0 = 1 at roughness 0.3; no environment, camera inside, pinhole.",
+        # Closed, so no path escapes: every path runs until max depth or roulette, the scene that
+        # shows the per-bounce cost. Roulette from interaction 5 in both renderers (Mitsuba's
+        # default rr_depth, the same rule as Penumbra's --roulette-depth 5).
+        "settings": {
+            "width": 128, "height": 128, "max_depth": 16, "roulette_depth": 5,
+            "environment": {"kind": "none"},
+            "aperture_radius": 0.0, "focus_distance": 1.97,
+        },
+        "camera": {"position": [0.0, 1.0, 0.97], "target": [0.0, 0.8, -1.0], "yfov_degrees": 68.0},
+        "materials": [lambert("white", [0.725, 0.71, 0.68]), lambert("red", [0.63, 0.065, 0.05]),
+                      lambert("green", [0.14, 0.45, 0.091]), lambert("pale_blue", [0.25, 0.45, 0.75]),
+                      ggx_conductor("metal_r03", 0.3), lamp("lamp", [16.0, 12.0, 8.0])],
+        "quads": room_walls([-1.0, 0.0, -1.0], [1.0, 2.0, 1.0],
+                            {"floor": "white", "ceiling": "white", "back": "white", "front": "white",
+                             "left": "red", "right": "green"})
+                 + [ceiling_lamp([0.0, 1.98, 0.0], 0.25, 0.25, "lamp")],
+        "spheres": [
+            {"center": [-0.45, 0.4, -0.5], "radius": 0.4, "material": "pale_blue"},
+            {"center": [0.45, 0.33, -0.45], "radius": 0.33, "material": "metal_r03"},
+        ],
+        "reference_spp": 4096, "sweep_max_spp": 512,
+    },
 }
 
 QUICK = {"size": 32, "reference_spp": 64, "sweep_max_spp": 16, "trial_spp": 4, "seeds": 2}
@@ -184,6 +241,19 @@ def ground_quad(half):
     p = np.array([[-half, 0, -half], [-half, 0, half], [half, 0, half], [half, 0, -half]], np.float32)
     n = np.tile(np.array([[0, 1, 0]], np.float32), (4, 1))
     return p, n, np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
+
+
+def quad(corners):
+    """A planar quad from four corners counter-clockwise seen from the front: two triangles,
+    the normal of their winding at every corner."""
+    p = np.array(corners, np.float32)
+    n = np.cross(p[1] - p[0], p[2] - p[0]).astype(np.float64)
+    n /= np.linalg.norm(n)
+    assert abs(float(np.dot(p[3] - p[0], n))) < 1e-6, "quad not planar"
+    idx = np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
+    for t in idx:  # both triangles wound the same way
+        assert np.dot(np.cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]), n) > 0, "quad winding"
+    return p, np.tile(n.astype(np.float32), (4, 1)), idx
 
 
 def look_at_quaternion(position, target):
@@ -247,6 +317,14 @@ class GltfBuilder:
             g = {"name": m["name"],
                  "pbrMetallicRoughness": {"baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 1.0,
                                           "roughnessFactor": m["roughness"]}}
+        if "emission" in m:
+            strength = max(1.0, max(m["emission"]))
+            g["emissiveFactor"] = [c / strength for c in m["emission"]]
+            if strength != 1.0:
+                g.setdefault("extensions", {})["KHR_materials_emissive_strength"] = {"emissiveStrength": strength}
+                self.doc.setdefault("extensionsUsed", [])
+                if "KHR_materials_emissive_strength" not in self.doc["extensionsUsed"]:
+                    self.doc["extensionsUsed"].append("KHR_materials_emissive_strength")
         self.doc["materials"].append(g)
         return len(self.doc["materials"]) - 1
 
@@ -292,8 +370,13 @@ def write_scene(name: str, spec: dict, folder: Path) -> Path:
     mats = {m["name"]: b.material(m) for m in spec["materials"]}
     sp, sn, si = uv_sphere()
     sphere_acc = (b.vec3(sp, True), b.vec3(sn), b.indices(si))
-    gp, gn, gi = ground_quad(spec["ground"]["half_size"])
-    ground_acc = (b.vec3(gp, True), b.vec3(gn), b.indices(gi))
+    if "ground" in spec:
+        gp, gn, gi = ground_quad(spec["ground"]["half_size"])
+        ground_acc = (b.vec3(gp, True), b.vec3(gn), b.indices(gi))
+    quad_acc = []
+    for q in spec.get("quads", []):
+        qp, qn, qi = quad(q["corners"])
+        quad_acc.append((b.vec3(qp, True), b.vec3(qn), b.indices(qi)))
 
     def mesh(mname, acc, material):
         b.doc["meshes"].append({"name": mname, "primitives": [
@@ -303,7 +386,10 @@ def write_scene(name: str, spec: dict, folder: Path) -> Path:
     s = spec["settings"]
     cam = spec["camera"]
     b.camera("camera", cam["position"], cam["target"], math.radians(cam["yfov_degrees"]), s["width"] / s["height"])
-    b.node({"name": "ground", "mesh": mesh("ground", ground_acc, spec["ground"]["material"])})
+    if "ground" in spec:
+        b.node({"name": "ground", "mesh": mesh("ground", ground_acc, spec["ground"]["material"])})
+    for q, acc in zip(spec.get("quads", []), quad_acc):
+        b.node({"name": q["name"], "mesh": mesh(q["name"], acc, q["material"])})
     for k, sph in enumerate(spec["spheres"]):
         r = float(sph["radius"])
         b.node({"name": f"sphere{k}_{sph['material']}", "mesh": mesh(f"sphere{k}", sphere_acc, sph["material"]),
