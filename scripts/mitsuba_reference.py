@@ -12,7 +12,8 @@ Run it through scripts/mitsuba-reference.sh, which provides build/mitsuba-venv (
                        and print the relMSE against Mitsuba's reference.exr in DIR
   --check-conventions  the convention checks: lat-long orientation and rotation
                        (OrientationLatLong.exr seen along the six axes), depth counting,
-                       mirroring, field of view and thin lens, each Penumbra vs Mitsuba
+                       mirroring, field of view and thin lens, depth counting and sidedness
+                       of an area light, each Penumbra vs Mitsuba
   --check-samplers     each Mitsuba sampler's converged mean against the independent
                        sampler's (ldsampler is biased here, so the reference never uses it)
 
@@ -20,11 +21,20 @@ The scenes use only materials both renderers define identically (see
 tests/data/accuracy/README.md): Lambert (glTF metallic 0 with KHR_materials_specular
 specularFactor 0) -> Mitsuba `diffuse`; a GGX conductor with F0 = 1 (base colour 1, metallic
 1, roughness r) -> `roughconductor`, material "none", ggx, alpha = r^2, visible-normal
-sampling, separable Smith G as Penumbra's default `--brdf ggx`.
+sampling, separable Smith G as Penumbra's default `--brdf ggx`. An emitter (a lamp) is a
+black Lambert with glTF emissiveFactor x KHR_materials_emissive_strength -> the same
+`diffuse` with an `area` emitter of that radiance.
 
 Conventions mapped here (verified by --check-conventions):
-  * depth: Penumbra's --max-depth counts surface interactions, Mitsuba's max_depth path
-    vertices: Mitsuba max_depth = Penumbra max depth + 1;
+  * depth: Penumbra's --max-depth counts surface interactions, an emitter hit among them but
+    not an escape to the environment; Mitsuba's max_depth counts path segments. So Mitsuba
+    max_depth = Penumbra max depth + 1 in an environment-lit scene, = Penumbra's in a scene lit
+    by emitters alone (a scene with both has no single mapping and is refused);
+  * roulette: where a scene sets roulette_depth R, Penumbra's --roulette-depth R and Mitsuba's
+    rr_depth R are the same rule (survival min(max throughput, 0.95) after interaction R on);
+  * emitters: Penumbra's shine from both sides (whatever glTF's doubleSided), Mitsuba's area
+    emitters from the front only, so each emitting mesh gets a back-facing copy 0.1 mm behind
+    it with the same radiance;
   * camera: Penumbra looks along the node's -z with its +y up and aspect = width / height;
     Mitsuba's look_at(origin, origin + forward, up), fov_axis "y", box filter (Penumbra
     jitters uniformly in the pixel);
@@ -464,17 +474,21 @@ def read_gltf(path: Path, camera_index: int = 0) -> dict:
         if any(key in m for key in ("normalTexture", "occlusionTexture", "emissiveTexture")) or \
                 any(key in pbr for key in ("baseColorTexture", "metallicRoughnessTexture")):
             die(f"{path}: material '{name}' has textures; the benchmark's materials have none")
-        if any(v != 0 for v in m.get("emissiveFactor", [0, 0, 0])):
-            die(f"{path}: material '{name}' emits; the benchmark's materials do not")
         base = [float(x) for x in pbr.get("baseColorFactor", [1, 1, 1, 1])]
         metallic = float(pbr.get("metallicFactor", 1.0))
         roughness = float(pbr.get("roughnessFactor", 1.0))
         spec = m.get("extensions", {}).get("KHR_materials_specular")
+        # Emission: emissiveFactor x KHR_materials_emissive_strength, as Penumbra's loader reads it.
+        strength = float(m.get("extensions", {}).get("KHR_materials_emissive_strength", {})
+                         .get("emissiveStrength", 1.0))
+        emission = [float(c) * strength for c in m.get("emissiveFactor", [0, 0, 0])]
+        extra = {"emission": emission, "double_sided": bool(m.get("doubleSided", False))} \
+            if any(c != 0 for c in emission) else {}
         if metallic == 0.0 and spec is not None and float(spec.get("specularFactor", 1.0)) == 0.0 \
                 and "specularTexture" not in spec:
-            return {"name": name, "kind": "lambert", "color": base[:3]}
+            return {"name": name, "kind": "lambert", "color": base[:3], **extra}
         if metallic == 1.0 and base[:3] == [1.0, 1.0, 1.0]:
-            return {"name": name, "kind": "ggx_conductor", "roughness": roughness}
+            return {"name": name, "kind": "ggx_conductor", "roughness": roughness, **extra}
         die(f"{path}: material '{name}' is neither Lambert (metallic 0, KHR_materials_specular "
             "specularFactor 0) nor a white GGX conductor (base colour 1, metallic 1)")
 
@@ -583,6 +597,8 @@ _ENV_CACHE = {}
 
 
 def environment_dict(mi, env: dict, raw_latlong=False):
+    if env["kind"] == "none":
+        return None
     if env["kind"] == "uniform":
         scale = float(env.get("intensity", 1.0))
         return {"type": "constant", "radiance": {"type": "rgb", "value": [scale * c for c in env["color"]]}}
@@ -612,8 +628,51 @@ def bsdf_dict(m):
             "alpha": float(m["roughness"]) ** 2, "sample_visible": True}
 
 
+def has_emitters(scene) -> bool:
+    return any("emission" in m["material"] for m in scene["meshes"])
+
+
+def mitsuba_max_depth(scene, settings) -> int:
+    """Mitsuba's max_depth for Penumbra's max depth P. Mitsuba counts a path's segments, for
+    emitters and the environment alike; Penumbra counts its surface interactions, an emitter
+    hit among them but not an escape to the environment. So an environment-lit path of P
+    interactions has P + 1 segments, an emitter-lit one P: Mitsuba max_depth P + 1 with an
+    environment, P with emitters (and no single value for a scene with both)."""
+    p = int(settings["max_depth"])
+    environment = settings["environment"]["kind"] != "none"
+    if environment and has_emitters(scene):
+        die(f"{scene['path']}: an environment and emitters together have no one Mitsuba max_depth "
+            "(Mitsuba counts segments, Penumbra interactions without the escape)")
+    return p + 1 if environment else p
+
+
+# Penumbra's emitters shine from both sides today (a hit on either side counts their emission,
+# and so do light samples), whatever the glTF's doubleSided; Mitsuba's area emitters shine from
+# the front only. So each emitting mesh gets a back-facing copy (winding and normals reversed)
+# this far behind it, emitting the same radiance: a ray from either side meets the emitter
+# facing it first. When single-sided glTF emitters shine from the front only in Penumbra, the
+# copy should follow the material's doubleSided ("double_sided" in read_gltf's material).
+EMITTERS_TWO_SIDED = True
+EMITTER_BACK_OFFSET = 1e-4  # metres, along the reversed normal
+
+
+def mitsuba_mesh(mi, name, positions, normals, indices, bsdf, emitter=None):
+    props = mi.Properties()
+    props["bsdf"] = bsdf
+    if emitter is not None:
+        props["emitter"] = emitter
+    mesh = mi.Mesh(name, len(positions), len(indices), props=props, has_vertex_normals=True,
+                   has_vertex_texcoords=False)
+    params = mi.traverse(mesh)
+    params["vertex_positions"] = type(params["vertex_positions"])(positions.ravel())
+    params["vertex_normals"] = type(params["vertex_normals"])(normals.ravel())
+    params["faces"] = type(params["faces"])(indices.ravel())
+    params.update()
+    return mesh
+
+
 def mitsuba_scene(mi, scene, settings, sampler="independent", width=None, height=None, mitsuba_depth=None,
-                  raw_latlong=False):
+                  raw_latlong=False, two_sided_emitters=EMITTERS_TWO_SIDED):
     w = width or settings["width"]
     h = height or settings["height"]
     cam = scene["camera"]
@@ -630,25 +689,28 @@ def mitsuba_scene(mi, scene, settings, sampler="independent", width=None, height
     if settings["aperture_radius"] > 0:
         sensor["aperture_radius"] = float(settings["aperture_radius"])
         sensor["focus_distance"] = float(settings["focus_distance"])
-    d = {"type": "scene",
-         "integrator": {"type": "path", "max_depth": mitsuba_depth or settings["max_depth"] + 1,
-                        "hide_emitters": False},
-         "sensor": sensor, "environment": environment_dict(mi, settings["environment"], raw_latlong)}
+    integrator = {"type": "path", "max_depth": mitsuba_depth or mitsuba_max_depth(scene, settings),
+                  "hide_emitters": False}
+    if "roulette_depth" in settings:  # the same rule as Penumbra's, from the same interaction
+        integrator["rr_depth"] = int(settings["roulette_depth"])
+    d = {"type": "scene", "integrator": integrator, "sensor": sensor}
+    env = environment_dict(mi, settings["environment"], raw_latlong)
+    if env is not None:
+        d["environment"] = env
     bsdfs = {}
     for k, m in enumerate(scene["meshes"]):
         key = json.dumps(m["material"], sort_keys=True)
         if key not in bsdfs:
             bsdfs[key] = mi.load_dict(bsdf_dict(m["material"]))
-        props = mi.Properties()
-        props["bsdf"] = bsdfs[key]
-        mesh = mi.Mesh(m["name"], len(m["positions"]), len(m["indices"]), props=props,
-                       has_vertex_normals=True, has_vertex_texcoords=False)
-        params = mi.traverse(mesh)
-        params["vertex_positions"] = type(params["vertex_positions"])(m["positions"].ravel())
-        params["vertex_normals"] = type(params["vertex_normals"])(m["normals"].ravel())
-        params["faces"] = type(params["faces"])(m["indices"].ravel())
-        params.update()
-        d[f"mesh{k}"] = mesh
+        emission = m["material"].get("emission")
+
+        def area():
+            return mi.load_dict({"type": "area", "radiance": {"type": "rgb", "value": emission}}) if emission else None
+        d[f"mesh{k}"] = mitsuba_mesh(mi, m["name"], m["positions"], m["normals"], m["indices"], bsdfs[key], area())
+        if emission and two_sided_emitters:
+            d[f"mesh{k}_back"] = mitsuba_mesh(
+                mi, m["name"] + "_back", (m["positions"] - EMITTER_BACK_OFFSET * m["normals"]).astype(np.float32),
+                -m["normals"], np.ascontiguousarray(m["indices"][:, [0, 2, 1]]), bsdfs[key], area())
     return mi.load_dict(d)
 
 
@@ -721,6 +783,8 @@ def load_benchmark_scene(name):
 
 
 def json_environment(env):
+    if env["kind"] == "none":
+        return {"kind": "none"}
     if env["kind"] == "uniform":
         return {"kind": "uniform", "color": env["color"]}
     return {"kind": "latlong", "file": env["file"], "rotation_degrees": env.get("rotation_degrees", 0.0),
@@ -740,8 +804,9 @@ def run_scene(mi, dr, name, out_root: Path, quick: bool, samplers):
     out = out_root / name
     out.mkdir(parents=True, exist_ok=True)
     threads = int(dr.thread_count())
+    mitsuba_depth = mitsuba_max_depth(scene, settings)
     print(f"== {name}: {settings['width']}x{settings['height']}, Penumbra max depth {settings['max_depth']} "
-          f"(Mitsuba {settings['max_depth'] + 1}), {threads} threads", flush=True)
+          f"(Mitsuba {mitsuba_depth}), {threads} threads", flush=True)
 
     # 1. Sampler trial: each sampler's relMSE at trial_spp from four seeds (the per-pixel
     #    variance over the seeds, over the pooled mean's r^2 + epsilon: no reference needed,
@@ -825,10 +890,12 @@ def run_scene(mi, dr, name, out_root: Path, quick: bool, samplers):
         "aperture_radius": settings["aperture_radius"], "focus_distance": settings["focus_distance"],
         "normal_strategy": settings.get("normal_strategy", "none"), "brdf": settings.get("brdf", "ggx"),
         "mitsuba": {"version": mi.__version__, "variant": VARIANT, "threads": threads, "sampler": best,
-                    "integrator": "path", "max_depth": settings["max_depth"] + 1, "timing": TIMING_NOTE},
+                    "integrator": "path", "max_depth": mitsuba_depth, "timing": TIMING_NOTE},
         "reference": {"exr": "reference.exr", "spp": parts * part_spp, "seconds": round(ref_seconds, 3)},
         "sweep": sweep,
     }
+    if "roulette_depth" in settings:  # penumbra-bench's --vs-mitsuba reads it (default: no roulette)
+        doc["roulette_depth"] = doc["mitsuba"]["rr_depth"] = settings["roulette_depth"]
     (out / "mitsuba.json").write_text(json.dumps(doc, indent=1) + "\n")
 
     print(f"  {'spp':>6} {'seconds':>10} {'relMSE':>11}")
@@ -850,7 +917,11 @@ def penumbra_args(settings, scene_path, out_exr, spp, seed, width=None, height=N
          "--brdf", settings.get("brdf", "ggx"), "--max-depth", str(max_depth or settings["max_depth"]),
          "--width", str(width or settings["width"]), "--height", str(height or settings["height"]),
          "--spp", str(spp), "--seed", str(seed), "--out", str(out_exr), "--stats", "--camera", str(camera)]
-    if env["kind"] == "uniform":
+    if "roulette_depth" in settings:
+        a += ["--roulette-depth", str(settings["roulette_depth"])]
+    if env["kind"] == "none":
+        a += ["--no-env"]
+    elif env["kind"] == "uniform":
         a += ["--env-color", ",".join(f"{c:g}" for c in env["color"])]
         if env.get("intensity", 1.0) != 1.0:
             a += ["--env-intensity", f"{env['intensity']:g}"]
@@ -950,7 +1021,8 @@ def write_png(mi, path: Path, rgb):
         .write(str(path))
 
 
-def check_conventions(mi, out_root: Path, binary: Path, quick: bool, parts=("orientation", "depth", "lens")):
+def check_conventions(mi, out_root: Path, binary: Path, quick: bool,
+                      parts=("orientation", "depth", "lens", "emitter")):
     """Each comparison prints Penumbra vs Mitsuba as mapped here, vs deliberately wrong
     mappings, and Mitsuba vs itself with another seed (the noise floor)."""
     work = out_root / "conventions"
@@ -963,6 +1035,8 @@ def check_conventions(mi, out_root: Path, binary: Path, quick: bool, parts=("ori
         check_depth(mi, work, binary, quick)
     if "lens" in parts:
         check_lens(mi, work, binary, quick)
+    if "emitter" in parts:
+        check_emitter(mi, work, binary, quick)
 
 
 def check_orientation(mi, work, binary, size, spp):
@@ -1060,6 +1134,50 @@ def check_lens(mi, work, binary, quick):
           f"middle sphere): Penumbra vs Mitsuba " + ", ".join(res) + f"; Mitsuba vs itself {floor:.2e}")
 
 
+def check_emitter(mi, work, binary, quick):
+    """Area lights on cornell_box, small and without roulette: depth counting with an emitter
+    (Mitsuba max_depth = Penumbra's, not one more), and sidedness: the scene again with the lamp
+    turned to face the ceiling, which Penumbra's two-sided emitters render as before and
+    Mitsuba's one-sided lamp (no back-facing copy) lights only through the 2 cm gap."""
+    name = "cornell_box"
+    scene = load_benchmark_scene(name)
+    settings = {k: v for k, v in scene["settings"].items() if k != "roulette_depth"}
+    settings.update(width=48, height=48)
+    espp = 64 if quick else 1024
+    print(f"emitter depth counting ({name}, 48x48, {espp} spp): relMSE of Penumbra --max-depth P vs "
+          "Mitsuba max_depth M")
+    pen = {}
+    for pd in (1, 2, 3):
+        exr = work / f"emitter_depth_penumbra{pd}.exr"
+        run_penumbra(binary, penumbra_args(settings, scene["path"], exr, espp, 5, max_depth=pd))
+        pen[pd] = read_exr_rgb(mi, exr)
+    for md in (1, 2, 3, 4):
+        img = render(mi, mitsuba_scene(mi, scene, settings, "independent", mitsuba_depth=md), espp, 5)[0]
+        print(f"  M = {md}: " + ", ".join(f"P = {pd}: {rel_mse(pen[pd], img):.2e}" for pd in pen), flush=True)
+
+    depth = 4
+    s4 = dict(settings, max_depth=depth)
+    flipped = dict(SCENES[name], quads=[dict(q, corners=q["corners"][::-1]) if q["name"] == "lamp" else q
+                                        for q in SCENES[name]["quads"]])
+    up_path = write_scene(f"{name}_lamp_up", flipped, work)
+    up = read_gltf(up_path)
+    assert all(m["normals"][0][1] > 0 for m in up["meshes"] if m["name"].startswith("lamp")), "lamp not turned"
+    print(f"emitter sidedness ({name}, 48x48, {espp} spp, max depth {depth}; the lamp facing down as in the scene, "
+          "then turned to face the ceiling): relMSE")
+    images = {}
+    for label, sc, path in (("down", scene, scene["path"]), ("up", up, up_path)):
+        exr = work / f"emitter_lamp_{label}_penumbra.exr"
+        run_penumbra(binary, penumbra_args(s4, path, exr, espp, 6))
+        images[label] = read_exr_rgb(mi, exr)
+        two = render(mi, mitsuba_scene(mi, sc, s4, "independent"), espp, 6)[0]
+        one = render(mi, mitsuba_scene(mi, sc, s4, "independent", two_sided_emitters=False), espp, 6)[0]
+        floor = rel_mse(render(mi, mitsuba_scene(mi, sc, s4, "independent"), espp, 7)[0], two)
+        print(f"  lamp {label:4s}: Penumbra vs Mitsuba two-sided {rel_mse(images[label], two):.2e}, vs one-sided "
+              f"{rel_mse(images[label], one):.2e} (image means: Penumbra {images[label].mean():.4f}, Mitsuba "
+              f"two-sided {two.mean():.4f}, one-sided {one.mean():.4f}); Mitsuba vs itself {floor:.2e}", flush=True)
+    print(f"  Penumbra, lamp down vs lamp up (the same seed): {rel_mse(images['up'], images['down']):.2e}")
+
+
 def check_samplers(mi, names, quick):
     """Each Mitsuba sampler's converged mean against the independent sampler's, by 8 x 8
     blocks: the rms and largest relative block difference, next to two independent renders'
@@ -1102,9 +1220,9 @@ def main(argv=None):
     ap.add_argument("--penumbra-check", action="store_true",
                     help="render the scenes with penumbra-render and compare with DIR's reference.exr")
     ap.add_argument("--penumbra-spp", type=int, default=2048, help="spp per Penumbra seed (two seeds)")
-    ap.add_argument("--check-conventions", nargs="?", const="orientation,depth,lens", default=None,
+    ap.add_argument("--check-conventions", nargs="?", const="orientation,depth,lens,emitter", default=None,
                     metavar="CHECKS", help="the Penumbra-vs-Mitsuba convention checks (default all of "
-                    "orientation,depth,lens); results under DIR/conventions/")
+                    "orientation,depth,lens,emitter); results under DIR/conventions/")
     ap.add_argument("--check-samplers", action="store_true",
                     help="each Mitsuba sampler's converged mean against the independent sampler's")
     ap.add_argument("--penumbra", type=Path, default=DEFAULT_PENUMBRA, help="the penumbra-render binary")
