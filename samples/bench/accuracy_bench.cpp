@@ -589,7 +589,9 @@ Result<void> compareWithMitsuba(Renderer& renderer, const fs::path& dir, uint32_
             auto scene = loadGltf(root / j.at("scene").get<std::string>());
             PENUMBRA_TRY(scene);
             const nlohmann::json& env = j.at("environment");
-            if (env.at("kind") == "uniform") {
+            if (env.at("kind") == "none") { // lit by its emitters alone
+                scene->environment = Environment{};
+            } else if (env.at("kind") == "uniform") {
                 scene->environment = Environment{};
                 scene->environment.kind = EnvironmentKind::Uniform;
                 const auto c = env.at("color").get<std::vector<float>>();
@@ -607,7 +609,8 @@ Result<void> compareWithMitsuba(Renderer& renderer, const fs::path& dir, uint32_
             s.width = j.at("width");
             s.height = j.at("height");
             s.maxDepth = j.at("max_depth");
-            // Mitsuba's path integrator starts its roulette at rr_depth 5, beyond these depths: none.
+            // Mitsuba's path integrator starts its roulette at rr_depth 5, beyond these depths: none;
+            // a scene's roulette_depth is Mitsuba's rr_depth there, the same rule.
             s.rouletteDepth = j.value("roulette_depth", s.maxDepth + 1);
             s.quality = Quality::Reference;
             s.apertureRadius = j.value("aperture_radius", 0.0f);
