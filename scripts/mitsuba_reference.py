@@ -12,7 +12,8 @@ Run it through scripts/mitsuba-reference.sh, which provides build/mitsuba-venv (
                        and print the relMSE against Mitsuba's reference.exr in DIR
   --check-conventions  the convention checks: lat-long orientation and rotation
                        (OrientationLatLong.exr seen along the six axes), depth counting,
-                       mirroring, field of view and thin lens, each Penumbra vs Mitsuba
+                       mirroring, field of view and thin lens, depth counting and sidedness
+                       of an area light, each Penumbra vs Mitsuba
   --check-samplers     each Mitsuba sampler's converged mean against the independent
                        sampler's (ldsampler is biased here, so the reference never uses it)
 
@@ -20,11 +21,20 @@ The scenes use only materials both renderers define identically (see
 tests/data/accuracy/README.md): Lambert (glTF metallic 0 with KHR_materials_specular
 specularFactor 0) -> Mitsuba `diffuse`; a GGX conductor with F0 = 1 (base colour 1, metallic
 1, roughness r) -> `roughconductor`, material "none", ggx, alpha = r^2, visible-normal
-sampling, separable Smith G as Penumbra's default `--brdf ggx`.
+sampling, separable Smith G as Penumbra's default `--brdf ggx`. An emitter (a lamp) is a
+black Lambert with glTF emissiveFactor x KHR_materials_emissive_strength -> the same
+`diffuse` with an `area` emitter of that radiance.
 
 Conventions mapped here (verified by --check-conventions):
-  * depth: Penumbra's --max-depth counts surface interactions, Mitsuba's max_depth path
-    vertices: Mitsuba max_depth = Penumbra max depth + 1;
+  * depth: Penumbra's --max-depth counts surface interactions, an emitter hit among them but
+    not an escape to the environment; Mitsuba's max_depth counts path segments. So Mitsuba
+    max_depth = Penumbra max depth + 1 in an environment-lit scene, = Penumbra's in a scene lit
+    by emitters alone (a scene with both has no single mapping and is refused);
+  * roulette: where a scene sets roulette_depth R, Penumbra's --roulette-depth R and Mitsuba's
+    rr_depth R are the same rule (survival min(max throughput, 0.95) after interaction R on);
+  * emitters: Penumbra's shine from both sides (whatever glTF's doubleSided), Mitsuba's area
+    emitters from the front only, so each emitting mesh gets a back-facing copy 0.1 mm behind
+    it with the same radiance;
   * camera: Penumbra looks along the node's -z with its +y up and aspect = width / height;
     Mitsuba's look_at(origin, origin + forward, up), fov_axis "y", box filter (Penumbra
     jitters uniformly in the pixel);
@@ -93,6 +103,36 @@ def ggx_conductor(name, roughness):
     return {"name": name, "kind": "ggx_conductor", "roughness": roughness}
 
 
+def lamp(name, radiance):
+    """An emitter: black Lambert (it reflects nothing) of emitted radiance `radiance` (linear
+    RGB): glTF emissiveFactor radiance / s with KHR_materials_emissive_strength s, the largest
+    component (factor and strength exact for these values)."""
+    return {"name": name, "kind": "lambert", "color": [0.0, 0.0, 0.0], "emission": list(radiance)}
+
+
+def room_walls(lo, hi, materials):
+    """The six walls of the box lo..hi as quads facing inward (corners counter-clockwise seen
+    from inside); materials: floor, ceiling, back (-z), front (+z), left (-x), right (+x)."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    corners = {
+        "floor": [[x0, y0, z0], [x0, y0, z1], [x1, y0, z1], [x1, y0, z0]],
+        "ceiling": [[x0, y1, z0], [x1, y1, z0], [x1, y1, z1], [x0, y1, z1]],
+        "back": [[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0]],
+        "front": [[x0, y0, z1], [x0, y1, z1], [x1, y1, z1], [x1, y0, z1]],
+        "left": [[x0, y0, z0], [x0, y1, z0], [x0, y1, z1], [x0, y0, z1]],
+        "right": [[x1, y0, z0], [x1, y0, z1], [x1, y1, z1], [x1, y1, z0]],
+    }
+    return [{"name": f"wall_{w}", "corners": c, "material": materials[w]} for w, c in corners.items()]
+
+
+def ceiling_lamp(center, half_x, half_z, material):
+    """A horizontal quad at center facing down (-y)."""
+    x, y, z = center
+    return {"name": "lamp", "corners": [[x - half_x, y, z - half_z], [x + half_x, y, z - half_z],
+                                        [x + half_x, y, z + half_z], [x - half_x, y, z + half_z]],
+            "material": material}
+
+
 STAGE_ENV = "../shared/assets/env/StageEnvLatLong.exr"  # relative to the repo root
 ORIENTATION_ENV = "tests/data/env/OrientationLatLong.exr"
 
@@ -147,6 +187,33 @@ SCENES = {
         ],
         "reference_spp": 16384, "sweep_max_spp": 4096,
     },
+    "cornell_box": {
+        "description": "A closed Cornell-style room (2 x 2 x 2 m, six Lambert walls: red left, green "
+                       "right, the others white) lit only by a 0.5 x 0.5 m lamp 2 cm below the ceiling "
+                       "facing down (radiance 16, 12, 8), with a pale blue Lambert sphere and a GGX "
+                       "conductor F0 = 1 at roughness 0.3; no environment, camera inside, pinhole.",
+        # Closed, so no path escapes: every path runs until max depth or roulette, the scene that
+        # shows the per-bounce cost. Roulette from interaction 5 in both renderers (Mitsuba's
+        # default rr_depth, the same rule as Penumbra's --roulette-depth 5).
+        "settings": {
+            "width": 128, "height": 128, "max_depth": 16, "roulette_depth": 5,
+            "environment": {"kind": "none"},
+            "aperture_radius": 0.0, "focus_distance": 1.97,
+        },
+        "camera": {"position": [0.0, 1.0, 0.97], "target": [0.0, 0.8, -1.0], "yfov_degrees": 68.0},
+        "materials": [lambert("white", [0.725, 0.71, 0.68]), lambert("red", [0.63, 0.065, 0.05]),
+                      lambert("green", [0.14, 0.45, 0.091]), lambert("pale_blue", [0.25, 0.45, 0.75]),
+                      ggx_conductor("metal_r03", 0.3), lamp("lamp", [16.0, 12.0, 8.0])],
+        "quads": room_walls([-1.0, 0.0, -1.0], [1.0, 2.0, 1.0],
+                            {"floor": "white", "ceiling": "white", "back": "white", "front": "white",
+                             "left": "red", "right": "green"})
+                 + [ceiling_lamp([0.0, 1.98, 0.0], 0.25, 0.25, "lamp")],
+        "spheres": [
+            {"center": [-0.45, 0.4, -0.5], "radius": 0.4, "material": "pale_blue"},
+            {"center": [0.45, 0.33, -0.45], "radius": 0.33, "material": "metal_r03"},
+        ],
+        "reference_spp": 4096, "sweep_max_spp": 512,
+    },
 }
 
 QUICK = {"size": 32, "reference_spp": 64, "sweep_max_spp": 16, "trial_spp": 4, "seeds": 2}
@@ -184,6 +251,19 @@ def ground_quad(half):
     p = np.array([[-half, 0, -half], [-half, 0, half], [half, 0, half], [half, 0, -half]], np.float32)
     n = np.tile(np.array([[0, 1, 0]], np.float32), (4, 1))
     return p, n, np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
+
+
+def quad(corners):
+    """A planar quad from four corners counter-clockwise seen from the front: two triangles,
+    the normal of their winding at every corner."""
+    p = np.array(corners, np.float32)
+    n = np.cross(p[1] - p[0], p[2] - p[0]).astype(np.float64)
+    n /= np.linalg.norm(n)
+    assert abs(float(np.dot(p[3] - p[0], n))) < 1e-6, "quad not planar"
+    idx = np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
+    for t in idx:  # both triangles wound the same way
+        assert np.dot(np.cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]), n) > 0, "quad winding"
+    return p, np.tile(n.astype(np.float32), (4, 1)), idx
 
 
 def look_at_quaternion(position, target):
@@ -247,6 +327,14 @@ class GltfBuilder:
             g = {"name": m["name"],
                  "pbrMetallicRoughness": {"baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 1.0,
                                           "roughnessFactor": m["roughness"]}}
+        if "emission" in m:
+            strength = max(1.0, max(m["emission"]))
+            g["emissiveFactor"] = [c / strength for c in m["emission"]]
+            if strength != 1.0:
+                g.setdefault("extensions", {})["KHR_materials_emissive_strength"] = {"emissiveStrength": strength}
+                self.doc.setdefault("extensionsUsed", [])
+                if "KHR_materials_emissive_strength" not in self.doc["extensionsUsed"]:
+                    self.doc["extensionsUsed"].append("KHR_materials_emissive_strength")
         self.doc["materials"].append(g)
         return len(self.doc["materials"]) - 1
 
@@ -292,8 +380,13 @@ def write_scene(name: str, spec: dict, folder: Path) -> Path:
     mats = {m["name"]: b.material(m) for m in spec["materials"]}
     sp, sn, si = uv_sphere()
     sphere_acc = (b.vec3(sp, True), b.vec3(sn), b.indices(si))
-    gp, gn, gi = ground_quad(spec["ground"]["half_size"])
-    ground_acc = (b.vec3(gp, True), b.vec3(gn), b.indices(gi))
+    if "ground" in spec:
+        gp, gn, gi = ground_quad(spec["ground"]["half_size"])
+        ground_acc = (b.vec3(gp, True), b.vec3(gn), b.indices(gi))
+    quad_acc = []
+    for q in spec.get("quads", []):
+        qp, qn, qi = quad(q["corners"])
+        quad_acc.append((b.vec3(qp, True), b.vec3(qn), b.indices(qi)))
 
     def mesh(mname, acc, material):
         b.doc["meshes"].append({"name": mname, "primitives": [
@@ -303,7 +396,10 @@ def write_scene(name: str, spec: dict, folder: Path) -> Path:
     s = spec["settings"]
     cam = spec["camera"]
     b.camera("camera", cam["position"], cam["target"], math.radians(cam["yfov_degrees"]), s["width"] / s["height"])
-    b.node({"name": "ground", "mesh": mesh("ground", ground_acc, spec["ground"]["material"])})
+    if "ground" in spec:
+        b.node({"name": "ground", "mesh": mesh("ground", ground_acc, spec["ground"]["material"])})
+    for q, acc in zip(spec.get("quads", []), quad_acc):
+        b.node({"name": q["name"], "mesh": mesh(q["name"], acc, q["material"])})
     for k, sph in enumerate(spec["spheres"]):
         r = float(sph["radius"])
         b.node({"name": f"sphere{k}_{sph['material']}", "mesh": mesh(f"sphere{k}", sphere_acc, sph["material"]),
@@ -378,17 +474,21 @@ def read_gltf(path: Path, camera_index: int = 0) -> dict:
         if any(key in m for key in ("normalTexture", "occlusionTexture", "emissiveTexture")) or \
                 any(key in pbr for key in ("baseColorTexture", "metallicRoughnessTexture")):
             die(f"{path}: material '{name}' has textures; the benchmark's materials have none")
-        if any(v != 0 for v in m.get("emissiveFactor", [0, 0, 0])):
-            die(f"{path}: material '{name}' emits; the benchmark's materials do not")
         base = [float(x) for x in pbr.get("baseColorFactor", [1, 1, 1, 1])]
         metallic = float(pbr.get("metallicFactor", 1.0))
         roughness = float(pbr.get("roughnessFactor", 1.0))
         spec = m.get("extensions", {}).get("KHR_materials_specular")
+        # Emission: emissiveFactor x KHR_materials_emissive_strength, as Penumbra's loader reads it.
+        strength = float(m.get("extensions", {}).get("KHR_materials_emissive_strength", {})
+                         .get("emissiveStrength", 1.0))
+        emission = [float(c) * strength for c in m.get("emissiveFactor", [0, 0, 0])]
+        extra = {"emission": emission, "double_sided": bool(m.get("doubleSided", False))} \
+            if any(c != 0 for c in emission) else {}
         if metallic == 0.0 and spec is not None and float(spec.get("specularFactor", 1.0)) == 0.0 \
                 and "specularTexture" not in spec:
-            return {"name": name, "kind": "lambert", "color": base[:3]}
+            return {"name": name, "kind": "lambert", "color": base[:3], **extra}
         if metallic == 1.0 and base[:3] == [1.0, 1.0, 1.0]:
-            return {"name": name, "kind": "ggx_conductor", "roughness": roughness}
+            return {"name": name, "kind": "ggx_conductor", "roughness": roughness, **extra}
         die(f"{path}: material '{name}' is neither Lambert (metallic 0, KHR_materials_specular "
             "specularFactor 0) nor a white GGX conductor (base colour 1, metallic 1)")
 
@@ -497,6 +597,8 @@ _ENV_CACHE = {}
 
 
 def environment_dict(mi, env: dict, raw_latlong=False):
+    if env["kind"] == "none":
+        return None
     if env["kind"] == "uniform":
         scale = float(env.get("intensity", 1.0))
         return {"type": "constant", "radiance": {"type": "rgb", "value": [scale * c for c in env["color"]]}}
@@ -526,8 +628,51 @@ def bsdf_dict(m):
             "alpha": float(m["roughness"]) ** 2, "sample_visible": True}
 
 
+def has_emitters(scene) -> bool:
+    return any("emission" in m["material"] for m in scene["meshes"])
+
+
+def mitsuba_max_depth(scene, settings) -> int:
+    """Mitsuba's max_depth for Penumbra's max depth P. Mitsuba counts a path's segments, for
+    emitters and the environment alike; Penumbra counts its surface interactions, an emitter
+    hit among them but not an escape to the environment. So an environment-lit path of P
+    interactions has P + 1 segments, an emitter-lit one P: Mitsuba max_depth P + 1 with an
+    environment, P with emitters (and no single value for a scene with both)."""
+    p = int(settings["max_depth"])
+    environment = settings["environment"]["kind"] != "none"
+    if environment and has_emitters(scene):
+        die(f"{scene['path']}: an environment and emitters together have no one Mitsuba max_depth "
+            "(Mitsuba counts segments, Penumbra interactions without the escape)")
+    return p + 1 if environment else p
+
+
+# Penumbra's emitters shine from both sides today (a hit on either side counts their emission,
+# and so do light samples), whatever the glTF's doubleSided; Mitsuba's area emitters shine from
+# the front only. So each emitting mesh gets a back-facing copy (winding and normals reversed)
+# this far behind it, emitting the same radiance: a ray from either side meets the emitter
+# facing it first. When single-sided glTF emitters shine from the front only in Penumbra, the
+# copy should follow the material's doubleSided ("double_sided" in read_gltf's material).
+EMITTERS_TWO_SIDED = True
+EMITTER_BACK_OFFSET = 1e-4  # metres, along the reversed normal
+
+
+def mitsuba_mesh(mi, name, positions, normals, indices, bsdf, emitter=None):
+    props = mi.Properties()
+    props["bsdf"] = bsdf
+    if emitter is not None:
+        props["emitter"] = emitter
+    mesh = mi.Mesh(name, len(positions), len(indices), props=props, has_vertex_normals=True,
+                   has_vertex_texcoords=False)
+    params = mi.traverse(mesh)
+    params["vertex_positions"] = type(params["vertex_positions"])(positions.ravel())
+    params["vertex_normals"] = type(params["vertex_normals"])(normals.ravel())
+    params["faces"] = type(params["faces"])(indices.ravel())
+    params.update()
+    return mesh
+
+
 def mitsuba_scene(mi, scene, settings, sampler="independent", width=None, height=None, mitsuba_depth=None,
-                  raw_latlong=False):
+                  raw_latlong=False, two_sided_emitters=EMITTERS_TWO_SIDED):
     w = width or settings["width"]
     h = height or settings["height"]
     cam = scene["camera"]
@@ -544,25 +689,28 @@ def mitsuba_scene(mi, scene, settings, sampler="independent", width=None, height
     if settings["aperture_radius"] > 0:
         sensor["aperture_radius"] = float(settings["aperture_radius"])
         sensor["focus_distance"] = float(settings["focus_distance"])
-    d = {"type": "scene",
-         "integrator": {"type": "path", "max_depth": mitsuba_depth or settings["max_depth"] + 1,
-                        "hide_emitters": False},
-         "sensor": sensor, "environment": environment_dict(mi, settings["environment"], raw_latlong)}
+    integrator = {"type": "path", "max_depth": mitsuba_depth or mitsuba_max_depth(scene, settings),
+                  "hide_emitters": False}
+    if "roulette_depth" in settings:  # the same rule as Penumbra's, from the same interaction
+        integrator["rr_depth"] = int(settings["roulette_depth"])
+    d = {"type": "scene", "integrator": integrator, "sensor": sensor}
+    env = environment_dict(mi, settings["environment"], raw_latlong)
+    if env is not None:
+        d["environment"] = env
     bsdfs = {}
     for k, m in enumerate(scene["meshes"]):
         key = json.dumps(m["material"], sort_keys=True)
         if key not in bsdfs:
             bsdfs[key] = mi.load_dict(bsdf_dict(m["material"]))
-        props = mi.Properties()
-        props["bsdf"] = bsdfs[key]
-        mesh = mi.Mesh(m["name"], len(m["positions"]), len(m["indices"]), props=props,
-                       has_vertex_normals=True, has_vertex_texcoords=False)
-        params = mi.traverse(mesh)
-        params["vertex_positions"] = type(params["vertex_positions"])(m["positions"].ravel())
-        params["vertex_normals"] = type(params["vertex_normals"])(m["normals"].ravel())
-        params["faces"] = type(params["faces"])(m["indices"].ravel())
-        params.update()
-        d[f"mesh{k}"] = mesh
+        emission = m["material"].get("emission")
+
+        def area():
+            return mi.load_dict({"type": "area", "radiance": {"type": "rgb", "value": emission}}) if emission else None
+        d[f"mesh{k}"] = mitsuba_mesh(mi, m["name"], m["positions"], m["normals"], m["indices"], bsdfs[key], area())
+        if emission and two_sided_emitters:
+            d[f"mesh{k}_back"] = mitsuba_mesh(
+                mi, m["name"] + "_back", (m["positions"] - EMITTER_BACK_OFFSET * m["normals"]).astype(np.float32),
+                -m["normals"], np.ascontiguousarray(m["indices"][:, [0, 2, 1]]), bsdfs[key], area())
     return mi.load_dict(d)
 
 
@@ -635,6 +783,8 @@ def load_benchmark_scene(name):
 
 
 def json_environment(env):
+    if env["kind"] == "none":
+        return {"kind": "none"}
     if env["kind"] == "uniform":
         return {"kind": "uniform", "color": env["color"]}
     return {"kind": "latlong", "file": env["file"], "rotation_degrees": env.get("rotation_degrees", 0.0),
@@ -654,8 +804,9 @@ def run_scene(mi, dr, name, out_root: Path, quick: bool, samplers):
     out = out_root / name
     out.mkdir(parents=True, exist_ok=True)
     threads = int(dr.thread_count())
+    mitsuba_depth = mitsuba_max_depth(scene, settings)
     print(f"== {name}: {settings['width']}x{settings['height']}, Penumbra max depth {settings['max_depth']} "
-          f"(Mitsuba {settings['max_depth'] + 1}), {threads} threads", flush=True)
+          f"(Mitsuba {mitsuba_depth}), {threads} threads", flush=True)
 
     # 1. Sampler trial: each sampler's relMSE at trial_spp from four seeds (the per-pixel
     #    variance over the seeds, over the pooled mean's r^2 + epsilon: no reference needed,
@@ -739,10 +890,12 @@ def run_scene(mi, dr, name, out_root: Path, quick: bool, samplers):
         "aperture_radius": settings["aperture_radius"], "focus_distance": settings["focus_distance"],
         "normal_strategy": settings.get("normal_strategy", "none"), "brdf": settings.get("brdf", "ggx"),
         "mitsuba": {"version": mi.__version__, "variant": VARIANT, "threads": threads, "sampler": best,
-                    "integrator": "path", "max_depth": settings["max_depth"] + 1, "timing": TIMING_NOTE},
+                    "integrator": "path", "max_depth": mitsuba_depth, "timing": TIMING_NOTE},
         "reference": {"exr": "reference.exr", "spp": parts * part_spp, "seconds": round(ref_seconds, 3)},
         "sweep": sweep,
     }
+    if "roulette_depth" in settings:  # penumbra-bench's --vs-mitsuba reads it (default: no roulette)
+        doc["roulette_depth"] = doc["mitsuba"]["rr_depth"] = settings["roulette_depth"]
     (out / "mitsuba.json").write_text(json.dumps(doc, indent=1) + "\n")
 
     print(f"  {'spp':>6} {'seconds':>10} {'relMSE':>11}")
@@ -764,7 +917,11 @@ def penumbra_args(settings, scene_path, out_exr, spp, seed, width=None, height=N
          "--brdf", settings.get("brdf", "ggx"), "--max-depth", str(max_depth or settings["max_depth"]),
          "--width", str(width or settings["width"]), "--height", str(height or settings["height"]),
          "--spp", str(spp), "--seed", str(seed), "--out", str(out_exr), "--stats", "--camera", str(camera)]
-    if env["kind"] == "uniform":
+    if "roulette_depth" in settings:
+        a += ["--roulette-depth", str(settings["roulette_depth"])]
+    if env["kind"] == "none":
+        a += ["--no-env"]
+    elif env["kind"] == "uniform":
         a += ["--env-color", ",".join(f"{c:g}" for c in env["color"])]
         if env.get("intensity", 1.0) != 1.0:
             a += ["--env-intensity", f"{env['intensity']:g}"]
@@ -864,7 +1021,8 @@ def write_png(mi, path: Path, rgb):
         .write(str(path))
 
 
-def check_conventions(mi, out_root: Path, binary: Path, quick: bool, parts=("orientation", "depth", "lens")):
+def check_conventions(mi, out_root: Path, binary: Path, quick: bool,
+                      parts=("orientation", "depth", "lens", "emitter")):
     """Each comparison prints Penumbra vs Mitsuba as mapped here, vs deliberately wrong
     mappings, and Mitsuba vs itself with another seed (the noise floor)."""
     work = out_root / "conventions"
@@ -877,6 +1035,8 @@ def check_conventions(mi, out_root: Path, binary: Path, quick: bool, parts=("ori
         check_depth(mi, work, binary, quick)
     if "lens" in parts:
         check_lens(mi, work, binary, quick)
+    if "emitter" in parts:
+        check_emitter(mi, work, binary, quick)
 
 
 def check_orientation(mi, work, binary, size, spp):
@@ -974,6 +1134,50 @@ def check_lens(mi, work, binary, quick):
           f"middle sphere): Penumbra vs Mitsuba " + ", ".join(res) + f"; Mitsuba vs itself {floor:.2e}")
 
 
+def check_emitter(mi, work, binary, quick):
+    """Area lights on cornell_box, small and without roulette: depth counting with an emitter
+    (Mitsuba max_depth = Penumbra's, not one more), and sidedness: the scene again with the lamp
+    turned to face the ceiling, which Penumbra's two-sided emitters render as before and
+    Mitsuba's one-sided lamp (no back-facing copy) lights only through the 2 cm gap."""
+    name = "cornell_box"
+    scene = load_benchmark_scene(name)
+    settings = {k: v for k, v in scene["settings"].items() if k != "roulette_depth"}
+    settings.update(width=48, height=48)
+    espp = 64 if quick else 1024
+    print(f"emitter depth counting ({name}, 48x48, {espp} spp): relMSE of Penumbra --max-depth P vs "
+          "Mitsuba max_depth M")
+    pen = {}
+    for pd in (1, 2, 3):
+        exr = work / f"emitter_depth_penumbra{pd}.exr"
+        run_penumbra(binary, penumbra_args(settings, scene["path"], exr, espp, 5, max_depth=pd))
+        pen[pd] = read_exr_rgb(mi, exr)
+    for md in (1, 2, 3, 4):
+        img = render(mi, mitsuba_scene(mi, scene, settings, "independent", mitsuba_depth=md), espp, 5)[0]
+        print(f"  M = {md}: " + ", ".join(f"P = {pd}: {rel_mse(pen[pd], img):.2e}" for pd in pen), flush=True)
+
+    depth = 4
+    s4 = dict(settings, max_depth=depth)
+    flipped = dict(SCENES[name], quads=[dict(q, corners=q["corners"][::-1]) if q["name"] == "lamp" else q
+                                        for q in SCENES[name]["quads"]])
+    up_path = write_scene(f"{name}_lamp_up", flipped, work)
+    up = read_gltf(up_path)
+    assert all(m["normals"][0][1] > 0 for m in up["meshes"] if m["name"].startswith("lamp")), "lamp not turned"
+    print(f"emitter sidedness ({name}, 48x48, {espp} spp, max depth {depth}; the lamp facing down as in the scene, "
+          "then turned to face the ceiling): relMSE")
+    images = {}
+    for label, sc, path in (("down", scene, scene["path"]), ("up", up, up_path)):
+        exr = work / f"emitter_lamp_{label}_penumbra.exr"
+        run_penumbra(binary, penumbra_args(s4, path, exr, espp, 6))
+        images[label] = read_exr_rgb(mi, exr)
+        two = render(mi, mitsuba_scene(mi, sc, s4, "independent"), espp, 6)[0]
+        one = render(mi, mitsuba_scene(mi, sc, s4, "independent", two_sided_emitters=False), espp, 6)[0]
+        floor = rel_mse(render(mi, mitsuba_scene(mi, sc, s4, "independent"), espp, 7)[0], two)
+        print(f"  lamp {label:4s}: Penumbra vs Mitsuba two-sided {rel_mse(images[label], two):.2e}, vs one-sided "
+              f"{rel_mse(images[label], one):.2e} (image means: Penumbra {images[label].mean():.4f}, Mitsuba "
+              f"two-sided {two.mean():.4f}, one-sided {one.mean():.4f}); Mitsuba vs itself {floor:.2e}", flush=True)
+    print(f"  Penumbra, lamp down vs lamp up (the same seed): {rel_mse(images['up'], images['down']):.2e}")
+
+
 def check_samplers(mi, names, quick):
     """Each Mitsuba sampler's converged mean against the independent sampler's, by 8 x 8
     blocks: the rms and largest relative block difference, next to two independent renders'
@@ -1016,9 +1220,9 @@ def main(argv=None):
     ap.add_argument("--penumbra-check", action="store_true",
                     help="render the scenes with penumbra-render and compare with DIR's reference.exr")
     ap.add_argument("--penumbra-spp", type=int, default=2048, help="spp per Penumbra seed (two seeds)")
-    ap.add_argument("--check-conventions", nargs="?", const="orientation,depth,lens", default=None,
+    ap.add_argument("--check-conventions", nargs="?", const="orientation,depth,lens,emitter", default=None,
                     metavar="CHECKS", help="the Penumbra-vs-Mitsuba convention checks (default all of "
-                    "orientation,depth,lens); results under DIR/conventions/")
+                    "orientation,depth,lens,emitter); results under DIR/conventions/")
     ap.add_argument("--check-samplers", action="store_true",
                     help="each Mitsuba sampler's converged mean against the independent sampler's")
     ap.add_argument("--penumbra", type=Path, default=DEFAULT_PENUMBRA, help="the penumbra-render binary")
