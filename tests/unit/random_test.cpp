@@ -1,6 +1,8 @@
 // The path tracer's random numbers (shared/random.h) and MIS weights (shared/mis.h): uniform
 // per dimension, independent between dimensions, pixels and samples (chi-square), a pure
-// function of its inputs; the power heuristic's limits and that the two weights sum to 1.
+// function of its inputs; the power heuristic's limits and that the two weights sum to 1;
+// the G-buffer's Sobol jitter (precompute::jitter): stratified, and paired with the path
+// tracer's per-pixel groups as their own pixel offsets are.
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -9,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "chi_square.h"
+#include "precompute/view.h"
 #include "shared/mis.h"
 #include "shared/random.h"
 
@@ -141,6 +144,84 @@ TEST(Sobol, ScrambledPrefixesStayStratified) {
     }
     EXPECT_NEAR(sum / (4.0 * pixels), 0.5, 4 * std::sqrt(1.0 / 12.0 / (4.0 * pixels)));
     EXPECT_NEAR(cross / pixels, 0.0, 4 * (1.0 / 12.0) / std::sqrt(double(pixels)));
+}
+
+// The G-buffer's per-sample jitter (precompute::jitter) with the Sobol sampler: every
+// power-of-two prefix puts one offset in each elementary interval of the pixel (a (0, 2)-
+// sequence: n = 2^m offsets, one in each cell of every 2^a x 2^(m - a) grid), in [-0.5, 0.5)
+// and another sequence for another seed; the pixel centre for a single frame of one sample.
+TEST(Jitter, SobolPrefixesAreStratifiedInThePixel) {
+    RenderSettings s;
+    s.spp = 2;
+    for (uint64_t seed = 0; seed < 16; ++seed)
+        for (uint32_t m = 1; m <= 8; ++m) {
+            const uint32_t n = 1u << m;
+            for (uint32_t a = 0; a <= m; ++a) {
+                std::vector<int> cells(n, 0);
+                for (uint32_t i = 0; i < n; ++i) {
+                    const glm::vec2 j = precompute::jitter(seed, i, s);
+                    ASSERT_TRUE(j.x >= -0.5f && j.x < 0.5f && j.y >= -0.5f && j.y < 0.5f) << "seed " << seed;
+                    ++cells[(uint32_t((j.y + 0.5f) * float(1u << (m - a))) << a) +
+                            uint32_t((j.x + 0.5f) * float(1u << a))];
+                }
+                for (int c : cells)
+                    ASSERT_EQ(c, 1) << "seed " << seed << ", " << n << " samples, " << (1u << a) << " x "
+                                    << (1u << (m - a)) << " cells";
+            }
+        }
+    EXPECT_NE(precompute::jitter(1, 3, s), precompute::jitter(2, 3, s));
+    EXPECT_EQ(precompute::jitter(1, 3, s), precompute::jitter(1, 3, s));
+    s.spp = 1;
+    EXPECT_EQ(precompute::jitter(1, 0, s), glm::vec2(0.0f));
+    s.accumulate = true;
+    EXPECT_NE(precompute::jitter(1, 0, s), glm::vec2(0.0f));
+}
+
+// Hybrid quality pairs one jitter sequence for the whole image with each pixel's own Sobol
+// groups (the path's later dimensions): in every pixel the pairs must look as independent as
+// reference quality's pixel offsets (group 0) and its later groups do. Both pairings go
+// through hashed index shuffles, so neither is a uniformly random one (a chi-square over 8 x 8
+// cells of 4096 pairs averages about 57 for both, against 49 for independent pairs of two
+// stratified sequences); two scramblings of one Sobol dimension over the same index would
+// lie on a few of the cells (checked too: rejected).
+TEST(Jitter, PairsWithEachPixelsSobolGroupsAsReferencesOffsetsDo) {
+    RenderSettings s;
+    s.spp = 2;
+    const uint64_t seed = 3;
+    const uint32_t folded = gpu::foldSeed(seed);
+    const int n = 4096, k = 8;
+    double jitterSum = 0.0, referenceSum = 0.0, worst = 0.0;
+    int pairings = 0;
+    for (uint32_t pixel = 0; pixel < 16; ++pixel)
+        for (uint32_t group = 1; group < 4; ++group)
+            for (int j = 0; j < 2; ++j)
+                for (int d = 0; d < 2; ++d) {
+                    const glm::uvec2 at(pixel * 37u, 11u);
+                    const double hybrid = pairChiSquare(n, k, [&](int i) {
+                                              const float u = gpu::sobol4Owen(folded, at, uint32_t(i), group)[d];
+                                              return glm::vec2(precompute::jitter(seed, uint32_t(i), s)[j] + 0.5f, u);
+                                          }).statistic;
+                    const double reference = pairChiSquare(n, k, [&](int i) {
+                                                 return glm::vec2(gpu::sobol4Owen(folded, at, uint32_t(i), 0u)[j],
+                                                                  gpu::sobol4Owen(folded, at, uint32_t(i), group)[d]);
+                                             }).statistic;
+                    jitterSum += hybrid;
+                    referenceSum += reference;
+                    worst = std::max(worst, hybrid);
+                    ++pairings;
+                }
+    std::printf("mean chi-square over %d pairings: jitter with the groups %.1f (worst %.1f), reference's offsets "
+                "with them %.1f\n",
+                pairings, jitterSum / pairings, worst, referenceSum / pairings);
+    EXPECT_LE(jitterSum, 1.2 * referenceSum);
+    EXPECT_LE(worst, 400.0);
+    const double together = pairChiSquare(n, k, [](int i) {
+                                const glm::uvec4 x = gpu::sobol4(uint32_t(i));
+                                return glm::vec2(gpu::unitFloat(gpu::nestedUniformScramble(x.x, 0x1234567u)),
+                                                 gpu::unitFloat(gpu::nestedUniformScramble(x.x, 0x89abcdefu)));
+                            }).statistic;
+    std::printf("two scramblings of one dimension: chi-square %.0f\n", together);
+    EXPECT_GT(together, 400.0);
 }
 
 TEST(Mis, PowerHeuristic) {

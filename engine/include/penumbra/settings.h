@@ -114,7 +114,8 @@ enum class EnvironmentSampling {
 std::string_view toString(EnvironmentSampling e);
 std::optional<EnvironmentSampling> parseEnvironmentSampling(std::string_view s);
 
-// Where the path tracer's random numbers come from (shaders/shared/random.h).
+// Where the path tracer's random numbers come from (shaders/shared/random.h), and the
+// sub-pixel positions of the G-buffer's samples (raster and hybrid quality).
 enum class SampleSequence {
     Independent, // a hash of (seed, pixel, sample, dimension): every sample independent
     Sobol,       // the default: Owen-scrambled Sobol in groups of four dimensions (Burley 2020): stratified

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/random.h"
+#include "shared/random.h"
 #include "shared/ray_triangle.h"
 
 namespace penumbra::precompute {
@@ -88,8 +89,21 @@ Result<float> focusDistance(const WorldTriangles& world, const Camera& camera, c
 
 glm::vec2 jitter(uint64_t seed, uint32_t i, const RenderSettings& s) {
     if (s.spp == 1 && !s.accumulate) return glm::vec2(0.0f);
-    const uint64_t key = splitMix64(seed ^ splitMix64(i));
-    return glm::vec2(uniformFloat(key), uniformFloat(splitMix64(key))) - 0.5f;
+    if (s.sampleSequence == SampleSequence::Independent) {
+        const uint64_t key = splitMix64(seed ^ splitMix64(i));
+        return glm::vec2(uniformFloat(key), uniformFloat(splitMix64(key))) - 0.5f;
+    }
+    // Sobol dimensions 0 and 1 (a (0,2)-sequence), the index shuffled and each coordinate
+    // nested-uniform scrambled as in sobol4Owen (shared/random.h), by hashes of the seed alone:
+    // every power-of-two prefix of the samples is stratified over the pixel, in every pixel.
+    // The path tracer's per-pixel groups shuffle their indices by hashes of the pixel, so
+    // the jitter is paired with them at random, as its own pixel offsets (group 0) are.
+    const uint64_t key = splitMix64(seed ^ 0x6a09e667f3bcc909ull);
+    const uint64_t scramble = splitMix64(key);
+    const glm::uvec4 x = gpu::sobol4(gpu::nestedUniformScramble(i, uint32_t(key)));
+    return glm::vec2(gpu::unitFloat(gpu::nestedUniformScramble(x.x, uint32_t(scramble))),
+                     gpu::unitFloat(gpu::nestedUniformScramble(x.y, uint32_t(scramble >> 32)))) -
+           0.5f;
 }
 
 uint32_t automaticCubeSize(const Camera& camera, uint32_t height) {

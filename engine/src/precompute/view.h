@@ -34,8 +34,11 @@ gpu::LensCameraGpu lensCamera(const Camera& camera, const RenderSettings& s, flo
 // (every triangle tested: one ray, no BVH needed), which must exist.
 Result<float> focusDistance(const WorldTriangles& world, const Camera& camera, const RenderSettings& s);
 
-// Sub-pixel offset of sample i, in pixels: the centre for a single sample (not accumulated),
-// otherwise uniform in the pixel (an unbiased box-filter estimate).
+// Sub-pixel offset of sample i, in pixels, the same for every pixel: the centre for a single
+// sample (not accumulated), otherwise uniform in the pixel (an unbiased box-filter estimate).
+// With the Sobol sampler the offsets of samples 0, 1, 2, ... are an Owen-scrambled (0,2)-
+// sequence seeded by `seed`, stratified over the pixel at every power-of-two count as the path
+// tracer's own pixel offsets are; with the independent sampler each is a hash of (seed, i).
 glm::vec2 jitter(uint64_t seed, uint32_t i, const RenderSettings& s);
 
 // The cube face size that gives about one texel per pixel at the camera's field of view
