@@ -459,6 +459,73 @@ TEST_F(PathTrace, HybridAgreesWithReference) {
     EXPECT_LE(double(failed), 0.0025 * tests);
 }
 
+namespace {
+
+// strategiesScene with a checker on its floor (24 x 24 cells of 0.25 m, nearest texels) and
+// no sun: detail below the pixel everywhere (the checker seen at a grazing angle, the
+// spheres' silhouettes, the map's lettering behind them), so how well a quality integrates
+// over each pixel shows in its error, beside the noise of the bounces.
+Scene subPixelDetailScene() {
+    Scene s = strategiesScene();
+    Image checker{"checker", 128, 128, std::vector<uint8_t>(128 * 128 * 4, 255)};
+    for (uint32_t y = 0; y < 128; ++y)
+        for (uint32_t x = 0; x < 128; ++x)
+            if (((x / 16) ^ (y / 16)) & 1u)
+                for (int c = 0; c < 3; ++c)
+                    checker.rgba8[(size_t(y) * 128 + x) * 4 + c] = 24;
+    s.images = {checker};
+    Sampler nearest;
+    nearest.magFilter = FilterMode::Nearest;
+    s.samplers = {nearest};
+    Mesh& floor = s.meshes[2];
+    floor.uv0 = {{0, 0}, {3, 0}, {0, 3}, {3, 3}};
+    s.materials[2].baseColorFactor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+    s.materials[2].baseColorTexture.image = 0;
+    s.lights.clear();
+    return s;
+}
+
+// relMSE of `test` against `truth` (penumbra::computeMetrics: epsilon 1e-2).
+double relMse(const ImageF& test, const ImageF& truth) {
+    auto m = computeMetrics(test, truth);
+    EXPECT_TRUE(m) << m.error().message;
+    return m ? m->relMse : 0.0;
+}
+
+} // namespace
+
+TEST_F(PathTrace, HybridIsNoNoisierThanReference) {
+    // At equal samples, paths from the G-buffer's jittered first hits must be as good an
+    // estimate as paths from camera rays whose pixel offsets are the Sobol sampler's: their
+    // relMSE at 16 samples against 128 samples of reference quality (32 x 32, max depth 2),
+    // summed over four seeds. Here hybrid gives 0.97x reference's; a jitter hashed afresh for
+    // each sample, not stratified over them, gave 1.52x (1.18x to 2.19x by seed).
+    auto scene = test::renderer().prepare(subPixelDetailScene());
+    ASSERT_TRUE(scene) << scene.error().message;
+    RenderSettings s = reference(128, 2, 3);
+    s.seed = 1000;
+    auto truth = test::renderer().render(*scene, s);
+    ASSERT_TRUE(truth) << truth.error().message;
+    (void)writePng(test::scratchPath("path_trace", "sub_pixel_detail_truth.png"), truth->display);
+    s.spp = 16;
+    double sum[2] = {0.0, 0.0};
+    for (uint64_t seed = 1; seed <= 4; ++seed) {
+        s.seed = seed;
+        double e[2];
+        for (int q = 0; q < 2; ++q) {
+            s.quality = q == 0 ? Quality::Reference : Quality::Hybrid;
+            auto out = test::renderer().render(*scene, s);
+            ASSERT_TRUE(out) << out.error().message;
+            e[q] = relMse(out->mean, truth->mean);
+            sum[q] += e[q];
+        }
+        std::printf("seed %llu: relMSE reference %.3e, hybrid %.3e (%.2fx)\n", (unsigned long long)seed, e[0], e[1],
+                    e[1] / e[0]);
+    }
+    std::printf("over the seeds: reference %.3e, hybrid %.3e (%.2fx)\n", sum[0], sum[1], sum[1] / sum[0]);
+    EXPECT_LE(sum[1], 1.2 * sum[0]) << "hybrid quality is noisier than reference quality at equal samples";
+}
+
 TEST_F(PathTrace, HybridWithAnApertureTracesCameraRays) {
     // The demo's camera has a lens: hybrid quality then traces its camera rays, as reference does.
     RenderSettings settings = reference(2, 3, 3);
