@@ -162,7 +162,9 @@ TEST_F(Wavefront, ItsStatisticsAccountForEveryPath) {
         SCOPED_TRACE(k.name + " " + k.key);
         EXPECT_LE(k.items, k.lanes);
         EXPECT_GT(k.dispatches, 0u);
-        if (k.name == "start" || k.name == "finish") EXPECT_EQ(k.items, paths);
+        if (k.name == "start" || k.name == "finish") {
+            EXPECT_EQ(k.items, paths);
+        }
         if (k.name == "shade") shaded += k.items;
         if (k.name == "extend") extended += k.items;
         if (k.name == "escape") escaped += k.items;
