@@ -39,11 +39,19 @@ RenderSettings small(Quality q) {
 // alpha and emitter code runs too.
 Scene demoWithCutOutAndEmitter() {
     Scene scene = makeDemoScene();
-    EXPECT_GE(scene.materials.size(), 3u);
+    EXPECT_GE(scene.materials.size(), 4u);
     scene.materials[1].alphaMode = AlphaMode::Mask;
     scene.materials[1].alphaCutoff = 0.5f;
     scene.materials[1].baseColorFactor.a = 0.25f;
     scene.materials[2].emissiveFactor = glm::vec3(3.0f, 2.0f, 1.0f);
+    // A lamp's usual material, a black Lambert: the sampler's lobe choice there is the general
+    // one's (specularLobeProbability 1/2), so the counters of the paths that go on agree too.
+    scene.materials[2].baseColorFactor = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    scene.materials[2].metallicFactor = 0.0f;
+    scene.materials[2].specularFactor = 0.0f;
+    // And a Lambert one, which the Lambert shade key takes.
+    scene.materials[3].metallicFactor = 0.0f;
+    scene.materials[3].specularFactor = 0.0f;
     return scene;
 }
 
@@ -157,7 +165,7 @@ TEST_F(Wavefront, ItsStatisticsAccountForEveryPath) {
     ASSERT_TRUE(out) << out.error().message;
     const uint64_t paths = uint64_t(s.width) * s.height * s.spp;
     uint64_t shaded = 0, extended = 0, escaped = 0;
-    bool sawCutOut = false, sawEmissive = false;
+    bool sawCutOut = false, sawEmissive = false, sawLambert = false;
     for (const KernelStats& k : out->paths.kernels) {
         SCOPED_TRACE(k.name + " " + k.key);
         EXPECT_LE(k.items, k.lanes);
@@ -170,8 +178,10 @@ TEST_F(Wavefront, ItsStatisticsAccountForEveryPath) {
         if (k.name == "escape") escaped += k.items;
         sawCutOut |= k.key.find("alpha-mask") != std::string::npos;
         sawEmissive |= k.key.find("emissive") != std::string::npos;
+        sawLambert |= k.key.find("lambert") != std::string::npos;
     }
-    EXPECT_TRUE(sawCutOut && sawEmissive) << "the cut-out and the emitter have shade kernels of their own";
+    EXPECT_TRUE(sawCutOut && sawEmissive && sawLambert)
+        << "the cut-out, the emitter and the Lambert material have shade kernels of their own";
     EXPECT_EQ(out->paths.interactions, shaded) << "one shade item per interaction";
     // Every traced ray hits (a shade item, or past the depth limit) or escapes.
     EXPECT_LE(escaped + shaded, extended + paths);

@@ -125,7 +125,12 @@ ShadeKey shadeKeyOf(const gpu::MaterialGpu& m) {
     if (m.metallic >= 1.0f && gpu::brdfIsMirror(m.roughness) &&
         m.metallicRoughnessTexture.location == gpu::kNoTexture && !normalMap)
         k.bits |= gpu::kShadeMirror;
-    if (m.metallic == 0.0f && m.specularFactor == 0.0f) k.bits |= gpu::kShadeLambert;
+    // A black one (a lamp's, often) picks its lobes as the general sampler does only with the
+    // general code (specularLobeProbability 1/2 there): its paths go on with no throughput,
+    // but their counters would differ.
+    const glm::vec3 base = glm::vec3(m.baseColorFactor);
+    if (m.metallic == 0.0f && m.specularFactor == 0.0f && 0.2126f * base.r + 0.7152f * base.g + 0.0722f * base.b > 0.0f)
+        k.bits |= gpu::kShadeLambert;
     return k;
 }
 
