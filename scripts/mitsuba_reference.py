@@ -33,7 +33,7 @@ Conventions mapped here (verified by --check-conventions):
   * roulette: where a scene sets roulette_depth R, Penumbra's --roulette-depth R and Mitsuba's
     rr_depth R are the same rule (survival min(max throughput, 0.95) after interaction R on);
   * emitters: Penumbra's shine from both sides (whatever glTF's doubleSided), Mitsuba's area
-    emitters from the front only, so each emitting mesh gets a back-facing copy 0.1 mm behind
+    emitters from the front only, so each emitting mesh gets a back-facing copy 0.01 mm behind
     it with the same radiance;
   * camera: Penumbra looks along the node's -z with its +y up and aspect = width / height;
     Mitsuba's look_at(origin, origin + forward, up), fov_axis "y", box filter (Penumbra
@@ -653,7 +653,12 @@ def mitsuba_max_depth(scene, settings) -> int:
 # facing it first. When single-sided glTF emitters shine from the front only in Penumbra, the
 # copy should follow the material's doubleSided ("double_sided" in read_gltf's material).
 EMITTERS_TWO_SIDED = True
-EMITTER_BACK_OFFSET = 1e-4  # metres, along the reversed normal
+# Small against the scenes' gaps: 0.1 mm thinned cornell_box's 2 cm between lamp and ceiling by
+# 0.5%, which darkened the image by about 0.03% (the light through the gap is 6% of it). Large
+# against float rounding: of rays cast at the lamp in Mitsuba, 1 in 40000 from below at grazing
+# angles met a copy from its back (as with 0.1 mm: rounding at the quad's edge), 0 in 7000 from
+# the ceiling.
+EMITTER_BACK_OFFSET = 1e-5  # metres, along the reversed normal
 
 
 def mitsuba_mesh(mi, name, positions, normals, indices, bsdf, emitter=None):
