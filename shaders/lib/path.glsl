@@ -4,8 +4,10 @@
 // random numbers, and the light samples: toward the environment by its table or sphere, toward
 // an emissive triangle chosen by power, and what the material reflects of them. Before
 // including, define PENUMBRA_PATH_PARAMS, the push constants' struct (its seed, sampleIndex,
-// envTableSize and emitterCount are read here), and PENUMBRA_PATH_NO_LIGHT_SAMPLES where a
-// kernel takes none.
+// envTableSize and emitterCount are read here), PENUMBRA_PATH_NO_LIGHT_SAMPLES where a
+// kernel takes none, and PENUMBRA_PATH_SAMPLE_PER_PATH where the sample index is each path's
+// own (the kernel sets pathSampleIndex before drawing a random number) rather than the
+// push constants' sampleIndex.
 #ifndef PENUMBRA_LIB_PATH_GLSL
 #define PENUMBRA_LIB_PATH_GLSL
 #include "shared/brdf_sampling.h"
@@ -73,10 +75,17 @@ layout(constant_id = kSpecPathEnvironmentKind) const uint kEnvironmentKind = kEn
 #include "lib/lights.glsl"
 #include "lib/materials.glsl"
 
+// The sample the random numbers are drawn for.
+#ifdef PENUMBRA_PATH_SAMPLE_PER_PATH
+uint pathSampleIndex = 0u;
+#else
+#define pathSampleIndex params.sampleIndex
+#endif
+
 // Dimension group `group` of this pixel's sample (shared/random.h).
 vec4 pathRandom(ivec2 pixel, uint group) {
-    return kSobol ? sobol4Owen(params.seed, uvec2(pixel), params.sampleIndex, group)
-                  : random4(params.seed, uvec2(pixel), params.sampleIndex, group);
+    return kSobol ? sobol4Owen(params.seed, uvec2(pixel), pathSampleIndex, group)
+                  : random4(params.seed, uvec2(pixel), pathSampleIndex, group);
 }
 
 // Texture lookups at level 0: a path's hits have no pixel footprint.

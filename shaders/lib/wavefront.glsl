@@ -26,20 +26,24 @@ layout(scalar, set = 0, binding = kBindWfHeadsB) buffer HeadsB { QueueHeadGpu he
 layout(scalar, set = 0, binding = kBindWfQueues) buffer Queues { uint queues[]; };
 layout(scalar, set = 0, binding = kBindWfStats) buffer Stats { KernelStatsGpu stats[]; };
 
-// The pixel of path p.
+// The pixel of path p, and its sample.
 ivec2 wfPixel(uint p) {
-    uint i = params.pathBase + p;
+    uint i = params.pathBase + p % params.stripePixels;
     return ivec2(i % params.size.x, i / params.size.x);
 }
+uint wfSample(uint p) {
+    return params.sampleIndex + p / params.stripePixels;
+}
 
-// One dispatch of kernel `kernel` that worked on `items` paths, counted by its first
-// invocation; items and lanes are 64-bit counts as two words (the carry by hand).
-void wfCount(uint kernel, uint items) {
+// One dispatch of kernel `kernel` that worked on `items` paths, `perLane` paths to a lane
+// launched, counted by its first invocation; items and lanes are 64-bit counts as two words
+// (the carry by hand).
+void wfCount(uint kernel, uint items, uint perLane) {
     if (gl_GlobalInvocationID.x != 0u) return;
     atomicAdd(stats[kernel].dispatches, 1u);
     uint before = atomicAdd(stats[kernel].itemsLow, items);
     if (before + items < before) atomicAdd(stats[kernel].itemsHigh, 1u);
-    uint lanes = gl_NumWorkGroups.x * kWfGroup;
+    uint lanes = gl_NumWorkGroups.x * kWfGroup * perLane;
     before = atomicAdd(stats[kernel].lanesLow, lanes);
     if (before + lanes < before) atomicAdd(stats[kernel].lanesHigh, 1u);
 }

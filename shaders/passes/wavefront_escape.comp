@@ -12,7 +12,7 @@
 
 void main() {
     uint count = headsB[kWfQueueEscape].count;
-    wfCount(kWfKernelEscape, count);
+    wfCount(kWfKernelEscape, count, 1u);
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     uint p = queues[kWfEntryEscape * params.capacity + i];

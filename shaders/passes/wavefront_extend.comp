@@ -12,7 +12,7 @@
 
 void main() {
     uint count = headsA[kWfQueueExtend].count;
-    wfCount(kWfKernelExtend, count);
+    wfCount(kWfKernelExtend, count, 1u);
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     uint p = queues[kWfEntryExtend * params.capacity + i];

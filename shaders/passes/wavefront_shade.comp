@@ -13,6 +13,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/wavefront.h"
 #define PENUMBRA_PATH_PARAMS WavefrontParams
+#define PENUMBRA_PATH_SAMPLE_PER_PATH
 #include "lib/path.glsl"
 #include "lib/wavefront.glsl"
 
@@ -45,11 +46,12 @@ void takeLightSample(uint p, vec3 l, float distance, vec3 arriving) {
 void main() {
     uint key = params.kernel - kWfKernelShade;
     uint count = headsB[kWfQueueShade + key].count;
-    wfCount(params.kernel, count);
+    wfCount(params.kernel, count, 1u);
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     uint p = queues[(kWfEntryShade + key) * params.capacity + i];
     ivec2 pixel = wfPixel(p);
+    pathSampleIndex = wfSample(p);
     uint depth = params.depth;
     uvec4 h = hits[p];
     BvhHitGpu hit = BvhHitGpu(h.x, uintBitsToFloat(h.y), uintBitsToFloat(h.zw), 0u);
@@ -157,7 +159,7 @@ void main() {
         vec4 u = pathRandom(pixel, 3u * depth + 1u);
         MaterialSample ms;
         if (kMicrofacetNormals) { // a walk over the two facets
-            ms = sampleMicrofacetNormal(s, facets, ng, v, u.xyz, params.seed, uvec2(pixel), params.sampleIndex,
+            ms = sampleMicrofacetNormal(s, facets, ng, v, u.xyz, params.seed, uvec2(pixel), pathSampleIndex,
                                         0x10000u + 2u * kMicrofacetMaxVisits * depth);
         } else if (kLambert) {
             ms = sampleLambertWeighted(s, n, v, u.xyz);

@@ -12,7 +12,7 @@
 
 void main() {
     uint count = headsA[kWfQueueShadow].count;
-    wfCount(kWfKernelShadow, count);
+    wfCount(kWfKernelShadow, count, 1u);
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
     uint p = queues[kWfEntryShadow * params.capacity + i];

@@ -1,4 +1,4 @@
-// Wavefront path tracer, start kernel: one invocation per path of the stripe. The camera ray
+// Wavefront path tracer, start kernel: one invocation per path of the launch. The camera ray
 // through a uniform point in the pixel (box filter) from the thin lens (shared/lens.h), into
 // the extend queue; hybrid quality (kFromGBuffer) takes the G-buffer's hit for this sample
 // instead (shared/gbuffer.h: the triangle and its barycentrics), with the ray from the
@@ -8,15 +8,17 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/wavefront.h"
 #define PENUMBRA_PATH_PARAMS WavefrontStartParams
+#define PENUMBRA_PATH_SAMPLE_PER_PATH
 #define PENUMBRA_PATH_NO_LIGHT_SAMPLES
 #include "lib/path.glsl"
 #include "lib/wavefront.glsl"
 
 void main() {
     uint p = gl_GlobalInvocationID.x;
-    wfCount(kWfKernelStart, params.pathCount);
+    wfCount(kWfKernelStart, params.pathCount, 1u);
     if (p >= params.pathCount) return;
     ivec2 pixel = wfPixel(p);
+    pathSampleIndex = wfSample(p);
     vec4 r0 = pathRandom(pixel, 0u);
     // Row 0 at the top, as in the raster's image. Hybrid: the G-buffer's sample point, the
     // pixel centre moved by this sample's jitter (geometry moved by +jitter, so the centre sees

@@ -9,7 +9,10 @@
 
 PENUMBRA_GPU_BEGIN
 
-// Path state, one entry per path of the stripe (path p is pixel pathBase + p, row-major).
+// Path state, one entry per path of the launch. A launch is either a stripe of the image at
+// one sample (path p is pixel pathBase + p, row-major) or, for small images, several samples
+// of the whole image at once (path p is pixel p % stripePixels of sample sampleIndex +
+// p / stripePixels), so that each dispatch has enough paths to pay for itself.
 const uint kBindWfRayOrigin = 18;    // vec4[]: xyz the ray's origin (after shading: the offset surface point)
 const uint kBindWfRayDir = 19;       // vec4[]: xyz the ray's unit direction
 const uint kBindWfHit = 20;          // uvec4[]: triangle (kBvhNoHit), t, barycentrics (float bits)
@@ -93,16 +96,16 @@ struct WavefrontParams {
     uint emitterCount;   // emissive triangles; 0: none to sample
     uint depth;          // the bounce this dispatch works on: interaction `depth` of every path
     uint pathBase;       // the stripe's first pixel
-    uint pathCount;      // paths in the stripe
+    uint pathCount;      // paths in the launch
     uint capacity;       // paths the state holds (the queues' length)
     uint shadowSlots;    // shadow rays a path may wait on (the slots of kBindWfShadowRays)
     uint kernel;         // kWfKernel* (+ key): where the statistics go
+    uint stripePixels;   // pixels in the stripe: paths of one sample
+    uint batch;          // samples in the launch: pathCount = stripePixels * batch
     uint pad0;
     uint pad1;
     uint pad2;
     uint pad3;
-    uint pad4;
-    uint pad5;
 };
 PENUMBRA_GPU_SIZE(WavefrontParams, 96);
 
@@ -117,8 +120,8 @@ struct WavefrontStartParams {
     uint pathCount;
     uint maxDepth;
     uint capacity;
-    uint pad0;
-    uint pad1;
+    uint stripePixels;
+    uint batch;
 };
 PENUMBRA_GPU_SIZE(WavefrontStartParams, 128);
 

@@ -172,6 +172,9 @@ TEST_F(Wavefront, ItsStatisticsAccountForEveryPath) {
         EXPECT_GT(k.dispatches, 0u);
         if (k.name == "start" || k.name == "finish") {
             EXPECT_EQ(k.items, paths);
+            // A small image's samples go in one launch (WavefrontPass::launchFor); hybrid's
+            // G-buffer holds one sample, so it launches each on its own.
+            EXPECT_EQ(k.dispatches, 1u) << "reference quality: the 3 samples of 32x20 pixels in one launch";
         }
         if (k.name == "shade") shaded += k.items;
         if (k.name == "extend") extended += k.items;
@@ -187,4 +190,14 @@ TEST_F(Wavefront, ItsStatisticsAccountForEveryPath) {
     EXPECT_LE(escaped + shaded, extended + paths);
     EXPECT_GT(escaped, 0u);
     EXPECT_EQ(out->paths.rejected, 0u);
+
+    s.quality = Quality::Hybrid;
+    s.apertureRadius = 0.0f; // a pinhole: hybrid paths start at the G-buffer
+    auto hybrid = test::renderer().render(demoWithCutOutAndEmitter(), s);
+    ASSERT_TRUE(hybrid) << hybrid.error().message;
+    for (const KernelStats& k : hybrid->paths.kernels)
+        if (k.name == "start" || k.name == "finish") {
+            EXPECT_EQ(k.dispatches, s.spp) << k.name << ": hybrid launches one sample at a time";
+            EXPECT_EQ(k.items, paths) << k.name;
+        }
 }

@@ -16,16 +16,22 @@ Result<VkCommandBuffer> FrameSubmission::beginBatch(vk::TimestampQueries*& timer
     return *cmd;
 }
 
-Result<void> FrameSubmission::samples(uint32_t first, uint32_t count,
-                                      const std::function<void(vk::Recorder&, uint32_t)>& perSample) {
-    for (uint32_t done = 0; done < count; done += kSamplesPerSubmit, ++m_batches) {
+Result<void> FrameSubmission::samples(uint32_t first, uint32_t count, uint32_t step,
+                                      const std::function<void(vk::Recorder&, uint32_t, uint32_t)>& perSamples) {
+    step = std::max(step, 1u);
+    for (uint32_t done = 0; done < count; ++m_batches) {
         vk::TimestampQueries* timer = nullptr;
         auto cmd = beginBatch(timer);
         PENUMBRA_TRY(cmd);
         {
             vk::Recorder rec(m_device.ctx, *cmd, timer);
-            for (uint32_t i = done; i < std::min(count, done + kSamplesPerSubmit); ++i)
-                perSample(rec, first + i);
+            const uint32_t start = done;
+            for (uint32_t calls = 0; done < count && calls < kSamplesPerSubmit && done - start < kSamplesPerSubmit;
+                 ++calls) {
+                const uint32_t n = std::min(step, count - done);
+                perSamples(rec, first + done, n);
+                done += n;
+            }
         }
         const uint64_t before = m_submitted;
         PENUMBRA_ASSIGN(m_submitted, m_device.submitter.submit(*cmd));

@@ -1,5 +1,5 @@
-// How a frame's commands reach the device: its samples kSamplesPerSubmit to a command buffer
-// (which bounds one command buffer's length), at most two in flight, each with its own
+// How a frame's commands reach the device: its samples about kSamplesPerSubmit to a command
+// buffer (which bounds one command buffer's length), at most two in flight, each with its own
 // timestamp pool; then one last command buffer (the resolve) that the frame waits for. Every
 // pass's GPU time lands in the frame's FrameTimings.
 #pragma once
@@ -20,15 +20,18 @@ class FrameSubmission {
 public:
     static constexpr uint32_t kSamplesPerSubmit = 32;
     // Timestamps for the passes of one command buffer: two per pass, the G-buffer and a
-    // shading or path pass per sample, plus the resolve's.
+    // shading or path pass per call of at most kSamplesPerSubmit, plus the resolve's.
     static constexpr uint32_t kTimestampsPerPool = 4 * kSamplesPerSubmit + 8;
     using Pools = std::array<vk::TimestampQueries, 2>;
 
     FrameSubmission(RenderDevice& device, Pools& pools, FrameTimings& timings)
         : m_device(device), m_pools(pools), m_timings(timings) {}
 
-    // Records perSample(rec, i) for every sample i in first .. first + count - 1, in order.
-    Result<void> samples(uint32_t first, uint32_t count, const std::function<void(vk::Recorder&, uint32_t)>& perSample);
+    // Records perSamples(rec, i, n) for samples first .. first + count - 1 in order, `step` at
+    // a time (n samples from i; n < step only for the last), and a new command buffer at the
+    // first call past kSamplesPerSubmit samples.
+    Result<void> samples(uint32_t first, uint32_t count, uint32_t step,
+                         const std::function<void(vk::Recorder&, uint32_t, uint32_t)>& perSamples);
     // Records `record` in one more command buffer, submitted after `waits` and signalling
     // `signals` too; returns when the device has finished it (and so every sample before).
     Result<void> finish(const std::function<void(vk::Recorder&)>& record, std::span<const HostSemaphore> waits = {},

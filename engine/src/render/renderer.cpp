@@ -204,7 +204,7 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
     gpu::RasterParams raster = precompute::rasterParams(camera, s);
     gpu::DeferredParams shade = precompute::deferredParams(camera, s, raster);
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
-    return submission.samples(first, s.spp, [&](vk::Recorder& rec, uint32_t i) {
+    return submission.samples(first, s.spp, 1, [&](vk::Recorder& rec, uint32_t i, uint32_t) {
         raster.jitterNdc = precompute::jitter(s.seed, i, s) * pixelToNdc;
         shade.jitterNdc = raster.jitterNdc;
         shade.sampleIndex = i;
@@ -223,6 +223,7 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
     const render::PathTracePass* path = nullptr;
     const render::WavefrontPass* wavefront = nullptr;
     const render::WavefrontTargets* state = nullptr;
+    render::WavefrontPass::Launch launch{0, 1};
     if (megakernel) {
         PENUMBRA_ASSIGN(path, passes->get<render::PathTracePass>(variant));
     } else {
@@ -230,8 +231,8 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
         PENUMBRA_ASSIGN(wavefront, passes->get<render::WavefrontPass>(wv));
         const uint32_t slots = render::WavefrontPass::shadowSlots(wv, scene.gpu().lightCount);
         const uint32_t keys = uint32_t(wv.keys.size());
-        const uint32_t capacity = render::WavefrontPass::capacityFor(*ctx, uint64_t(s.width) * s.height, slots, keys);
-        PENUMBRA_ASSIGN(state, t.wavefrontTargets(*device, capacity, slots, keys));
+        launch = render::WavefrontPass::launchFor(*ctx, wv, uint64_t(s.width) * s.height, s.spp, slots);
+        PENUMBRA_ASSIGN(state, t.wavefrontTargets(*device, launch.capacity, slots, keys));
         kernelStats = [wavefront, state] { return wavefront->stats(*state); };
     }
     const render::GBufferPass* gbuffer = nullptr;
@@ -249,15 +250,15 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
     const render::LightingTable table = scene.lightingTable(variant.envSampling);
     gpu::RasterParams raster = precompute::rasterParams(camera, s);
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
-    return submission.samples(first, s.spp, [&](vk::Recorder& rec, uint32_t i) {
+    return submission.samples(first, s.spp, launch.batch, [&](vk::Recorder& rec, uint32_t i, uint32_t n) {
         params.sampleIndex = i;
-        if (gbuffer) {
+        if (gbuffer) { // n is 1
             raster.jitterNdc = params.jitterNdc = precompute::jitter(s.seed, i, s) * pixelToNdc;
             gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
         }
         if (wavefront)
             wavefront->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, t.mean, t.m2, t.pathCounters, *state,
-                              params, i == first);
+                              params, n, i == first);
         else
             path->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, t.mean, t.m2, t.pathCounters, params);
     });

@@ -2,6 +2,7 @@
 #include "render/passes/wavefront.h"
 
 #include <algorithm>
+#include <cassert>
 
 #include "render/device.h"
 #include "render/variants.h"
@@ -124,14 +125,19 @@ uint32_t WavefrontPass::shadowSlots(const Variant& variant, uint32_t lightCount)
            (lightSamples && v.emitterSampling ? 1 : 0);
 }
 
-uint32_t WavefrontPass::capacityFor(const vk::Context& ctx, uint64_t pixels, uint32_t shadowSlots, uint32_t keys) {
+WavefrontPass::Launch WavefrontPass::launchFor(const vk::Context& ctx, const Variant& variant, uint64_t pixels,
+                                               uint32_t spp, uint32_t shadowSlots) {
     const uint64_t range = ctx.properties().limits.maxStorageBufferRange;
+    const uint32_t keys = uint32_t(variant.keys.size());
     // The largest buffers: the shadow slots, and the queues.
     const uint64_t perPath = std::max<uint64_t>(kVec4 * std::max(shadowSlots, 1u), 4 * queueCount(keys));
     const uint64_t fits = std::max<uint64_t>(range / perPath / gpu::kWfGroup * gpu::kWfGroup, gpu::kWfGroup);
-    // A dispatch over the stripe has one workgroup per kWfGroup paths, in x.
+    // A dispatch over the launch has one workgroup per kWfGroup paths, in x.
     const uint64_t groups = uint64_t(ctx.properties().limits.maxComputeWorkGroupCount[0]) * gpu::kWfGroup;
-    return uint32_t(std::min({pixels, fits, groups}));
+    const uint64_t most = std::min(fits, groups);
+    uint64_t batch = variant.path.fromGBuffer ? 1 : std::clamp<uint64_t>(kBatchPaths / pixels, 1, std::max(spp, 1u));
+    batch = std::max<uint64_t>(std::min(batch, most / pixels), 1);
+    return {uint32_t(std::min(pixels * batch, most)), uint32_t(batch)};
 }
 
 Result<WavefrontPass> WavefrontPass::create(const PassContext& pc, const Variant& variant) {
@@ -185,7 +191,7 @@ Result<WavefrontPass> WavefrontPass::create(const PassContext& pc, const Variant
 void WavefrontPass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
                            const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2,
                            const vk::Buffer& counters, const WavefrontTargets& state,
-                           const gpu::PathTraceParams& params, bool resetStats) const {
+                           const gpu::PathTraceParams& params, uint32_t samples, bool resetStats) const {
     using namespace vk::use;
     vk::Bindings b;
     bvh.bind(b, gpu::kBindPathBvh, kComputeTexels);
@@ -240,9 +246,12 @@ void WavefrontPass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBv
     constexpr VkDeviceSize kHead = sizeof(gpu::QueueHeadGpu);
     const bool shadows = state.shadowSlots > 0;
     const uint64_t pixels = uint64_t(params.size.x) * params.size.y;
+    assert(samples == 1 || pixels * samples <= state.capacity);
+    wp.batch = sp.batch = samples;
     for (uint64_t base = 0; base < pixels; base += state.capacity) {
         wp.pathBase = sp.pathBase = uint32_t(base);
-        wp.pathCount = sp.pathCount = uint32_t(std::min<uint64_t>(state.capacity, pixels - base));
+        wp.stripePixels = sp.stripePixels = uint32_t(std::min<uint64_t>(state.capacity, pixels - base));
+        wp.pathCount = sp.pathCount = wp.stripePixels * samples; // samples > 1: one stripe of all pixels
         rec.fill(state.headsA, 0);
         rec.fill(state.headsB, 0);
         rec.dispatch(m_start, sp, b, {(sp.pathCount + gpu::kWfGroup - 1) / gpu::kWfGroup, 1, 1}, sets);
@@ -268,7 +277,7 @@ void WavefrontPass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBv
             rec.fill(state.headsB, 0);
         }
         wp.kernel = gpu::kWfKernelFinish;
-        rec.dispatch(m_finish, wp, b, {(wp.pathCount + gpu::kWfGroup - 1) / gpu::kWfGroup, 1, 1}, sets);
+        rec.dispatch(m_finish, wp, b, {(wp.stripePixels + gpu::kWfGroup - 1) / gpu::kWfGroup, 1, 1}, sets);
     }
     rec.require(vk::Use::of(state.stats, kHostRead));
     rec.endPass();

@@ -1,7 +1,8 @@
 // The wavefront path tracer: one path per pixel and sample, as a sequence of kernels that each
 // run only the paths with work of their kind (Laine, Karras and Aila 2013, "Megakernels
 // considered harmful"), because lavapipe runs every instruction of a shader for every lane
-// whatever the control flow. Per sample and stripe of the image:
+// whatever the control flow. Per launch (a stripe of the image at one sample, or several
+// samples of a small image at once):
 //   start (camera rays, or the G-buffer's hits in hybrid quality)
 //   then for each bounce: extend (closest hit) -> escape (environment) | shade, one pipeline
 //   per shade key (light samples, material sample, roulette) -> shadow (any hit)
@@ -64,16 +65,26 @@ public:
     // Light samples a path may take at one interaction: every punctual light, the
     // environment, an emitter (those the variant has).
     static uint32_t shadowSlots(const Variant& variant, uint32_t lightCount);
-    // Paths the state holds for an image of `pixels`: all of them, unless a buffer would pass
-    // the device's storage-buffer range or a dispatch its workgroup count (then stripes of
-    // the image, one after the other).
-    static uint32_t capacityFor(const vk::Context& ctx, uint64_t pixels, uint32_t shadowSlots, uint32_t keys);
+    // How a frame's samples are launched: `batch` samples of the whole image at a time when
+    // it is small (so every dispatch has about kBatchPaths paths to amortise what a dispatch
+    // and its barrier cost; never from the G-buffer, which holds one sample), else one sample
+    // at a time, in stripes of `capacity` pixels when a buffer would pass the device's
+    // storage-buffer range or a dispatch its workgroup count.
+    struct Launch {
+        uint32_t capacity; // paths the state holds
+        uint32_t batch;    // samples a launch takes
+    };
+    static constexpr uint64_t kBatchPaths = uint64_t(1) << 18;
+    static Launch launchFor(const vk::Context& ctx, const Variant& variant, uint64_t pixels, uint32_t spp,
+                            uint32_t shadowSlots);
 
-    // One sample of every pixel (params.sampleIndex) into `mean`, `m2` and `counters`, as the
-    // path tracing pass does; `resetStats` zeroes the statistics first (a render's first sample).
+    // Samples params.sampleIndex .. + `samples` - 1 of every pixel into `mean`, `m2` and
+    // `counters`, as that many path tracing passes do (`samples` > 1 needs a state of
+    // pixels * samples paths); `resetStats` zeroes the statistics first (a render's first).
     void record(vk::Recorder& rec, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
                 const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2, const vk::Buffer& counters,
-                const WavefrontTargets& state, const gpu::PathTraceParams& params, bool resetStats) const;
+                const WavefrontTargets& state, const gpu::PathTraceParams& params, uint32_t samples,
+                bool resetStats) const;
 
     // The statistics `state` holds (after the render's submissions finished).
     std::vector<WavefrontKernelStats> stats(const WavefrontTargets& state) const;
