@@ -58,7 +58,8 @@ add_library(penumbra STATIC
   src/render/renderer.cpp
   src/render/scene_resources.cpp
   src/render/texture_set.cpp
-  src/render/variants.cpp)
+  src/render/variants.cpp
+  src/render/version.cpp)
 # In-tree and installed consumers spell it the same (cmake/PenumbraInstall.cmake exports it).
 add_library(Penumbra::penumbra ALIAS penumbra)
 target_include_directories(penumbra
@@ -72,6 +73,9 @@ target_link_libraries(penumbra
   PRIVATE $<BUILD_INTERFACE:penumbra_shaders> $<BUILD_INTERFACE:penumbra_shared_headers> PkgConfig::OPENEXR
           PkgConfig::STB TinyGLTF::TinyGLTF Threads::Threads)
 target_compile_options(penumbra PRIVATE ${PENUMBRA_WARNINGS})
+# penumbra::version() (src/render/version.cpp): the project's version.
+set_source_files_properties(src/render/version.cpp PROPERTIES COMPILE_DEFINITIONS
+                            PENUMBRA_VERSION_STRING="${PROJECT_VERSION}")
 target_compile_features(penumbra PUBLIC cxx_std_20) # the public headers are C++20
 # A sanitized engine (PENUMBRA_SANITIZE) needs the sanitizer runtimes in whatever links it. In
 # this tree add_link_options already adds them; an installed consumer gets them from the

@@ -59,12 +59,13 @@ penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_lay
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
-              render/path_trace_test.cpp render/wavefront_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
+              render/path_trace_test.cpp render/wavefront_test.cpp render/progress_callback_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
               render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
               render/device_fault_test.cpp render/soak_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
-             corrupt-scene env-map env-damaged env-conflict env-bad-color help list-devices stats exr
+             corrupt-scene env-map env-damaged env-conflict env-bad-color help version progress quiet cancel
+             list-devices stats exr
              debug-view bad-debug-view bad-quality reference hybrid bad-max-depth bad-sampling bad-blades
              dof-gather bad-focus-at focus-at-sky bad-dof env-sphere bad-env-sampling
              bad-clamp explain explain-json bad-force-effect bad-limit limit-hit fault-oom
@@ -73,6 +74,21 @@ foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device 
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:penumbra-render> ${case}
             ${PENUMBRA_TEST_OUTPUT_DIR}/cli)
   set_tests_properties(cli.${case} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 120)
+endforeach()
+
+# Every program's --help and --version (and penumbra-bench's subcommands' --help).
+foreach(program penumbra-render penumbra-viewer penumbra-bench penumbra-integration)
+  if(NOT TARGET ${program})
+    continue()
+  endif()
+  set(subcommands "")
+  if(program STREQUAL "penumbra-bench")
+    set(subcommands bvh load passes pt accuracy soak)
+  endif()
+  add_test(NAME cli.help-version.${program}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_version_test.sh $<TARGET_FILE:${program}> ${program}
+            ${PENUMBRA_TEST_OUTPUT_DIR}/cli ${subcommands})
+  set_tests_properties(cli.help-version.${program} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 120)
 endforeach()
 
 # penumbra-bench accuracy's short mode (tiny image, few points): every spp curve monotone
@@ -89,7 +105,7 @@ if(TARGET penumbra-viewer)
   add_executable(penumbra-image-diff viewer/image_diff.cpp)
   target_link_libraries(penumbra-image-diff PRIVATE penumbra_test_support penumbra_executable_defaults)
   target_compile_options(penumbra-image-diff PRIVATE ${PENUMBRA_WARNINGS})
-  foreach(case matches-render pow22 data-view resize-and-bad-drop bad-flag)
+  foreach(case matches-render pow22 data-view resize-and-bad-drop env-sliders bad-flag)
     add_test(NAME viewer.${case}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:penumbra-viewer>
               $<TARGET_FILE:penumbra-render> $<TARGET_FILE:penumbra-image-diff> ${case}

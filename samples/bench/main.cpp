@@ -18,21 +18,66 @@
 #include "bvh_bench.h"
 #include "load_bench.h"
 #include "passes_bench.h"
+#include "penumbra/version.h"
 #include "pt_bench.h"
 #include "soak_bench.h"
 
 namespace {
 
-void usage() {
-    std::fprintf(stderr, "usage: penumbra-bench bvh [--sizes 10k,100k,1m,4m] [--rays 512x512] [--repeat 3] "
-                         "[--threads N] [--device NAME|INDEX] [--device-only] [--hits FILE]\n"
-                         "       penumbra-bench load FILE.gltf|.glb\n"
-                         "       penumbra-bench passes [--frames 5] [--device NAME|INDEX]\n"
-                         "       penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n"
-                         "       penumbra-bench accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] "
-                         "[--vs-mitsuba DIR] [--device NAME|INDEX]\n"
-                         "       penumbra-bench soak [--frames 2000] [--loads 200] [--width 64] [--height 48] "
-                         "[--quality raster|hybrid|reference] [--gltf FILE] [--device NAME|INDEX]\n");
+// Each subcommand's usage line(s), in the order `penumbra-bench --help` lists them.
+struct Subcommand {
+    const char* name;
+    const char* usage;
+};
+constexpr Subcommand kSubcommands[] = {
+    {"bvh", "penumbra-bench bvh [--sizes 10k,100k,1m,4m] [--rays 512x512] [--repeat 3] [--threads N] "
+            "[--device NAME|INDEX] [--device-only] [--hits FILE]\n"
+            "    BVH build and traversal rates against Embree 3 on the same cores\n"},
+    {"load", "penumbra-bench load FILE.gltf|.glb\n"
+             "    load, world triangles, BVH build and GPU layout: times and peak memory\n"},
+    {"passes", "penumbra-bench passes [--frames 5] [--device NAME|INDEX]\n"
+               "    the demo's raster frame, per pass, at 640x360 and 1280x720\n"},
+    {"pt", "penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n"
+           "    path tracing: both path kernels' frame times, the kernel table, time to relMSE 1e-2\n"},
+    {"accuracy", "penumbra-bench accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] "
+                 "[--vs-mitsuba DIR] [--device NAME|INDEX]\n"
+                 "    what accuracy costs in time: every knob swept against a converged reference\n"},
+    {"soak", "penumbra-bench soak [--frames 2000] [--loads 200] [--width 64] [--height 48] "
+             "[--quality raster|hybrid|reference] [--gltf FILE] [--device NAME|INDEX]\n"
+             "    long runs: accumulated frames and scene loads with memory flat, no drift\n"},
+};
+
+void usage(std::FILE* out = stderr) {
+    std::fputs("penumbra-bench: Penumbra's benchmarks (figures and ratios, not tests).\n\nusage:\n", out);
+    for (const Subcommand& c : kSubcommands)
+        std::fprintf(out, "  %s", c.usage);
+    std::fputs("  penumbra-bench SUBCOMMAND --help    that subcommand's usage\n"
+               "  penumbra-bench --version           Penumbra's version, the Vulkan device and driver\n"
+               "\nexit codes: 0 ok, 1 failure (a failed check), 2 bad input or usage\n",
+               out);
+}
+
+// --help, -h or --version anywhere after argv[0]: prints what it asks for; true if it did.
+bool helpOrVersion(int argc, char** argv) {
+    const Subcommand* sub = nullptr;
+    if (argc >= 2)
+        for (const Subcommand& c : kSubcommands)
+            if (std::strcmp(argv[1], c.name) == 0) sub = &c;
+    for (int i = 1; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        if (a == "--version") {
+            std::fputs(penumbra::versionReport("penumbra-bench").c_str(), stdout);
+            return true;
+        }
+        if (a == "--help" || a == "-h") {
+            if (sub)
+                std::printf("usage: %s", sub->usage);
+            else
+                usage(stdout);
+            return true;
+        }
+    }
+    return false;
 }
 
 // "10k" -> 10000, "4m" -> 4000000; 0 for anything else.
@@ -177,6 +222,7 @@ bool parseSoakOptions(int argc, char** argv, penumbra::bench::SoakBenchOptions& 
 }
 
 int main(int argc, char** argv) {
+    if (helpOrVersion(argc, argv)) return 0;
     if (argc >= 2 && std::strcmp(argv[1], "accuracy") == 0) {
         penumbra::bench::AccuracyBenchOptions o;
         if (!parseAccuracyOptions(argc, argv, o)) {

@@ -15,6 +15,7 @@
 #include "host_vulkan.h"
 #include "penumbra/image_io.h"
 #include "penumbra/renderer.h"
+#include "penumbra/version.h"
 #include "penumbra/vulkan_host.h"
 
 namespace {
@@ -27,6 +28,7 @@ constexpr const char* kUsage = "usage: penumbra-integration [--out FILE.png] [--
                                "  --out FILE    the PNG the host's image is written to (default integration.png)\n"
                                "  --width W, --height H  image size (default 128x128)\n"
                                "  --check       also render on a Penumbra-owned device: the images must be identical\n"
+                               "  --help        this text; --version: Penumbra's version, the device and driver\n"
                                "environment: PENUMBRA_VALIDATION=1 (validation layer, any message fails),\n"
                                "             PENUMBRA_DEVICE=INDEX|NAME (the device)\n";
 
@@ -35,6 +37,7 @@ struct Options {
     uint32_t width = 128, height = 128;
     bool check = false;
     bool help = false;
+    bool version = false;
 };
 
 // An error with the step it happened in: "<what>: <problem>".
@@ -61,8 +64,8 @@ Result<Options> parse(int argc, char** argv) {
     Options o;
     for (int i = 1; i < argc; ++i) {
         const std::string_view a = argv[i];
-        if (a == "--check" || a == "--help" || a == "-h") {
-            (a == "--check" ? o.check : o.help) = true;
+        if (a == "--check" || a == "--help" || a == "-h" || a == "--version") {
+            (a == "--check" ? o.check : a == "--version" ? o.version : o.help) = true;
             continue;
         }
         if (a != "--out" && a != "--width" && a != "--height")
@@ -194,6 +197,10 @@ int main(int argc, char** argv) {
     if (!options) return fail(options.error());
     if (options->help) {
         std::fputs(kUsage, stdout);
+        return 0;
+    }
+    if (options->version) { // the device Penumbra would pick; the host's is chosen the same way
+        std::fputs(penumbra::versionReport("penumbra-integration").c_str(), stdout);
         return 0;
     }
     static const char* const kPng[] = {".png", nullptr};

@@ -104,6 +104,21 @@ const std::vector<Option>& options() {
              o.help = true;
              return Result<void>();
          }},
+        {"--version", false,
+         [](CliOptions& o, std::string_view) {
+             o.version = true;
+             return Result<void>();
+         }},
+        {"--progress", false,
+         [](CliOptions& o, std::string_view) {
+             o.progress = true;
+             return Result<void>();
+         }},
+        {"--quiet", false,
+         [](CliOptions& o, std::string_view) {
+             o.quiet = true;
+             return Result<void>();
+         }},
         {"--list-devices", false,
          [](CliOptions& o, std::string_view) {
              o.listDevices = true;
@@ -327,7 +342,7 @@ Result<void> applyEnvironmentOptions(const CliOptions& o, Environment& env, cons
     if (!o.envFile.empty()) {
         auto map = loadLatLongMap(o.envFile, o.envLimits);
         PENUMBRA_TRY(map);
-        if (!map->note().empty()) std::fprintf(stderr, "%s: %s\n", program, map->note().c_str());
+        if (!map->note().empty() && !o.quiet) std::fprintf(stderr, "%s: %s\n", program, map->note().c_str());
         env = map->environment;
     } else if (o.envColor) {
         env = Environment{};
@@ -476,9 +491,15 @@ usage: penumbra-render [options]
                          environment-sampling, skybox, punctual-lights, emitter-sampling,
                          thin-lens): the image stays the same, the time shows what skipping
                          saves
+  --progress             the progress line on standard error even when it is not a terminal
+                         (there: a line a second); on a terminal it shows by itself for
+                         renders past a second: samples done, elapsed, estimated remaining
+  --quiet                no progress line and no notes on standard error (errors still)
   --help                 this text
+  --version              Penumbra's version and the Vulkan device and driver it would use
 
-exit codes: 0 ok, 1 render failure, 2 bad input or usage
+Ctrl+C cancels a render: nothing is written, exit code 130.
+exit codes: 0 ok, 1 render failure, 2 bad input or usage, 130 cancelled
 )";
 }
 

@@ -31,6 +31,9 @@ struct CliOptions {
     std::string device;             // --device: index or name substring
     std::string out = "render.png"; // --out: .png (display-encoded) or .exr (linear radiance)
     bool help = false;
+    bool version = false;  // --version
+    bool progress = false; // --progress: the progress line even when standard error is not a terminal
+    bool quiet = false;    // --quiet: no progress line, no notes
     bool listDevices = false;
     bool stats = false;
     bool validation = false;

@@ -5,11 +5,15 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include "cli_options.h"
 #include "penumbra/environment.h"
 #include "penumbra/gltf.h"
 #include "penumbra/image_io.h"
 #include "penumbra/renderer.h"
+#include "penumbra/version.h"
+#include "progress_line.h"
 
 namespace {
 
@@ -17,6 +21,7 @@ using namespace penumbra;
 
 int fail(const Error& e) {
     std::fprintf(stderr, "penumbra-render: %s\n", e.message.c_str());
+    if (e.kind == ErrorKind::Cancelled) return 130; // as a shell reports a Ctrl+C
     return e.kind == ErrorKind::BadInput ? 2 : 1;
 }
 
@@ -99,6 +104,10 @@ int main(int argc, char** argv) {
         std::fputs(cli::usage(), stdout);
         return 0;
     }
+    if (o.version) {
+        std::fputs(versionReport("penumbra-render", o.device).c_str(), stdout);
+        return 0;
+    }
     if (o.listDevices) return listDevices();
 
     static const char* const kOutputs[] = {".png", ".exr", nullptr};
@@ -119,8 +128,18 @@ int main(int argc, char** argv) {
     }
     auto renderer = Renderer::create({o.validation, o.device});
     if (!renderer) return fail(renderer.error());
-    auto out = renderer->render(*scene, o.settings);
-    if (!out) return fail(out.error());
+    const bool terminal = isatty(fileno(stderr)) != 0;
+    cli::ProgressLine progress(stderr, !o.quiet && (terminal || o.progress), terminal);
+    cli::ProgressLine::catchInterrupt();
+    auto out = renderer->render(*scene, o.settings, progress.callback());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!out) {
+        progress.finish("");
+        if (out.error().kind == ErrorKind::Cancelled) return fail(cancelled(out.error().message + ": nothing written"));
+        return fail(out.error());
+    }
+    progress.finish("penumbra-render: " + std::to_string(out->spp) + " samples of " + std::to_string(o.settings.width) +
+                    "x" + std::to_string(o.settings.height) + " in " + cli::ProgressLine::duration(seconds));
     if (renderer->validationEnabled() && renderer->validationMessageCount() > 0)
         return fail(renderFailure(std::to_string(renderer->validationMessageCount()) +
                                   " validation message(s) during the render (printed above)"));

@@ -1,6 +1,7 @@
 // penumbra-viewer: a window onto a Penumbra scene (viewer.h). Bad flags: one line, exit 2.
 #include <cstdio>
 
+#include "penumbra/version.h"
 #include "viewer.h"
 
 int main(int argc, char** argv) {
@@ -11,6 +12,10 @@ int main(int argc, char** argv) {
     }
     if (options->render.help) {
         std::fputs(penumbra::viewer::viewerUsage(), stdout);
+        return 0;
+    }
+    if (options->render.version) {
+        std::fputs(penumbra::versionReport("penumbra-viewer", options->render.device).c_str(), stdout);
         return 0;
     }
     return penumbra::viewer::runViewer(*options);

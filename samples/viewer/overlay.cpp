@@ -105,10 +105,9 @@ OverlayActions drawOverlay(OverlayState& st) {
         ImGui::TextDisabled("ctrl+click: focus on the surface under the cursor");
     }
     if (st.hasEnvironment && ImGui::CollapsingHeader("Environment", ImGuiTreeNodeFlags_DefaultOpen)) {
-        ImGui::SliderFloat("intensity", &st.envIntensity, 0.0f, 16.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-        act.environmentChanged |= ImGui::IsItemDeactivatedAfterEdit();
-        ImGui::SliderFloat("rotation (deg)", &st.envRotation, -180.0f, 180.0f, "%.0f");
-        act.environmentChanged |= ImGui::IsItemDeactivatedAfterEdit();
+        act.environmentChanged |=
+            ImGui::SliderFloat("intensity", &st.envIntensity, 0.0f, 16.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+        act.environmentChanged |= ImGui::SliderFloat("rotation (deg)", &st.envRotation, -180.0f, 180.0f, "%.0f");
     }
     if (ImGui::CollapsingHeader("Camera")) {
         const bool fly = st.camera->mode() == CameraControl::Mode::Fly;

@@ -30,7 +30,7 @@ struct OverlayState {
 
 // What the person asked for this frame besides edited settings.
 struct OverlayActions {
-    bool environmentChanged = false; // intensity or rotation: re-prepare when the edit ends
+    bool environmentChanged = false; // intensity or rotation: the render settings take them (no preparation)
     bool vsyncChanged = false;
     bool screenshot = false;
     bool frameScene = false;

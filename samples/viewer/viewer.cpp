@@ -119,7 +119,7 @@ private:
     Result<void> initImGui();
     void shutdownImGui();
     Result<void> loadScene(const std::string& path);
-    Result<void> prepare();
+    Result<void> applyEnvironmentSliders();
     void report(const std::string& line, bool error);
     void handleDrops();
     void handleInput(double seconds);
@@ -164,6 +164,7 @@ private:
     bool m_showOverlay = true;
     bool m_screenshotRequested = false;
     uint32_t m_screenshots = 0;
+    uint32_t m_preparations = 0; // scenes prepared (loads and drops; never a slider)
     std::deque<double> m_frameMs, m_renderMs;
     std::vector<double> m_allFrameMs, m_allRenderMs;
 };
@@ -351,7 +352,9 @@ Result<void> App::loadScene(const std::string& path) {
     }
     const bool newScene = ext != ".exr";
     PENUMBRA_ASSIGN(m_prepared, m_renderer->prepare(next));
+    ++m_preparations;
     m_scene = std::move(next);
+    m_settings.environmentIntensity.reset(), m_settings.environmentRotation.reset(); // the new scene's own
     if (newScene) {
         m_sceneName = path.empty() ? "demo scene" : std::filesystem::path(path).filename().string();
         const Bounds b = sceneBounds(m_scene);
@@ -368,12 +371,14 @@ Result<void> App::loadScene(const std::string& path) {
     return {};
 }
 
-// The scene again, after its environment's intensity or rotation changed.
-Result<void> App::prepare() {
-    m_scene.environment.intensity = m_overlay.envIntensity;
-    m_scene.environment.rotationDegrees = m_overlay.envRotation;
-    PENUMBRA_TRY(validateEnvironment(m_scene.environment));
-    PENUMBRA_ASSIGN(m_prepared, m_renderer->prepare(m_scene));
+// The panel's environment intensity and rotation, as render settings: the prepared scene
+// stays, only its environment's uniforms and what was made from them are made again.
+Result<void> App::applyEnvironmentSliders() {
+    if (!(m_overlay.envIntensity >= 0.0f && std::isfinite(m_overlay.envIntensity)) ||
+        !std::isfinite(m_overlay.envRotation))
+        return badInput("environment: intensity must be finite and >= 0, rotation finite");
+    m_settings.environmentIntensity = m_overlay.envIntensity;
+    m_settings.environmentRotation = m_overlay.envRotation;
     return {};
 }
 
@@ -496,7 +501,21 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     target.wait = {{m_acquired, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
     target.signal = {{m_rendered, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
     const auto t0 = std::chrono::steady_clock::now();
-    auto out = m_renderer->render(*m_prepared, s, target);
+    // A slow frame (many samples, reference quality) keeps the window answering and says in
+    // its title how far it has got; the title comes back once frames are quick again.
+    bool titled = false;
+    const ProgressCallback progress = [&](const RenderProgress& p) {
+        glfwPollEvents();
+        if (p.elapsedMs > 500.0 && p.samplesDone < p.samplesTotal) {
+            const std::string title = std::string(kProgram) + ": sample " + std::to_string(p.samplesDone) + " of " +
+                                      std::to_string(p.samplesTotal);
+            glfwSetWindowTitle(m_window, title.c_str());
+            titled = true;
+        }
+        return true;
+    };
+    auto out = m_renderer->render(*m_prepared, s, target, progress);
+    if (titled) glfwSetWindowTitle(m_window, kProgram);
     const double renderMs = msSince(t0);
     const bool rendered = out.ok();
     if (rendered) {
@@ -623,7 +642,7 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     if (act.screenshot) m_screenshotRequested = true;
     if (act.vsyncChanged) m_o.vsync = m_overlay.vsync, m_recreate = true;
     if (act.environmentChanged)
-        if (auto r = prepare(); !r) report(r.error().message, true);
+        if (auto r = applyEnvironmentSliders(); !r) report(r.error().message, true);
     const bool wantSrgb = m_settings.encoding == OutputEncoding::SrgbFramebuffer;
     const VkFormat f = m_swapchain.format();
     if (wantSrgb != (f == VK_FORMAT_B8G8R8A8_SRGB || f == VK_FORMAT_R8G8B8A8_SRGB)) m_recreate = true;
@@ -661,6 +680,12 @@ Result<void> App::run() {
             if (r.frame == frameIndex) PENUMBRA_TRY(resizeWindow(r.what));
         for (const ViewerOptions::At& d : m_o.drops)
             if (d.frame == frameIndex) m_dropped.push_back(d.what);
+        for (const ViewerOptions::At& e : m_o.environments)
+            if (e.frame == frameIndex) { // as if the panel's sliders were moved
+                if (std::sscanf(e.what.c_str(), "%f,%f", &m_overlay.envIntensity, &m_overlay.envRotation) != 2)
+                    return badInput("--env-at: '" + e.what + "' is not INTENSITY,DEGREES");
+                PENUMBRA_TRY(applyEnvironmentSliders());
+            }
         handleDrops();
         int w = 0, h = 0;
         glfwGetFramebufferSize(m_window, &w, &h);
@@ -716,11 +741,11 @@ Result<void> App::run() {
             render += m_allRenderMs[i] / double(m_allRenderMs.size() - skip);
         const VkExtent2D e = m_swapchain.extent();
         std::printf("%s: %u frames at %ux%u, %s on %s: frame %.1f ms mean, %.1f ms median, Penumbra's render "
-                    "call %.1f ms mean (frames %zu..%u); %u spp accumulated\n",
+                    "call %.1f ms mean (frames %zu..%u); %u spp accumulated; %u scene preparation(s)\n",
                     kProgram, frameIndex, e.width, e.height, std::string(toString(m_settings.quality)).c_str(),
                     m_device->name().c_str(), steady.empty() ? 0.0 : mean / double(steady.size()),
                     steady.empty() ? 0.0 : steady[steady.size() / 2], render, skip + 1, frameIndex,
-                    m_last ? m_last->spp : 0u);
+                    m_last ? m_last->spp : 0u, m_preparations);
     }
     return {};
 }
@@ -766,12 +791,13 @@ Result<ViewerOptions> parseViewerOptions(int argc, const char* const* argv) {
             o.fly = true;
         } else if (a == "--no-overlay") {
             o.overlay = false;
-        } else if (a == "--resize-at" || a == "--drop-at") {
-            auto v = value(a == "--drop-at" ? "--drop-at" : "--resize-at");
+        } else if (a == "--resize-at" || a == "--drop-at" || a == "--env-at") {
+            const std::string flag(a);
+            auto v = value(flag.c_str());
             PENUMBRA_TRY(v);
             ViewerOptions::At at;
-            if (!parseAt(*v, at)) return badInput(std::string(a) + ": '" + std::string(*v) + "' is not N:VALUE");
-            (a == "--drop-at" ? o.drops : o.resizes).push_back(at);
+            if (!parseAt(*v, at)) return badInput(flag + ": '" + std::string(*v) + "' is not N:VALUE");
+            (a == "--drop-at" ? o.drops : a == "--env-at" ? o.environments : o.resizes).push_back(at);
         } else {
             sizeGiven = sizeGiven || a == "--width" || a == "--height";
             rest.push_back(argv[i]);
@@ -802,6 +828,8 @@ frame, --width/--height of the window, default 1280x720, ...; --out is not used)
                          unless --no-overlay) and FILE.exr (the linear accumulation)
   --resize-at N:WxH      automation: resize the window before frame N
   --drop-at N:FILE       automation: FILE is dropped on the window before frame N
+  --env-at N:I,DEG       automation: the panel's environment intensity and rotation set to I
+                         and DEG before frame N
 
 Mouse and keys: orbit with the left button, pan with the middle, zoom with the wheel; in fly
 mode WASD, E/Q and the right button look; Ctrl+click focuses the lens on the surface under

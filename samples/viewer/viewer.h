@@ -21,8 +21,9 @@ struct ViewerOptions {
         uint32_t frame = 0;
         std::string what; // "WxH" for a resize, a path for a drop
     };
-    std::vector<At> resizes; // --resize-at N:WxH  (automation: resize the window before frame N)
-    std::vector<At> drops;   // --drop-at N:FILE   (automation: FILE dropped on the window before frame N)
+    std::vector<At> resizes;      // --resize-at N:WxH  (automation: resize the window before frame N)
+    std::vector<At> drops;        // --drop-at N:FILE   (automation: FILE dropped on the window before frame N)
+    std::vector<At> environments; // --env-at N:I,DEG (automation: the environment sliders before frame N)
 };
 
 Result<ViewerOptions> parseViewerOptions(int argc, const char* const* argv);

@@ -45,6 +45,32 @@ case $case in
     expect_one_line_error 2 "--env-color" "$dir/x.png" ;;
   help) "$bin" --help >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"; grep -q -- "--list-devices" "$out" || fail "usage lacks --list-devices"; echo ok ;;
+  version) "$bin" --version >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; grep -q '^penumbra-render [0-9]*\.[0-9]*\.[0-9]*$' "$out" || fail "no version line"
+    grep -q '^device: ' "$out" && grep -q '^driver: ' "$out" || fail "no device and driver"; cat "$out" ;;
+  progress) "$bin" --quality reference --width 96 --height 64 --spp 48 --progress --out "$dir/x.png" >"$out" 2>"$err"
+    rc=$?; [ $rc -eq 0 ] || fail "exit $rc"; [ -s "$dir/x.png" ] || fail "no image"
+    # Not a terminal: a line a second past the first second (none if the render was quicker),
+    # then the summary, which is always there once a line was shown.
+    if grep -q 'samples .*elapsed, .* left' "$err"; then
+      tail -n 1 "$err" | grep -q '^penumbra-render: 48 samples of 96x64 in ' || fail "no summary line"
+      grep -q $'\r' "$err" && fail "carriage returns when stderr is not a terminal"
+    fi
+    cat "$err" ;;
+  quiet) "$bin" --quality reference --width 96 --height 64 --spp 48 --progress --quiet --out "$dir/x.png" \
+      >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; [ -s "$dir/x.png" ] || fail "no image"; [ ! -s "$err" ] || fail "--quiet printed"
+    echo ok ;;
+  cancel) # Ctrl+C once the progress line shows the render has started: exit 130, nothing written.
+    "$bin" --quality reference --width 256 --height 256 --spp 4096 --progress --out "$dir/x.png" >"$out" 2>"$err" &
+    pid=$!
+    for _ in $(seq 1 600); do grep -q 'samples' "$err" && break; sleep 0.1; done
+    grep -q 'samples' "$err" || { kill -9 $pid; fail "no progress line within 60 s"; }
+    kill -INT $pid; wait $pid; rc=$?
+    [ $rc -eq 130 ] || fail "exit code $rc, expected 130"
+    tail -n 1 "$err" | grep -q 'cancelled .*nothing written' || fail "the last line does not say it was cancelled"
+    [ ! -e "$dir/x.png" ] || fail "x.png was written"; ls "$dir" | grep -q tmp && fail "temporary file left behind"
+    tail -n 1 "$err" ;;
   list-devices) "$bin" --list-devices >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"; grep -q "usable" "$out" || fail "no usable device listed"; cat "$out" ;;
   stats) "$bin" --width 64 --height 48 --spp 4 --stats --out "$dir/x.png" >"$out" 2>"$err"; rc=$?

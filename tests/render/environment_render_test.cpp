@@ -137,3 +137,47 @@ TEST_F(EnvironmentRender, SkyMatchesTheCpuReference) {
     EXPECT_LT(skipped, s.width * s.height / 20);
     EXPECT_LT(worst, 5e-3);
 }
+
+// RenderSettings::environmentIntensity and environmentRotation change a PreparedScene's
+// environment without preparing it again: every quality's image is the bits of a scene
+// prepared with that intensity and rotation, and going back gives the first image again.
+TEST_F(EnvironmentRender, IntensityAndRotationSettingsEqualAPreparedScene) {
+    Renderer& r = test::renderer();
+    Scene base = makeDemoScene();
+    base.environment = Environment{};
+    base.environment.kind = EnvironmentKind::LatLong;
+    base.environment.map = directionMap(64, 32);
+    base.environment.source = "direction map";
+    Scene turned = base;
+    turned.environment.intensity = 2.5f;
+    turned.environment.rotationDegrees = 70.0f;
+    auto prepared = r.prepare(base);
+    ASSERT_TRUE(prepared) << prepared.error().message;
+    auto reference = r.prepare(turned);
+    ASSERT_TRUE(reference) << reference.error().message;
+    for (Quality q : {Quality::Raster, Quality::Hybrid, Quality::Reference}) {
+        SCOPED_TRACE(std::string(toString(q)));
+        RenderSettings s;
+        s.width = 48, s.height = 32, s.spp = 2, s.seed = 3, s.quality = q, s.maxDepth = 3;
+        auto before = r.render(*prepared, s);
+        ASSERT_TRUE(before) << before.error().message;
+        auto expected = r.render(*reference, s);
+        ASSERT_TRUE(expected) << expected.error().message;
+        RenderSettings changed = s;
+        changed.environmentIntensity = 2.5f;
+        changed.environmentRotation = 70.0f;
+        auto got = r.render(*prepared, changed);
+        ASSERT_TRUE(got) << got.error().message;
+        EXPECT_EQ(got->mean.pixels, expected->mean.pixels) << "the settings differ from the prepared scene";
+        EXPECT_NE(got->mean.pixels, before->mean.pixels) << "the settings changed nothing";
+        auto back = r.render(*prepared, s);
+        ASSERT_TRUE(back) << back.error().message;
+        EXPECT_EQ(back->mean.pixels, before->mean.pixels) << "the scene's own environment did not come back";
+    }
+    RenderSettings bad;
+    bad.environmentIntensity = -1.0f;
+    auto refused = r.render(*prepared, bad);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().kind, ErrorKind::BadInput);
+    EXPECT_NE(refused.error().message.find("environment intensity"), std::string::npos) << refused.error().message;
+}

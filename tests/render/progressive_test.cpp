@@ -30,6 +30,7 @@ bool sameBits(const ImageF& a, const ImageF& b) {
 }
 
 class Progressive : public test::GpuTest, public ::testing::WithParamInterface<Quality> {};
+class ProgressiveFocus : public test::GpuTest {};
 
 } // namespace
 
@@ -76,3 +77,29 @@ TEST_P(Progressive, FramesAddUpToOneFrameOfAllTheirSamples) {
 INSTANTIATE_TEST_SUITE_P(Qualities, Progressive,
                          ::testing::Values(Quality::Raster, Quality::Hybrid, Quality::Reference),
                          [](const ::testing::TestParamInfo<Quality>& q) { return std::string(toString(q.param)); });
+
+// Focusing on a pixel (focusAt, as the viewer's Ctrl+click) starts the accumulation once: the
+// next frame, which gives the distance it resolved to instead of the pixel, goes on from it.
+TEST_F(ProgressiveFocus, FocusAtAPixelRestartsOnce) {
+    Renderer& r = test::renderer();
+    auto scene = r.prepare(makeDemoScene());
+    ASSERT_TRUE(scene) << scene.error().message;
+    RenderSettings s = progressive(Quality::Reference, 2);
+    s.apertureRadius = 0.1f;
+    auto before = r.render(*scene, s);
+    ASSERT_TRUE(before) << before.error().message;
+    s.focusAt = glm::uvec2(32, 30);
+    auto focused = r.render(*scene, s);
+    ASSERT_TRUE(focused) << focused.error().message;
+    EXPECT_EQ(focused->spp, 2u) << "a new focus starts again";
+    EXPECT_NE(focused->focusDistance, before->focusDistance);
+    s.focusAt.reset();
+    s.focusDistance = focused->focusDistance;
+    auto next = r.render(*scene, s);
+    ASSERT_TRUE(next) << next.error().message;
+    EXPECT_EQ(next->spp, 4u) << "the distance focusAt resolved to is the same lens: it goes on";
+    s.focusDistance = focused->focusDistance * 1.5f;
+    auto moved = r.render(*scene, s);
+    ASSERT_TRUE(moved) << moved.error().message;
+    EXPECT_EQ(moved->spp, 2u) << "another distance starts again";
+}

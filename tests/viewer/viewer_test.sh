@@ -38,6 +38,17 @@ case $case in
     grep -q "validation" viewer.err && fail "validation messages"
     "$diff" shot.png --size 160x96 || fail "the screenshot is not the resized window's"
     cat viewer.err viewer.out ;;
+  env-sliders) # the panel's environment sliders change the render settings: no scene preparation
+    run_viewer --no-overlay --frames 6 --screenshot shot.png --width 128 --height 128 --spp 1 --env-at 2:2.5,70 \
+      || fail "viewer exit $?"
+    grep -q "6 spp accumulated\|; 4 spp accumulated" viewer.out || fail "no accumulation figure"
+    grep -q "; 4 spp accumulated; 1 scene preparation(s)" viewer.out \
+      || fail "the slider change restarted nothing or prepared the scene again"
+    "$render" --width 128 --height 128 --spp 4 --env-intensity 2.5 --env-rotation 70 --out ref.png 2>render.err \
+      || fail "render exit $?"
+    "$diff" shot.png ref.png --levels 5 --fraction 0.001 || fail "the screenshot differs from penumbra-render's image"
+    grep -q "validation" viewer.err && fail "validation messages"
+    cat viewer.out ;;
   bad-flag)
     "$viewer" --frames many >viewer.out 2>viewer.err; rc=$?
     [ $rc -eq 2 ] || fail "exit $rc, expected 2"

@@ -14,6 +14,7 @@ enum class ErrorKind {
     BadInput,      // a file or an argument is wrong: the caller can fix it (CLI exit code 2)
     Unsupported,   // no device or driver can do what was asked (exit code 1)
     RenderFailure, // Vulkan or I/O failed while working (exit code 1)
+    Cancelled,     // the caller's progress callback asked to stop (penumbra/renderer.h; exit code 130)
 };
 
 // One expected failure: its kind and one line saying what went wrong where.
@@ -30,6 +31,9 @@ inline Error unsupported(std::string message) {
 }
 inline Error renderFailure(std::string message) {
     return {ErrorKind::RenderFailure, std::move(message)};
+}
+inline Error cancelled(std::string message) {
+    return {ErrorKind::Cancelled, std::move(message)};
 }
 
 // A value or an Error (std::expected is C++23; this is the subset Penumbra needs).

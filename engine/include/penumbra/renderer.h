@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -88,6 +89,21 @@ struct RenderOutput {
     float focusDistance = 0.0f; // metres: the thin lens's (RenderSettings::focusAt resolved)
 };
 
+// How far a render call has got: the samples of this call the device has finished, of all it
+// takes (RenderSettings::spp), and the wall-clock time since the call began.
+struct RenderProgress {
+    uint32_t samplesDone = 0;
+    uint32_t samplesTotal = 0;
+    double elapsedMs = 0.0;
+};
+
+// Called on the rendering thread as a render call's command buffers finish (about every 32
+// samples, and at least once, when all samples are done; the resolve and read-back follow).
+// Return false to cancel: the call stops recording, waits for what it submitted, and returns
+// an ErrorKind::Cancelled error; nothing is read back, progressive accumulation starts again
+// at the next call, and the renderer stays usable.
+using ProgressCallback = std::function<bool(const RenderProgress&)>;
+
 class Renderer;
 
 // A scene uploaded to a renderer's device once, to be rendered many times: the frames of an
@@ -125,15 +141,19 @@ public:
     Renderer& operator=(Renderer&&) noexcept;
     ~Renderer();
 
-    // Upload and render once (timings.uploadMs covers the preparation).
-    Result<RenderOutput> render(const Scene& scene, const RenderSettings& settings);
+    // Upload and render once (timings.uploadMs covers the preparation). `progress`, when
+    // given, hears how far the samples have got and may cancel (ProgressCallback).
+    Result<RenderOutput> render(const Scene& scene, const RenderSettings& settings,
+                                const ProgressCallback& progress = {});
     // Upload once, render many times: frames after the first at the same size reuse their
     // targets too.
     Result<PreparedScene> prepare(const Scene& scene);
-    Result<RenderOutput> render(const PreparedScene& scene, const RenderSettings& settings);
+    Result<RenderOutput> render(const PreparedScene& scene, const RenderSettings& settings,
+                                const ProgressCallback& progress = {});
     // The same frame written into the host's image (penumbra/vulkan_host.h) instead of
     // RenderOutput::display; mean and variance are still copied when readBackRadiance.
-    Result<RenderOutput> render(const PreparedScene& scene, const RenderSettings& settings, const HostImage& target);
+    Result<RenderOutput> render(const PreparedScene& scene, const RenderSettings& settings, const HostImage& target,
+                                const ProgressCallback& progress = {});
 
     const DeviceReport& device() const;
     bool validationEnabled() const; // false on a lent device: its messages are the host's

@@ -268,6 +268,13 @@ struct RenderSettings {
     // tames fireflies at the price of bias (energy is lost). 0: off, the default.
     float radianceClamp = 0.0f;
     EnvironmentSampling environmentSampling = EnvironmentSampling::Auto;
+    // The environment's intensity and its rotation about +y (degrees, counter-clockwise seen
+    // from above) in place of the scene's (Environment::intensity, rotationDegrees): a viewer's
+    // sliders. A change writes the environment's uniforms again and makes what was made from
+    // it (the skybox and lighting cubes, the sampling tables) anew when a frame needs it;
+    // nothing else of a PreparedScene is made again, and the accumulation starts again.
+    std::optional<float> environmentIntensity;
+    std::optional<float> environmentRotation;
     // Thin lens (path tracing), overriding the camera's: the aperture radius in metres (0 is a
     // pinhole), the focus distance along the view axis in metres, and the aperture's shape
     // (0: a disc; n >= 3: a regular n-gon, whose corners the bokeh shows).

@@ -101,23 +101,25 @@ Result<FrameTargets*> TargetCache::get(RenderDevice& device, const RenderSetting
     return &*m_targets;
 }
 
-RenderSettings TargetCache::keyOf(const RenderSettings& s, const Camera& camera) {
+RenderSettings TargetCache::keyOf(const RenderSettings& s, const Camera& camera, float focus) {
     RenderSettings key = s;
     key.spp = 0;
     key.readBackRadiance = key.readBackGBuffer = false; // what is copied out changes no sample
     key.view = camera, key.camera = 0;                  // the camera, however it was given
+    key.focusAt.reset(), key.focusDistance = focus;     // the focus, however it was given
     return key;
 }
 
-uint32_t TargetCache::firstSample(uint64_t scene, const RenderSettings& s, const Camera& camera) const {
-    if (s.accumulate && m_accumulated && m_accumulated->scene == scene && m_accumulated->settings == keyOf(s, camera) &&
-        m_accumulated->samples <= UINT32_MAX - s.spp)
+uint32_t TargetCache::firstSample(uint64_t scene, const RenderSettings& s, const Camera& camera, float focus) const {
+    if (s.accumulate && m_accumulated && m_accumulated->scene == scene &&
+        m_accumulated->settings == keyOf(s, camera, focus) && m_accumulated->samples <= UINT32_MAX - s.spp)
         return m_accumulated->samples;
     return 0;
 }
 
-void TargetCache::finished(uint64_t scene, const RenderSettings& s, const Camera& camera, uint32_t samples) {
-    if (s.accumulate) m_accumulated = Accumulated{scene, keyOf(s, camera), samples};
+void TargetCache::finished(uint64_t scene, const RenderSettings& s, const Camera& camera, float focus,
+                           uint32_t samples) {
+    if (s.accumulate) m_accumulated = Accumulated{scene, keyOf(s, camera, focus), samples};
 }
 
 void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const vk::Buffer& radiance, const RenderSettings& s,

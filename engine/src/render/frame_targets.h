@@ -46,10 +46,12 @@ public:
     // same (else made anew, and the accumulation starts again), with the readbacks `s` asks for.
     Result<FrameTargets*> get(RenderDevice& device, const RenderSettings& s, VkFormat displayFormat);
     // The sample this frame starts at: the samples the mean holds when it was made from the
-    // same scene with the same settings (all but spp and what is read back) and camera; else 0.
-    uint32_t firstSample(uint64_t scene, const RenderSettings& s, const Camera& camera) const;
+    // same scene with the same settings (all but spp and what is read back), camera and focus
+    // distance (`focus`, resolved: focusAt and the focus distance it gives are the same lens);
+    // else 0.
+    uint32_t firstSample(uint64_t scene, const RenderSettings& s, const Camera& camera, float focus) const;
     // After a frame that finished: what the mean holds now (when `s` accumulates).
-    void finished(uint64_t scene, const RenderSettings& s, const Camera& camera, uint32_t samples);
+    void finished(uint64_t scene, const RenderSettings& s, const Camera& camera, float focus, uint32_t samples);
     // Before a frame: until it has finished, the mean holds nothing to go on from.
     void startFrame() { m_accumulated.reset(); }
     // After a frame that failed: the next frame makes its targets anew (the device is idle).
@@ -64,7 +66,7 @@ private:
         RenderSettings settings; // spp aside
         uint32_t samples = 0;
     };
-    static RenderSettings keyOf(const RenderSettings& s, const Camera& camera);
+    static RenderSettings keyOf(const RenderSettings& s, const Camera& camera, float focus);
     std::optional<FrameTargets> m_targets;
     VkFormat m_format = VK_FORMAT_UNDEFINED;
     std::optional<Accumulated> m_accumulated;

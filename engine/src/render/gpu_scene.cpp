@@ -251,6 +251,20 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     return g;
 }
 
+Result<void> GpuScene::setEnvironment(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
+                                      const Environment& env) {
+    const gpu::EnvironmentGpu full = environmentUniforms(env);
+    const gpu::EnvironmentGpu lighting = environmentUniforms(lightingEnvironmentOf(env));
+    constexpr VkBufferUsageFlags kUsage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    vk::Buffer newFull, newLighting;
+    const vk::BufferUpload parts[] = {{&full, sizeof(full), kUsage, &newFull},
+                                      {&lighting, sizeof(lighting), kUsage, &newLighting}};
+    PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
+    environment = std::move(newFull); // only once both are made: a failure changes nothing
+    environmentLighting = std::move(newLighting);
+    return {};
+}
+
 Environment lightingEnvironmentOf(const Environment& env) {
     Environment lighting = env;
     if (lighting.kind == EnvironmentKind::Sky && lighting.sky.sunIsLight) lighting.sky.sunIrradiance = 0.0f;

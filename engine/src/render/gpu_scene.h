@@ -74,6 +74,10 @@ struct GpuScene {
     static Result<GpuScene> upload(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
                                    const TextureSetLayout& textureLayout, const Scene& scene,
                                    const WorldTriangles& world);
+    // The environment's uniforms (environment, environmentLighting) for `env`, whose map is
+    // the one uploaded: a change of intensity or rotation. The old buffers must be idle.
+    Result<void> setEnvironment(vk::Context& ctx, vk::MemoryAllocator& alloc, vk::Submitter& submitter,
+                                const Environment& env);
 };
 
 // What lights a scene: its environment without the sun a directional light stands for

@@ -99,7 +99,8 @@ struct Renderer::Impl {
     Result<void> usable() const;
     Result<void> check(const RenderSettings& s, size_t cameraCount, const HostImage* host = nullptr) const;
     Result<PreparedScene::Impl> prepare(const Scene& scene);
-    Result<RenderOutput> render(PreparedScene::Impl& prepared, const RenderSettings& s, const HostImage* host);
+    Result<RenderOutput> render(PreparedScene::Impl& prepared, const RenderSettings& s, const HostImage* host,
+                                const ProgressCallback& progress);
 
     // One frame of `s` from `camera`, its effects decided.
     struct Frame {
@@ -144,7 +145,8 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
 }
 
 Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const RenderSettings& s,
-                                            const HostImage* host) {
+                                            const HostImage* host, const ProgressCallback& progress) {
+    const auto callStart = Clock::now();
     render::SceneResources& scene = prepared.scene;
     PENUMBRA_TRY(check(s, scene.cameras().size(), host));
     const Camera& camera = s.view ? *s.view : scene.cameras()[s.camera];
@@ -160,12 +162,12 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
     t0 = Clock::now();
     render::FrameTargets* t = nullptr;
     PENUMBRA_ASSIGN(t, targets.get(*device, s, host ? host->format : render::displayFormatFor(s)));
-    const uint32_t first = targets.firstSample(prepared.serial, s, camera); // progressive: go on
+    const uint32_t first = targets.firstSample(prepared.serial, s, camera, out.focusDistance); // progressive: go on
     targets.startFrame();
     kernelStats = nullptr;
     out.spp = first + s.spp;
     const Frame frame{scene, s, camera, out.features, precompute::lensCamera(camera, s, out.focusDistance), *t};
-    render::FrameSubmission submission(*device, timers, out.timings);
+    render::FrameSubmission submission(*device, timers, out.timings, &progress, callStart);
     Result<void> recorded = s.quality == Quality::Raster ? rasterSamples(submission, frame, first)
                                                          : tracedSamples(submission, frame, first);
     if (recorded) recorded = resolve(submission, frame, out.spp, host);
@@ -177,7 +179,7 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
         return recorded.error();
     }
     out.timings.renderMs = msSince(t0);
-    targets.finished(prepared.serial, s, camera, out.spp);
+    targets.finished(prepared.serial, s, camera, out.focusDistance, out.spp);
 
     t0 = Clock::now();
     render::unpackReadbacks(*t, s, host != nullptr, out);
@@ -376,12 +378,13 @@ Result<void> Renderer::Impl::usable() const {
     return {};
 }
 
-Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& settings) {
+Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& settings,
+                                      const ProgressCallback& progress) {
     PENUMBRA_TRY(m_impl->usable());
     PENUMBRA_TRY(m_impl->check(settings, scene.cameras.size())); // before the upload
     auto prepared = m_impl->prepare(scene);
     if (!prepared) return m_impl->during("preparing the scene", prepared.error());
-    auto out = m_impl->render(*prepared, settings, nullptr);
+    auto out = m_impl->render(*prepared, settings, nullptr, progress);
     if (!out) return m_impl->during(frameName(settings), out.error());
     out->timings.uploadMs += prepared->prepareMs;
     return out;
@@ -394,17 +397,18 @@ Result<PreparedScene> Renderer::prepare(const Scene& scene) {
     return PreparedScene(std::make_unique<PreparedScene::Impl>(std::move(*p)));
 }
 
-Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings) {
+Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings,
+                                      const ProgressCallback& progress) {
     PENUMBRA_TRY(m_impl->usable());
-    auto out = m_impl->render(*scene.m_impl, settings, nullptr);
+    auto out = m_impl->render(*scene.m_impl, settings, nullptr, progress);
     if (!out) return m_impl->during(frameName(settings), out.error());
     return out;
 }
 
 Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings,
-                                      const HostImage& target) {
+                                      const HostImage& target, const ProgressCallback& progress) {
     PENUMBRA_TRY(m_impl->usable());
-    auto out = m_impl->render(*scene.m_impl, settings, &target);
+    auto out = m_impl->render(*scene.m_impl, settings, &target, progress);
     if (!out) return m_impl->during(frameName(settings) + " into the host's image", out.error());
     return out;
 }

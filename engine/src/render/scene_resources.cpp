@@ -24,13 +24,14 @@ Result<SceneResources> SceneResources::prepare(RenderDevice& device, const Textu
     PENUMBRA_ASSIGN(r.m_gpu, GpuScene::upload(device.ctx, device.alloc, device.submitter, textures, scene, r.m_world));
     r.m_traits = features::sceneTraits(scene);
     r.m_cameras = scene.cameras;
-    r.m_environment = scene.environment;
+    r.m_environment = r.m_sceneEnvironment = scene.environment;
     r.m_standIns = &standIns;
     return r;
 }
 
 Result<void> SceneResources::ensure(RenderDevice& device, PassCache& passes, const FeatureSet& f,
                                     const RenderSettings& s, const Camera& camera) {
+    PENUMBRA_TRY(applyEnvironment(device, s));
     if (f.active(Effect::Skybox) || f.active(Effect::EnvironmentLighting)) {
         auto envCube = passes.get<EnvCubePass>();
         PENUMBRA_TRY(envCube);
@@ -60,6 +61,19 @@ Result<void> SceneResources::ensure(RenderDevice& device, PassCache& passes, con
         PENUMBRA_TRY(buildTable(device, m_sphere, m_sphereTexels, std::move(sphere.table)));
     }
     if (f.active(Effect::Bvh)) PENUMBRA_TRY(buildBvh(device, s.bvhQuality));
+    return {};
+}
+
+Result<void> SceneResources::applyEnvironment(RenderDevice& device, const RenderSettings& s) {
+    Environment env = m_sceneEnvironment;
+    if (s.environmentIntensity) env.intensity = *s.environmentIntensity;
+    if (s.environmentRotation) env.rotationDegrees = *s.environmentRotation;
+    if (env.intensity == m_environment.intensity && env.rotationDegrees == m_environment.rotationDegrees) return {};
+    PENUMBRA_TRY(m_gpu.setEnvironment(device.ctx, device.alloc, device.submitter, env));
+    m_environment = std::move(env);
+    m_skybox = {}, m_skyboxFace = 0;
+    m_prefiltered = {}, m_irradiance = {};
+    m_tableTexels = {}, m_sphereTexels = {}, m_table = {}, m_sphere = {}, m_tableSize = {0, 0};
     return {};
 }
 

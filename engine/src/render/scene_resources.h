@@ -65,6 +65,10 @@ public:
     glm::uvec2 lightingTableSize() const { return m_tableSize; }
 
 private:
+    // The environment with the frame's overrides (RenderSettings::environmentIntensity,
+    // environmentRotation); when it differs from what the uniforms hold, new uniforms, and
+    // what was made from the environment goes.
+    Result<void> applyEnvironment(RenderDevice& device, const RenderSettings& s);
     Result<void> buildSkybox(RenderDevice& device, const EnvCubePass& envCube, uint32_t face);
     Result<void> buildLighting(RenderDevice& device, const EnvCubePass& envCube, const PrefilterPass& prefilter);
     Result<void> buildTable(RenderDevice& device, vk::Buffer& buffer, vk::BufferView& texels,
@@ -75,7 +79,8 @@ private:
     WorldTriangles m_world; // the BVH's source, and what focus-at picks from
     features::SceneTraits m_traits;
     std::vector<Camera> m_cameras;
-    Environment m_environment;
+    Environment m_sceneEnvironment; // as prepared
+    Environment m_environment;      // as the uniforms and everything made from it have it
 
     EnvironmentCube m_skybox; // made at m_skyboxFace (0: not yet)
     uint32_t m_skyboxFace = 0;

@@ -196,6 +196,11 @@ Result<void> validateSettings(const RenderSettings& s) {
         return badInput("max depth " + std::to_string(s.maxDepth) + " is outside 1.." +
                         std::to_string(RenderSettings::kMaxDepth));
     if (s.rouletteDepth == 0) return badInput("Russian roulette depth must be at least 1");
+    if (s.environmentIntensity && !(*s.environmentIntensity >= 0.0f && std::isfinite(*s.environmentIntensity)))
+        return badInput("environment intensity " + std::to_string(*s.environmentIntensity) +
+                        " is not a finite number >= 0");
+    if (s.environmentRotation && !std::isfinite(*s.environmentRotation))
+        return badInput("environment rotation is not a finite number of degrees");
     if (!(s.radianceClamp >= 0.0f) || std::isinf(s.radianceClamp))
         return badInput("radiance clamp must be a finite number >= 0 (0: off)");
     if (s.apertureRadius && !(*s.apertureRadius >= 0.0f && *s.apertureRadius < 1e4f))
