@@ -41,7 +41,7 @@ penumbra_test(penumbra_unit_tests SOURCES
   unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/ray_offset_test.cpp unit/brdf_test.cpp
   unit/tangents_test.cpp unit/normal_mapping_test.cpp unit/cubemap_test.cpp unit/lens_test.cpp
   unit/env_sampling_test.cpp unit/env_sphere_test.cpp unit/brdf_sampling_test.cpp unit/emitters_test.cpp
-  unit/random_test.cpp unit/camera_control_test.cpp ${PROJECT_SOURCE_DIR}/samples/viewer/camera_control.cpp)
+  unit/random_test.cpp unit/tonemap_test.cpp unit/camera_control_test.cpp ${PROJECT_SOURCE_DIR}/samples/viewer/camera_control.cpp)
 target_include_directories(penumbra_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/samples/viewer) # the viewer's cameras
 # The unit tests write EXR files of every layout with OpenEXR itself.
 target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
@@ -51,11 +51,11 @@ penumbra_add_shaders(penumbra_test_shaders shaders/environment_check.comp shader
                      shaders/bvh_trace_stack4.comp shaders/brdf_check.comp
                      shaders/lens_check.comp shaders/env_sampling_check.comp shaders/env_sphere_check.comp
                      shaders/brdf_sampling_check.comp shaders/random_check.comp
-                     shaders/material_sample_check.comp shaders/brdf_lobe_samples.comp)
+                     shaders/material_sample_check.comp shaders/brdf_lobe_samples.comp shaders/tonemap_check.comp)
 penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp
   vk/bvh_trace_test.cpp vk/brdf_gpu_test.cpp vk/env_cube_test.cpp vk/lens_gpu_test.cpp
   vk/env_sampling_gpu_test.cpp vk/env_sphere_gpu_test.cpp vk/brdf_hard_cases_test.cpp
-  vk/brdf_chi_square_test.cpp)
+  vk/brdf_chi_square_test.cpp vk/tonemap_gpu_test.cpp)
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp

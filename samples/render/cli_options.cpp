@@ -407,8 +407,10 @@ usage: penumbra-render [options]
   --exposure EV          scale radiance by 2^EV before encoding (default 0)
   --env-cube-size N      face size of the environment cube (skybox): a power of two in
                          16..4096, or 0 (default) for about one texel per pixel
-  --tonemap T            none (default: clamp), reinhard (x / (1 + x)) or aces (filmic), after
-                         the exposure and before the encoding; EXR output is never tone mapped
+  --tonemap T            none (default: clamp), reinhard (x / (1 + x)), aces (filmic),
+                         pbr-neutral (Khronos PBR Neutral: base colours as they are, highlights
+                         compressed) or agx (AgX's base look, as Blender 4.0's), after the
+                         exposure and before the encoding; EXR output is never tone mapped
   --brdf MODEL           ggx (default: GGX D, separable Smith G, Schlick F, as glTF),
                          ggx-correlated (height-correlated Smith G), beckmann (Beckmann D,
                          Smith G), blinn-phong (Blinn-Phong D, Cook-Torrance G; docs/techniques.md),

@@ -79,7 +79,7 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
         {{"r", "--brdf", "phong"},
          "--brdf: expected ggx, blinn-phong, beckmann, ggx-correlated, ggx-cook-torrance, beckmann-cook-torrance "
          "or beckmann-correlated, got 'phong'"},
-        {{"r", "--tonemap", "filmic"}, "--tonemap: expected none, reinhard or aces, got 'filmic'"},
+        {{"r", "--tonemap", "filmic"}, "--tonemap: expected none, reinhard, aces, pbr-neutral or agx, got 'filmic'"},
         {{"r", "--normal-strategy", "bend"},
          "--normal-strategy: expected none, flip, keller, switch or microfacet, got 'bend'"},
         {{"r", "--seed", "99999999999999999999999"}, "--seed: expected an integer"},

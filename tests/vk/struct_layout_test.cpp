@@ -18,6 +18,7 @@
 #include "../shaders/env_sphere_check.h"
 #include "../shaders/lens_check.h"
 #include "../shaders/random_check.h"
+#include "../shaders/tonemap_check.h"
 #include "brdf_check.comp.spv.h"
 #include "brdf_sampling_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
@@ -53,6 +54,7 @@
 #include "shared/spec_constants.h"
 #include "shared/textures.h"
 #include "shared/wavefront.h"
+#include "tonemap_check.comp.spv.h"
 #include "wavefront_escape.comp.spv.h"
 #include "wavefront_extend.comp.spv.h"
 #include "wavefront_finish.comp.spv.h"
@@ -137,6 +139,8 @@ const std::map<std::string, Layout>& hostLayouts() {
          {MEMBER(RandomCheckCase, seed), MEMBER(RandomCheckCase, pixel), MEMBER(RandomCheckCase, sampleIndex),
           MEMBER(RandomCheckCase, group), MEMBER(RandomCheckCase, r), MEMBER(RandomCheckCase, weight),
           MEMBER(RandomCheckCase, sobol)}},
+        {"TonemapCheckCase",
+         {MEMBER(TonemapCheckCase, color), MEMBER(TonemapCheckCase, op), MEMBER(TonemapCheckCase, mapped)}},
         {"BrdfSamplingCase",
          {MEMBER(BrdfSamplingCase, surface), MEMBER(BrdfSamplingCase, n), MEMBER(BrdfSamplingCase, v),
           MEMBER(BrdfSamplingCase, u), MEMBER(BrdfSamplingCase, l), MEMBER(BrdfSamplingCase, pdf)}},
@@ -223,6 +227,7 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_env_sphere_check_comp),
                            SPIRV(kSpirv_brdf_sampling_check_comp),
                            SPIRV(kSpirv_random_check_comp),
+                           SPIRV(kSpirv_tonemap_check_comp),
                            SPIRV(kSpirv_path_trace_comp),
                            SPIRV(kSpirv_wavefront_start_comp),
                            SPIRV(kSpirv_wavefront_extend_comp),

@@ -41,9 +41,11 @@ std::optional<OutputEncoding> parseOutputEncoding(std::string_view s);
 // Tone mapping of exposed linear radiance, before the output encoding (shared/tonemap.h).
 // PNG output shows it; EXR output is the linear radiance before exposure and tone mapping.
 enum class Tonemap {
-    None,     // clamp to [0, 1]
-    Reinhard, // x / (1 + x)
-    Aces,     // Narkowicz's fit of the ACES filmic curve
+    None,       // clamp to [0, 1]
+    Reinhard,   // x / (1 + x)
+    Aces,       // Narkowicz's fit of the ACES filmic curve
+    PbrNeutral, // Khronos PBR Neutral: base colours kept, highlights compressed and desaturated
+    Agx,        // AgX's base look (as Blender 4.0 and Filament): a log2 sigmoid in its own primaries
 };
 
 std::string_view toString(Tonemap t);

@@ -33,8 +33,11 @@ constexpr NamedValue<NormalStrategy> kNormalStrategies[] = {{NormalStrategy::Non
                                                             {NormalStrategy::Keller, "keller"},
                                                             {NormalStrategy::Switch, "switch"},
                                                             {NormalStrategy::Microfacet, "microfacet"}};
-constexpr NamedValue<Tonemap> kTonemaps[] = {
-    {Tonemap::None, "none"}, {Tonemap::Reinhard, "reinhard"}, {Tonemap::Aces, "aces"}};
+constexpr NamedValue<Tonemap> kTonemaps[] = {{Tonemap::None, "none"},
+                                             {Tonemap::Reinhard, "reinhard"},
+                                             {Tonemap::Aces, "aces"},
+                                             {Tonemap::PbrNeutral, "pbr-neutral"},
+                                             {Tonemap::Agx, "agx"}};
 constexpr NamedValue<Quality> kQualities[] = {
     {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
 constexpr NamedValue<LightSampling> kLightSamplings[] = {
@@ -168,7 +171,9 @@ static_assert(uint32_t(BrdfModel::Ggx) == gpu::kBrdfGgx && uint32_t(BrdfModel::B
               uint32_t(BrdfModel::BeckmannCorrelated) == gpu::kBrdfBeckmannCorrelated &&
               std::size(kBrdfModels) == gpu::kBrdfModelCount);
 static_assert(uint32_t(Tonemap::None) == gpu::kTonemapNone && uint32_t(Tonemap::Reinhard) == gpu::kTonemapReinhard &&
-              uint32_t(Tonemap::Aces) == gpu::kTonemapAces && std::size(kTonemaps) == 3);
+              uint32_t(Tonemap::Aces) == gpu::kTonemapAces &&
+              uint32_t(Tonemap::PbrNeutral) == gpu::kTonemapPbrNeutral && uint32_t(Tonemap::Agx) == gpu::kTonemapAgx &&
+              std::size(kTonemaps) == 5);
 // The G-buffer views number their values as the deferred pass's kView* constants; PathLength,
 // the one view the encode pass makes from the path counters, comes after them.
 static_assert(uint32_t(DebugView::None) == gpu::kViewShaded && uint32_t(DebugView::Depth) == gpu::kViewDepth &&
