@@ -49,6 +49,7 @@ add_library(penumbra STATIC
   src/render/gpu_scene.cpp
   src/render/passes/deferred.cpp
   src/render/passes/dof_gather.cpp
+  src/render/passes/exposure.cpp
   src/render/passes/encode.cpp
   src/render/passes/env_cube.cpp
   src/render/passes/gbuffer.cpp

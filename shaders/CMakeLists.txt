@@ -11,6 +11,7 @@ penumbra_add_shaders(penumbra_shaders
   passes/wavefront_escape.comp
   passes/wavefront_finish.comp
   passes/dof_gather.comp
+  passes/exposure.comp
   passes/fullscreen.vert
   passes/encode.frag
   passes/env_cube.comp

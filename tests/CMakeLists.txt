@@ -55,13 +55,13 @@ penumbra_add_shaders(penumbra_test_shaders shaders/environment_check.comp shader
 penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp
   vk/bvh_trace_test.cpp vk/brdf_gpu_test.cpp vk/env_cube_test.cpp vk/lens_gpu_test.cpp
   vk/env_sampling_gpu_test.cpp vk/env_sphere_gpu_test.cpp vk/brdf_hard_cases_test.cpp
-  vk/brdf_chi_square_test.cpp vk/tonemap_gpu_test.cpp)
+  vk/brdf_chi_square_test.cpp vk/tonemap_gpu_test.cpp vk/exposure_gpu_test.cpp)
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
               render/path_trace_test.cpp render/wavefront_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
               render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
-              render/device_fault_test.cpp render/soak_test.cpp)
+              render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene env-map env-damaged env-conflict env-bad-color help list-devices stats exr

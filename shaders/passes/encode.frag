@@ -1,12 +1,14 @@
-// Encode pass: exposure, tone mapping, then the selected display encoding into an 8-bit target.
+// Encode pass: exposure (given, or metered by the exposure pass), tone mapping, then the selected display encoding into an 8-bit target.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/encode.h"
+#include "shared/exposure.h"
 #include "lib/color.glsl"
 #include "shared/tonemap.h"
 
 layout(scalar, set = 0, binding = kBindEncodeRadiance) readonly buffer Radiance { vec4 radiance[]; };
 layout(scalar, set = 0, binding = kBindEncodeCounters) readonly buffer Counters { uvec4 counters[]; }; // PathCountersGpu
+layout(scalar, set = 0, binding = kBindEncodeExposure) readonly buffer Exposure { ExposureGpu exposure; };
 layout(scalar, push_constant) uniform Push { EncodeParams params; };
 layout(location = 0) out vec4 outColor;
 
@@ -23,9 +25,10 @@ void main() {
     uvec2 p = uvec2(gl_FragCoord.xy);
     uint pixel = p.y * params.width + p.x;
     uint mode = params.mode & 15u;
+    float scale = (params.mode & kEncodeAutoExposure) != 0u ? exposure.scale : params.exposureScale;
     vec3 c = (params.mode & kEncodeSourcePathLength) != 0u
-                 ? heat(float(counters[pixel].z) * params.exposureScale) // .z: interactions
-                 : tonemap(params.tonemap, radiance[pixel].rgb * params.exposureScale);
+                 ? heat(float(counters[pixel].z) * scale) // .z: interactions
+                 : tonemap(params.tonemap, radiance[pixel].rgb * scale);
     if (mode == kEncodeSrgbExact) c = encodeSrgbExact(c);
     else if (mode == kEncodePow22) c = encodePow22(c);
     else if (mode == kEncodeLinearOnSrgb) c = decodeSrgbExact(c);

@@ -7,6 +7,7 @@ PENUMBRA_GPU_BEGIN
 
 const uint kBindEncodeRadiance = 0; // storage buffer vec4[], read: linear radiance (mean), row-major
 const uint kBindEncodeCounters = 1; // storage buffer PathCountersGpu[] (shared/path_trace.h), read: path-length view
+const uint kBindEncodeExposure = 2; // storage buffer ExposureGpu (shared/exposure.h), read: automatic exposure
 
 // Encoding modes, matching penumbra::OutputEncoding.
 const uint kEncodeSrgbFramebuffer = 0; // write linear; the _SRGB attachment encodes
@@ -19,10 +20,13 @@ const uint kEncodeLinearOnSrgb = 4;
 // Or'ed into a mode: the heat ramp of each pixel's interactions x exposureScale (the
 // path-length view, a data view) instead of the radiance.
 const uint kEncodeSourcePathLength = 16;
+// Or'ed into a mode: the radiance is scaled by the metered ExposureGpu::scale (automatic
+// exposure) instead of exposureScale.
+const uint kEncodeAutoExposure = 32;
 
 // 16 bytes.
 struct EncodeParams {
-    float exposureScale; // 2^EV
+    float exposureScale; // 2^EV (unless kEncodeAutoExposure)
     uint mode;           // kEncode*
     uint width;          // row length of the radiance buffer, pixels
     uint tonemap;        // kTonemap* (shared/tonemap.h)

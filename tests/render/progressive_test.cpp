@@ -54,9 +54,10 @@ TEST_P(Progressive, FramesAddUpToOneFrameOfAllTheirSamples) {
     EXPECT_EQ(whole->display.pixels, last.display.pixels);
     EXPECT_EQ(whole->paths.rays, last.paths.rays);
 
-    // Any other setting starts again; so does switching accumulation off.
+    // Any other setting of the samples starts again (exposure and tone mapping act after the
+    // mean and do not: tests/render/exposure_render_test.cpp); so does switching accumulation off.
     RenderSettings changed = progressive(GetParam(), 2);
-    changed.exposure = 0.5f;
+    changed.seed = 5;
     auto restarted = r.render(*other, changed);
     ASSERT_TRUE(restarted);
     EXPECT_EQ(restarted->spp, 2u);

@@ -31,6 +31,7 @@
 #include "env_sampling_check.comp.spv.h"
 #include "env_sphere_check.comp.spv.h"
 #include "environment_check.comp.spv.h"
+#include "exposure.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "gbuffer.frag.spv.h"
 #include "gbuffer.vert.spv.h"
@@ -47,6 +48,7 @@
 #include "shared/encode.h"
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
+#include "shared/exposure.h"
 #include "shared/path_trace.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
@@ -113,6 +115,13 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"EncodeParams",
          {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width),
           MEMBER(EncodeParams, tonemap)}},
+        {"ExposurePartialGpu", {MEMBER(ExposurePartialGpu, sumLog), MEMBER(ExposurePartialGpu, count)}},
+        {"ExposureParams",
+         {MEMBER(ExposureParams, pixels), MEMBER(ExposureParams, partials), MEMBER(ExposureParams, phase),
+          MEMBER(ExposureParams, pad0)}},
+        {"ExposureGpu",
+         {MEMBER(ExposureGpu, ev), MEMBER(ExposureGpu, scale), MEMBER(ExposureGpu, logAverage),
+          MEMBER(ExposureGpu, pixels)}},
         {"SkyGpu",
          {MEMBER(SkyGpu, zenith), MEMBER(SkyGpu, sunChord2Inner), MEMBER(SkyGpu, horizon),
           MEMBER(SkyGpu, sunChord2Outer), MEMBER(SkyGpu, ground), MEMBER(SkyGpu, horizonBlend), MEMBER(SkyGpu, toSun),
@@ -235,7 +244,8 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_wavefront_shade_comp),
                            SPIRV(kSpirv_wavefront_shadow_comp),
                            SPIRV(kSpirv_wavefront_finish_comp),
-                           SPIRV(kSpirv_dof_gather_comp)};
+                           SPIRV(kSpirv_dof_gather_comp),
+                           SPIRV(kSpirv_exposure_comp)};
 #undef SPIRV
 
 } // namespace

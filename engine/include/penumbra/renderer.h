@@ -74,6 +74,16 @@ struct PathStats {
     std::vector<KernelStats> kernels; // this render call's, in the order they run
 };
 
+// The exposure a frame was encoded with (RenderSettings::exposureMode).
+struct ExposureReport {
+    float ev = 0.0f;         // applied before tone mapping: the settings' (manual, meter) or the metered EV
+                             // (auto); 0 for data views, which are shown as they are
+    bool metered = false;    // auto and meter (not data views): the radiance was metered
+    float meteredEv = 0.0f;  // log2(0.18 / logAverage), clamped to [-16, 16]; 0 with no finite pixel
+    float logAverage = 0.0f; // the log-average luminance, exp(mean(ln(1e-4 + Y)))
+    uint32_t pixels = 0;     // the finite pixels metered (non-finite ones are left out)
+};
+
 // What one render call gives back.
 struct RenderOutput {
     Image8 display; // display-encoded per RenderSettings::encoding, alpha 255
@@ -86,6 +96,7 @@ struct RenderOutput {
     PathStats paths;
     FeatureSet features;        // the effects this frame simulated, and why (penumbra/features.h)
     float focusDistance = 0.0f; // metres: the thin lens's (RenderSettings::focusAt resolved)
+    ExposureReport exposure;
 };
 
 class Renderer;

@@ -51,6 +51,21 @@ enum class Tonemap {
 std::string_view toString(Tonemap t);
 std::optional<Tonemap> parseTonemap(std::string_view s);
 
+// How a frame's exposure is chosen (shared/exposure.h; docs/techniques.md, section 1.4).
+enum class ExposureMode {
+    Manual, // RenderSettings::exposure, as given
+    // The frame's own: its linear radiance metered on the device, the log-average luminance
+    // Lavg = exp(mean(ln(1e-4 + Y))) over the finite pixels mapped to middle grey,
+    // EV = log2(0.18 / Lavg), clamped to [-16, 16] (RenderOutput::exposure says what it chose).
+    Auto,
+    // RenderSettings::exposure as given, and the frame metered as Auto would: for a host that
+    // adapts its exposure over frames itself (the viewer smooths toward the metered EV).
+    Meter,
+};
+
+std::string_view toString(ExposureMode m);
+std::optional<ExposureMode> parseExposureMode(std::string_view s);
+
 // The microfacet model every material's specular lobe uses (shared/brdf.h; docs/techniques.md, section 5).
 enum class BrdfModel {
     Ggx,           // GGX D, Smith G, Schlick F: glTF's model (alpha = roughness^2)
@@ -198,6 +213,7 @@ std::string explainDebugViewQuality(DebugView v, Quality q);
 // The settings enums' tables (engine/src/settings/settings.cpp), one per enum.
 template <> std::span<const NamedValue<OutputEncoding>> namedValues<OutputEncoding>();
 template <> std::span<const NamedValue<Tonemap>> namedValues<Tonemap>();
+template <> std::span<const NamedValue<ExposureMode>> namedValues<ExposureMode>();
 template <> std::span<const NamedValue<BrdfModel>> namedValues<BrdfModel>();
 template <> std::span<const NamedValue<NormalStrategy>> namedValues<NormalStrategy>();
 template <> std::span<const NamedValue<Quality>> namedValues<Quality>();
@@ -246,7 +262,11 @@ struct RenderSettings {
     // orbit or fly camera. Moving it starts progressive accumulation again.
     std::optional<Camera> view;
     OutputEncoding encoding = OutputEncoding::SrgbFramebuffer;
-    float exposure = 0.0f; // EV: linear radiance is scaled by 2^exposure before encoding
+    float exposure = 0.0f; // EV: linear radiance is scaled by 2^exposure before encoding (manual, meter)
+    // Manual (the default) applies `exposure`; Auto meters each frame and applies its own EV
+    // (`--exposure auto`); Meter applies `exposure` and meters too. Neither this, `exposure`
+    // nor `tonemap` changes a sample, so changing them keeps progressive accumulation going.
+    ExposureMode exposureMode = ExposureMode::Manual;
     Tonemap tonemap = Tonemap::None;
     BrdfModel brdf = BrdfModel::Ggx;
     NormalStrategy normalStrategy = NormalStrategy::Keller;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <vector>
 
+#include "render/passes/encode.h"
 #include "shared/path_trace.h"
 #include "vk/context.h"
 
@@ -39,6 +40,7 @@ Result<FrameTargets> createTargets(RenderDevice& device, uint32_t w, uint32_t h,
     };
     for (const BufferSpec& spec : buffers)
         PENUMBRA_ASSIGN(*spec.buffer, vk::Buffer::create(d, device.alloc, spec.size, spec.usage, spec.memory));
+    PENUMBRA_ASSIGN(t.exposure, ExposureTargets::create(d, device.alloc, w * h));
     return t;
 }
 
@@ -106,6 +108,9 @@ RenderSettings TargetCache::keyOf(const RenderSettings& s, const Camera& camera)
     key.spp = 0;
     key.readBackRadiance = key.readBackGBuffer = false; // what is copied out changes no sample
     key.view = camera, key.camera = 0;                  // the camera, however it was given
+    // The encode pass's alone, after the mean: a viewer's exposure and tone mapping change
+    // what is shown, not what accumulates.
+    key.exposure = 0.0f, key.exposureMode = ExposureMode::Manual, key.tonemap = Tonemap::None;
     return key;
 }
 
@@ -132,6 +137,7 @@ void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const vk::Buffer&
         copy(t.m2, t.m2Readback);
     }
     if (s.quality != Quality::Raster) copy(t.pathCounters, t.pathCountersReadback);
+    if (metersExposure(s)) copy(t.exposure.result, t.exposure.readback);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {s.width, s.height, 1};
@@ -170,6 +176,17 @@ void unpackReadbacks(const FrameTargets& t, const RenderSettings& s, bool hostIm
             p.interactions += c[i].interactions;
             p.rejected += c[i].rejected;
         }
+    }
+    out.exposure = ExposureReport{};
+    if (!isDataView(s.debugView)) out.exposure.ev = s.exposure;
+    if (metersExposure(s)) {
+        gpu::ExposureGpu e{};
+        std::memcpy(&e, t.exposure.readback.mapped(), sizeof(e));
+        out.exposure.metered = true;
+        out.exposure.meteredEv = e.ev;
+        out.exposure.logAverage = e.logAverage;
+        out.exposure.pixels = e.pixels;
+        if (s.exposureMode == ExposureMode::Auto) out.exposure.ev = e.ev;
     }
     if (s.readBackGBuffer) {
         ImageU32* channels[] = {&out.gbuffer.hit, &out.gbuffer.surface, &out.gbuffer.albedo, &out.gbuffer.emission};

@@ -11,6 +11,7 @@
 #include "penumbra/settings.h"
 #include "render/device.h"
 #include "render/passes/dof_gather.h"
+#include "render/passes/exposure.h"
 #include "render/passes/gbuffer.h"
 #include "render/passes/wavefront.h"
 #include "vk/recorder.h"
@@ -26,6 +27,7 @@ struct FrameTargets {
     vk::Buffer displayReadback, pathCountersReadback;
     vk::Buffer meanReadback, m2Readback;                              // RenderSettings::readBackRadiance
     std::array<vk::Buffer, gpu::kGBufferAttachments> gbufferReadback; // RenderSettings::readBackGBuffer
+    ExposureTargets exposure;                                         // metered exposure (and what encode binds)
     std::optional<DofTargets> dof;                                    // DepthOfField::Gather
     std::optional<WavefrontTargets> wavefront;                        // path tracing
     uint32_t width = 0, height = 0;
@@ -72,12 +74,12 @@ private:
 
 // The copies to the host a frame's settings ask for: the display image (unless a host's image
 // took it), `radiance` (the mean, or the gather's image) and M2, the path counters, the
-// G-buffer; then makes them visible to the host.
+// G-buffer, the metered exposure; then makes them visible to the host.
 void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const vk::Buffer& radiance, const RenderSettings& s,
                      bool hostImage);
 
 // The frame's results into `out`, from the host-visible copies: the display image (unless a
-// host's image took it), mean and variance, the path counters, the G-buffer.
+// host's image took it), mean and variance, the path counters, the G-buffer, the exposure.
 void unpackReadbacks(const FrameTargets& t, const RenderSettings& s, bool hostImage, RenderOutput& out);
 
 } // namespace penumbra::render

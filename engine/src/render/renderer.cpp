@@ -4,8 +4,9 @@
 //   hybrid     per sample: the G-buffer, then the path pass traces from its hits (with an open
 //              thin lens the FeatureSet has no G-buffer: as reference);
 //   reference  per sample: the path pass traces from the camera;
-// then the resolve: with the gather, the pinhole's G-buffer and the depth-of-field pass; the
-// encode pass; the copies to the host.
+// then the resolve: with the gather, the pinhole's G-buffer and the depth-of-field pass; with
+// automatic exposure the exposure pass (metering what is encoded); the encode pass; the
+// copies to the host.
 // Each pass declares what it reads and writes (render/passes/), and the frame recorder places
 // the barriers (vk/recorder.h). SceneResources builds what a frame's effects need; TargetCache
 // keeps the targets and what their mean has accumulated; FrameSubmission submits.
@@ -24,6 +25,7 @@
 #include "render/passes/deferred.h"
 #include "render/passes/dof_gather.h"
 #include "render/passes/encode.h"
+#include "render/passes/exposure.h"
 #include "render/passes/gbuffer.h"
 #include "render/passes/path_trace.h"
 #include "render/passes/wavefront.h"
@@ -264,8 +266,8 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
     });
 }
 
-// The gather (when its effect is on), the encode into Penumbra's display image or the host's,
-// the copies to the host. `samples`: how many the mean (and the path counters) hold.
+// The gather (when its effect is on), the metering (automatic or meter exposure), the encode into Penumbra's display
+// image or the host's, the copies to the host. `samples`: how many the mean (and the path counters) hold.
 Result<void> Renderer::Impl::resolve(render::FrameSubmission& submission, const Frame& frame, uint32_t samples,
                                      const HostImage* host) {
     const auto& [scene, s, camera, f, lens, t] = frame;
@@ -281,6 +283,8 @@ Result<void> Renderer::Impl::resolve(render::FrameSubmission& submission, const 
         PENUMBRA_ASSIGN(dof, passes->get<render::DofGatherPass>());
         PENUMBRA_ASSIGN(dofTargets, t.gatherTargets(*device));
     }
+    const render::ExposurePass* exposure = nullptr;
+    if (render::metersExposure(s)) PENUMBRA_ASSIGN(exposure, passes->get<render::ExposurePass>());
     const gpu::DofParams dofParams{
         lens, {s.width, s.height}, 0, float(s.height) / (2.0f * lens.focusDistance * lens.tanHalfFovY)};
     vk::SyncState hostState; // how the host left its image: its wait orders the earlier use
@@ -301,7 +305,9 @@ Result<void> Renderer::Impl::resolve(render::FrameSubmission& submission, const 
                 dof->record(rec, t.mean, t.gbuffer, *dofTargets, dofParams);
                 radiance = &dofTargets->image;
             }
-            encode->record(rec, *radiance, t.pathCounters, target, render::encodeParams(s, format, samples));
+            if (exposure) exposure->record(rec, *radiance, t.exposure); // before encode reads it
+            encode->record(rec, *radiance, t.pathCounters, t.exposure.result, target,
+                           render::encodeParams(s, format, samples));
             if (host)
                 rec.require(vk::Use::external(host->image, VK_IMAGE_ASPECT_COLOR_BIT, hostState,
                                               {host->nextStages, host->nextAccess, host->newLayout}));

@@ -38,6 +38,8 @@ constexpr NamedValue<Tonemap> kTonemaps[] = {{Tonemap::None, "none"},
                                              {Tonemap::Aces, "aces"},
                                              {Tonemap::PbrNeutral, "pbr-neutral"},
                                              {Tonemap::Agx, "agx"}};
+constexpr NamedValue<ExposureMode> kExposureModes[] = {
+    {ExposureMode::Manual, "manual"}, {ExposureMode::Auto, "auto"}, {ExposureMode::Meter, "meter"}};
 constexpr NamedValue<Quality> kQualities[] = {
     {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
 constexpr NamedValue<LightSampling> kLightSamplings[] = {
@@ -74,9 +76,9 @@ template <typename E, size_t N> constexpr bool inOrder(const NamedValue<E> (&tab
     return true;
 }
 static_assert(inOrder(kEncodings) && inOrder(kBrdfModels) && inOrder(kNormalStrategies) && inOrder(kTonemaps) &&
-              inOrder(kQualities) && inOrder(kLightSamplings) && inOrder(kEnvironmentSamplings) &&
-              inOrder(kDepthOfFields) && inOrder(kSampleSequences) && inOrder(kPathKernels) && inOrder(kBvhQualities) &&
-              inOrder(kDebugViews));
+              inOrder(kExposureModes) && inOrder(kQualities) && inOrder(kLightSamplings) &&
+              inOrder(kEnvironmentSamplings) && inOrder(kDepthOfFields) && inOrder(kSampleSequences) &&
+              inOrder(kPathKernels) && inOrder(kBvhQualities) && inOrder(kDebugViews));
 
 template <SettingsEnum E> std::string_view nameOf(E v) {
     const std::span<const NamedValue<E>> table = namedValues<E>();
@@ -110,6 +112,7 @@ std::string englishList(std::span<const std::string_view> words, std::string_vie
     }
 PENUMBRA_NAMED_ENUM(OutputEncoding, kEncodings, parseOutputEncoding)
 PENUMBRA_NAMED_ENUM(Tonemap, kTonemaps, parseTonemap)
+PENUMBRA_NAMED_ENUM(ExposureMode, kExposureModes, parseExposureMode)
 PENUMBRA_NAMED_ENUM(BrdfModel, kBrdfModels, parseBrdfModel)
 PENUMBRA_NAMED_ENUM(NormalStrategy, kNormalStrategies, parseNormalStrategy)
 PENUMBRA_NAMED_ENUM(Quality, kQualities, parseQuality)

@@ -45,6 +45,10 @@ VkFormat displayFormatFor(const RenderSettings& s) {
                                                                                      : VK_FORMAT_R8G8B8A8_UNORM;
 }
 
+bool metersExposure(const RenderSettings& s) {
+    return s.exposureMode != ExposureMode::Manual && !isDataView(s.debugView);
+}
+
 gpu::EncodeParams encodeParams(const RenderSettings& s, VkFormat format, uint32_t samples) {
     // The shader's encoding follows from the target it writes: an _SRGB target encodes in
     // hardware, so the shader writes linear values; on UNORM the shader applies the curve.
@@ -56,9 +60,12 @@ gpu::EncodeParams encodeParams(const RenderSettings& s, VkFormat format, uint32_
         mode = isDataView(s.debugView) || s.encoding == OutputEncoding::Linear ? gpu::kEncodeLinear
                : s.encoding == OutputEncoding::Pow22                           ? gpu::kEncodePow22
                                                                                : gpu::kEncodeSrgbExact;
-    gpu::EncodeParams params{std::exp2(s.exposure), mode, s.width, uint32_t(s.tonemap)};          // Tonemap: kTonemap*
-    if (isDataView(s.debugView)) params.exposureScale = 1.0f, params.tonemap = gpu::kTonemapNone; // shown as they are
-    if (s.debugView == DebugView::PathLength) { // the counters' interactions, over samples x max depth
+    gpu::EncodeParams params{std::exp2(s.exposure), mode, s.width, uint32_t(s.tonemap)}; // Tonemap: kTonemap*
+    if (isDataView(s.debugView))
+        params.exposureScale = 1.0f, params.tonemap = gpu::kTonemapNone; // shown as they are
+    else if (s.exposureMode == ExposureMode::Auto)
+        params.mode |= gpu::kEncodeAutoExposure; // the metered scale
+    if (s.debugView == DebugView::PathLength) {  // the counters' interactions, over samples x max depth
         params.mode |= gpu::kEncodeSourcePathLength;
         params.exposureScale = 1.0f / (float(samples) * float(s.maxDepth));
     }
@@ -71,7 +78,8 @@ Result<EncodePass> EncodePass::create(const PassContext& pc, const Variant& targ
     d.fragment = PENUMBRA_SPIRV(kSpirv_encode_frag);
     d.colorFormats = {targetFormat};
     d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-                  {gpu::kBindEncodeCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+                  {gpu::kBindEncodeCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+                  {gpu::kBindEncodeExposure, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.pushConstantBytes = sizeof(gpu::EncodeParams);
     d.pushConstantStages = VK_SHADER_STAGE_FRAGMENT_BIT;
     EncodePass p;
@@ -80,10 +88,11 @@ Result<EncodePass> EncodePass::create(const PassContext& pc, const Variant& targ
 }
 
 void EncodePass::record(vk::Recorder& rec, const vk::Buffer& radiance, const vk::Buffer& counters,
-                        const EncodeTarget& target, const gpu::EncodeParams& params) const {
+                        const vk::Buffer& exposure, const EncodeTarget& target, const gpu::EncodeParams& params) const {
     vk::Bindings b;
     b.storageBuffer(gpu::kBindEncodeRadiance, radiance, vk::use::kFragmentRead)
-        .storageBuffer(gpu::kBindEncodeCounters, counters, vk::use::kFragmentRead);
+        .storageBuffer(gpu::kBindEncodeCounters, counters, vk::use::kFragmentRead)
+        .storageBuffer(gpu::kBindEncodeExposure, exposure, vk::use::kFragmentRead);
     vk::RenderTargets targets;
     targets.colors.push_back({target.use, target.view, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_STORE});
     targets.extent = target.extent;

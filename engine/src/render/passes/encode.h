@@ -32,6 +32,10 @@ Result<void> checkHostImage(const HostImage& t, const RenderSettings& s);
 // encodes (srgb-framebuffer), UNORM for the shader's encodings and for data views.
 VkFormat displayFormatFor(const RenderSettings& s);
 
+// Whether a frame of these settings meters its radiance (the exposure pass, automatic or
+// meter mode): data views are shown as they are, with no exposure to choose.
+bool metersExposure(const RenderSettings& s);
+
 // What the encode pass does for these settings into a target of `format`, for a mean of
 // `samples` samples: the exposure, the tone mapping and the encoding mode.
 gpu::EncodeParams encodeParams(const RenderSettings& s, VkFormat format, uint32_t samples);
@@ -41,10 +45,11 @@ public:
     using Variant = VkFormat; // the target's
     static constexpr const char* kName = "encode";
     static Result<EncodePass> create(const PassContext& pc, const Variant& targetFormat);
-    // Reads `radiance` (one vec4 per pixel) and, for the path-length view, `counters`
-    // (gpu::PathCountersGpu per pixel); writes every pixel of `target`.
-    void record(vk::Recorder& rec, const vk::Buffer& radiance, const vk::Buffer& counters, const EncodeTarget& target,
-                const gpu::EncodeParams& params) const;
+    // Reads `radiance` (one vec4 per pixel), for the path-length view `counters`
+    // (gpu::PathCountersGpu per pixel), and with kEncodeAutoExposure `exposure` (a
+    // gpu::ExposureGpu the exposure pass wrote); writes every pixel of `target`.
+    void record(vk::Recorder& rec, const vk::Buffer& radiance, const vk::Buffer& counters, const vk::Buffer& exposure,
+                const EncodeTarget& target, const gpu::EncodeParams& params) const;
 
 private:
     vk::Pipeline m_pipeline;
