@@ -68,7 +68,7 @@ foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device 
              debug-view bad-debug-view bad-quality reference hybrid bad-max-depth bad-sampling bad-blades
              dof-gather bad-focus-at focus-at-sky bad-dof env-sphere bad-env-sampling
              bad-clamp explain explain-json bad-force-effect bad-limit limit-hit fault-oom
-             fault-device-lost)
+             fault-device-lost exposure-auto bad-exposure)
   add_test(NAME cli.${case}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:penumbra-render> ${case}
             ${PENUMBRA_TEST_OUTPUT_DIR}/cli)

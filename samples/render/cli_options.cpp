@@ -251,8 +251,17 @@ const std::vector<Option>& options() {
              return assign(o.settings.camera, parseInteger<uint32_t>("--camera", v, 0, 65535));
          }},
         {"--exposure", true,
-         [](CliOptions& o, std::string_view v) {
-             return assign(o.settings.exposure, parseFloat("--exposure", v, -64.0f, 64.0f));
+         [](CliOptions& o, std::string_view v) -> Result<void> {
+             if (v == "auto") {
+                 o.settings.exposureMode = ExposureMode::Auto;
+                 return {};
+             }
+             auto x = parseFloat("--exposure", v, -64.0f, 64.0f);
+             if (!x)
+                 return badInput("--exposure: expected a number in -64..64 (EV) or auto, got '" + std::string(v) + "'");
+             o.settings.exposureMode = ExposureMode::Manual;
+             o.settings.exposure = *x;
+             return {};
          }},
         enumOption("--output-encoding", &RenderSettings::encoding),
         enumOption("--brdf", &RenderSettings::brdf),
@@ -404,7 +413,10 @@ usage: penumbra-render [options]
   --camera N             which of the scene's cameras to render from (default 0)
   --output-encoding E    srgb-framebuffer (default; the _SRGB attachment encodes), srgb-exact,
                          pow22 (rgb = L^(1/2.2)) or linear
-  --exposure EV          scale radiance by 2^EV before encoding (default 0)
+  --exposure EV|auto     scale radiance by 2^EV before tone mapping (default 0); auto: EV for
+                         the frame, log2(0.18 / Lavg) clamped to -16..16, Lavg its log-average
+                         luminance exp(mean(ln(1e-4 + Y))) over the finite pixels, metered on
+                         the device (--stats prints it)
   --env-cube-size N      face size of the environment cube (skybox): a power of two in
                          16..4096, or 0 (default) for about one texel per pixel
   --tonemap T            none (default: clamp), reinhard (x / (1 + x)), aces (filmic),

@@ -59,6 +59,14 @@ void printStats(const Renderer& r, const cli::CliOptions& o, const RenderOutput&
                 jsonString(std::string(toString(o.settings.quality))).c_str(),
                 jsonString(std::string(toString(o.settings.debugView))).c_str());
     std::printf("  \"output_encoding\": %s,\n", jsonString(std::string(toString(o.settings.encoding))).c_str());
+    const ExposureReport& e = out.exposure;
+    std::printf("  \"tonemap\": %s,\n", jsonString(std::string(toString(o.settings.tonemap))).c_str());
+    std::printf("  \"exposure\": {\"mode\": %s, \"ev\": %.6f",
+                jsonString(std::string(toString(o.settings.exposureMode))).c_str(), double(e.ev));
+    if (e.metered)
+        std::printf(", \"metered_ev\": %.6f, \"log_average_luminance\": %.6g, \"metered_pixels\": %u",
+                    double(e.meteredEv), double(e.logAverage), e.pixels);
+    std::printf("},\n");
     std::printf("  \"passes\": [");
     for (size_t i = 0; i < t.passes.size(); ++i)
         std::printf("%s\n    {\"name\": %s, \"gpu_ms\": %.3f, \"count\": %u}", i ? "," : "",

@@ -54,6 +54,15 @@ case $case in
       grep -q "$k" "$out" || fail "stats lack $k"; done
     ls "$dir" | grep -q tmp && fail "temporary file left behind"
     cat "$out" ;;
+  exposure-auto) "$bin" --width 32 --height 24 --exposure auto --tonemap agx --stats --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"
+    for k in '"exposure": {"mode": "auto", "ev": ' '"metered_ev": ' '"log_average_luminance": ' '"metered_pixels": 768' \
+             '"tonemap": "agx"' '"name": "exposure"'; do
+      grep -qF "$k" "$out" || fail "stats lack $k"; done
+    grep -q '"metered_ev": -16.000000\|"metered_ev": 16.000000' "$out" && fail "the demo's EV is at the clamp"
+    cat "$out" ;;
+  bad-exposure) "$bin" --exposure automatic --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+    expect_one_line_error 2 "--exposure" "$dir/x.png" ;;
   explain) "$bin" --explain --quality reference --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     [ $rc -eq 0 ] || fail "exit $rc"; [ ! -e "$dir/x.png" ] || fail "--explain rendered an image"
     grep -q '^simulated:' "$out" && grep -q '^skipped:' "$out" || fail "no simulated/skipped sections"

@@ -46,6 +46,24 @@ TEST(CliOptions, ParsesValuesInBothForms) {
     EXPECT_EQ(o->settings.tonemap, penumbra::Tonemap::Aces);
 }
 
+TEST(CliOptions, ExposureTakesANumberOrAuto) {
+    const char* const automatic[] = {"r", "--exposure", "auto"};
+    auto a = parse(3, automatic);
+    ASSERT_TRUE(a) << a.error().message;
+    EXPECT_EQ(a->settings.exposureMode, penumbra::ExposureMode::Auto);
+    const char* const later[] = {"r", "--exposure", "auto", "--exposure=2"}; // the last one given
+    auto m = parse(4, later);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m->settings.exposureMode, penumbra::ExposureMode::Manual);
+    EXPECT_FLOAT_EQ(m->settings.exposure, 2.0f);
+    const char* const plain[] = {"r"};
+    auto d = parse(1, plain);
+    ASSERT_TRUE(d);
+    EXPECT_EQ(d->settings.exposureMode, penumbra::ExposureMode::Manual) << "the default: goldens unchanged";
+    EXPECT_EQ(d->settings.exposure, 0.0f);
+    EXPECT_EQ(d->settings.tonemap, penumbra::Tonemap::None);
+}
+
 TEST(CliOptions, EveryBrdfModelAndDepthOfFieldOptionParses) {
     for (const char* name : {"ggx", "ggx-correlated", "beckmann", "blinn-phong"}) {
         auto m = penumbra::parseBrdfModel(name);
@@ -75,7 +93,8 @@ TEST(CliOptions, BadValuesGiveOneClearLine) {
         {{"r", "--output-encoding", "srgb"},
          "--output-encoding: expected srgb-framebuffer, srgb-exact, pow22 or "
          "linear, got 'srgb'"},
-        {{"r", "--exposure", "nan"}, "--exposure: expected a number"},
+        {{"r", "--exposure", "nan"}, "--exposure: expected a number in -64..64 (EV) or auto, got 'nan'"},
+        {{"r", "--exposure", "automatic"}, "--exposure: expected a number in -64..64 (EV) or auto, got 'automatic'"},
         {{"r", "--brdf", "phong"},
          "--brdf: expected ggx, blinn-phong, beckmann, ggx-correlated, ggx-cook-torrance, beckmann-cook-torrance "
          "or beckmann-correlated, got 'phong'"},

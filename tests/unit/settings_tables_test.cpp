@@ -103,6 +103,26 @@ TEST(SettingsTables, EveryEnumHasEveryValueOnceNamedUniquelyAndEveryNameParsesTh
     checkEnum("--debug-view", &RenderSettings::debugView, parseDebugView);
 }
 
+// ExposureMode has no option of its own: --exposure takes a number (manual) or auto; meter is
+// for hosts that adapt over frames (the viewer). Its table holds the same rules.
+TEST(SettingsTables, ExposureModesAreNamedOnceAndAutoParsesThroughExposure) {
+    const std::span<const NamedValue<ExposureMode>> table = namedValues<ExposureMode>();
+    EXPECT_EQ(table.size(), enumeratorCount<ExposureMode>());
+    std::set<std::string_view> names;
+    for (size_t i = 0; i < table.size(); ++i) {
+        EXPECT_EQ(table[i].value, ExposureMode(i));
+        EXPECT_TRUE(names.insert(table[i].name).second);
+        EXPECT_EQ(toString(table[i].value), table[i].name);
+        EXPECT_EQ(parseExposureMode(table[i].name), table[i].value);
+    }
+    EXPECT_EQ(nameList<ExposureMode>(), "manual, auto or meter");
+    EXPECT_TRUE(mentions(helpOf(cli::usage(), "--exposure"), "auto"));
+    const char* const args[] = {"penumbra-render", "--exposure", "auto"};
+    auto o = cli::parse(3, args);
+    ASSERT_TRUE(o) << o.error().message;
+    EXPECT_EQ(o->settings.exposureMode, ExposureMode::Auto);
+}
+
 TEST(SettingsTables, TheEnumeratorCountSeesNamedValuesOnly) {
     EXPECT_TRUE(isEnumerator<Quality::Reference>());
     EXPECT_FALSE(isEnumerator<Quality(3)>());
