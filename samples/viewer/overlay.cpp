@@ -85,7 +85,16 @@ OverlayActions drawOverlay(OverlayState& st) {
         }
     }
     if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
-        ImGui::SliderFloat("exposure (EV)", &s.exposure, -8.0f, 8.0f, "%.2f");
+        ImGui::Checkbox("auto exposure", &st.adaptExposure);
+        if (st.adaptExposure) {
+            ImGui::SliderFloat("adapt (s)", &st.adaptSeconds, 0.05f, 5.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+            if (st.last && st.last->exposure.metered)
+                ImGui::TextDisabled("metered %.2f EV (Lavg %.3g)", st.last->exposure.meteredEv,
+                                    st.last->exposure.logAverage);
+        }
+        ImGui::BeginDisabled(st.adaptExposure); // the adaptation sets it
+        ImGui::SliderFloat("exposure (EV)", &s.exposure, -16.0f, 16.0f, "%.2f");
+        ImGui::EndDisabled();
         enumCombo("tone mapping", s.tonemap);
         enumCombo("output encoding", s.encoding);
         ImGui::TextDisabled("swapchain %s, %s", st.swapchainFormat.c_str(), st.presentMode.c_str());

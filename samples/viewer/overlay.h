@@ -25,6 +25,10 @@ struct OverlayState {
     std::string device, sceneName, swapchainFormat, presentMode;
     double frameMs = 0.0, renderMs = 0.0; // averages over recent frames: the whole loop, Penumbra's call
     bool vsync = true;
+    // Automatic exposure that adapts over frames: each frame is metered and the exposure moves
+    // toward the metered EV (exponential smoothing, time constant adaptSeconds).
+    bool adaptExposure = false;
+    float adaptSeconds = 0.5f;
     std::deque<std::string>* messages = nullptr; // load errors and notes, newest last
 };
 

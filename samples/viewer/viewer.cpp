@@ -108,7 +108,11 @@ struct ReadbackBuffer {
 
 class App {
 public:
-    explicit App(const ViewerOptions& o) : m_o(o), m_settings(o.render.settings) {}
+    explicit App(const ViewerOptions& o) : m_o(o), m_settings(o.render.settings) {
+        // --exposure auto: the panel's adapting exposure, which meters every frame (below).
+        if (m_settings.exposureMode == ExposureMode::Auto)
+            m_overlay.adaptExposure = true, m_settings.exposureMode = ExposureMode::Manual;
+    }
     ~App();
     Result<void> start();
     Result<void> run();
@@ -124,6 +128,7 @@ private:
     void handleDrops();
     void handleInput(double seconds);
     Result<void> frame(uint32_t index, bool screenshot, const std::string& screenshotPath);
+    void adaptExposure();
     Result<void> writeScreenshot(const std::string& path, const RenderOutput& out);
     Result<void> resizeWindow(const std::string& size);
 
@@ -166,6 +171,10 @@ private:
     uint32_t m_screenshots = 0;
     std::deque<double> m_frameMs, m_renderMs;
     std::vector<double> m_allFrameMs, m_allRenderMs;
+    // Adapting exposure: whether m_settings.exposure follows a metered frame yet, and when the
+    // last one was.
+    bool m_exposureAdapted = false;
+    std::chrono::steady_clock::time_point m_lastMetered;
 };
 
 App::~App() {
@@ -472,6 +481,23 @@ Result<void> App::resizeWindow(const std::string& size) {
     return {};
 }
 
+// Moves the exposure toward the last frame's metered EV: the first metered frame sets it, later
+// ones by 1 - exp(-dt / adaptSeconds) of the way (exponential smoothing over time, so the
+// adaptation takes as long at any frame rate).
+void App::adaptExposure() {
+    const auto now = std::chrono::steady_clock::now();
+    if (!m_overlay.adaptExposure || !m_last || !m_last->exposure.metered) {
+        m_exposureAdapted = false;
+        return;
+    }
+    const float target = m_last->exposure.meteredEv;
+    const double dt = std::chrono::duration<double>(now - m_lastMetered).count();
+    const double k = m_exposureAdapted ? 1.0 - std::exp(-dt / std::max(double(m_overlay.adaptSeconds), 1e-3)) : 1.0;
+    m_settings.exposure += float(k) * (target - m_settings.exposure);
+    m_exposureAdapted = true;
+    m_lastMetered = now;
+}
+
 // One frame into swapchain image `index` (acquired, signalling m_acquired).
 Result<void> App::frame(uint32_t index, bool screenshot, const std::string& screenshotPath) {
     const VkExtent2D extent = m_swapchain.extent();
@@ -483,6 +509,8 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     s.readBackGBuffer = false;
     s.quality = qualityForDebugView(s.debugView, s.quality); // one that shows the view (the panel says so)
     if (s.focusAt && (s.focusAt->x >= s.width || s.focusAt->y >= s.height)) s.focusAt.reset();
+    // Adapting exposure: every frame metered, shown at the exposure smoothed so far.
+    if (m_overlay.adaptExposure) s.exposureMode = ExposureMode::Meter;
 
     HostImage target;
     target.image = m_swapchain.image(index);
@@ -506,6 +534,7 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
         }
         m_last = std::move(*out);
         m_lastError.clear();
+        adaptExposure();
     } else {
         if (m_lastError != out.error().message) report(out.error().message, true);
         m_lastError = out.error().message;
