@@ -41,7 +41,7 @@ penumbra_test(penumbra_unit_tests SOURCES
   unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/ray_offset_test.cpp unit/brdf_test.cpp
   unit/tangents_test.cpp unit/normal_mapping_test.cpp unit/cubemap_test.cpp unit/lens_test.cpp
   unit/env_sampling_test.cpp unit/env_sphere_test.cpp unit/brdf_sampling_test.cpp unit/emitters_test.cpp
-  unit/random_test.cpp unit/camera_control_test.cpp ${PROJECT_SOURCE_DIR}/samples/viewer/camera_control.cpp)
+  unit/random_test.cpp unit/tonemap_test.cpp unit/camera_control_test.cpp ${PROJECT_SOURCE_DIR}/samples/viewer/camera_control.cpp)
 target_include_directories(penumbra_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/samples/viewer) # the viewer's cameras
 # The unit tests write EXR files of every layout with OpenEXR itself.
 target_link_libraries(penumbra_unit_tests PRIVATE PkgConfig::OPENEXR)
@@ -51,17 +51,17 @@ penumbra_add_shaders(penumbra_test_shaders shaders/environment_check.comp shader
                      shaders/bvh_trace_stack4.comp shaders/brdf_check.comp
                      shaders/lens_check.comp shaders/env_sampling_check.comp shaders/env_sphere_check.comp
                      shaders/brdf_sampling_check.comp shaders/random_check.comp
-                     shaders/material_sample_check.comp shaders/brdf_lobe_samples.comp)
+                     shaders/material_sample_check.comp shaders/brdf_lobe_samples.comp shaders/tonemap_check.comp)
 penumbra_test(penumbra_vk_tests GPU SOURCES vk/validation_test.cpp vk/struct_layout_test.cpp vk/memory_test.cpp
   vk/bvh_trace_test.cpp vk/brdf_gpu_test.cpp vk/env_cube_test.cpp vk/lens_gpu_test.cpp
   vk/env_sampling_gpu_test.cpp vk/env_sphere_gpu_test.cpp vk/brdf_hard_cases_test.cpp
-  vk/brdf_chi_square_test.cpp)
+  vk/brdf_chi_square_test.cpp vk/tonemap_gpu_test.cpp vk/exposure_gpu_test.cpp)
 target_link_libraries(penumbra_vk_tests PRIVATE penumbra_test_shaders)
 penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/texture_test.cpp render/lighting_test.cpp
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
               render/path_trace_test.cpp render/wavefront_test.cpp render/progress_callback_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
               render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
-              render/device_fault_test.cpp render/soak_test.cpp)
+              render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene env-map env-damaged env-conflict env-bad-color help version progress quiet cancel
@@ -69,7 +69,7 @@ foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device 
              debug-view bad-debug-view bad-quality reference hybrid bad-max-depth bad-sampling bad-blades
              dof-gather bad-focus-at focus-at-sky bad-dof env-sphere bad-env-sampling
              bad-clamp explain explain-json bad-force-effect bad-limit limit-hit fault-oom
-             fault-device-lost)
+             fault-device-lost exposure-auto bad-exposure)
   add_test(NAME cli.${case}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:penumbra-render> ${case}
             ${PENUMBRA_TEST_OUTPUT_DIR}/cli)

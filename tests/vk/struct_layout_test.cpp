@@ -18,6 +18,7 @@
 #include "../shaders/env_sphere_check.h"
 #include "../shaders/lens_check.h"
 #include "../shaders/random_check.h"
+#include "../shaders/tonemap_check.h"
 #include "brdf_check.comp.spv.h"
 #include "brdf_sampling_check.comp.spv.h"
 #include "bvh_trace.comp.spv.h"
@@ -30,6 +31,7 @@
 #include "env_sampling_check.comp.spv.h"
 #include "env_sphere_check.comp.spv.h"
 #include "environment_check.comp.spv.h"
+#include "exposure.comp.spv.h"
 #include "fullscreen.vert.spv.h"
 #include "gbuffer.frag.spv.h"
 #include "gbuffer.vert.spv.h"
@@ -46,6 +48,7 @@
 #include "shared/encode.h"
 #include "shared/env_lighting.h"
 #include "shared/environment_gpu.h"
+#include "shared/exposure.h"
 #include "shared/path_trace.h"
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
@@ -53,6 +56,7 @@
 #include "shared/spec_constants.h"
 #include "shared/textures.h"
 #include "shared/wavefront.h"
+#include "tonemap_check.comp.spv.h"
 #include "wavefront_escape.comp.spv.h"
 #include "wavefront_extend.comp.spv.h"
 #include "wavefront_finish.comp.spv.h"
@@ -111,6 +115,13 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"EncodeParams",
          {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width),
           MEMBER(EncodeParams, tonemap)}},
+        {"ExposurePartialGpu", {MEMBER(ExposurePartialGpu, sumLog), MEMBER(ExposurePartialGpu, count)}},
+        {"ExposureParams",
+         {MEMBER(ExposureParams, pixels), MEMBER(ExposureParams, partials), MEMBER(ExposureParams, phase),
+          MEMBER(ExposureParams, pad0)}},
+        {"ExposureGpu",
+         {MEMBER(ExposureGpu, ev), MEMBER(ExposureGpu, scale), MEMBER(ExposureGpu, logAverage),
+          MEMBER(ExposureGpu, pixels)}},
         {"SkyGpu",
          {MEMBER(SkyGpu, zenith), MEMBER(SkyGpu, sunChord2Inner), MEMBER(SkyGpu, horizon),
           MEMBER(SkyGpu, sunChord2Outer), MEMBER(SkyGpu, ground), MEMBER(SkyGpu, horizonBlend), MEMBER(SkyGpu, toSun),
@@ -137,6 +148,8 @@ const std::map<std::string, Layout>& hostLayouts() {
          {MEMBER(RandomCheckCase, seed), MEMBER(RandomCheckCase, pixel), MEMBER(RandomCheckCase, sampleIndex),
           MEMBER(RandomCheckCase, group), MEMBER(RandomCheckCase, r), MEMBER(RandomCheckCase, weight),
           MEMBER(RandomCheckCase, sobol)}},
+        {"TonemapCheckCase",
+         {MEMBER(TonemapCheckCase, color), MEMBER(TonemapCheckCase, op), MEMBER(TonemapCheckCase, mapped)}},
         {"BrdfSamplingCase",
          {MEMBER(BrdfSamplingCase, surface), MEMBER(BrdfSamplingCase, n), MEMBER(BrdfSamplingCase, v),
           MEMBER(BrdfSamplingCase, u), MEMBER(BrdfSamplingCase, l), MEMBER(BrdfSamplingCase, pdf)}},
@@ -223,6 +236,7 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_env_sphere_check_comp),
                            SPIRV(kSpirv_brdf_sampling_check_comp),
                            SPIRV(kSpirv_random_check_comp),
+                           SPIRV(kSpirv_tonemap_check_comp),
                            SPIRV(kSpirv_path_trace_comp),
                            SPIRV(kSpirv_wavefront_start_comp),
                            SPIRV(kSpirv_wavefront_extend_comp),
@@ -230,7 +244,8 @@ const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
                            SPIRV(kSpirv_wavefront_shade_comp),
                            SPIRV(kSpirv_wavefront_shadow_comp),
                            SPIRV(kSpirv_wavefront_finish_comp),
-                           SPIRV(kSpirv_dof_gather_comp)};
+                           SPIRV(kSpirv_dof_gather_comp),
+                           SPIRV(kSpirv_exposure_comp)};
 #undef SPIRV
 
 } // namespace

@@ -33,8 +33,13 @@ constexpr NamedValue<NormalStrategy> kNormalStrategies[] = {{NormalStrategy::Non
                                                             {NormalStrategy::Keller, "keller"},
                                                             {NormalStrategy::Switch, "switch"},
                                                             {NormalStrategy::Microfacet, "microfacet"}};
-constexpr NamedValue<Tonemap> kTonemaps[] = {
-    {Tonemap::None, "none"}, {Tonemap::Reinhard, "reinhard"}, {Tonemap::Aces, "aces"}};
+constexpr NamedValue<Tonemap> kTonemaps[] = {{Tonemap::None, "none"},
+                                             {Tonemap::Reinhard, "reinhard"},
+                                             {Tonemap::Aces, "aces"},
+                                             {Tonemap::PbrNeutral, "pbr-neutral"},
+                                             {Tonemap::Agx, "agx"}};
+constexpr NamedValue<ExposureMode> kExposureModes[] = {
+    {ExposureMode::Manual, "manual"}, {ExposureMode::Auto, "auto"}, {ExposureMode::Meter, "meter"}};
 constexpr NamedValue<Quality> kQualities[] = {
     {Quality::Raster, "raster"}, {Quality::Hybrid, "hybrid"}, {Quality::Reference, "reference"}};
 constexpr NamedValue<LightSampling> kLightSamplings[] = {
@@ -71,9 +76,9 @@ template <typename E, size_t N> constexpr bool inOrder(const NamedValue<E> (&tab
     return true;
 }
 static_assert(inOrder(kEncodings) && inOrder(kBrdfModels) && inOrder(kNormalStrategies) && inOrder(kTonemaps) &&
-              inOrder(kQualities) && inOrder(kLightSamplings) && inOrder(kEnvironmentSamplings) &&
-              inOrder(kDepthOfFields) && inOrder(kSampleSequences) && inOrder(kPathKernels) && inOrder(kBvhQualities) &&
-              inOrder(kDebugViews));
+              inOrder(kExposureModes) && inOrder(kQualities) && inOrder(kLightSamplings) &&
+              inOrder(kEnvironmentSamplings) && inOrder(kDepthOfFields) && inOrder(kSampleSequences) &&
+              inOrder(kPathKernels) && inOrder(kBvhQualities) && inOrder(kDebugViews));
 
 template <SettingsEnum E> std::string_view nameOf(E v) {
     const std::span<const NamedValue<E>> table = namedValues<E>();
@@ -107,6 +112,7 @@ std::string englishList(std::span<const std::string_view> words, std::string_vie
     }
 PENUMBRA_NAMED_ENUM(OutputEncoding, kEncodings, parseOutputEncoding)
 PENUMBRA_NAMED_ENUM(Tonemap, kTonemaps, parseTonemap)
+PENUMBRA_NAMED_ENUM(ExposureMode, kExposureModes, parseExposureMode)
 PENUMBRA_NAMED_ENUM(BrdfModel, kBrdfModels, parseBrdfModel)
 PENUMBRA_NAMED_ENUM(NormalStrategy, kNormalStrategies, parseNormalStrategy)
 PENUMBRA_NAMED_ENUM(Quality, kQualities, parseQuality)
@@ -168,7 +174,9 @@ static_assert(uint32_t(BrdfModel::Ggx) == gpu::kBrdfGgx && uint32_t(BrdfModel::B
               uint32_t(BrdfModel::BeckmannCorrelated) == gpu::kBrdfBeckmannCorrelated &&
               std::size(kBrdfModels) == gpu::kBrdfModelCount);
 static_assert(uint32_t(Tonemap::None) == gpu::kTonemapNone && uint32_t(Tonemap::Reinhard) == gpu::kTonemapReinhard &&
-              uint32_t(Tonemap::Aces) == gpu::kTonemapAces && std::size(kTonemaps) == 3);
+              uint32_t(Tonemap::Aces) == gpu::kTonemapAces &&
+              uint32_t(Tonemap::PbrNeutral) == gpu::kTonemapPbrNeutral && uint32_t(Tonemap::Agx) == gpu::kTonemapAgx &&
+              std::size(kTonemaps) == 5);
 // The G-buffer views number their values as the deferred pass's kView* constants; PathLength,
 // the one view the encode pass makes from the path counters, comes after them.
 static_assert(uint32_t(DebugView::None) == gpu::kViewShaded && uint32_t(DebugView::Depth) == gpu::kViewDepth &&
