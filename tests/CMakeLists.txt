@@ -36,7 +36,7 @@ endfunction()
 
 penumbra_test(penumbra_unit_tests SOURCES
   unit/range_allocator_test.cpp unit/device_select_test.cpp unit/metrics_test.cpp
-  unit/image_io_test.cpp unit/cli_options_test.cpp unit/settings_tables_test.cpp unit/recorder_test.cpp unit/ztest_test.cpp unit/scene_test.cpp
+  unit/image_io_test.cpp unit/env_map_formats_test.cpp unit/cli_options_test.cpp unit/settings_tables_test.cpp unit/recorder_test.cpp unit/ztest_test.cpp unit/scene_test.cpp
   unit/texture_prep_test.cpp unit/gltf_test.cpp unit/gltf_bad_input_test.cpp unit/environment_test.cpp
   unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/ray_offset_test.cpp unit/brdf_test.cpp
   unit/tangents_test.cpp unit/normal_mapping_test.cpp unit/cubemap_test.cpp unit/lens_test.cpp

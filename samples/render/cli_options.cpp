@@ -327,6 +327,7 @@ Result<void> applyEnvironmentOptions(const CliOptions& o, Environment& env, cons
     if (!o.envFile.empty()) {
         auto map = loadLatLongMap(o.envFile, o.envLimits);
         PENUMBRA_TRY(map);
+        std::fprintf(stderr, "%s: loaded %s\n", program, map->summary().c_str());
         if (!map->note().empty()) std::fprintf(stderr, "%s: %s\n", program, map->note().c_str());
         env = map->environment;
     } else if (o.envColor) {

@@ -118,7 +118,7 @@ private:
     Result<void> recreateSwapchain();
     Result<void> initImGui();
     void shutdownImGui();
-    Result<void> loadScene(const std::string& path);
+    Result<std::string> loadScene(const std::string& path);
     Result<void> prepare();
     void report(const std::string& line, bool error);
     void handleDrops();
@@ -329,14 +329,17 @@ void App::shutdownImGui() {
 }
 
 // Loads a scene (empty path: the demo) or, for .exr, an environment for the current one; on
-// failure the current scene stays.
-Result<void> App::loadScene(const std::string& path) {
+// failure the current scene stays. Returns the line that reports what was loaded.
+Result<std::string> App::loadScene(const std::string& path) {
     const std::string ext = lower(std::filesystem::path(path).extension().string());
+    const bool environment = ext == ".exr";
+    std::string loaded = path;
     Scene next;
-    if (ext == ".exr") {
+    if (environment) {
         auto map = loadLatLongMap(path, m_o.render.envLimits);
         PENUMBRA_TRY(map);
-        if (!map->note().empty()) report(path + ": " + map->note(), false);
+        if (!map->note().empty()) report(map->note(), false);
+        loaded = map->summary();
         next = m_scene;
         next.environment = map->environment;
         m_o.render.envFile = path; // later scenes keep it, as --env would
@@ -349,7 +352,7 @@ Result<void> App::loadScene(const std::string& path) {
     } else {
         return badInput(path + ": not a scene or environment (.gltf, .glb or .exr)");
     }
-    const bool newScene = ext != ".exr";
+    const bool newScene = !environment;
     PENUMBRA_ASSIGN(m_prepared, m_renderer->prepare(next));
     m_scene = std::move(next);
     if (newScene) {
@@ -365,7 +368,7 @@ Result<void> App::loadScene(const std::string& path) {
     m_overlay.envRotation = m_scene.environment.rotationDegrees;
     m_overlay.hasEnvironment = m_scene.environment.kind != EnvironmentKind::None;
     m_last.reset();
-    return {};
+    return loaded;
 }
 
 // The scene again, after its environment's intensity or rotation changed.
@@ -384,7 +387,7 @@ void App::handleDrops() {
         if (auto r = loadScene(path); !r)
             report(r.error().message + " (kept " + m_sceneName + ")", true);
         else
-            report("loaded " + path, false);
+            report("loaded " + *r, false);
     }
 }
 

@@ -60,13 +60,19 @@ struct LatLongLimits {
 struct LatLongLoad {
     Environment environment;      // kind LatLong, intensity 1, rotation 0
     uint64_t nonFiniteTexels = 0; // texels with a NaN or +-Inf channel, replaced by black
+    std::string format;           // "EXR"
+    std::string channels;         // the file's channels used, e.g. "G (R, B = 0; A = 1)"
+    // The line for the log that reports the loaded map:
+    // "<file>: 64x32 EXR lat-long map, channels G (R, B = 0; A = 1)".
+    std::string summary() const;
     // One line for the log when texels were replaced ("<file>: N of M texels ..."), else "".
     std::string note() const;
 };
 
-// Reads a lat-long EXR (scanline or tiled; mip-mapped files at level 0; RGB, RGBA or Y;
-// half or float). Refuses maps over the limits with an error naming the file, its size and
-// the limit. NaN and Inf texels become black and are counted.
+// Reads a lat-long EXR (scanline or tiled; mip-mapped files at level 0; any of the channels
+// R, G, B, A and Y as OpenEXR's RGBA interface reads them; half, float or uint). Refuses
+// maps over the limits with an error naming the file, its size and the limit. NaN and Inf
+// texels become black and are counted.
 Result<LatLongLoad> loadLatLongMap(const std::filesystem::path& path, const LatLongLimits& limits = {});
 
 // Checks a description (finite, non-negative, a usable sun); the error names the field.

@@ -1,13 +1,14 @@
 // Image files and image metrics.
 // PNG: 8-bit RGBA, display-encoded values, as they are. EXR: linear float data (half or
-// float channels), RGBA. Writes are atomic: the data goes to a temporary file in the same
-// folder that is renamed over the target only when complete, so a failure never leaves a
+// float channels), RGBA. Writes are atomic: the data goes to a
+// temporary file in the same folder that is renamed over the target only when complete, so a failure never leaves a
 // half-written file. Reads bound their memory (size limits below) and report a damaged
 // file as an error naming it, never by crashing.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include "penumbra/error.h"
 #include "penumbra/image.h"
@@ -30,13 +31,25 @@ struct ExrReadLimits {
     uint32_t maxDimension = kMaxImageDimension; // per side
     uint64_t maxPixels = kMaxImagePixels;       // width * height
 };
-// RGBA from R, G, B, A channels; a luminance-only (Y) file becomes grey; missing alpha is 1.
-// Scanline or tiled; mip-mapped and rip-mapped files are read at level 0; the first part of
-// a multi-part file. Half, float and uint channels all become float. In order, before any
+// What a reader made an image from, for the line that reports a loaded file.
+struct ImageReadInfo {
+    std::string format;   // "EXR"
+    std::string channels; // the file's channels used and what the others became, e.g.
+                          // "G (R, B = 0; A = 1)" or "Y (grey: R = G = B = Y; A = 1)"
+};
+
+// RGBA from the channels R, G, B, A and Y, as OpenEXR's RGBA interface (Imf::RgbaInputFile)
+// reads them: a file with a Y channel is grey (R = G = B = Y, its R, G and B unused), else
+// missing colour channels are 0; missing alpha is 1. A file with none of R, G, B and Y is
+// refused, the error naming the channels it has; so is one with chroma (RY, BY). Scanline
+// or tiled; mip-mapped and rip-mapped files are read at level 0; the first part of a
+// multi-part file. Half, float and uint channels all become float. In order, before any
 // pixel is decoded: the header is parsed on its own (OpenEXR's core library) and checked
 // against `limits`, then OpenEXR's file check (checkOpenEXRFile, reduced memory and time)
 // reads the file once, so a damaged file is refused quickly, as one line naming it.
-Result<ImageF> readExr(const std::filesystem::path& path, const ExrReadLimits& limits = {});
+// `info`, when given, receives the channels used.
+Result<ImageF> readExr(const std::filesystem::path& path, const ExrReadLimits& limits = {},
+                       ImageReadInfo* info = nullptr);
 
 // Checks that `path` can be written before work starts: a known extension, an existing
 // folder, not a folder itself. Returns the same errors a failed write would.

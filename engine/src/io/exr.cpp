@@ -232,19 +232,65 @@ private:
     }
 };
 
+// The file's channel names for a message: the first few, then how many more.
+std::string channelNames(const Imf::ChannelList& channels) {
+    constexpr size_t kMaxNamed = 12;
+    std::string list;
+    size_t count = 0;
+    for (auto c = channels.begin(); c != channels.end(); ++c, ++count)
+        if (count < kMaxNamed) list += (list.empty() ? "" : ", ") + std::string(c.name());
+    if (count == 0) return "none";
+    if (count > kMaxNamed) list += " and " + std::to_string(count - kMaxNamed) + " more";
+    return list;
+}
+
+// Which channels make the RGBA image: OpenEXR's RGBA interface's choice (Imf::RgbaInputFile).
+// With a Y channel it reads luminance (and chroma, RY and BY, which Penumbra does not
+// decode), and never R, G or B; without one, R, G and B as present, each missing one 0.
+// Missing alpha is 1 either way. A file with none of R, G, B and Y would read as black.
+struct ChannelChoice {
+    bool luminance = false; // Y to R, G and B
+    std::string used;       // for ImageReadInfo::channels
+};
+
+Result<ChannelChoice> chooseChannels(const fs::path& path, const Imf::ChannelList& channels) {
+    auto has = [&](const char* name) { return channels.findChannel(name) != nullptr; };
+    if (has("RY") || has("BY"))
+        return badInput(path.string() + ": luminance/chroma (Y, RY, BY) EXR is not supported; expected R, G, B or Y");
+    // "R, G" of the colour channels present (or absent), in this order.
+    auto list = [&](bool present) {
+        std::string names;
+        for (const char* name : {"R", "G", "B"})
+            if (has(name) == present) names += (names.empty() ? "" : ", ") + std::string(name);
+        return names;
+    };
+    const bool alpha = has("A");
+    if (has("Y")) {
+        const std::string unused = list(true);
+        return ChannelChoice{
+            true, std::string(alpha ? "Y, A" : "Y") + " (grey: R = G = B = Y" + (alpha ? "" : "; A = 1") +
+                      (unused.empty() ? "" : "; the file's " + unused + " unused, as in OpenEXR's RGBA interface") +
+                      ")"};
+    }
+    const std::string used = list(true), zero = list(false);
+    if (used.empty())
+        return badInput(path.string() + ": has none of the colour channels R, G, B and Y; its channels are " +
+                        oneLine(channelNames(channels)));
+    std::string filled = zero.empty() ? "" : zero + " = 0";
+    if (!alpha) filled += (filled.empty() ? "" : "; ") + std::string("A = 1");
+    return ChannelChoice{false, used + (alpha ? ", A" : "") + (filled.empty() ? "" : " (" + filled + ")")};
+}
+
 // Reads level 0 into RGBA float. For tiled files InputFile reads level (0, 0), the full
 // resolution of a mip-mapped or rip-mapped file. Throws (OpenEXR's exceptions) on damage.
-Result<ImageF> decodeLevel0(const fs::path& path, const ExrSize& size) {
+Result<ImageF> decodeLevel0(const fs::path& path, const ExrSize& size, ImageReadInfo* info) {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();
     if (int64_t(dw.max.x) - dw.min.x + 1 != size.width || int64_t(dw.max.y) - dw.min.y + 1 != size.height)
         return badInput(path.string() + ": the file changed while it was read");
-    const Imf::ChannelList& channels = file.header().channels();
-    const bool rgb = channels.findChannel("R") && channels.findChannel("G") && channels.findChannel("B");
-    const bool luminance = !rgb && channels.findChannel("Y");
-    if (!rgb && !luminance) return badInput(path.string() + ": has neither R, G, B nor Y channels");
-    if (luminance && (channels.findChannel("RY") || channels.findChannel("BY")))
-        return badInput(path.string() + ": luminance/chroma (Y, RY, BY) EXR is not supported; expected R, G, B or Y");
+    auto choice = chooseChannels(path, file.header().channels());
+    PENUMBRA_TRY(choice);
+    const bool luminance = choice->luminance;
 
     ImageF img{uint32_t(size.width), uint32_t(size.height)};
     // Slices address pixel (x, y) of the data window as base + x * xStride + y * yStride.
@@ -255,17 +301,19 @@ Result<ImageF> decodeLevel0(const fs::path& path, const ExrSize& size) {
                             intptr_t(dw.min.y) * intptr_t(ys);
     auto at = [&](size_t channel) { return reinterpret_cast<char*>(origin + intptr_t(channel * sizeof(float))); };
     // One slice per channel name (FrameBuffer::insert replaces a name already there): Y goes
-    // to R and is copied to G and B afterwards.
+    // to R and is copied to G and B afterwards. A slice whose channel the file lacks is
+    // filled with its fill value: 0 for colour, 1 for alpha.
     Imf::FrameBuffer fb;
     const char* names[] = {"R", "G", "B"};
-    for (size_t c = 0; c < (rgb ? 3u : 1u); ++c)
-        fb.insert(rgb ? names[c] : "Y", Imf::Slice(Imf::FLOAT, at(c), xs, ys, 1, 1, 0.0));
-    fb.insert("A", Imf::Slice(Imf::FLOAT, at(3), xs, ys, 1, 1, 1.0)); // 1 where absent
+    for (size_t c = 0; c < (luminance ? 1u : 3u); ++c)
+        fb.insert(luminance ? "Y" : names[c], Imf::Slice(Imf::FLOAT, at(c), xs, ys, 1, 1, 0.0));
+    fb.insert("A", Imf::Slice(Imf::FLOAT, at(3), xs, ys, 1, 1, 1.0));
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
     if (luminance)
         for (size_t i = 0; i < img.pixels.size(); i += 4)
             img.pixels[i + 1] = img.pixels[i + 2] = img.pixels[i];
+    if (info) *info = ImageReadInfo{"EXR", choice->used};
     return img;
 }
 
@@ -304,7 +352,7 @@ Result<void> writeExr(const fs::path& path, const ImageF& image, ExrPixelType ty
     });
 }
 
-Result<ImageF> readExr(const fs::path& path, const ExrReadLimits& limits) {
+Result<ImageF> readExr(const fs::path& path, const ExrReadLimits& limits, ImageReadInfo* info) {
     setExrLimits();
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return badInput(path.string() + ": no such file");
@@ -322,7 +370,7 @@ Result<ImageF> readExr(const fs::path& path, const ExrReadLimits& limits) {
         return badInput(path.string() + ": damaged EXR (" + oneLine(e.what()) + ")");
     }
     try {
-        return decodeLevel0(path, *size);
+        return decodeLevel0(path, *size, info);
     } catch (const std::exception& e) {
         return badInput(path.string() + ": not a readable EXR (" + oneLine(e.what()) + ")");
     }

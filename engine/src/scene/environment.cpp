@@ -98,9 +98,17 @@ std::string LatLongLoad::note() const {
            std::to_string(environment.map->pixelCount()) + " texels were NaN or infinite; replaced by black";
 }
 
+std::string LatLongLoad::summary() const {
+    const std::string size =
+        environment.map ? std::to_string(environment.map->width) + "x" + std::to_string(environment.map->height) + " "
+                        : "";
+    return environment.source + ": " + size + format + " lat-long map, channels " + channels;
+}
+
 Result<LatLongLoad> loadLatLongMap(const std::filesystem::path& path, const LatLongLimits& limits) {
     // readExr checks the header against these before it allocates the pixels.
-    auto image = readExr(path, ExrReadLimits{limits.maxDimension, limits.maxTexels});
+    ImageReadInfo info;
+    auto image = readExr(path, ExrReadLimits{limits.maxDimension, limits.maxTexels}, &info);
     if (!image) {
         // The size limits are this map's: name them as the CLI's --limit does.
         Error e = image.error();
@@ -116,6 +124,8 @@ Result<LatLongLoad> loadLatLongMap(const std::filesystem::path& path, const LatL
     // tells the user the file is damaged.
     LatLongLoad out;
     out.nonFiniteTexels = replaceNonFiniteTexels(*image);
+    out.format = info.format;
+    out.channels = info.channels;
     out.environment.kind = EnvironmentKind::LatLong;
     out.environment.source = path.string();
     out.environment.map = std::make_shared<const ImageF>(std::move(*image));
