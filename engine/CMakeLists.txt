@@ -17,6 +17,7 @@ add_library(penumbra STATIC
   src/vk/upload.cpp
   src/io/exr.cpp
   src/io/file_util.cpp
+  src/io/hdr.cpp
   src/io/metrics.cpp
   src/io/png.cpp
   src/scene/demo_scene.cpp

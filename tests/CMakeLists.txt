@@ -64,7 +64,7 @@ penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/te
               render/device_fault_test.cpp render/soak_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
-             corrupt-scene env-map env-damaged env-conflict env-bad-color help list-devices stats exr
+             corrupt-scene env-map env-damaged env-hdr env-hdr-damaged env-conflict env-bad-color help list-devices stats exr
              debug-view bad-debug-view bad-quality reference hybrid bad-max-depth bad-sampling bad-blades
              dof-gather bad-focus-at focus-at-sky bad-dof env-sphere bad-env-sampling
              bad-clamp explain explain-json bad-force-effect bad-limit limit-hit fault-oom

@@ -190,7 +190,7 @@ const std::vector<Option>& options() {
          }},
         {"--env", true,
          [](CliOptions& o, std::string_view v) {
-             if (v.empty()) return Result<void>(badInput("--env: expected a lat-long .exr file"));
+             if (v.empty()) return Result<void>(badInput("--env: expected a lat-long .exr or .hdr file"));
              o.envFile = v;
              return Result<void>();
          }},
@@ -385,7 +385,8 @@ const char* usage() {
 usage: penumbra-render [options]
 
   --scene FILE           a glTF 2.0 scene (.gltf or .glb); default: the built-in demo scene
-  --env FILE.exr         environment: a lat-long HDR map (README: "Environment maps")
+  --env FILE             environment: a lat-long HDR map, .exr or Radiance .hdr (README:
+                         "Environment maps")
   --env-color R,G,B      environment: uniform radiance
   --env-sky              environment: the procedural sky with a sun
   --no-env               environment: none (black)

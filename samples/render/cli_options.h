@@ -19,7 +19,7 @@ struct CliOptions {
     RenderSettings settings;
     std::string scene; // --scene: .gltf or .glb; empty: the built-in demo scene
     // Environment overrides; at most one of the four sources.
-    std::string envFile;               // --env FILE.exr: a lat-long map
+    std::string envFile;               // --env FILE: a lat-long map (.exr or .hdr)
     std::optional<glm::vec3> envColor; // --env-color R,G,B
     bool envSky = false;               // --env-sky: the procedural sky
     bool noEnv = false;                // --no-env: black

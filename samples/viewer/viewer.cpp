@@ -328,11 +328,11 @@ void App::shutdownImGui() {
     m_imguiFormat = VK_FORMAT_UNDEFINED;
 }
 
-// Loads a scene (empty path: the demo) or, for .exr, an environment for the current one; on
-// failure the current scene stays. Returns the line that reports what was loaded.
+// Loads a scene (empty path: the demo) or, for .exr and .hdr, an environment for the current
+// one; on failure the current scene stays. Returns the line that reports what was loaded.
 Result<std::string> App::loadScene(const std::string& path) {
     const std::string ext = lower(std::filesystem::path(path).extension().string());
-    const bool environment = ext == ".exr";
+    const bool environment = ext == ".exr" || ext == ".hdr";
     std::string loaded = path;
     Scene next;
     if (environment) {
@@ -350,7 +350,7 @@ Result<std::string> App::loadScene(const std::string& path) {
         next = std::move(*scene);
         PENUMBRA_TRY(cli::applyEnvironmentOptions(m_o.render, next.environment, kProgram));
     } else {
-        return badInput(path + ": not a scene or environment (.gltf, .glb or .exr)");
+        return badInput(path + ": not a scene or environment (.gltf, .glb, .exr or .hdr)");
     }
     const bool newScene = !environment;
     PENUMBRA_ASSIGN(m_prepared, m_renderer->prepare(next));
@@ -809,7 +809,7 @@ frame, --width/--height of the window, default 1280x720, ...; --out is not used)
 Mouse and keys: orbit with the left button, pan with the middle, zoom with the wheel; in fly
 mode WASD, E/Q and the right button look; Ctrl+click focuses the lens on the surface under
 the cursor; Home frames the scene; F12 saves penumbra-screenshot-NNN.png/.exr; Esc quits.
-Drop a .gltf, .glb or .exr file on the window to load it (a bad file is reported and the
+Drop a .gltf, .glb, .exr or .hdr file on the window to load it (a bad file is reported and the
 scene stays).
 )";
 }

@@ -36,9 +36,19 @@ case $case in
     expect_one_line_error 2 "bad.gltf" "$dir/x.png" ;;
   env-map) "$bin" --env "$(dirname "$0")/../data/env/OrientationLatLong.exr" --env-rotation 90 --env-intensity 2 \
       --width 32 --height 32 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
-    [ $rc -eq 0 ] || fail "exit $rc"; [ -s "$dir/x.png" ] || fail "no image"; echo ok ;;
+    [ $rc -eq 0 ] || fail "exit $rc"; [ -s "$dir/x.png" ] || fail "no image"
+    grep -q "loaded .*OrientationLatLong.exr: [0-9]*x[0-9]* EXR lat-long map, channels " "$err" \
+      || fail "no line reporting the loaded map and its channels"; cat "$err" ;;
   env-damaged) "$bin" --env "$(dirname "$0")/../data/damaged-exr/oom_exr" --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "oom_exr" "$dir/x.png" ;;
+  env-hdr) "$bin" --env "$(dirname "$0")/../data/env/gradient_32x16.hdr" --width 32 --height 32 --out "$dir/x.png" \
+      >"$out" 2>"$err"; rc=$?
+    [ $rc -eq 0 ] || fail "exit $rc"; [ -s "$dir/x.png" ] || fail "no image"
+    grep -q "loaded .*gradient_32x16.hdr: 32x16 Radiance HDR lat-long map, channels R, G, B" "$err" \
+      || fail "no line reporting the loaded map"; cat "$err" ;;
+  env-hdr-damaged) for f in truncated-header truncated-pixels absurd-size garbage-after-magic; do
+      "$bin" --env "$(dirname "$0")/../data/damaged-hdr/$f.hdr" --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
+      expect_one_line_error 2 "$f.hdr" "$dir/x.png"; done ;;
   env-conflict) "$bin" --env-sky --no-env --out "$dir/x.png" >"$out" 2>"$err"; rc=$?
     expect_one_line_error 2 "at most one" "$dir/x.png" ;;
   env-bad-color) "$bin" --env-color 1,nan,2 --out "$dir/x.png" >"$out" 2>"$err"; rc=$?

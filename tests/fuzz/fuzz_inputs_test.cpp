@@ -1,6 +1,7 @@
 // Every committed fuzz input, the seed corpora (tests/fuzz/corpus/<target>/) and the fixed
 // findings (tests/fuzz/regressions/<target>/), through the loader its fuzz target feeds and
-// the same way (fuzz_support.h), in the normal build: no crash, success or one clean error
+// the same way (fuzz_support.h), and the damaged EXR and Radiance HDR files of tests/data,
+// in the normal build: no crash, success or one clean error
 // line, under 5 s and under 1 GiB of peak RSS growth each. Each file runs in a forked child,
 // so a crash is reported rather than suffered and the peak RSS is the child's own: its
 // getrusage(RUSAGE_SELF).ru_maxrss just before the load and just after.
@@ -36,7 +37,7 @@ constexpr double kMaxSeconds = 5.0;
 constexpr long kMaxRssGrowthKib = 1024 * 1024; // 1 GiB
 constexpr int kHardLimitMs = 60 * 1000;        // a child still running then is killed
 
-enum class Loader { Gltf, Exr };
+enum class Loader { Gltf, Exr, Hdr };
 
 struct Input {
     fs::path path;
@@ -45,8 +46,9 @@ struct Input {
     std::string testName; // the relative path with every other character as '_', unique
 };
 
-// tests/fuzz/{corpus,regressions}/{gltf,exr}/*, then the damaged EXR files of tests/data
-// (and of the shared asset folder beside the checkout, where there is one), in path order;
+// tests/fuzz/{corpus,regressions}/{gltf,exr}/*, then the damaged EXR and HDR files of
+// tests/data (and the damaged EXR files of the shared asset folder beside the checkout,
+// where there is one), in path order;
 // notes (README*, LICENSE*, dot files) are not inputs.
 std::vector<Input> findInputs() {
     std::vector<Input> inputs;
@@ -56,6 +58,7 @@ std::vector<Input> findInputs() {
         for (const auto& [folder, loader] : {std::pair{"gltf", Loader::Gltf}, std::pair{"exr", Loader::Exr}})
             dirs.emplace_back(root / set / folder, loader);
     dirs.emplace_back(root / ".." / "data" / "damaged-exr", Loader::Exr);
+    dirs.emplace_back(root / ".." / "data" / "damaged-hdr", Loader::Hdr);
     dirs.emplace_back(root / ".." / ".." / ".." / "shared" / "assets" / "damaged-exr", Loader::Exr);
     for (const auto& [dir, loader] : dirs) {
         std::error_code ec;
@@ -125,8 +128,9 @@ void writeAll(int fd, const void* data, size_t size) {
     r.rssBeforeKib = maxRssKib();
     const auto start = std::chrono::steady_clock::now();
     try {
-        auto result = in.loader == Loader::Gltf ? penumbra::fuzz::loadGltfInput(dir, data, bytes.size())
-                                                : penumbra::fuzz::loadExrInput(dir, data, bytes.size());
+        auto result = in.loader == Loader::Gltf  ? penumbra::fuzz::loadGltfInput(dir, data, bytes.size())
+                      : in.loader == Loader::Exr ? penumbra::fuzz::loadExrInput(dir, data, bytes.size())
+                                                 : penumbra::fuzz::loadHdrInput(dir, data, bytes.size());
         r.status = result ? 0 : 1;
         if (!result) message = result.error().message;
     } catch (const std::exception& e) {
@@ -237,6 +241,10 @@ TEST(FuzzInputs, EveryTargetHasSeeds) {
         if (in.relative.rfind("corpus/", 0) == 0) ++(in.loader == Loader::Gltf ? gltf : exr);
     EXPECT_GT(gltf, 0u) << PENUMBRA_FUZZ_DIR;
     EXPECT_GT(exr, 0u) << PENUMBRA_FUZZ_DIR;
+    size_t hdr = 0;
+    for (const Input& in : findInputs())
+        hdr += in.loader == Loader::Hdr;
+    EXPECT_GT(hdr, 0u) << PENUMBRA_FUZZ_DIR << "/../data/damaged-hdr";
 }
 
 } // namespace

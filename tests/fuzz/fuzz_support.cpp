@@ -72,6 +72,14 @@ Result<void> loadExrInput(const fs::path& dir, const uint8_t* data, size_t size)
     return {};
 }
 
+Result<void> loadHdrInput(const fs::path& dir, const uint8_t* data, size_t size) {
+    LatLongLimits limits;
+    limits.maxTexels = kFuzzMaxTexels;
+    auto map = loadLatLongMap(writeInput(dir, "input.hdr", data, size), limits);
+    if (!map) return map.error();
+    return {};
+}
+
 std::string errorContractViolation(const std::string& message) {
     if (message.empty()) return "the error message is empty";
     const size_t newline = message.find_first_of("\r\n");

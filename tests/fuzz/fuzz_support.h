@@ -30,6 +30,8 @@ Result<void> loadGltfInput(const std::filesystem::path& dir, const uint8_t* data
 // allocation over libFuzzer's RSS limit, and the limit check itself is the same code.
 constexpr uint64_t kFuzzMaxTexels = uint64_t(1) << 24; // 256 MiB as float RGBA
 Result<void> loadExrInput(const std::filesystem::path& dir, const uint8_t* data, size_t size);
+// The same for a Radiance HDR: `dir`/input.hdr, the same limits.
+Result<void> loadHdrInput(const std::filesystem::path& dir, const uint8_t* data, size_t size);
 
 // The loaders' contract for an error: a non-empty message on one line. Returns what breaks
 // it ("" when it holds).

@@ -29,12 +29,16 @@ case $case in
   resize-and-bad-drop)
     printf '{"asset": {"version": "2.0"}, "meshes": [' > bad.gltf
     cp "$data/damaged-exr/oom_exr" damaged.exr
+    cp "$data/damaged-hdr/truncated-pixels.hdr" damaged.hdr
     run_viewer --frames 30 --width 128 --height 128 --resize-at 8:160x96 --drop-at 12:bad.gltf \
-      --drop-at 16:damaged.exr --drop-at 20:"$data/env/OrientationLatLong.exr" --screenshot shot.png \
-      || fail "viewer exit $?"
+      --drop-at 16:damaged.exr --drop-at 18:damaged.hdr --drop-at 20:"$data/env/OrientationLatLong.exr" \
+      --drop-at 24:"$data/env/gradient_32x16.hdr" --screenshot shot.png || fail "viewer exit $?"
     grep -q "bad.gltf: .*(kept demo scene)" viewer.err || fail "no error line for the bad scene"
     grep -q "damaged.exr: .*(kept demo scene)" viewer.err || fail "no error line for the damaged map"
-    grep -q "loaded .*OrientationLatLong.exr" viewer.err || fail "the good map did not load after the bad ones"
+    grep -q "damaged.hdr: truncated Radiance HDR.*(kept demo scene)" viewer.err || fail "no error line for the damaged .hdr"
+    grep -q "loaded .*OrientationLatLong.exr: .* EXR lat-long map, channels " viewer.err \
+      || fail "the good map did not load after the bad ones"
+    grep -q "loaded .*gradient_32x16.hdr: 32x16 Radiance HDR lat-long map" viewer.err || fail "the .hdr map did not load"
     grep -q "validation" viewer.err && fail "validation messages"
     "$diff" shot.png --size 160x96 || fail "the screenshot is not the resized window's"
     cat viewer.err viewer.out ;;

@@ -60,7 +60,7 @@ struct LatLongLimits {
 struct LatLongLoad {
     Environment environment;      // kind LatLong, intensity 1, rotation 0
     uint64_t nonFiniteTexels = 0; // texels with a NaN or +-Inf channel, replaced by black
-    std::string format;           // "EXR"
+    std::string format;           // "EXR" or "Radiance HDR"
     std::string channels;         // the file's channels used, e.g. "G (R, B = 0; A = 1)"
     // The line for the log that reports the loaded map:
     // "<file>: 64x32 EXR lat-long map, channels G (R, B = 0; A = 1)".
@@ -69,10 +69,13 @@ struct LatLongLoad {
     std::string note() const;
 };
 
-// Reads a lat-long EXR (scanline or tiled; mip-mapped files at level 0; any of the channels
-// R, G, B, A and Y as OpenEXR's RGBA interface reads them; half, float or uint). Refuses
-// maps over the limits with an error naming the file, its size and the limit. NaN and Inf
-// texels become black and are counted.
+// Reads a lat-long map from an EXR file (scanline or tiled; mip-mapped files at level 0; any
+// of the channels R, G, B, A and Y as OpenEXR's RGBA interface reads them; half, float or
+// uint) or a Radiance RGBE file (.hdr). The format is the file's own: its first bytes
+// "#?RADIANCE" or "#?RGBE" make it Radiance, EXR's magic number EXR; a file with neither
+// goes by its extension (.hdr or .pic: Radiance, anything else: EXR), so the error says
+// what it is not. Refuses maps over the limits with an error naming the file, its size and
+// the limit. NaN and Inf texels become black and are counted.
 Result<LatLongLoad> loadLatLongMap(const std::filesystem::path& path, const LatLongLimits& limits = {});
 
 // Checks a description (finite, non-negative, a usable sun); the error names the field.

@@ -1,6 +1,6 @@
 // Image files and image metrics.
 // PNG: 8-bit RGBA, display-encoded values, as they are. EXR: linear float data (half or
-// float channels), RGBA. Writes are atomic: the data goes to a
+// float channels), RGBA. Radiance HDR (RGBE, read only): linear float RGB. Writes are atomic: the data goes to a
 // temporary file in the same folder that is renamed over the target only when complete, so a failure never leaves a
 // half-written file. Reads bound their memory (size limits below) and report a damaged
 // file as an error naming it, never by crashing.
@@ -25,7 +25,7 @@ Result<Image8> readPng(const std::filesystem::path& path);
 enum class ExrPixelType { Half, Float };
 Result<void> writeExr(const std::filesystem::path& path, const ImageF& image, ExrPixelType type = ExrPixelType::Float);
 
-// Size limits for readExr, checked against the header before pixel memory is allocated.
+// Size limits for readExr and readHdr, checked against the header before pixel memory is allocated.
 // Larger values than kMaxImageDimension per side are capped there (the library's own limit).
 struct ExrReadLimits {
     uint32_t maxDimension = kMaxImageDimension; // per side
@@ -33,7 +33,7 @@ struct ExrReadLimits {
 };
 // What a reader made an image from, for the line that reports a loaded file.
 struct ImageReadInfo {
-    std::string format;   // "EXR"
+    std::string format;   // "EXR" or "Radiance HDR"
     std::string channels; // the file's channels used and what the others became, e.g.
                           // "G (R, B = 0; A = 1)" or "Y (grey: R = G = B = Y; A = 1)"
 };
@@ -49,6 +49,17 @@ struct ImageReadInfo {
 // reads the file once, so a damaged file is refused quickly, as one line naming it.
 // `info`, when given, receives the channels used.
 Result<ImageF> readExr(const std::filesystem::path& path, const ExrReadLimits& limits = {},
+                       ImageReadInfo* info = nullptr);
+
+// A Radiance RGBE file (.hdr: "#?RADIANCE" or "#?RGBE", FORMAT=32-bit_rle_rgbe, -Y H +X W,
+// flat or run-length encoded scanlines) as RGB with alpha 1, through stb_image. Under the
+// same `limits` as readExr, checked from the header (stbi_info) before pixel memory is
+// allocated; the file may be no larger than its header plus the largest encoding of
+// W x H texels. Before stb decodes it, the scanlines are walked once, so a truncated or
+// damaged file is refused as one line naming it (stb itself reads missing bytes as zeros).
+// stb decodes a mantissa m with exponent e as m 2^(e - 136), without Radiance's half-step
+// offset.
+Result<ImageF> readHdr(const std::filesystem::path& path, const ExrReadLimits& limits = {},
                        ImageReadInfo* info = nullptr);
 
 // Checks that `path` can be written before work starts: a known extension, an existing

@@ -4,9 +4,12 @@
 #include "scene/environment.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "penumbra/image_io.h"
@@ -105,10 +108,32 @@ std::string LatLongLoad::summary() const {
     return environment.source + ": " + size + format + " lat-long map, channels " + channels;
 }
 
+namespace {
+
+enum class MapFormat { Exr, Radiance };
+
+// The file's first bytes decide; without a known magic, the extension does.
+MapFormat mapFormat(const std::filesystem::path& path) {
+    char head[10] = {};
+    std::ifstream in(path, std::ios::binary);
+    in.read(head, sizeof head);
+    const std::string_view bytes(head, size_t(std::max<std::streamsize>(in.gcount(), 0)));
+    if (bytes.starts_with("#?RADIANCE") || bytes.starts_with("#?RGBE")) return MapFormat::Radiance;
+    if (bytes.starts_with("v/1\x01")) return MapFormat::Exr;
+    std::string ext = path.extension().string();
+    for (char& c : ext)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".hdr" || ext == ".pic" ? MapFormat::Radiance : MapFormat::Exr;
+}
+
+} // namespace
+
 Result<LatLongLoad> loadLatLongMap(const std::filesystem::path& path, const LatLongLimits& limits) {
-    // readExr checks the header against these before it allocates the pixels.
+    // Both readers check the header against these before they allocate the pixels.
+    const ExrReadLimits sizeLimits{limits.maxDimension, limits.maxTexels};
     ImageReadInfo info;
-    auto image = readExr(path, ExrReadLimits{limits.maxDimension, limits.maxTexels}, &info);
+    auto image =
+        mapFormat(path) == MapFormat::Radiance ? readHdr(path, sizeLimits, &info) : readExr(path, sizeLimits, &info);
     if (!image) {
         // The size limits are this map's: name them as the CLI's --limit does.
         Error e = image.error();
@@ -121,7 +146,7 @@ Result<LatLongLoad> loadLatLongMap(const std::filesystem::path& path, const LatL
     // Why black: one NaN or Inf texel would reach every pixel whose paths see it (a running
     // mean that takes in a NaN stays NaN), and would break the luminance CDF used to
     // importance-sample the map. Black is the one value that adds no energy; the count
-    // tells the user the file is damaged.
+    // tells the user the file is damaged. (RGBE cannot encode either; EXR can.)
     LatLongLoad out;
     out.nonFiniteTexels = replaceNonFiniteTexels(*image);
     out.format = info.format;
