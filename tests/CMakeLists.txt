@@ -36,7 +36,7 @@ endfunction()
 
 penumbra_test(penumbra_unit_tests SOURCES
   unit/range_allocator_test.cpp unit/device_select_test.cpp unit/metrics_test.cpp
-  unit/image_io_test.cpp unit/cli_options_test.cpp unit/settings_tables_test.cpp unit/recorder_test.cpp unit/ztest_test.cpp unit/scene_test.cpp
+  unit/image_io_test.cpp unit/env_map_formats_test.cpp unit/cli_options_test.cpp unit/settings_tables_test.cpp unit/recorder_test.cpp unit/ztest_test.cpp unit/scene_test.cpp
   unit/texture_prep_test.cpp unit/gltf_test.cpp unit/gltf_bad_input_test.cpp unit/environment_test.cpp
   unit/environment_orientation_test.cpp unit/bvh_test.cpp unit/ray_triangle_test.cpp unit/ray_offset_test.cpp unit/brdf_test.cpp
   unit/tangents_test.cpp unit/normal_mapping_test.cpp unit/cubemap_test.cpp unit/lens_test.cpp
@@ -64,8 +64,8 @@ penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/te
               render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
-             corrupt-scene env-map env-damaged env-conflict env-bad-color help version progress quiet cancel
-             list-devices stats exr
+             corrupt-scene env-map env-damaged env-hdr env-hdr-damaged env-conflict env-bad-color help version
+             progress quiet cancel list-devices stats exr
              debug-view bad-debug-view bad-quality reference hybrid bad-max-depth bad-sampling bad-blades
              dof-gather bad-focus-at focus-at-sky bad-dof env-sphere bad-env-sampling
              bad-clamp explain explain-json bad-force-effect bad-limit limit-hit fault-oom

@@ -205,7 +205,7 @@ const std::vector<Option>& options() {
          }},
         {"--env", true,
          [](CliOptions& o, std::string_view v) {
-             if (v.empty()) return Result<void>(badInput("--env: expected a lat-long .exr file"));
+             if (v.empty()) return Result<void>(badInput("--env: expected a lat-long .exr or .hdr file"));
              o.envFile = v;
              return Result<void>();
          }},
@@ -351,7 +351,10 @@ Result<void> applyEnvironmentOptions(const CliOptions& o, Environment& env, cons
     if (!o.envFile.empty()) {
         auto map = loadLatLongMap(o.envFile, o.envLimits);
         PENUMBRA_TRY(map);
-        if (!map->note().empty() && !o.quiet) std::fprintf(stderr, "%s: %s\n", program, map->note().c_str());
+        if (!o.quiet) {
+            std::fprintf(stderr, "%s: loaded %s\n", program, map->summary().c_str());
+            if (!map->note().empty()) std::fprintf(stderr, "%s: %s\n", program, map->note().c_str());
+        }
         env = map->environment;
     } else if (o.envColor) {
         env = Environment{};
@@ -408,7 +411,8 @@ const char* usage() {
 usage: penumbra-render [options]
 
   --scene FILE           a glTF 2.0 scene (.gltf or .glb); default: the built-in demo scene
-  --env FILE.exr         environment: a lat-long HDR map (README: "Environment maps")
+  --env FILE             environment: a lat-long HDR map, .exr or Radiance .hdr (README:
+                         "Environment maps")
   --env-color R,G,B      environment: uniform radiance
   --env-sky              environment: the procedural sky with a sun
   --no-env               environment: none (black)

@@ -122,7 +122,7 @@ private:
     Result<void> recreateSwapchain();
     Result<void> initImGui();
     void shutdownImGui();
-    Result<void> loadScene(const std::string& path);
+    Result<std::string> loadScene(const std::string& path);
     Result<void> applyEnvironmentSliders();
     void report(const std::string& line, bool error);
     void handleDrops();
@@ -338,15 +338,18 @@ void App::shutdownImGui() {
     m_imguiFormat = VK_FORMAT_UNDEFINED;
 }
 
-// Loads a scene (empty path: the demo) or, for .exr, an environment for the current one; on
-// failure the current scene stays.
-Result<void> App::loadScene(const std::string& path) {
+// Loads a scene (empty path: the demo) or, for .exr and .hdr, an environment for the current
+// one; on failure the current scene stays. Returns the line that reports what was loaded.
+Result<std::string> App::loadScene(const std::string& path) {
     const std::string ext = lower(std::filesystem::path(path).extension().string());
+    const bool environment = ext == ".exr" || ext == ".hdr";
+    std::string loaded = path;
     Scene next;
-    if (ext == ".exr") {
+    if (environment) {
         auto map = loadLatLongMap(path, m_o.render.envLimits);
         PENUMBRA_TRY(map);
-        if (!map->note().empty()) report(path + ": " + map->note(), false);
+        if (!map->note().empty()) report(map->note(), false);
+        loaded = map->summary();
         next = m_scene;
         next.environment = map->environment;
         m_o.render.envFile = path; // later scenes keep it, as --env would
@@ -357,9 +360,9 @@ Result<void> App::loadScene(const std::string& path) {
         next = std::move(*scene);
         PENUMBRA_TRY(cli::applyEnvironmentOptions(m_o.render, next.environment, kProgram));
     } else {
-        return badInput(path + ": not a scene or environment (.gltf, .glb or .exr)");
+        return badInput(path + ": not a scene or environment (.gltf, .glb, .exr or .hdr)");
     }
-    const bool newScene = ext != ".exr";
+    const bool newScene = !environment;
     PENUMBRA_ASSIGN(m_prepared, m_renderer->prepare(next));
     ++m_preparations;
     m_scene = std::move(next);
@@ -377,7 +380,7 @@ Result<void> App::loadScene(const std::string& path) {
     m_overlay.envRotation = m_scene.environment.rotationDegrees;
     m_overlay.hasEnvironment = m_scene.environment.kind != EnvironmentKind::None;
     m_last.reset();
-    return {};
+    return loaded;
 }
 
 // The panel's environment intensity and rotation, as render settings: the prepared scene
@@ -398,7 +401,7 @@ void App::handleDrops() {
         if (auto r = loadScene(path); !r)
             report(r.error().message + " (kept " + m_sceneName + ")", true);
         else
-            report("loaded " + path, false);
+            report("loaded " + *r, false);
     }
 }
 
@@ -863,7 +866,7 @@ frame, --width/--height of the window, default 1280x720, ...; --out is not used)
 Mouse and keys: orbit with the left button, pan with the middle, zoom with the wheel; in fly
 mode WASD, E/Q and the right button look; Ctrl+click focuses the lens on the surface under
 the cursor; Home frames the scene; F12 saves penumbra-screenshot-NNN.png/.exr; Esc quits.
-Drop a .gltf, .glb or .exr file on the window to load it (a bad file is reported and the
+Drop a .gltf, .glb, .exr or .hdr file on the window to load it (a bad file is reported and the
 scene stays).
 )";
 }
