@@ -62,15 +62,14 @@ bool ProgressLine::update(const RenderProgress& p) {
     m_lastPrintMs = p.elapsedMs;
     const double elapsed = p.elapsedMs / 1000.0;
     // The rate since the first report (the time before it went to loading and pipeline
-    // compilation too), or over the whole call until there is a second one.
+    // compilation too): "?" until there is a second one.
     const bool sinceFirst = p.samplesDone > m_firstDone;
-    const double rate =
-        sinceFirst ? (p.samplesDone - m_firstDone) / (p.elapsedMs - m_firstMs) * 1000.0 : p.samplesDone / elapsed;
-    const double left = p.samplesDone ? (p.samplesTotal - p.samplesDone) / rate : NAN;
+    const double rate = sinceFirst ? (p.samplesDone - m_firstDone) / (p.elapsedMs - m_firstMs) * 1000.0 : 0.0;
+    const double left = last ? 0.0 : sinceFirst ? (p.samplesTotal - p.samplesDone) / rate : NAN;
     const double percent = 100.0 * p.samplesDone / p.samplesTotal;
     std::fprintf(m_out, "%spenumbra-render: %u/%u samples %3.0f%%, %s elapsed, %s left%s", m_terminal ? "\r" : "",
-                 p.samplesDone, p.samplesTotal, percent, duration(elapsed).c_str(),
-                 p.samplesDone ? duration(left).c_str() : "?", m_terminal ? "\x1b[K" : "\n");
+                 p.samplesDone, p.samplesTotal, percent, duration(elapsed).c_str(), duration(left).c_str(),
+                 m_terminal ? "\x1b[K" : "\n");
     std::fflush(m_out);
     m_shown = true;
     return true;
