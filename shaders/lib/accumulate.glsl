@@ -6,17 +6,24 @@
 #ifndef PENUMBRA_LIB_ACCUMULATE_GLSL
 #define PENUMBRA_LIB_ACCUMULATE_GLSL
 
-void accumulateSample(uint pixel, uint sampleIndex, vec4 x) {
-    if (sampleIndex == 0u) {
-        means[pixel] = x;
-        m2s[pixel] = vec4(0.0);
-        return;
-    }
+// The first sample (index 0): the mean is the sample, M2 zero; nothing is read.
+void accumulateFirst(uint pixel, vec4 x) {
+    means[pixel] = x;
+    m2s[pixel] = vec4(0.0);
+}
+
+// A later sample, sampleIndex > 0.
+void accumulateNext(uint pixel, uint sampleIndex, vec4 x) {
     vec4 mean = means[pixel];
     vec4 delta = x - mean;
     mean += delta / float(sampleIndex + 1u);
     m2s[pixel] += delta * (x - mean);
     means[pixel] = mean;
+}
+
+void accumulateSample(uint pixel, uint sampleIndex, vec4 x) {
+    if (sampleIndex == 0u) accumulateFirst(pixel, x);
+    else accumulateNext(pixel, sampleIndex, x);
 }
 
 #endif

@@ -22,8 +22,11 @@ LightGpu loadLight(uint k) {
 //   point, spot: 1 / d^2, windowed to 0 at `range` by glTF's (1 - (d / range)^4)^2;
 //   spot: times t^2, t = clamp(cos x spotScale + spotOffset, 0, 1);
 //   directional: 1 (intensity is lux), kLightInfinitelyFar away.
-vec3 lightIncident(LightGpu light, vec3 p, out vec3 toLight, out float distance) {
-    if (light.type == kLightDirectional) {
+// `kinds` (kLightKinds*: a constant where the caller knows which kinds the scene has) leaves
+// out the code of the kinds that cannot occur; lavapipe would run it for every lane.
+vec3 lightIncidentOf(uint kinds, LightGpu light, vec3 p, out vec3 toLight, out float distance) {
+    const uint directional = 1u << kLightDirectional;
+    if ((kinds & directional) != 0u && (kinds == directional || light.type == kLightDirectional)) {
         toLight = -light.direction;
         distance = kLightInfinitelyFar;
         return light.intensity;
@@ -38,11 +41,15 @@ vec3 lightIncident(LightGpu light, vec3 p, out vec3 toLight, out float distance)
         float w = clamp(1.0 - r * r, 0.0, 1.0);
         falloff *= w * w;
     }
-    if (light.type == kLightSpot) {
+    if ((kinds & (1u << kLightSpot)) != 0u && light.type == kLightSpot) {
         float t = clamp(dot(-toLight, light.direction) * light.spotScale + light.spotOffset, 0.0, 1.0);
         falloff *= t * t;
     }
     return light.intensity * falloff;
+}
+
+vec3 lightIncident(LightGpu light, vec3 p, out vec3 toLight, out float distance) {
+    return lightIncidentOf(kLightKindsAll, light, p, toLight, distance);
 }
 
 #endif

@@ -10,13 +10,16 @@
 #include "lib/lights.glsl"
 #include "shared/scene_gpu.h"
 
-// Reflected radiance toward v from every punctual light (no shadows).
-vec3 shadePunctual(BrdfSurface s, vec3 p, vec3 n, vec3 v) {
+// Reflected radiance toward v from every punctual light (no shadows): `count` lights
+// (kLightCountAtRunTime: scene.lightCount) of `kinds` (kLightKinds*), constants where the
+// caller has them, so that the loop has a fixed trip count and no code for absent kinds.
+vec3 shadePunctual(uint count, uint kinds, BrdfSurface s, vec3 p, vec3 n, vec3 v) {
     vec3 sum = vec3(0.0);
-    for (uint k = 0u; k < scene.lightCount; ++k) {
+    const uint lights = count == kLightCountAtRunTime ? scene.lightCount : count;
+    for (uint k = 0u; k < lights; ++k) {
         vec3 l;
         float distance;
-        vec3 e = lightIncident(loadLight(k), p, l, distance);
+        vec3 e = lightIncidentOf(kinds, loadLight(k), p, l, distance);
         float nl = dot(n, l);
         if (nl > 0.0) sum += materialBrdf(s, n, v, l) * e * nl;
     }

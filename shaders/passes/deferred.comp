@@ -2,9 +2,10 @@
 // lights, the light from all around (the prefiltered environment or the hemispherical
 // ambient) and its emission (lib/shading.glsl), the skybox where nothing was hit, or one
 // G-buffer channel (kView); then folds it into the running mean and M2.
-// The view, the BRDF model and whether the environment lights the scene are specialisation
-// constants: lavapipe runs both sides of every branch, so each combination is its own
-// pipeline with only its own code.
+// The view, the BRDF model, whether the environment lights the scene, the punctual lights'
+// count and kinds, and whether this is the first sample are specialisation constants:
+// lavapipe runs both sides of every branch, so each combination is its own pipeline with
+// only its own code.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "shared/brdf.h"
@@ -19,6 +20,9 @@ layout(constant_id = kSpecDeferredBrdfModel) const uint kBrdfModel = kBrdfGgx;
 layout(constant_id = kSpecDeferredEnvironmentLit) const uint kEnvironmentLit = 0u;
 layout(constant_id = kSpecDeferredEnergyCompensation) const bool kEnergyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
 layout(constant_id = kSpecDeferredSkybox) const bool kSkybox = true; // the background reads the skybox (else: no environment, black)
+layout(constant_id = kSpecDeferredLightCount) const uint kLightCount = kLightCountAtRunTime;
+layout(constant_id = kSpecDeferredLightKinds) const uint kLightKinds = kLightKindsAll;
+layout(constant_id = kSpecDeferredFirstSample) const bool kFirstSample = false; // sample 0: nothing to read
 
 layout(local_size_x = kDeferredTile, local_size_y = kDeferredTile) in;
 layout(set = 0, binding = kBindDeferredGBuffer + kGBufferHit, rgba32ui) uniform readonly uimage2D hitImage;
@@ -100,7 +104,7 @@ vec3 shaded(Surface g, vec3 toEye) {
     if (kEnergyCompensation) s.energyBoost = energyBoostAt(kBrdfModel, g.roughness, dot(g.n, toEye));
     if (g.metallic == kGBufferDiffuseOnly) s = lambertOf(s); // the switch strategy
     vec3 around = kEnvironmentLit != 0u ? shadeEnvironment(s, g.n, toEye) : shadeAmbient(s, g.n, toEye);
-    return shadePunctual(s, position, g.n, toEye) + around + g.emission;
+    return shadePunctual(kLightCount, kLightKinds, s, position, g.n, toEye) + around + g.emission;
 }
 
 void main() {
@@ -119,5 +123,7 @@ void main() {
                                 uintBitsToFloat(imageLoad(emissionImage, p)));
         radiance = kView == kViewShaded ? shaded(s, -dir) : channel(p, s);
     }
-    accumulateSample(uint(p.y) * params.size.x + uint(p.x), params.sampleIndex, vec4(radiance, 1.0));
+    const uint pixel = uint(p.y) * params.size.x + uint(p.x);
+    if (kFirstSample) accumulateFirst(pixel, vec4(radiance, 1.0));
+    else accumulateSample(pixel, params.sampleIndex, vec4(radiance, 1.0));
 }

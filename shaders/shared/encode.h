@@ -24,14 +24,15 @@ const uint kEncodeSourcePathLength = 16;
 // exposure) instead of exposureScale.
 const uint kEncodeAutoExposure = 32;
 
-// 16 bytes.
+// The push constants; the mode (kEncode*) and the tone mapping (kTonemap*, shared/tonemap.h)
+// are specialisation constants (kSpecEncodeMode, kSpecEncodeTonemap): lavapipe runs every
+// branch a shader has, so one pipeline with all five tone maps and all four encodings paid
+// for all of them at every pixel. 8 bytes.
 struct EncodeParams {
     float exposureScale; // 2^EV (unless kEncodeAutoExposure)
-    uint mode;           // kEncode*
     uint width;          // row length of the radiance buffer, pixels
-    uint tonemap;        // kTonemap* (shared/tonemap.h)
 };
-PENUMBRA_GPU_SIZE(EncodeParams, 16);
+PENUMBRA_GPU_SIZE(EncodeParams, 8);
 
 PENUMBRA_GPU_END
 #endif

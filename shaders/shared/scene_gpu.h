@@ -80,6 +80,14 @@ const uint kMaterialTexels = 16;
 const uint kLightDirectional = 0u;
 const uint kLightPoint = 1u;
 const uint kLightSpot = 2u;
+// A set of light kinds: bit kLight* for each kind (the shaders keep code for these only).
+const uint kLightKindsAll = 7u;
+// The light count a shader reads from SceneUniforms::lightCount at run time, where a pass
+// does not fix it as a constant: up to kLightCountMaxConstant lights the deferred pass's
+// loop has a constant trip count (on lavapipe a loop with a run-time count runs its body once
+// more than that count, masked: a whole BRDF evaluation for one light).
+const uint kLightCountAtRunTime = 0xFFFFFFFFu;
+const uint kLightCountMaxConstant = 8u;
 
 // A KHR_lights_punctual light in world space. 64 bytes.
 struct LightGpu {

@@ -42,6 +42,13 @@ const uint kSpecDeferredBrdfModel = 1;      // kBrdf*
 const uint kSpecDeferredEnvironmentLit = 2; // the prefiltered environment and irradiance light it
 const uint kSpecDeferredEnergyCompensation = 3;
 const uint kSpecDeferredSkybox = 4; // the background reads the skybox (else black)
+const uint kSpecDeferredLightCount = 5; // the punctual lights, or kLightCountAtRunTime (scene.lightCount)
+const uint kSpecDeferredLightKinds = 6; // bit kLight* for each kind of punctual light present
+const uint kSpecDeferredFirstSample = 7; // the pass writes sample 0: the mean is the sample, M2 zero
+
+// The encode pass (passes/encode.frag).
+const uint kSpecEncodeMode = 0;    // kEncode* with its or'ed flags (shared/encode.h)
+const uint kSpecEncodeTonemap = 1; // kTonemap* (shared/tonemap.h)
 
 PENUMBRA_GPU_END
 #endif

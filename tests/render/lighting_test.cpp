@@ -4,8 +4,11 @@
 // inner cone), 0 outside a spot's outer cone or beyond a light's range, and E lux for a
 // directional light, whatever the BRDF model. Then the environment as a light: a uniform
 // environment (the white furnace) and a sky whose sun a directional light stands for.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <span>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -103,6 +106,63 @@ TEST_F(Lighting, SpotLightConesCutOff) {
     const float expected = kAlbedo / kPi * 40.0f / (kHeight * kHeight);
     EXPECT_NEAR(radianceAt(scene, kSize / 2, kSize / 2), expected, 1e-4f * expected) << "inside the inner cone";
     EXPECT_EQ(radianceAt(scene, kSize / 2 + 6, kSize / 2), 0.0f) << "about 1.4 m out: beyond the outer cone";
+}
+
+// Light adds up: a floor under lights of every kind at once shows the sum of what each shows
+// alone, for a few lights (the deferred pass's loop has their count as a constant and code
+// for their kinds only) and for more than gpu::kLightCountMaxConstant (the count read at run
+// time). Sums of floats in another order: equal within a few ulps, not to the bit.
+TEST_F(Lighting, LightsOfEveryKindAddUpWithFewAndManyLights) {
+    std::vector<Light> lights;
+    for (int i = 0; i < 10; ++i) {
+        Light l = pointAbove(10.0f + float(i));
+        l.position.x = float(i % 5) - 2.0f;
+        l.position.z = float(i / 5) - 0.5f;
+        if (i % 3 == 1) {
+            l.type = LightType::Spot;
+            l.direction = glm::normalize(glm::vec3(0.1f * float(i), -1.0f, 0.0f));
+            l.innerConeAngle = 0.3f;
+            l.outerConeAngle = 0.6f;
+        } else if (i % 3 == 2) {
+            l.type = LightType::Directional;
+            l.direction = glm::normalize(glm::vec3(0.2f, -1.0f, 0.1f * float(i)));
+            l.intensity = 0.5f;
+        } else {
+            l.range = i == 3 ? 3.0f : 0.0f;
+        }
+        lights.push_back(l);
+    }
+    RenderSettings s;
+    s.width = s.height = kSize;
+    s.spp = 1;
+    auto render = [&](std::span<const Light> some) {
+        Scene scene = floorScene(some.front());
+        scene.lights.assign(some.begin(), some.end());
+        auto out = test::renderer().render(scene, s);
+        EXPECT_TRUE(out) << out.error().message;
+        return out ? out->mean.pixels : std::vector<float>{};
+    };
+    for (size_t count : {size_t(3), lights.size()}) {
+        const std::vector<float> all = render(std::span<const Light>(lights).first(count));
+        std::vector<float> sum(all.size(), 0.0f);
+        for (size_t i = 0; i < count; ++i) {
+            const std::vector<float> one = render(std::span<const Light>(lights).subspan(i, 1));
+            ASSERT_EQ(one.size(), sum.size());
+            for (size_t k = 0; k < sum.size(); ++k)
+                sum[k] += one[k];
+        }
+        float worst = 0.0f, largest = 0.0f;
+        for (size_t k = 0; k < sum.size(); k += 4) { // red, green, blue; alpha counts samples
+            for (size_t c = 0; c < 3; ++c) {
+                worst = std::max(worst, std::abs(all[k + c] - sum[k + c]) / std::max(sum[k + c], 1e-6f));
+                largest = std::max(largest, sum[k + c]);
+            }
+        }
+        std::printf("%zu lights: largest radiance %.4f, worst relative difference from the sum %.2e\n", count, largest,
+                    worst);
+        EXPECT_GT(largest, 0.1f);
+        EXPECT_LT(worst, 1e-5f) << count << " lights";
+    }
 }
 
 TEST_F(Lighting, DirectionalLightIsLux) {

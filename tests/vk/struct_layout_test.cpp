@@ -39,6 +39,7 @@
 #include "path_trace.comp.spv.h"
 #include "random_check.comp.spv.h"
 #include "render/passes/deferred.h"
+#include "render/passes/encode.h"
 #include "render/passes/pass.h"
 #include "render/passes/path_trace.h"
 #include "shared/bvh_trace.h"
@@ -112,9 +113,7 @@ const std::map<std::string, Layout>& hostLayouts() {
          {MEMBER(DeferredParams, worldFromClip), MEMBER(DeferredParams, eye), MEMBER(DeferredParams, brdf),
           MEMBER(DeferredParams, jitterNdc), MEMBER(DeferredParams, invSize), MEMBER(DeferredParams, size),
           MEMBER(DeferredParams, sampleIndex), MEMBER(DeferredParams, view), MEMBER(DeferredParams, focusDistance)}},
-        {"EncodeParams",
-         {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, mode), MEMBER(EncodeParams, width),
-          MEMBER(EncodeParams, tonemap)}},
+        {"EncodeParams", {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, width)}},
         {"ExposurePartialGpu", {MEMBER(ExposurePartialGpu, sumLog), MEMBER(ExposurePartialGpu, count)}},
         {"ExposureParams",
          {MEMBER(ExposureParams, pixels), MEMBER(ExposureParams, partials), MEMBER(ExposureParams, phase),
@@ -347,7 +346,11 @@ TEST(StructLayout, SpecConstantIdsMatchTheSharedNames) {
                               {"kBrdfModel", gpu::kSpecDeferredBrdfModel},
                               {"kEnvironmentLit", gpu::kSpecDeferredEnvironmentLit},
                               {"kEnergyCompensation", gpu::kSpecDeferredEnergyCompensation},
-                              {"kSkybox", gpu::kSpecDeferredSkybox}};
+                              {"kSkybox", gpu::kSpecDeferredSkybox},
+                              {"kLightCount", gpu::kSpecDeferredLightCount},
+                              {"kLightKinds", gpu::kSpecDeferredLightKinds},
+                              {"kFirstSample", gpu::kSpecDeferredFirstSample}};
+    const SpecIds encode = {{"kMode", gpu::kSpecEncodeMode}, {"kTonemap", gpu::kSpecEncodeTonemap}};
     EXPECT_EQ(reflectSpecIds(kSpirv_path_trace_comp, sizeof(kSpirv_path_trace_comp) / 4), path);
     for (const Module& m : kModules) { // the wavefront's kernels: the path code's and their own
         const std::string name = m.name;
@@ -360,10 +363,11 @@ TEST(StructLayout, SpecConstantIdsMatchTheSharedNames) {
     EXPECT_EQ(idsOf(render::PathTracePass::constants({})), idsOf(path));
     EXPECT_EQ(idsOf(render::materialConstants({})), idsOf(material));
     EXPECT_EQ(idsOf(render::DeferredPass::constants({})), idsOf(deferred));
+    EXPECT_EQ(reflectSpecIds(kSpirv_encode_frag, sizeof(kSpirv_encode_frag) / 4), encode);
+    EXPECT_EQ(idsOf(render::EncodePass::constants({})), idsOf(encode));
     // The passes without specialisation constants have none in their shaders.
     const Module plain[] = {
         {"gbuffer.vert", kSpirv_gbuffer_vert, sizeof(kSpirv_gbuffer_vert) / 4},
-        {"encode.frag", kSpirv_encode_frag, sizeof(kSpirv_encode_frag) / 4},
         {"env_cube.comp", kSpirv_env_cube_comp, sizeof(kSpirv_env_cube_comp) / 4},
         {"cube_downsample.comp", kSpirv_cube_downsample_comp, sizeof(kSpirv_cube_downsample_comp) / 4},
         {"env_prefilter.comp", kSpirv_env_prefilter_comp, sizeof(kSpirv_env_prefilter_comp) / 4},

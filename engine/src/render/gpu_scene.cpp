@@ -209,6 +209,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     g.indexCount = uint32_t(indices.size());
     g.emitterCount = uint32_t(emitters.triangles.size());
     g.lightCount = lightCount;
+    for (uint32_t i = 0; i < lightCount; ++i)
+        g.lightKinds |= 1u << lights[i].type;
     g.environmentKind = environment.kind;
     g.shadeKeys = assignShadeKeys(materials);
     for (const ShadeKey& k : g.shadeKeys)

@@ -66,6 +66,7 @@ struct GpuScene {
     vk::BufferView emitterTableTexels, emitterProbabilityTexels;
     uint32_t emitterCount = 0;
     uint32_t lightCount = 0;      // punctual lights
+    uint32_t lightKinds = 0;      // bit gpu::kLight* of each kind among them
     uint32_t environmentKind = 0; // gpu::kEnvironment*
     uint32_t indexCount = 0;
     MaterialFeatures features;       // of all materials

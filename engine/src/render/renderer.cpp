@@ -201,9 +201,13 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
     const auto& [scene, s, camera, f, lens, t] = frame;
     const render::GBufferPass* gbuffer = nullptr;
     PENUMBRA_ASSIGN(gbuffer, gbufferPass(frame));
-    const render::DeferredVariant variant = render::deferredVariantFor(f, s);
+    render::DeferredVariant variant = render::deferredVariantFor(f, s, scene.gpu());
+    // Sample 0 has its own pipeline, which writes without reading the mean and M2.
     const render::DeferredPass* deferred = nullptr;
-    PENUMBRA_ASSIGN(deferred, passes->get<render::DeferredPass>(variant));
+    const render::DeferredPass* deferredFirst = nullptr;
+    if (first + s.spp > 1) PENUMBRA_ASSIGN(deferred, passes->get<render::DeferredPass>(variant));
+    variant.firstSample = true;
+    if (first == 0) PENUMBRA_ASSIGN(deferredFirst, passes->get<render::DeferredPass>(variant));
     const render::DeferredLighting lighting = scene.deferredLighting(variant);
     gpu::RasterParams raster = precompute::rasterParams(camera, s);
     gpu::DeferredParams shade = precompute::deferredParams(camera, s, raster);
@@ -213,7 +217,7 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
         shade.jitterNdc = raster.jitterNdc;
         shade.sampleIndex = i;
         gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
-        deferred->record(rec, scene.gpu(), lighting, t.gbuffer, t.mean, t.m2, shade);
+        (i == 0 ? deferredFirst : deferred)->record(rec, scene.gpu(), lighting, t.gbuffer, t.mean, t.m2, shade);
     });
 }
 
@@ -274,8 +278,9 @@ Result<void> Renderer::Impl::resolve(render::FrameSubmission& submission, const 
                                      const HostImage* host) {
     const auto& [scene, s, camera, f, lens, t] = frame;
     const VkFormat format = host ? host->format : t.display.desc().format;
+    const render::EncodeSetup encodeSetup = render::encodeSetup(s, format, samples);
     const render::EncodePass* encode = nullptr;
-    PENUMBRA_ASSIGN(encode, passes->get<render::EncodePass>(format));
+    PENUMBRA_ASSIGN(encode, passes->get<render::EncodePass>(encodeSetup.variant));
     const bool gather = f.active(Effect::DepthOfFieldGather);
     const render::GBufferPass* gbuffer = nullptr;
     const render::DofGatherPass* dof = nullptr;
@@ -308,8 +313,7 @@ Result<void> Renderer::Impl::resolve(render::FrameSubmission& submission, const 
                 radiance = &dofTargets->image;
             }
             if (exposure) exposure->record(rec, *radiance, t.exposure); // before encode reads it
-            encode->record(rec, *radiance, t.pathCounters, t.exposure.result, target,
-                           render::encodeParams(s, format, samples));
+            encode->record(rec, *radiance, t.pathCounters, t.exposure.result, target, encodeSetup.params);
             if (host)
                 rec.require(vk::Use::external(host->image, VK_IMAGE_ASPECT_COLOR_BIT, hostState,
                                               {host->nextStages, host->nextAccess, host->newLayout}));

@@ -55,4 +55,11 @@ DeferredVariant deferredVariantFor(const FeatureSet& f, const RenderSettings& s)
     return v;
 }
 
+DeferredVariant deferredVariantFor(const FeatureSet& f, const RenderSettings& s, const GpuScene& scene) {
+    DeferredVariant v = deferredVariantFor(f, s);
+    v.lightCount = scene.lightCount <= gpu::kLightCountMaxConstant ? scene.lightCount : gpu::kLightCountAtRunTime;
+    v.lightKinds = scene.lightKinds;
+    return v;
+}
+
 } // namespace penumbra::render

@@ -22,5 +22,8 @@ uint32_t envSamplingOf(const FeatureSet& f);
 PathVariant pathVariantFor(MaterialFeatures scene, const FeatureSet& f, const RenderSettings& s, bool fromGBuffer);
 
 DeferredVariant deferredVariantFor(const FeatureSet& f, const RenderSettings& s);
+// The same with the scene's punctual lights as constants (their count while it is at most
+// gpu::kLightCountMaxConstant, their kinds).
+DeferredVariant deferredVariantFor(const FeatureSet& f, const RenderSettings& s, const GpuScene& scene);
 
 } // namespace penumbra::render

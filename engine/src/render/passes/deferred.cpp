@@ -11,7 +11,10 @@ std::vector<vk::SpecConstant> DeferredPass::constants(const Variant& variant) {
             {gpu::kSpecDeferredBrdfModel, variant.brdf},
             {gpu::kSpecDeferredEnvironmentLit, uint32_t(variant.environmentLit)},
             {gpu::kSpecDeferredEnergyCompensation, uint32_t(variant.energyCompensation)},
-            {gpu::kSpecDeferredSkybox, uint32_t(variant.skybox)}};
+            {gpu::kSpecDeferredSkybox, uint32_t(variant.skybox)},
+            {gpu::kSpecDeferredLightCount, variant.lightCount},
+            {gpu::kSpecDeferredLightKinds, variant.lightKinds},
+            {gpu::kSpecDeferredFirstSample, uint32_t(variant.firstSample)}};
 }
 
 Result<DeferredPass> DeferredPass::create(const PassContext& pc, const Variant& variant) {

@@ -10,6 +10,7 @@
 #include "shared/brdf.h"
 #include "shared/deferred.h"
 #include "shared/gbuffer.h"
+#include "shared/scene_gpu.h"
 #include "vk/recorder.h"
 
 namespace penumbra::render {
@@ -21,6 +22,11 @@ struct DeferredVariant {
     bool environmentLit = false;
     bool energyCompensation = false; // shared/brdf.h, BrdfSurface::energyBoost
     bool skybox = true;              // the background reads the skybox cube (else it is black)
+    // The punctual lights: their count (gpu::kLightCountAtRunTime past
+    // gpu::kLightCountMaxConstant) and kinds (bit gpu::kLight* of each kind present).
+    uint32_t lightCount = gpu::kLightCountAtRunTime;
+    uint32_t lightKinds = gpu::kLightKindsAll;
+    bool firstSample = false; // writes sample 0 (the mean is the sample): reads nothing
     auto operator<=>(const DeferredVariant&) const = default;
 };
 

@@ -5,6 +5,7 @@
 
 #include "encode.frag.spv.h"
 #include "fullscreen.vert.spv.h"
+#include "shared/spec_constants.h"
 #include "shared/tonemap.h"
 
 namespace penumbra::render {
@@ -49,7 +50,7 @@ bool metersExposure(const RenderSettings& s) {
     return s.exposureMode != ExposureMode::Manual && !isDataView(s.debugView);
 }
 
-gpu::EncodeParams encodeParams(const RenderSettings& s, VkFormat format, uint32_t samples) {
+EncodeSetup encodeSetup(const RenderSettings& s, VkFormat format, uint32_t samples) {
     // The shader's encoding follows from the target it writes: an _SRGB target encodes in
     // hardware, so the shader writes linear values; on UNORM the shader applies the curve.
     const bool srgbTarget = isSrgbFormat(format);
@@ -60,23 +61,28 @@ gpu::EncodeParams encodeParams(const RenderSettings& s, VkFormat format, uint32_
         mode = isDataView(s.debugView) || s.encoding == OutputEncoding::Linear ? gpu::kEncodeLinear
                : s.encoding == OutputEncoding::Pow22                           ? gpu::kEncodePow22
                                                                                : gpu::kEncodeSrgbExact;
-    gpu::EncodeParams params{std::exp2(s.exposure), mode, s.width, uint32_t(s.tonemap)}; // Tonemap: kTonemap*
+    EncodeSetup e{{format, mode, uint32_t(s.tonemap)}, {std::exp2(s.exposure), s.width}}; // Tonemap: kTonemap*
     if (isDataView(s.debugView))
-        params.exposureScale = 1.0f, params.tonemap = gpu::kTonemapNone; // shown as they are
+        e.params.exposureScale = 1.0f, e.variant.tonemap = gpu::kTonemapNone; // shown as they are
     else if (s.exposureMode == ExposureMode::Auto)
-        params.mode |= gpu::kEncodeAutoExposure; // the metered scale
-    if (s.debugView == DebugView::PathLength) {  // the counters' interactions, over samples x max depth
-        params.mode |= gpu::kEncodeSourcePathLength;
-        params.exposureScale = 1.0f / (float(samples) * float(s.maxDepth));
+        e.variant.mode |= gpu::kEncodeAutoExposure; // the metered scale
+    if (s.debugView == DebugView::PathLength) {     // the counters' interactions, over samples x max depth
+        e.variant.mode |= gpu::kEncodeSourcePathLength;
+        e.params.exposureScale = 1.0f / (float(samples) * float(s.maxDepth));
     }
-    return params;
+    return e;
 }
 
-Result<EncodePass> EncodePass::create(const PassContext& pc, const Variant& targetFormat) {
+std::vector<vk::SpecConstant> EncodePass::constants(const Variant& variant) {
+    return {{gpu::kSpecEncodeMode, variant.mode}, {gpu::kSpecEncodeTonemap, variant.tonemap}};
+}
+
+Result<EncodePass> EncodePass::create(const PassContext& pc, const Variant& variant) {
     vk::GraphicsDesc d;
     d.vertex = PENUMBRA_SPIRV(kSpirv_fullscreen_vert);
     d.fragment = PENUMBRA_SPIRV(kSpirv_encode_frag);
-    d.colorFormats = {targetFormat};
+    d.fragmentConstants = constants(variant);
+    d.colorFormats = {variant.format};
     d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
                   {gpu::kBindEncodeCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
                   {gpu::kBindEncodeExposure, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};

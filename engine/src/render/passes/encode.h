@@ -36,15 +36,31 @@ VkFormat displayFormatFor(const RenderSettings& s);
 // meter mode): data views are shown as they are, with no exposure to choose.
 bool metersExposure(const RenderSettings& s);
 
+// What decides the encode pipeline: the target's format and its code (the encoding mode
+// with its flags, the tone mapping: specialisation constants).
+struct EncodeVariant {
+    VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
+    uint32_t mode = gpu::kEncodeSrgbFramebuffer; // kEncode*, flags included
+    uint32_t tonemap = 0;                        // kTonemap*
+    auto operator<=>(const EncodeVariant&) const = default;
+};
+
 // What the encode pass does for these settings into a target of `format`, for a mean of
-// `samples` samples: the exposure, the tone mapping and the encoding mode.
-gpu::EncodeParams encodeParams(const RenderSettings& s, VkFormat format, uint32_t samples);
+// `samples` samples: its pipeline (encoding mode, tone mapping) and its push constants
+// (the exposure).
+struct EncodeSetup {
+    EncodeVariant variant;
+    gpu::EncodeParams params{};
+};
+EncodeSetup encodeSetup(const RenderSettings& s, VkFormat format, uint32_t samples);
 
 class EncodePass {
 public:
-    using Variant = VkFormat; // the target's
+    using Variant = EncodeVariant;
     static constexpr const char* kName = "encode";
-    static Result<EncodePass> create(const PassContext& pc, const Variant& targetFormat);
+    static Result<EncodePass> create(const PassContext& pc, const Variant& variant);
+    // Its pipeline's specialisation constants for `variant` (shared/spec_constants.h).
+    static std::vector<vk::SpecConstant> constants(const Variant& variant);
     // Reads `radiance` (one vec4 per pixel), for the path-length view `counters`
     // (gpu::PathCountersGpu per pixel), and with kEncodeAutoExposure `exposure` (a
     // gpu::ExposureGpu the exposure pass wrote); writes every pixel of `target`.
