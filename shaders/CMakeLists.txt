@@ -3,6 +3,7 @@ penumbra_add_shaders(penumbra_shaders
   passes/gbuffer.vert
   passes/gbuffer.frag
   passes/deferred.comp
+  passes/deferred_classify.comp
   passes/path_trace.comp
   passes/wavefront_start.comp
   passes/wavefront_extend.comp

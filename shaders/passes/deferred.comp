@@ -23,6 +23,7 @@ layout(constant_id = kSpecDeferredSkybox) const bool kSkybox = true; // the back
 layout(constant_id = kSpecDeferredLightCount) const uint kLightCount = kLightCountAtRunTime;
 layout(constant_id = kSpecDeferredLightKinds) const uint kLightKinds = kLightKindsAll;
 layout(constant_id = kSpecDeferredFirstSample) const bool kFirstSample = false; // sample 0: nothing to read
+layout(constant_id = kSpecDeferredTiles) const uint kTiles = kDeferredTilesAll; // the list it shades
 
 layout(local_size_x = kDeferredTile, local_size_y = kDeferredTile) in;
 layout(set = 0, binding = kBindDeferredGBuffer + kGBufferHit, rgba32ui) uniform readonly uimage2D hitImage;
@@ -40,6 +41,7 @@ layout(scalar, set = 0, binding = kBindDeferredIrradiance) readonly buffer Irrad
 layout(set = 0, binding = kBindDeferredPrefiltered) uniform samplerCube prefilteredEnvironment;
 layout(scalar, set = 0, binding = kBindDeferredDfg) readonly buffer Dfg { vec2 dfgTable[]; };
 layout(set = 0, binding = kBindDeferredSkybox) uniform samplerCube skybox;
+layout(scalar, set = 0, binding = kBindDeferredTiles) readonly buffer Tiles { uint tiles[]; };
 layout(scalar, push_constant) uniform Push { DeferredParams params; };
 #include "lib/accumulate.glsl"
 #include "lib/shading.glsl"
@@ -109,14 +111,20 @@ vec3 shaded(Surface g, vec3 toEye) {
 
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    if (kTiles != kDeferredTilesAll) { // this workgroup's tile of the list
+        uint tile = tiles[(kTiles - 1u) * deferredTileCount(params.size) + gl_WorkGroupID.x];
+        p = ivec2(tile & 0xFFFFu, tile >> 16u) * int(kDeferredTile) + ivec2(gl_LocalInvocationID.xy);
+    }
     if (any(greaterThanEqual(uvec2(p), params.size))) return;
     // The view ray: geometry moved by +jitter, so this pixel centre sees the scene at ndc - jitter.
     vec2 ndc = (vec2(p) + 0.5) * params.invSize * 2.0 - 1.0 - params.jitterNdc;
     vec4 far = params.worldFromClip * vec4(ndc, 1.0, 1.0);
     vec3 dir = normalize(far.xyz / far.w);
-    uvec4 surface = imageLoad(surfaceImage, p);
+    // A sky tile has no hit and a surface tile nothing else: the list says, with no load.
+    uvec4 surface = kTiles == kDeferredTilesSky ? uvec4(kGBufferNoHit) : imageLoad(surfaceImage, p);
+    bool noHit = kTiles == kDeferredTilesSky || (kTiles != kDeferredTilesSurface && surface.w == kGBufferNoHit);
     vec3 radiance;
-    if (surface.w == kGBufferNoHit) {
+    if (noHit) {
         radiance = kView == kViewShaded && kSkybox ? textureLod(skybox, dir, 0.0).rgb : vec3(0.0); // nothing there
     } else {
         Surface s = loadSurface(surface, uintBitsToFloat(imageLoad(albedoImage, p)),

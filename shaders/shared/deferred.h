@@ -18,7 +18,43 @@ const uint kBindDeferredIrradiance = 9;   // storage buffer, IrradianceGpu
 const uint kBindDeferredPrefiltered = 10; // combined image sampler: the prefiltered environment cube
 const uint kBindDeferredDfg = 11;         // storage buffer, vec2[]: the split sum's table (shared/env_lighting.h)
 const uint kBindDeferredSkybox = 12;      // combined image sampler: the environment cube at display size
+const uint kBindDeferredTiles = 13;       // storage buffer uint[]: the tile lists (below), read
 const uint kDeferredTile = 8;             // 8x8 threads per workgroup
+
+// Tile lists (passes/deferred_classify.comp): the code an 8x8 tile's pixels need. The
+// deferred pipeline's kTiles (kSpecDeferredTiles) says which list it shades, or the whole image.
+const uint kDeferredTilesAll = 0;     // no list: every tile of the image, with all the code
+const uint kDeferredTilesSky = 1;     // only pixels without a hit: the background
+const uint kDeferredTilesSurface = 2; // only hits: shading
+const uint kDeferredTilesMixed = 3;   // both
+const uint kDeferredTileLists = 3;    // list l (1..3) is entry l - 1 of the heads and of the tiles
+// The classification's bindings.
+const uint kBindClassifySurface = 0; // storage image rgba32ui, read: the G-buffer's kGBufferSurface
+const uint kBindClassifyHeads = 1;   // storage buffer DeferredTileListGpu[kDeferredTileLists], read-write
+const uint kBindClassifyTiles = 2;   // storage buffer uint[kDeferredTileLists x tiles], written
+
+// A list's length as the dispatch it launches (VkDispatchIndirectCommand, one workgroup a
+// tile), zero-filled before the classification. 16 bytes.
+struct DeferredTileListGpu {
+    uint groupsX; // the tiles in the list
+    uint groupsY; // 1 once the list has a tile, else 0: an empty list dispatches nothing
+    uint groupsZ;
+    uint pad0;
+};
+PENUMBRA_GPU_SIZE(DeferredTileListGpu, 16);
+
+// 16 bytes.
+struct DeferredClassifyParams {
+    uvec2 size;        // image size, pixels
+    uint tileCapacity; // the image's tiles: each list's room in the tiles buffer
+    uint pad0;
+};
+PENUMBRA_GPU_SIZE(DeferredClassifyParams, 16);
+
+// The tiles of an image (and each list's room).
+PENUMBRA_FN uint deferredTileCount(uvec2 size) {
+    return ((size.x + kDeferredTile - 1u) / kDeferredTile) * ((size.y + kDeferredTile - 1u) / kDeferredTile);
+}
 
 // 116 bytes (within the 128 bytes every Vulkan device offers).
 struct DeferredParams {

@@ -45,6 +45,7 @@ const uint kSpecDeferredSkybox = 4; // the background reads the skybox (else bla
 const uint kSpecDeferredLightCount = 5; // the punctual lights, or kLightCountAtRunTime (scene.lightCount)
 const uint kSpecDeferredLightKinds = 6; // bit kLight* for each kind of punctual light present
 const uint kSpecDeferredFirstSample = 7; // the pass writes sample 0: the mean is the sample, M2 zero
+const uint kSpecDeferredTiles = 8;       // kDeferredTiles*: the tile list it shades, or the whole image
 
 // The encode pass (passes/encode.frag).
 const uint kSpecEncodeMode = 0;    // kEncode* with its or'ed flags (shared/encode.h)

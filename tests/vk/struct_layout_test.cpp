@@ -24,6 +24,7 @@
 #include "bvh_trace.comp.spv.h"
 #include "cube_downsample.comp.spv.h"
 #include "deferred.comp.spv.h"
+#include "deferred_classify.comp.spv.h"
 #include "dof_gather.comp.spv.h"
 #include "encode.frag.spv.h"
 #include "env_cube.comp.spv.h"
@@ -113,6 +114,12 @@ const std::map<std::string, Layout>& hostLayouts() {
          {MEMBER(DeferredParams, worldFromClip), MEMBER(DeferredParams, eye), MEMBER(DeferredParams, brdf),
           MEMBER(DeferredParams, jitterNdc), MEMBER(DeferredParams, invSize), MEMBER(DeferredParams, size),
           MEMBER(DeferredParams, sampleIndex), MEMBER(DeferredParams, view), MEMBER(DeferredParams, focusDistance)}},
+        {"DeferredTileListGpu",
+         {MEMBER(DeferredTileListGpu, groupsX), MEMBER(DeferredTileListGpu, groupsY),
+          MEMBER(DeferredTileListGpu, groupsZ), MEMBER(DeferredTileListGpu, pad0)}},
+        {"DeferredClassifyParams",
+         {MEMBER(DeferredClassifyParams, size), MEMBER(DeferredClassifyParams, tileCapacity),
+          MEMBER(DeferredClassifyParams, pad0)}},
         {"EncodeParams", {MEMBER(EncodeParams, exposureScale), MEMBER(EncodeParams, width)}},
         {"ExposurePartialGpu", {MEMBER(ExposurePartialGpu, sumLog), MEMBER(ExposurePartialGpu, count)}},
         {"ExposureParams",
@@ -219,31 +226,19 @@ struct Module {
     const uint32_t* words;
     size_t count;
 };
-const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),
-                           SPIRV(kSpirv_gbuffer_frag),
-                           SPIRV(kSpirv_deferred_comp),
-                           SPIRV(kSpirv_fullscreen_vert),
-                           SPIRV(kSpirv_encode_frag),
-                           SPIRV(kSpirv_environment_check_comp),
-                           SPIRV(kSpirv_bvh_trace_comp),
-                           SPIRV(kSpirv_brdf_check_comp),
-                           SPIRV(kSpirv_env_cube_comp),
-                           SPIRV(kSpirv_cube_downsample_comp),
-                           SPIRV(kSpirv_env_prefilter_comp),
-                           SPIRV(kSpirv_lens_check_comp),
-                           SPIRV(kSpirv_env_sampling_check_comp),
-                           SPIRV(kSpirv_env_sphere_check_comp),
-                           SPIRV(kSpirv_brdf_sampling_check_comp),
-                           SPIRV(kSpirv_random_check_comp),
-                           SPIRV(kSpirv_tonemap_check_comp),
-                           SPIRV(kSpirv_path_trace_comp),
-                           SPIRV(kSpirv_wavefront_start_comp),
-                           SPIRV(kSpirv_wavefront_extend_comp),
-                           SPIRV(kSpirv_wavefront_escape_comp),
-                           SPIRV(kSpirv_wavefront_shade_comp),
-                           SPIRV(kSpirv_wavefront_shadow_comp),
-                           SPIRV(kSpirv_wavefront_finish_comp),
-                           SPIRV(kSpirv_dof_gather_comp),
+const Module kModules[] = {SPIRV(kSpirv_gbuffer_vert),           SPIRV(kSpirv_gbuffer_frag),
+                           SPIRV(kSpirv_deferred_comp),          SPIRV(kSpirv_deferred_classify_comp),
+                           SPIRV(kSpirv_fullscreen_vert),        SPIRV(kSpirv_encode_frag),
+                           SPIRV(kSpirv_environment_check_comp), SPIRV(kSpirv_bvh_trace_comp),
+                           SPIRV(kSpirv_brdf_check_comp),        SPIRV(kSpirv_env_cube_comp),
+                           SPIRV(kSpirv_cube_downsample_comp),   SPIRV(kSpirv_env_prefilter_comp),
+                           SPIRV(kSpirv_lens_check_comp),        SPIRV(kSpirv_env_sampling_check_comp),
+                           SPIRV(kSpirv_env_sphere_check_comp),  SPIRV(kSpirv_brdf_sampling_check_comp),
+                           SPIRV(kSpirv_random_check_comp),      SPIRV(kSpirv_tonemap_check_comp),
+                           SPIRV(kSpirv_path_trace_comp),        SPIRV(kSpirv_wavefront_start_comp),
+                           SPIRV(kSpirv_wavefront_extend_comp),  SPIRV(kSpirv_wavefront_escape_comp),
+                           SPIRV(kSpirv_wavefront_shade_comp),   SPIRV(kSpirv_wavefront_shadow_comp),
+                           SPIRV(kSpirv_wavefront_finish_comp),  SPIRV(kSpirv_dof_gather_comp),
                            SPIRV(kSpirv_exposure_comp)};
 #undef SPIRV
 
@@ -349,7 +344,8 @@ TEST(StructLayout, SpecConstantIdsMatchTheSharedNames) {
                               {"kSkybox", gpu::kSpecDeferredSkybox},
                               {"kLightCount", gpu::kSpecDeferredLightCount},
                               {"kLightKinds", gpu::kSpecDeferredLightKinds},
-                              {"kFirstSample", gpu::kSpecDeferredFirstSample}};
+                              {"kFirstSample", gpu::kSpecDeferredFirstSample},
+                              {"kTiles", gpu::kSpecDeferredTiles}};
     const SpecIds encode = {{"kMode", gpu::kSpecEncodeMode}, {"kTonemap", gpu::kSpecEncodeTonemap}};
     EXPECT_EQ(reflectSpecIds(kSpirv_path_trace_comp, sizeof(kSpirv_path_trace_comp) / 4), path);
     for (const Module& m : kModules) { // the wavefront's kernels: the path code's and their own
@@ -369,6 +365,7 @@ TEST(StructLayout, SpecConstantIdsMatchTheSharedNames) {
     const Module plain[] = {
         {"gbuffer.vert", kSpirv_gbuffer_vert, sizeof(kSpirv_gbuffer_vert) / 4},
         {"env_cube.comp", kSpirv_env_cube_comp, sizeof(kSpirv_env_cube_comp) / 4},
+        {"deferred_classify.comp", kSpirv_deferred_classify_comp, sizeof(kSpirv_deferred_classify_comp) / 4},
         {"cube_downsample.comp", kSpirv_cube_downsample_comp, sizeof(kSpirv_cube_downsample_comp) / 4},
         {"env_prefilter.comp", kSpirv_env_prefilter_comp, sizeof(kSpirv_env_prefilter_comp) / 4},
         {"dof_gather.comp", kSpirv_dof_gather_comp, sizeof(kSpirv_dof_gather_comp) / 4}};

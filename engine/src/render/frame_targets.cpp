@@ -65,6 +65,12 @@ Result<const DofTargets*> FrameTargets::gatherTargets(RenderDevice& device) {
     return &*dof;
 }
 
+Result<const DeferredTiles*> FrameTargets::tileLists(RenderDevice& device) {
+    if (!deferredTiles)
+        PENUMBRA_ASSIGN(deferredTiles, DeferredTiles::create(device.ctx.device(), device.alloc, width, height));
+    return &*deferredTiles;
+}
+
 Result<const WavefrontTargets*> FrameTargets::wavefrontTargets(RenderDevice& device, uint32_t capacity,
                                                                uint32_t shadowSlots, uint32_t keys) {
     if (!wavefront || wavefront->capacity != capacity || wavefront->shadowSlots != shadowSlots ||

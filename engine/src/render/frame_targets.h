@@ -10,6 +10,7 @@
 #include "penumbra/renderer.h"
 #include "penumbra/settings.h"
 #include "render/device.h"
+#include "render/passes/deferred.h"
 #include "render/passes/dof_gather.h"
 #include "render/passes/exposure.h"
 #include "render/passes/gbuffer.h"
@@ -30,10 +31,13 @@ struct FrameTargets {
     ExposureTargets exposure;                                         // metered exposure (and what encode binds)
     std::optional<DofTargets> dof;                                    // DepthOfField::Gather
     std::optional<WavefrontTargets> wavefront;                        // path tracing
+    std::optional<DeferredTiles> deferredTiles;                       // raster: the deferred pass's tile lists
     uint32_t width = 0, height = 0;
 
     // The gather's buffers, made the first time a frame of these targets needs them.
     Result<const DofTargets*> gatherTargets(RenderDevice& device);
+    // The deferred pass's tile lists, made the first time a frame of these targets shades.
+    Result<const DeferredTiles*> tileLists(RenderDevice& device);
     // The wavefront's path state for this shape (made anew when it changes).
     Result<const WavefrontTargets*> wavefrontTargets(RenderDevice& device, uint32_t capacity, uint32_t shadowSlots,
                                                      uint32_t keys);

@@ -209,6 +209,8 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
     variant.firstSample = true;
     if (first == 0) PENUMBRA_ASSIGN(deferredFirst, passes->get<render::DeferredPass>(variant));
     const render::DeferredLighting lighting = scene.deferredLighting(variant);
+    const render::DeferredTiles* tiles = nullptr;
+    PENUMBRA_ASSIGN(tiles, t.tileLists(*device));
     gpu::RasterParams raster = precompute::rasterParams(camera, s);
     gpu::DeferredParams shade = precompute::deferredParams(camera, s, raster);
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
@@ -217,7 +219,7 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
         shade.jitterNdc = raster.jitterNdc;
         shade.sampleIndex = i;
         gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
-        (i == 0 ? deferredFirst : deferred)->record(rec, scene.gpu(), lighting, t.gbuffer, t.mean, t.m2, shade);
+        (i == 0 ? deferredFirst : deferred)->record(rec, scene.gpu(), lighting, t.gbuffer, *tiles, t.mean, t.m2, shade);
     });
 }
 

@@ -3,6 +3,8 @@
 // channel (a debug view), folded into the running mean and M2 (passes/deferred.comp).
 #pragma once
 
+#include <array>
+
 #include "render/environment_map.h"
 #include "render/gpu_scene.h"
 #include "render/passes/gbuffer.h"
@@ -38,20 +40,37 @@ struct DeferredLighting {
     const vk::Buffer* irradiance = nullptr; // gpu::IrradianceGpu
 };
 
+// The tile lists of the shaded view (passes/deferred_classify.comp): the lists' dispatch
+// sizes and each list's tiles, room for every tile of the image in each.
+struct DeferredTiles {
+    vk::Buffer heads; // gpu::DeferredTileListGpu[kDeferredTileLists], also the indirect arguments
+    vk::Buffer tiles; // uint32_t[kDeferredTileLists x capacity]
+    uint32_t capacity = 0;
+    static Result<DeferredTiles> create(VkDevice device, vk::MemoryAllocator& alloc, uint32_t width, uint32_t height);
+};
+
+// The shaded view runs in two steps: the classification puts each 8x8 tile into the list of
+// what its pixels need (only the background, only surfaces, or both), then one dispatch per
+// list, each with a pipeline that holds only that list's code. Debug views shade the whole
+// image with one pipeline.
 class DeferredPass {
 public:
     using Variant = DeferredVariant;
     static constexpr const char* kName = "deferred";
     static Result<DeferredPass> create(const PassContext& pc, const Variant& variant);
-    // Its pipeline's specialisation constants for `variant` (shared/spec_constants.h).
-    static std::vector<vk::SpecConstant> constants(const Variant& variant);
+    // Its pipelines' specialisation constants for `variant` and the tiles they shade
+    // (gpu::kDeferredTiles*; shared/spec_constants.h).
+    static std::vector<vk::SpecConstant> constants(const Variant& variant, uint32_t tiles = gpu::kDeferredTilesAll);
     // Reads `gbuffer` and the scene's materials, lights and lighting; reads and writes `mean`
-    // and `m2` (one vec4 per pixel).
+    // and `m2` (one vec4 per pixel); the shaded view writes the lists in `tiles` first.
     void record(vk::Recorder& rec, const GpuScene& scene, const DeferredLighting& lighting, const GBuffer& gbuffer,
-                const vk::Buffer& mean, const vk::Buffer& m2, const gpu::DeferredParams& params) const;
+                const DeferredTiles& tiles, const vk::Buffer& mean, const vk::Buffer& m2,
+                const gpu::DeferredParams& params) const;
 
 private:
-    vk::Pipeline m_pipeline;
+    vk::Pipeline m_whole;                                     // debug views: the whole image
+    vk::Pipeline m_classify;                                  // the shaded view: the lists,
+    std::array<vk::Pipeline, gpu::kDeferredTileLists> m_list; // then each list
 };
 
 } // namespace penumbra::render
