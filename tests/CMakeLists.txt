@@ -63,6 +63,10 @@ penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/te
               render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
               render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp)
 
+# The product scene (tests/data/product): loads as a normal-mapped, 2048-texel asset and renders
+# validation-clean. Its own binary: it only reads the scene and renders one small frame.
+penumbra_test(penumbra_product_scene_tests GPU SOURCES render/product_scene_test.cpp)
+
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene env-map env-damaged env-hdr env-hdr-damaged env-conflict env-bad-color help version
              progress quiet cancel list-devices stats exr
