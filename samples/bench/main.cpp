@@ -2,7 +2,9 @@
 //   bvh [--sizes 10k,100k,1m,4m] [--rays WxH] [--repeat N] [--threads N] [--device NAME|INDEX] [--device-only]
 //       [--hits FILE]
 //   load FILE.gltf|.glb   load, world triangles, BVH build and GPU layout: times and peak memory
-//   passes [--frames N] [--device NAME|INDEX]   the demo's raster frame, per pass, at 640x360 and 1280x720
+//   passes [--scene FILE] [--env FILE] [--width W --height H] [--frames N] [--vs-filament DIR] [--device NAME|INDEX]
+//            a raster frame, per pass: the demo at 640x360 and 1280x720, or any glTF, environment and size;
+//            --vs-filament against Filament's frame recorded by scripts/filament-reference.sh
 //   pt [--frames N] [--no-converge] [--device NAME|INDEX]   path tracing: frame time, time to relMSE 1e-2
 //   accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] [--vs-mitsuba DIR] [--device NAME|INDEX]
 //            what accuracy costs in time: every knob swept against a converged reference
@@ -35,8 +37,16 @@ constexpr Subcommand kSubcommands[] = {
             "    BVH build and traversal rates against Embree 3 on the same cores\n"},
     {"load", "penumbra-bench load FILE.gltf|.glb\n"
              "    load, world triangles, BVH build and GPU layout: times and peak memory\n"},
-    {"passes", "penumbra-bench passes [--frames 5] [--device NAME|INDEX]\n"
-               "    the demo's raster frame, per pass, at 640x360 and 1280x720\n"},
+    {"passes", "penumbra-bench passes [--scene FILE.gltf|.glb] [--env FILE.exr|.hdr] [--width W --height H] "
+               "[--frames 5] [--vs-filament DIR] [--device NAME|INDEX]\n"
+               "    a raster-quality frame, GPU time per pass and wall clock: the demo scene at 640x360 and "
+               "1280x720,\n"
+               "    or --scene (its camera 0) under --env (in place of the scene's environment) at --width x "
+               "--height\n"
+               "    --vs-filament DIR: the scene, environment, size, camera and tone mapping that\n"
+               "    scripts/filament-reference.sh recorded in DIR/filament.json; prints Penumbra's and Filament's\n"
+               "    frame times and their ratio, writes DIR/penumbra_vs_filament.png (Penumbra left, Filament "
+               "right)\n"},
     {"pt", "penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n"
            "    path tracing: both path kernels' frame times, the kernel table, time to relMSE 1e-2\n"},
     {"accuracy", "penumbra-bench accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] "
@@ -135,8 +145,8 @@ bool parseOptions(int argc, char** argv, penumbra::bench::BvhBenchOptions& o) {
     return true;
 }
 
-// The options of `passes` and `pt` after the subcommand: --frames N (1..1000), --device
-// NAME|INDEX and, where `converge` is given, --no-converge. False on anything else.
+// The options of `pt` after the subcommand: --frames N (1..1000), --device NAME|INDEX and
+// --no-converge. False on anything else.
 bool parseFrameOptions(int argc, char** argv, uint32_t& frames, std::string& device, bool* converge) {
     for (int i = 2; i < argc; ++i) {
         const std::string_view a = argv[i];
@@ -152,6 +162,43 @@ bool parseFrameOptions(int argc, char** argv, uint32_t& frames, std::string& dev
         }
     }
     return true;
+}
+
+// The options of `passes` after the subcommand; a bad one is one line naming it.
+penumbra::Result<void> parsePassesOptions(int argc, char** argv, penumbra::bench::PassesBenchOptions& o) {
+    using penumbra::badInput;
+    for (int i = 2; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a != "--frames" && a != "--device" && a != "--scene" && a != "--env" && a != "--width" && a != "--height" &&
+            a != "--vs-filament")
+            return badInput("passes: unknown option '" + a + "' (penumbra-bench passes --help)");
+        if (i + 1 >= argc) return badInput("passes: " + a + " needs a value");
+        const std::string value = argv[++i];
+        if (a == "--frames") {
+            o.frames = parseCount(value);
+            o.framesGiven = true;
+            if (o.frames == 0 || o.frames > 1000)
+                return badInput("passes: --frames: expected 1..1000, got '" + value + "'");
+        } else if (a == "--width" || a == "--height") {
+            uint32_t& side = a == "--width" ? o.width : o.height;
+            side = parseCount(value);
+            if (side == 0 || side > penumbra::RenderSettings::kMaxDimension)
+                return badInput("passes: " + a + ": expected 1.." +
+                                std::to_string(penumbra::RenderSettings::kMaxDimension) + ", got '" + value + "'");
+        } else if (value.empty()) {
+            return badInput("passes: " + a + ": expected a " + (a == "--device" ? "device name or index" : "path"));
+        } else if (a == "--device") {
+            o.device = value;
+        } else if (a == "--scene") {
+            o.scene = value;
+        } else if (a == "--env") {
+            o.env = value;
+        } else {
+            o.vsFilament = value;
+        }
+    }
+    if ((o.width == 0) != (o.height == 0)) return badInput("passes: --width and --height go together");
+    return {};
 }
 
 // A bench's result as the exit code: 0, 2 for bad input (with its message), 1 otherwise.
@@ -246,10 +293,7 @@ int main(int argc, char** argv) {
     if (argc == 3 && std::strcmp(argv[1], "load") == 0) return exitCode(penumbra::bench::runLoadBench(argv[2]));
     if (argc >= 2 && std::strcmp(argv[1], "passes") == 0) {
         penumbra::bench::PassesBenchOptions o;
-        if (!parseFrameOptions(argc, argv, o.frames, o.device, nullptr)) {
-            usage();
-            return 2;
-        }
+        if (auto parsed = parsePassesOptions(argc, argv, o); !parsed) return exitCode(parsed);
         return exitCode(penumbra::bench::runPassesBench(o));
     }
     if (argc >= 2 && std::strcmp(argv[1], "pt") == 0) {

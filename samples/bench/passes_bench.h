@@ -1,7 +1,13 @@
-// penumbra-bench passes: what a frame of the demo scene costs in raster quality, per pass on
-// the GPU (timestamp queries) and as CPU wall clock, at 640x360 and 1280x720, one sample per
-// pixel; the fastest of several frames of one PreparedScene, the display image read back (an
-// interactive frame); the one-time scene preparation is shown apart.
+// penumbra-bench passes: what a raster-quality frame costs, per pass on the GPU (timestamp
+// queries) and as CPU wall clock, one sample per pixel; the fastest of several frames of one
+// PreparedScene, the display image read back (an interactive frame); the one-time scene
+// preparation is shown apart. By default the demo scene at 640x360 and 1280x720; --scene,
+// --env, --width and --height make it any glTF scene, environment and size.
+//
+// --vs-filament DIR: the same frame against Google Filament's, as scripts/filament-reference.sh
+// recorded it in DIR/filament.json (scene, environment, size, camera, tone mapping, frame
+// times): Penumbra's frame time, Filament's and their ratio, and the two images side by side
+// (DIR/penumbra_vs_filament.png) for a person to compare.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +19,12 @@ namespace penumbra::bench {
 
 struct PassesBenchOptions {
     uint32_t frames = 5;
+    bool framesGiven = false; // --vs-filament: else as many frames as Filament's run timed
     std::string device;
+    std::string scene;              // a glTF file; empty: the demo scene
+    std::string env;                // a lat-long map replacing the scene's environment; empty: the scene's
+    uint32_t width = 0, height = 0; // 0: 640x360 and 1280x720
+    std::string vsFilament;         // a folder written by scripts/filament-reference.sh
 };
 
 Result<void> runPassesBench(const PassesBenchOptions& o);
