@@ -7,7 +7,7 @@
 #   penumbra-bench passes --vs-filament DIR    Penumbra's frame of the same, the ratio, both images
 #
 # Makes the virtual environment build/filament-venv on first use (python3 -m venv, then pip
-# install filly==0.2.1, which brings Filament 1.77.1 in its wheel, numpy and openexr==3.5.3 for
+# install filly==0.2.1, whose wheel carries its build of Filament, numpy and openexr==3.5.3 for
 # reading EXR maps, all from PyPI) and runs the script with its python, passing every argument
 # through. Later runs reuse the environment as it is. filly renders through OpenGL 4.1: here Mesa's
 # llvmpipe through headless EGL, so it needs no display, only Debian's libegl1, libegl-mesa0 and

@@ -5,7 +5,8 @@ Penumbra's raster quality renders it, and times the frames: the counterpart of
 provides build/filament-venv (filly 0.2.1, numpy, OpenEXR's Python bindings).
 
   scripts/filament-reference.sh --scene FILE.gltf|.glb --env FILE.exr|.hdr [--width 1280]
-      [--height 720] [--frames 20] [--tonemap linear|agx|pbr_neutral] [--out DIR]
+      [--height 720] [--frames 20] [--env-intensity 1] [--env-rotation 0]
+      [--tonemap linear|agx|pbr_neutral] [--out DIR]
 
 writes into DIR (default out/filament):
   filament.png   the last timed frame, 8-bit sRGB
@@ -25,6 +26,8 @@ What is matched to Penumbra's raster frame (docs/filament-comparison.md lists wh
     non-finite ones; Filament's panorama is Penumbra's turned 180 degrees about +y (its image
     centre looks toward +z, Penumbra's toward -z), so the columns are rolled by half the width,
     which is that rotation texel for texel; shown as the skybox, as Penumbra's raster does;
+    --env-intensity and --env-rotation as penumbra-render's (Filament's environment intensity
+    and rotation about +y, which turns the same way as Penumbra's: +90 degrees takes +z to +x);
   * exposure: radiance x 1, Penumbra's EV 0: environment intensity 1 and camera EV100
     log2(1 / 1.2), Filament's exposure being 1 / (1.2 2^EV100);
   * tone mapping: linear (a clamp to [0, 1], Penumbra's none) by default; agx and pbr_neutral
@@ -55,8 +58,8 @@ import numpy as np
 
 PROG = "filament-reference.sh"
 FILLY_VERSION = "0.2.1"
-# filly 0.2.1's wheel carries Filament 1.77.1 (filly's API reference names that release).
-FILAMENT_VERSION = "1.77.1"
+# filly 0.2.1's wheel carries its own build of Filament and names no Filament release in its
+# metadata or binary, so none is claimed here.
 TONEMAPS = {"linear": "none", "agx": "agx", "pbr_neutral": "pbr-neutral"}  # filly -> Penumbra
 
 
@@ -361,11 +364,18 @@ def main() -> int:
     ap.add_argument("--width", type=positive("--width", 8192), default=1280)
     ap.add_argument("--height", type=positive("--height", 8192), default=720)
     ap.add_argument("--frames", type=positive("--frames", 10000), default=20, help="timed frames after the first")
+    ap.add_argument("--env-intensity", type=float, default=1.0, help="scales the environment (default 1)")
+    ap.add_argument("--env-rotation", type=float, default=0.0,
+                    help="turns the environment about +y, degrees, counter-clockwise seen from above (default 0)")
     ap.add_argument("--tonemap", choices=sorted(TONEMAPS), default="linear")
     ap.add_argument("--out", default="out/filament", help="output folder (made if missing)")
     a = ap.parse_args()
 
     scene_path, env_path, out = Path(a.scene), Path(a.env), Path(a.out)
+    if not (math.isfinite(a.env_intensity) and 0.0 <= a.env_intensity <= 1e6):
+        raise InputError(f"--env-intensity {a.env_intensity}: expected 0..1e6")
+    if not (math.isfinite(a.env_rotation) and -3600.0 <= a.env_rotation <= 3600.0):
+        raise InputError(f"--env-rotation {a.env_rotation}: expected -3600..3600 degrees")
     for flag, p in (("--scene", scene_path), ("--env", env_path)):
         if not p.is_file():
             raise InputError(f"{flag} {p}: no such file")
@@ -400,7 +410,8 @@ def main() -> int:
         scene.environment = renderer.create_environment(np.ascontiguousarray(np.roll(env, env.shape[1] // 2, axis=1)))
         env_ms = 1000 * (time.perf_counter() - t0)
         scene.environment_visible = True
-        scene.environment_intensity = 1.0
+        scene.environment_intensity = a.env_intensity
+        scene.environment_rotation_deg = a.env_rotation
         scene.tone_mapping = a.tonemap
         scene.encoding = "srgb"
         scene.antialiasing = "none"
@@ -437,18 +448,20 @@ def main() -> int:
     report = {
         "renderer": "Filament (filly)",
         "filly_version": filly.__version__,
-        "filament_version": FILAMENT_VERSION,
+        "filament_version": "built into filly 0.2.1's wheel (release not stated)",
         "gl": gl.strip(),
         "scene": str(scene_path.resolve()),
         "environment": str(env_path.resolve()),
         "environment_format": env_format,
         "environment_size": [env.shape[1], env.shape[0]],
         "environment_texels_zeroed": {"non_finite": non_finite, "negative": negative},
+        "environment_intensity": a.env_intensity,
+        "environment_rotation_degrees": a.env_rotation,
         "width": a.width,
         "height": a.height,
         "tone_mapping": a.tonemap,
         "penumbra_tonemap": TONEMAPS[a.tonemap],
-        "exposure": "radiance x 1 (environment intensity 1, camera EV100 log2(1/1.2))",
+        "exposure": "radiance x 1 (camera EV100 log2(1/1.2)), times the environment intensity",
         "camera": camera,
         "frames": a.frames,
         "median_ms": float(np.median(frames)),
@@ -463,9 +476,9 @@ def main() -> int:
         "machine": {"cpus": os.cpu_count(), "load_average": list(os.getloadavg())},
     }
     (out / "filament.json").write_text(json.dumps(report, indent=2) + "\n")
-    print(f"{PROG}: Filament {FILAMENT_VERSION} (filly {filly.__version__}) on {gl.strip() or 'OpenGL'}")
-    print(f"  {scene_path} under {env_path}, {a.width}x{a.height}, camera: {camera['source']}, "
-          f"tone mapping {a.tonemap}")
+    print(f"{PROG}: Filament (filly {filly.__version__}) on {gl.strip() or 'OpenGL'}")
+    print(f"  {scene_path} under {env_path} (intensity {a.env_intensity:g}, rotation {a.env_rotation:g} degrees), "
+          f"{a.width}x{a.height}, camera: {camera['source']}, tone mapping {a.tonemap}")
     print(f"  first frame {first_ms:.1f} ms; {a.frames} frames after it: median {report['median_ms']:.1f} ms, "
           f"fastest {report['min_ms']:.1f} ms (render + readback)")
     print(f"  load {load_ms:.0f} ms, environment filtering {env_ms:.0f} ms; "

@@ -141,21 +141,23 @@ Result<void> compareWithFilament(const PassesBenchOptions& o) {
     auto jr = readJson(jsonPath);
     PENUMBRA_TRY(jr);
     const nlohmann::json& j = *jr;
-    std::string sceneFile, envFile, tonemapName, filamentVersion, fillyVersion, gl, cameraSource;
+    std::string sceneFile, envFile, tonemapName, fillyVersion, gl, cameraSource;
     uint32_t width = 0, height = 0, filamentFrames = 0;
     double filamentMedian = 0.0, filamentMin = 0.0;
+    float envIntensity = 1.0f, envRotation = 0.0f;
     fs::path imagePath;
     Camera cam;
     try {
         sceneFile = j.at("scene").get<std::string>();
         envFile = j.at("environment").get<std::string>();
+        envIntensity = j.value("environment_intensity", 1.0f);
+        envRotation = j.value("environment_rotation_degrees", 0.0f);
         width = j.at("width").get<uint32_t>();
         height = j.at("height").get<uint32_t>();
         tonemapName = j.at("penumbra_tonemap").get<std::string>();
         filamentMedian = j.at("median_ms").get<double>();
         filamentMin = j.at("min_ms").get<double>();
         filamentFrames = j.at("frames").get<uint32_t>();
-        filamentVersion = j.value("filament_version", std::string("?"));
         fillyVersion = j.value("filly_version", std::string("?"));
         gl = j.value("gl", std::string());
         imagePath = dir / j.at("image").get<std::string>();
@@ -197,6 +199,9 @@ Result<void> compareWithFilament(const PassesBenchOptions& o) {
 
     auto scene = loadBenchScene(sceneFile, envFile);
     PENUMBRA_TRY(scene);
+    scene->environment.intensity = envIntensity;
+    scene->environment.rotationDegrees = envRotation;
+    PENUMBRA_TRY(validateEnvironment(scene->environment));
     const double camDiff = cameraDifference(cam, scene->cameras.at(0));
     auto renderer = Renderer::create({false, o.device});
     PENUMBRA_TRY(renderer);
@@ -213,8 +218,10 @@ Result<void> compareWithFilament(const PassesBenchOptions& o) {
     const uint32_t frames = o.framesGiven ? o.frames : std::clamp(filamentFrames, 1u, 1000u);
     std::printf("penumbra-bench passes --vs-filament %s: device %s (%s)\n", dir.c_str(),
                 renderer->device().name.c_str(), renderer->device().driver.c_str());
-    std::printf("  %s, %ux%u, raster quality, 1 sample per pixel, tone mapping %s, EV 0\n",
-                describe(sceneFile, envFile).c_str(), width, height, tonemapName.c_str());
+    std::printf("  %s (intensity %g, rotation %g degrees), %ux%u, raster quality, 1 sample per pixel, tone mapping "
+                "%s, EV 0\n",
+                describe(sceneFile, envFile).c_str(), double(envIntensity), double(envRotation), width, height,
+                tonemapName.c_str());
     std::printf("  camera: %s, as Filament's; %s\n", cameraSource.c_str(),
                 camDiff < 1e-4 ? "the same as Penumbra's own camera 0 of the scene"
                                : ("differs from Penumbra's own camera 0 of the scene by " + std::to_string(camDiff) +
@@ -239,10 +246,10 @@ Result<void> compareWithFilament(const PassesBenchOptions& o) {
                 warm->wallMs, frames, ourMedian, fastest.wallMs);
     std::printf("  the fastest frame, per pass:\n");
     printPassTable(fastest.timings);
-    std::printf("Filament %s (filly %s%s%s): %u frames after the first: median %.1f ms, fastest %.1f ms (wall clock "
+    std::printf("Filament (filly %s%s%s): %u frames after the first: median %.1f ms, fastest %.1f ms (wall clock "
                 "of render() + read(): submission, passes, readback of the 8-bit image), from %s\n",
-                filamentVersion.c_str(), fillyVersion.c_str(), gl.empty() ? "" : ", ", gl.c_str(), filamentFrames,
-                filamentMedian, filamentMin, jsonPath.c_str());
+                fillyVersion.c_str(), gl.empty() ? "" : "; ", gl.c_str(), filamentFrames, filamentMedian, filamentMin,
+                jsonPath.c_str());
     const double ratioMedian = ourMedian / filamentMedian, ratioMin = fastest.wallMs / filamentMin;
     std::printf("\nRatio Penumbra / Filament: median %.2f, fastest %.2f (above 1: Penumbra is slower). Load average "
                 "now %s; when Filament ran %s.\n",
@@ -262,6 +269,8 @@ Result<void> compareWithFilament(const PassesBenchOptions& o) {
 
     nlohmann::json report = {{"scene", sceneFile},
                              {"environment", envFile},
+                             {"environment_intensity", envIntensity},
+                             {"environment_rotation_degrees", envRotation},
                              {"width", width},
                              {"height", height},
                              {"tonemap", tonemapName},
