@@ -37,16 +37,17 @@ constexpr Subcommand kSubcommands[] = {
             "    BVH build and traversal rates against Embree 3 on the same cores\n"},
     {"load", "penumbra-bench load FILE.gltf|.glb\n"
              "    load, world triangles, BVH build and GPU layout: times and peak memory\n"},
-    {"passes", "penumbra-bench passes [--scene FILE.gltf|.glb] [--env FILE.exr|.hdr] [--width W --height H] "
-               "[--frames 5] [--vs-filament DIR] [--device NAME|INDEX]\n"
-               "    a raster-quality frame, GPU time per pass and wall clock: the demo scene at 640x360 and "
-               "1280x720,\n"
-               "    or --scene (its camera 0) under --env (in place of the scene's environment) at --width x "
-               "--height\n"
-               "    --vs-filament DIR: the scene, environment, size, camera and tone mapping that\n"
-               "    scripts/filament-reference.sh recorded in DIR/filament.json; prints Penumbra's and Filament's\n"
-               "    frame times and their ratio, writes DIR/penumbra_vs_filament.png (Penumbra left, Filament "
-               "right)\n"},
+    {"passes",
+     "penumbra-bench passes [--scene FILE.gltf|.glb] [--env FILE.exr|.hdr] [--width W --height H] "
+     "[--frames 5] [--vs-filament DIR] [--device NAME|INDEX]\n"
+     "    a raster-quality frame, GPU time per pass and wall clock: the demo scene at 640x360 and "
+     "1280x720,\n"
+     "    or --scene (its camera 0) under --env (in place of the scene's environment) at --width x "
+     "--height\n"
+     "    --vs-filament DIR: the scene, environment, size, camera and tone mapping that\n"
+     "    scripts/filament-reference.sh recorded in DIR/filament.json, with Filament's lobe (ggx-correlated,\n"
+     "    energy compensation); prints Penumbra's and Filament's frame times and their ratio, writes\n"
+     "    DIR/penumbra_vs_filament.png (Penumbra left, Filament right)\n"},
     {"pt", "penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n"
            "    path tracing: both path kernels' frame times, the kernel table, time to relMSE 1e-2\n"},
     {"accuracy", "penumbra-bench accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] "

@@ -215,13 +215,17 @@ Result<void> compareWithFilament(const PassesBenchOptions& o) {
     s.readBackRadiance = false; // an interactive frame: the display image only
     s.view = cam;               // exactly Filament's view (the same as the scene's camera 0, checked below)
     s.tonemap = *tonemap;
+    // Filament's lobe: the height-correlated Smith term and multiple-scattering compensation,
+    // both of which Penumbra has as options (its default is glTF's separable Smith, uncompensated).
+    s.brdf = BrdfModel::GgxCorrelated;
+    s.energyCompensation = true;
     const uint32_t frames = o.framesGiven ? o.frames : std::clamp(filamentFrames, 1u, 1000u);
     std::printf("penumbra-bench passes --vs-filament %s: device %s (%s)\n", dir.c_str(),
                 renderer->device().name.c_str(), renderer->device().driver.c_str());
     std::printf("  %s (intensity %g, rotation %g degrees), %ux%u, raster quality, 1 sample per pixel, tone mapping "
-                "%s, EV 0\n",
+                "%s, EV 0, --brdf %s with energy compensation (as Filament's lobe)\n",
                 describe(sceneFile, envFile).c_str(), double(envIntensity), double(envRotation), width, height,
-                tonemapName.c_str());
+                tonemapName.c_str(), std::string(toString(s.brdf)).c_str());
     std::printf("  camera: %s, as Filament's; %s\n", cameraSource.c_str(),
                 camDiff < 1e-4 ? "the same as Penumbra's own camera 0 of the scene"
                                : ("differs from Penumbra's own camera 0 of the scene by " + std::to_string(camDiff) +
@@ -274,6 +278,8 @@ Result<void> compareWithFilament(const PassesBenchOptions& o) {
                              {"width", width},
                              {"height", height},
                              {"tonemap", tonemapName},
+                             {"brdf", std::string(toString(s.brdf))},
+                             {"energy_compensation", s.energyCompensation},
                              {"device", renderer->device().name},
                              {"driver", renderer->device().driver},
                              {"frames", frames},
