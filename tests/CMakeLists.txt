@@ -103,6 +103,17 @@ if(TARGET penumbra-bench)
   set_tests_properties(bench.accuracy-short PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 600)
 endif()
 
+# penumbra-bench passes: its one-line errors, --scene with --env at one size, and --vs-filament
+# against a stand-in for scripts/filament-reference.sh's folder (no Filament needed).
+if(TARGET penumbra-bench)
+  foreach(case bad-flag bad-size width-alone missing-scene missing-env no-filament-dir scene vs-filament)
+    add_test(NAME bench.passes.${case}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_passes_test.sh $<TARGET_FILE:penumbra-bench>
+              $<TARGET_FILE:penumbra-render> ${case} ${PENUMBRA_TEST_OUTPUT_DIR}/cli)
+    set_tests_properties(bench.passes.${case} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 120)
+  endforeach()
+endif()
+
 # penumbra-viewer under Xvfb (xvfb-run): its screenshots against penumbra-render's images,
 # a resize and bad files dropped mid-run, a bad flag.
 if(TARGET penumbra-viewer)
