@@ -343,27 +343,35 @@ def captured_stdout():
             lines += f.read().decode("utf-8", "replace").splitlines()
 
 
-def positive(name, hi):
+def positive(hi):
     def parse(s):
         try:
             v = int(s)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name}: expected a whole number, got '{s}'")
+            raise argparse.ArgumentTypeError(f"expected a whole number, got '{s}'")
         if not 1 <= v <= hi:
-            raise argparse.ArgumentTypeError(f"{name}: expected 1..{hi}, got {v}")
+            raise argparse.ArgumentTypeError(f"expected 1..{hi}, got {v}")
         return v
 
     return parse
 
 
+class Parser(argparse.ArgumentParser):
+    """A bad flag is one line (and exit 2), as penumbra-bench's are."""
+
+    def error(self, message):
+        print(f"{PROG}: error: {message} ({PROG} --help)", file=sys.stderr)
+        sys.exit(2)
+
+
 def main() -> int:
-    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0],
+    ap = Parser(prog=PROG, description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", required=True, help="a glTF 2.0 scene, .gltf or .glb")
     ap.add_argument("--env", required=True, help="a lat-long environment, .exr or Radiance .hdr, 2:1")
-    ap.add_argument("--width", type=positive("--width", 8192), default=1280)
-    ap.add_argument("--height", type=positive("--height", 8192), default=720)
-    ap.add_argument("--frames", type=positive("--frames", 10000), default=20, help="timed frames after the first")
+    ap.add_argument("--width", type=positive(8192), default=1280)
+    ap.add_argument("--height", type=positive(8192), default=720)
+    ap.add_argument("--frames", type=positive(10000), default=20, help="timed frames after the first")
     ap.add_argument("--env-intensity", type=float, default=1.0, help="scales the environment (default 1)")
     ap.add_argument("--env-rotation", type=float, default=0.0,
                     help="turns the environment about +y, degrees, counter-clockwise seen from above (default 0)")
