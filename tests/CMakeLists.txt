@@ -63,6 +63,10 @@ penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/te
               render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
               render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp)
 
+# The product scene (tests/data/product): loads as a normal-mapped, 2048-texel asset and renders
+# validation-clean. Its own binary: it only reads the scene and renders one small frame.
+penumbra_test(penumbra_product_scene_tests GPU SOURCES render/product_scene_test.cpp)
+
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene env-map env-damaged env-hdr env-hdr-damaged env-conflict env-bad-color help version
              progress quiet cancel list-devices stats exr
@@ -97,6 +101,17 @@ if(TARGET penumbra-bench)
   add_test(NAME bench.accuracy-short
     COMMAND penumbra-bench accuracy --short --check --out ${PENUMBRA_TEST_OUTPUT_DIR}/accuracy-short)
   set_tests_properties(bench.accuracy-short PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 600)
+endif()
+
+# penumbra-bench passes: its one-line errors, --scene with --env at one size, and --vs-filament
+# against a stand-in for scripts/filament-reference.sh's folder (no Filament needed).
+if(TARGET penumbra-bench)
+  foreach(case bad-flag bad-size width-alone missing-scene missing-env no-filament-dir scene vs-filament)
+    add_test(NAME bench.passes.${case}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_passes_test.sh $<TARGET_FILE:penumbra-bench>
+              $<TARGET_FILE:penumbra-render> ${case} ${PENUMBRA_TEST_OUTPUT_DIR}/cli)
+    set_tests_properties(bench.passes.${case} PROPERTIES ENVIRONMENT "${PENUMBRA_TEST_ENV}" TIMEOUT 120)
+  endforeach()
 endif()
 
 # penumbra-viewer under Xvfb (xvfb-run): its screenshots against penumbra-render's images,
