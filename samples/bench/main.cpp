@@ -39,7 +39,7 @@ constexpr Subcommand kSubcommands[] = {
              "    load, world triangles, BVH build and GPU layout: times and peak memory\n"},
     {"passes",
      "penumbra-bench passes [--scene FILE.gltf|.glb] [--env FILE.exr|.hdr] [--width W --height H] "
-     "[--frames 5] [--vs-filament DIR] [--device NAME|INDEX]\n"
+     "[--frames 5] [--vs-filament DIR] [--callgrind] [--device NAME|INDEX]\n"
      "    a raster-quality frame, GPU time per pass and wall clock: the demo scene at 640x360 and "
      "1280x720,\n"
      "    or --scene (its camera 0) under --env (in place of the scene's environment) at --width x "
@@ -47,7 +47,9 @@ constexpr Subcommand kSubcommands[] = {
      "    --vs-filament DIR: the scene, environment, size, camera and tone mapping that\n"
      "    scripts/filament-reference.sh recorded in DIR/filament.json, with Filament's lobe (ggx-correlated,\n"
      "    energy compensation); prints Penumbra's and Filament's frame times and their ratio, writes\n"
-     "    DIR/penumbra_vs_filament.png (Penumbra left, Filament right)\n"},
+     "    DIR/penumbra_vs_filament.png (Penumbra left, Filament right)\n"
+     "    --callgrind: one untimed frame per size, then callgrind's instrumentation on for the timed frames\n"
+     "    only; run under valgrind --tool=callgrind --instr-atstart=no for their instruction counts\n"},
     {"pt", "penumbra-bench pt [--frames 3] [--no-converge] [--device NAME|INDEX]\n"
            "    path tracing: both path kernels' frame times, the kernel table, time to relMSE 1e-2\n"},
     {"accuracy", "penumbra-bench accuracy [--scene FILE] [--out DIR] [--short] [--check] [--seeds N] "
@@ -170,6 +172,10 @@ penumbra::Result<void> parsePassesOptions(int argc, char** argv, penumbra::bench
     using penumbra::badInput;
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
+        if (a == "--callgrind") {
+            o.callgrind = true;
+            continue;
+        }
         if (a != "--frames" && a != "--device" && a != "--scene" && a != "--env" && a != "--width" && a != "--height" &&
             a != "--vs-filament")
             return badInput("passes: unknown option '" + a + "' (penumbra-bench passes --help)");

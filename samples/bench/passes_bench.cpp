@@ -1,6 +1,13 @@
 // penumbra-bench passes (see passes_bench.h).
 #include "passes_bench.h"
 
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define PENUMBRA_HAVE_CALLGRIND 1
+#else
+#define PENUMBRA_HAVE_CALLGRIND 0
+#endif
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -302,9 +309,24 @@ Result<void> compareWithFilament(const PassesBenchOptions& o) {
     return {};
 }
 
+// Callgrind's client requests (no-ops outside valgrind), where its header was found.
+void startInstrumentation() {
+#if PENUMBRA_HAVE_CALLGRIND
+    CALLGRIND_START_INSTRUMENTATION;
+#endif
+}
+
+void stopInstrumentation() {
+#if PENUMBRA_HAVE_CALLGRIND
+    CALLGRIND_STOP_INSTRUMENTATION;
+#endif
+}
+
 } // namespace
 
 Result<void> runPassesBench(const PassesBenchOptions& o) {
+    if (o.callgrind && !PENUMBRA_HAVE_CALLGRIND)
+        return badInput("passes: --callgrind: this build has no valgrind/callgrind.h (install valgrind and rebuild)");
     if (!o.vsFilament.empty()) return compareWithFilament(o);
     auto loaded = loadBenchScene(o.scene, o.env);
     PENUMBRA_TRY(loaded);
@@ -334,11 +356,17 @@ Result<void> runPassesBench(const PassesBenchOptions& o) {
         s.readBackRadiance = false; // an interactive frame: the display image only
         Frame best;
         best.wallMs = 1e30;
+        if (o.callgrind) { // pipelines compiled, targets made: the timed frames alone are counted
+            auto warm = timeFrame(*renderer, *scene, s, nullptr);
+            PENUMBRA_TRY(warm);
+            startInstrumentation();
+        }
         for (uint32_t f = 0; f < o.frames; ++f) {
             auto fr = timeFrame(*renderer, *scene, s, nullptr);
             PENUMBRA_TRY(fr);
             if (fr->wallMs < best.wallMs) best = *fr;
         }
+        if (o.callgrind) stopInstrumentation();
         std::printf("\n%ux%u: frame %.1f ms wall clock (record, submit, passes, wait: %.1f; readback %.1f)\n", size.w,
                     size.h, best.wallMs, best.timings.renderMs, best.timings.readbackMs);
         printPassTable(best.timings);

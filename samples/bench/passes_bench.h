@@ -25,6 +25,9 @@ struct PassesBenchOptions {
     std::string env;                // a lat-long map replacing the scene's environment; empty: the scene's
     uint32_t width = 0, height = 0; // 0: 640x360 and 1280x720
     std::string vsFilament;         // a folder written by scripts/filament-reference.sh
+    // Callgrind's instrumentation on for the timed frames only (after one untimed frame per
+    // size): instruction counts that do not depend on the machine's load.
+    bool callgrind = false;
 };
 
 Result<void> runPassesBench(const PassesBenchOptions& o);
