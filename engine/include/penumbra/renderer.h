@@ -7,6 +7,13 @@
 //
 // A host that owns its Vulkan device lends it instead (Renderer::createOnHostDevice) and
 // has frames written into its own images: penumbra/vulkan_host.h.
+//
+// A host that keeps two frames in flight submits and waits separately (Renderer::submit):
+//
+//   auto a = r->submit(prepared, settings);   // returns once the frame is on the device
+//   ...                                       // the host's own work for the next frame
+//   auto b = r->submit(prepared, next);       // recorded while the device runs `a`
+//   auto outA = r->wait(*a);                  // what render() would have returned for `a`
 #pragma once
 
 #include <cstdint>
@@ -26,6 +33,7 @@ namespace penumbra {
 
 struct HostDevice; // penumbra/vulkan_host.h
 struct HostImage;
+struct HostSemaphore;
 
 struct RendererCreateInfo {
     // Enable VK_LAYER_KHRONOS_validation with synchronization validation. Also enabled by
@@ -117,10 +125,22 @@ using ProgressCallback = std::function<bool(const RenderProgress&)>;
 
 class Renderer;
 
+// A frame submitted with Renderer::submit, to wait for with Renderer::wait (once) or to
+// poll with Renderer::ready. A plain value: copying it names the same frame.
+struct FrameTicket {
+    uint64_t frame = 0;    // 1, 2, ... in submission order per Renderer; 0: no frame
+    uint64_t timeline = 0; // the value of the Renderer's timeline semaphore that the frame's last
+                           // command buffer signals (a host's device waits on it:
+                           // penumbra::frameCompletion in penumbra/vulkan_host.h)
+    uint64_t renderer = 0; // which Renderer submitted it (unique in the process)
+};
+
 // A scene uploaded to a renderer's device once, to be rendered many times: the frames of an
 // interactive viewer, a benchmark's repeats. It keeps what rendering needs of the Scene (its
 // cameras and environment, the lighting cubes made from it), so the Scene may change or go
-// away afterwards; it must not outlive the Renderer that prepared it.
+// away afterwards; it must not outlive the Renderer that prepared it. Destroying it (or moving
+// another into it) while frames of it are in flight waits until the device has finished them;
+// their tickets stay valid and wait() still returns their output.
 class PreparedScene {
 public:
     PreparedScene(PreparedScene&&) noexcept;
@@ -138,9 +158,32 @@ private:
 };
 
 // Renders Scenes with RenderSettings on one device, its own or a host's. Move-only; not
-// thread-safe: one thread at a time calls it.
+// thread-safe: one thread at a time calls it (every call below, submit, wait and ready too).
+//
+// Frames in flight (submit, then wait):
+// - At most kMaxFramesInFlight (2) frames are in flight: submitted and not yet waited for.
+//   Another submit, or a render(), is then refused with a BadInput error before any work (a
+//   HostImage's semaphores untouched); wait for one first.
+// - The device runs frames in submission order. A frame that accumulates goes on from the
+//   frame submitted before it, finished or not: submit(1 spp), submit(2 spp), submit(3 spp)
+//   give the bits render() gives for 1, 2 and 3, and the last one those of one frame of 6.
+//   Frames may be waited for in any order.
+// - While a frame is in flight the caller may change or destroy everything it passed to
+//   submit (the RenderSettings and its camera, the ProgressCallback, the HostImage struct),
+//   render and submit other frames, and destroy the PreparedScene (its destructor waits for
+//   the device). A HostImage's Vulkan objects (image, view, semaphores) must live, and the
+//   host must leave the image alone, until the frame's signal semaphores are signalled.
+// - A frame whose settings need new targets or scene data (another size, environment
+//   intensity or rotation, BVH quality, skybox size) first waits for the device to finish the
+//   frames in flight that use the old ones, as does a frame after one with wavefront kernel
+//   statistics (which live in shared state); such a submit returns later, nothing else changes.
+// - A progress callback hears of samples as they finish, so submit with one returns once the
+//   frame's samples are done on the device (only the resolve is then still in flight).
+// - Destroying the Renderer waits for every frame in flight; their outputs are dropped.
 class Renderer {
 public:
+    static constexpr uint32_t kMaxFramesInFlight = 2;
+
     // Penumbra creates and owns its instance and device.
     static Result<Renderer> create(const RendererCreateInfo& info);
     // On the host's device (penumbra/vulkan_host.h): an Unsupported error names every
@@ -166,6 +209,22 @@ public:
     Result<RenderOutput> render(const PreparedScene& scene, const RenderSettings& settings, const HostImage& target,
                                 const ProgressCallback& progress = {});
 
+    // render(scene, settings[, target]) is submit, then wait: submit checks the input (the same
+    // errors), records the frame and submits it, and returns without waiting for the device.
+    Result<FrameTicket> submit(const PreparedScene& scene, const RenderSettings& settings,
+                               const ProgressCallback& progress = {});
+    Result<FrameTicket> submit(const PreparedScene& scene, const RenderSettings& settings, const HostImage& target,
+                               const ProgressCallback& progress = {});
+    // Waits until the device has finished the frame, then reads it back: the output render()
+    // would have given. Each ticket is waited for once; a ticket waited for before, never
+    // submitted or of another Renderer gives a BadInput error (nothing else changes). A device
+    // failure gives the RenderFailure render() would have, and ends the frame.
+    Result<RenderOutput> wait(const FrameTicket& frame);
+    // True when wait(frame) returns without blocking: the device has finished the frame, or the
+    // ticket is not one in flight (wait says why), or the device is lost.
+    bool ready(const FrameTicket& frame) const;
+    uint32_t framesInFlight() const; // submitted and not waited for
+
     const DeviceReport& device() const;
     bool validationEnabled() const; // false on a lent device: its messages are the host's
     // Validation messages (warnings and errors) seen since creation.
@@ -175,6 +234,7 @@ public:
     struct Impl;
 
 private:
+    friend HostSemaphore frameCompletion(const Renderer& renderer, const FrameTicket& frame);
     explicit Renderer(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> m_impl;
 };

@@ -1,6 +1,7 @@
 // Embedding Penumbra in a host that owns the Vulkan device (README "Embedding Penumbra").
 // The only public header that speaks Vulkan: the handles here are the host's own, lent to
-// Penumbra; none of Penumbra's handles come back.
+// Penumbra; the one of Penumbra's that comes back is its timeline semaphore, for the host's
+// submissions to wait on (frameCompletion).
 //
 //   // 1. Create the device with what Penumbra needs (besides the host's own wishes):
 //   penumbra::HostFeatures need = penumbra::hostRequirements();
@@ -15,6 +16,11 @@
 //   target.wait = {{acquired, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
 //   target.signal = {{rendered, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
 //   auto out = renderer->render(prepared, settings, target);
+//   // or, with the next frame recorded while the device runs this one (Renderer::submit):
+//   auto ticket = renderer->submit(prepared, settings, target);
+//   penumbra::HostSemaphore done = penumbra::frameCompletion(*renderer, *ticket); // wait on it, or on `rendered`
+//   ...
+//   auto out = renderer->wait(*ticket); // once the host needs the RenderOutput (or the slot)
 //
 // Rules of the road:
 // - Penumbra submits on the lent queue from the thread that calls it: the host must not use
@@ -22,8 +28,11 @@
 // - Everything Penumbra made is destroyed with the Renderer (and its PreparedScenes), before
 //   the host destroys its device; the host's objects are never destroyed by Penumbra.
 // - A render call returns when its GPU work has finished: by then the signal semaphores are
-//   signalled and the image is in its final layout. Validation messages of a lent device go to
-//   the host's own messenger (Renderer::validationEnabled() is false).
+//   signalled and the image is in its final layout. A submit returns once the work is
+//   submitted: the semaphores are signalled when the device gets there, and the image, its view
+//   and the semaphores must live until then (Renderer::ready, wait, or the host's own wait on a
+//   signal semaphore or on frameCompletion say when). Validation messages of a lent device go
+//   to the host's own messenger (Renderer::validationEnabled() is false).
 // - A render that returns an error has waited for and signalled none of the semaphores when
 //   the error is about its input (BadInput: settings, target, camera), which is checked before
 //   any work; a binary wait semaphore is then still signalled, and the host consumes it (the
@@ -40,6 +49,9 @@
 #include <vulkan/vulkan.h>
 
 namespace penumbra {
+
+class Renderer; // penumbra/renderer.h
+struct FrameTicket;
 
 // The device features Penumbra uses (all core in Vulkan 1.2 and 1.3).
 struct HostFeatureSet {
@@ -107,5 +119,13 @@ struct HostImage {
     std::vector<HostSemaphore> wait;   // waited for before the image is written
     std::vector<HostSemaphore> signal; // signalled once it is written and transitioned
 };
+
+// A submitted frame's completion as a semaphore the host's own submissions may wait on:
+// Penumbra's timeline semaphore at FrameTicket::timeline, with ALL_COMMANDS as the waiting
+// stages (narrow them as the host's work allows). The device signals it when it has finished
+// every command of the frame, the transition into HostImage::newLayout included. The host only
+// waits on it (never signals or destroys it), and not after the Renderer is destroyed. A ticket
+// of another Renderer, or none, gives a null semaphore.
+HostSemaphore frameCompletion(const Renderer& renderer, const FrameTicket& frame);
 
 } // namespace penumbra

@@ -66,8 +66,8 @@ Result<void> FrameSubmission::report(uint32_t done, uint32_t total) const {
     return {};
 }
 
-Result<void> FrameSubmission::finish(const std::function<void(vk::Recorder&)>& record,
-                                     std::span<const HostSemaphore> waits, std::span<const HostSemaphore> signals) {
+Result<uint64_t> FrameSubmission::finish(const std::function<void(vk::Recorder&)>& record,
+                                         std::span<const HostSemaphore> waits, std::span<const HostSemaphore> signals) {
     vk::TimestampQueries* timer = nullptr;
     auto cmd = beginBatch(timer);
     PENUMBRA_TRY(cmd);
@@ -75,11 +75,13 @@ Result<void> FrameSubmission::finish(const std::function<void(vk::Recorder&)>& r
         vk::Recorder rec(m_device.ctx, *cmd, timer);
         record(rec);
     }
-    auto value = m_device.submitter.submit(*cmd, waits, signals);
-    PENUMBRA_TRY(value);
-    PENUMBRA_TRY(m_device.submitter.wait(*value));
-    for (vk::TimestampQueries& pool : m_pools)
-        PENUMBRA_TRY(pool.drain(m_timings)); // everything has finished
+    return m_device.submitter.submit(*cmd, waits, signals);
+}
+
+Result<void> FrameSubmission::complete(RenderDevice& device, Pools& pools, FrameTimings& timings, uint64_t value) {
+    PENUMBRA_TRY(device.submitter.wait(value));
+    for (vk::TimestampQueries& pool : pools)
+        PENUMBRA_TRY(pool.drain(timings)); // everything has finished
     return {};
 }
 

@@ -1,7 +1,9 @@
 // How a frame's commands reach the device: its samples about kSamplesPerSubmit to a command
-// buffer (which bounds one command buffer's length), at most two in flight, each with its own
-// timestamp pool; then one last command buffer (the resolve) that the frame waits for. Every
-// pass's GPU time lands in the frame's FrameTimings.
+// buffer (which bounds one command buffer's length), at most two of the frame's in flight,
+// each with its own timestamp pool; then one last command buffer (the resolve), whose
+// timeline value complete() waits for. Every pass's GPU time lands in the frame's
+// FrameTimings. A frame in flight owns its Pools: the renderer keeps one pair per frame in
+// flight.
 #pragma once
 
 #include <array>
@@ -41,9 +43,12 @@ public:
     Result<void> samples(uint32_t first, uint32_t count, uint32_t step,
                          const std::function<void(vk::Recorder&, uint32_t, uint32_t)>& perSamples);
     // Records `record` in one more command buffer, submitted after `waits` and signalling
-    // `signals` too; returns when the device has finished it (and so every sample before).
-    Result<void> finish(const std::function<void(vk::Recorder&)>& record, std::span<const HostSemaphore> waits = {},
-                        std::span<const HostSemaphore> signals = {});
+    // `signals` too; returns its timeline value once it is submitted (complete() waits).
+    Result<uint64_t> finish(const std::function<void(vk::Recorder&)>& record, std::span<const HostSemaphore> waits = {},
+                            std::span<const HostSemaphore> signals = {});
+    // Waits for `value` (finish()'s: the device has then finished every command buffer of the
+    // frame), then adds the GPU times of the frame's pools to `timings`.
+    static Result<void> complete(RenderDevice& device, Pools& pools, FrameTimings& timings, uint64_t value);
 
 private:
     static constexpr double kReportMs = 250.0; // about how often the progress callback hears

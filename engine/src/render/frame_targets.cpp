@@ -23,39 +23,12 @@ Result<FrameTargets> createTargets(RenderDevice& device, uint32_t w, uint32_t h,
                     vk::Image::create(
                         d, device.alloc,
                         {w, h, displayFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}));
-    const VkDeviceSize floatBytes = VkDeviceSize(w) * h * 16, byteBytes = VkDeviceSize(w) * h * 4;
-    struct BufferSpec {
-        vk::Buffer* buffer;
-        VkDeviceSize size;
-        VkBufferUsageFlags usage;
-        vk::MemoryUsage memory;
-    };
+    const VkDeviceSize floatBytes = VkDeviceSize(w) * h * 16;
     const VkBufferUsageFlags accum = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
-    const BufferSpec buffers[] = {
-        {&t.mean, floatBytes, accum, vk::MemoryUsage::GpuOnly},
-        {&t.pathCounters, floatBytes, accum, vk::MemoryUsage::GpuOnly},
-        {&t.pathCountersReadback, floatBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
-        {&t.m2, floatBytes, accum, vk::MemoryUsage::GpuOnly},
-        {&t.displayReadback, byteBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback},
-    };
-    for (const BufferSpec& spec : buffers)
-        PENUMBRA_ASSIGN(*spec.buffer, vk::Buffer::create(d, device.alloc, spec.size, spec.usage, spec.memory));
+    for (vk::Buffer* buffer : {&t.mean, &t.pathCounters, &t.m2})
+        PENUMBRA_ASSIGN(*buffer, vk::Buffer::create(d, device.alloc, floatBytes, accum, vk::MemoryUsage::GpuOnly));
     PENUMBRA_ASSIGN(t.exposure, ExposureTargets::create(d, device.alloc, w * h));
     return t;
-}
-
-// The host-visible copies a frame's settings ask for, made the first time a frame of these
-// targets needs them (so asking for them later keeps the accumulation going).
-Result<void> addReadbacks(RenderDevice& device, FrameTargets& t, const RenderSettings& s) {
-    std::vector<vk::Buffer*> wanted;
-    if (s.readBackRadiance && !t.meanReadback.handle()) wanted.insert(wanted.end(), {&t.meanReadback, &t.m2Readback});
-    if (s.readBackGBuffer && !t.gbufferReadback[0].handle())
-        for (vk::Buffer& b : t.gbufferReadback)
-            wanted.push_back(&b);
-    for (vk::Buffer* buffer : wanted)
-        PENUMBRA_ASSIGN(*buffer, vk::Buffer::create(device.ctx.device(), device.alloc, t.mean.size(),
-                                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback));
-    return {};
 }
 
 } // namespace
@@ -69,7 +42,8 @@ Result<const WavefrontTargets*> FrameTargets::wavefrontTargets(RenderDevice& dev
                                                                uint32_t shadowSlots, uint32_t keys) {
     if (!wavefront || wavefront->capacity != capacity || wavefront->shadowSlots != shadowSlots ||
         wavefront->keys != keys) {
-        wavefront.reset(); // free the old ones first
+        if (wavefront) PENUMBRA_TRY(device.submitter.waitIdle()); // a frame in flight may use them
+        wavefront.reset();                                        // free the old ones first
         PENUMBRA_ASSIGN(wavefront, WavefrontTargets::create(device, capacity, shadowSlots, keys));
     }
     return &*wavefront;
@@ -94,13 +68,38 @@ Result<void> checkTargetLimits(const vk::Context& ctx, const RenderSettings& s) 
 
 Result<FrameTargets*> TargetCache::get(RenderDevice& device, const RenderSettings& s, VkFormat displayFormat) {
     if (!m_targets || m_targets->width != s.width || m_targets->height != s.height || m_format != displayFormat) {
-        m_targets.reset(); // free the old ones first
+        if (m_targets) PENUMBRA_TRY(device.submitter.waitIdle()); // a frame in flight may use them
+        m_targets.reset();                                        // free the old ones first
         m_accumulated.reset();
         PENUMBRA_ASSIGN(m_targets, createTargets(device, s.width, s.height, displayFormat));
         m_format = displayFormat;
     }
-    PENUMBRA_TRY(addReadbacks(device, *m_targets, s));
     return &*m_targets;
+}
+
+Result<void> FrameReadbacks::prepare(RenderDevice& device, const RenderSettings& s, bool hostImage) {
+    if (width != s.width || height != s.height) *this = FrameReadbacks{};
+    width = s.width, height = s.height;
+    const VkDeviceSize floatBytes = VkDeviceSize(s.width) * s.height * 16;
+    struct Wanted {
+        vk::Buffer* buffer;
+        VkDeviceSize bytes;
+    };
+    std::vector<Wanted> wanted;
+    const auto want = [&](vk::Buffer& b, VkDeviceSize bytes, bool needed) {
+        if (needed && !b.handle()) wanted.push_back({&b, bytes});
+    };
+    want(display, VkDeviceSize(s.width) * s.height * 4, !hostImage);
+    want(pathCounters, floatBytes, s.quality != Quality::Raster);
+    want(mean, floatBytes, s.readBackRadiance);
+    want(m2, floatBytes, s.readBackRadiance);
+    for (vk::Buffer& b : gbuffer)
+        want(b, floatBytes, s.readBackGBuffer);
+    want(exposure, sizeof(gpu::ExposureGpu), metersExposure(s));
+    for (const Wanted& w : wanted)
+        PENUMBRA_ASSIGN(*w.buffer, vk::Buffer::create(device.ctx.device(), device.alloc, w.bytes,
+                                                      VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback));
+    return {};
 }
 
 RenderSettings TargetCache::keyOf(const RenderSettings& s, const Camera& camera, float focus) {
@@ -127,19 +126,19 @@ void TargetCache::finished(uint64_t scene, const RenderSettings& s, const Camera
     if (s.accumulate) m_accumulated = Accumulated{scene, keyOf(s, camera, focus), samples};
 }
 
-void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const vk::Buffer& radiance, const RenderSettings& s,
-                     bool hostImage) {
+void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const FrameReadbacks& r, const vk::Buffer& radiance,
+                     const RenderSettings& s, bool hostImage) {
     std::vector<vk::Use> copies;
     const auto copy = [&](const vk::Buffer& from, const vk::Buffer& to) {
         rec.copy(from, to);
         copies.push_back(vk::Use::of(to, vk::use::kHostRead));
     };
     if (s.readBackRadiance) {
-        copy(radiance, t.meanReadback);
-        copy(t.m2, t.m2Readback);
+        copy(radiance, r.mean);
+        copy(t.m2, r.m2);
     }
-    if (s.quality != Quality::Raster) copy(t.pathCounters, t.pathCountersReadback);
-    if (metersExposure(s)) copy(t.exposure.result, t.exposure.readback);
+    if (s.quality != Quality::Raster) copy(t.pathCounters, r.pathCounters);
+    if (metersExposure(s)) copy(t.exposure.result, r.exposure);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {s.width, s.height, 1};
@@ -147,29 +146,29 @@ void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const vk::Buffer&
         rec.copy(from, to, std::span(&region, 1));
         copies.push_back(vk::Use::of(to, vk::use::kHostRead));
     };
-    if (!hostImage) copyImage(t.display, t.displayReadback);
+    if (!hostImage) copyImage(t.display, r.display);
     if (s.readBackGBuffer)
         for (size_t i = 0; i < gpu::kGBufferAttachments; ++i)
-            copyImage(t.gbuffer.channels[i], t.gbufferReadback[i]);
+            copyImage(t.gbuffer.channels[i], r.gbuffer[i]);
     rec.require(copies);
 }
 
-void unpackReadbacks(const FrameTargets& t, const RenderSettings& s, bool hostImage, RenderOutput& out) {
+void unpackReadbacks(const FrameReadbacks& r, const RenderSettings& s, bool hostImage, RenderOutput& out) {
     if (!hostImage) {
         out.display = Image8(s.width, s.height);
-        std::memcpy(out.display.pixels.data(), t.displayReadback.mapped(), out.display.pixels.size());
+        std::memcpy(out.display.pixels.data(), r.display.mapped(), out.display.pixels.size());
     }
     if (s.readBackRadiance) {
         out.mean = ImageF(s.width, s.height);
         out.variance = ImageF(s.width, s.height);
-        std::memcpy(out.mean.pixels.data(), t.meanReadback.mapped(), out.mean.pixels.size() * sizeof(float));
-        const float* m2 = static_cast<const float*>(t.m2Readback.mapped());
+        std::memcpy(out.mean.pixels.data(), r.mean.mapped(), out.mean.pixels.size() * sizeof(float));
+        const float* m2 = static_cast<const float*>(r.m2.mapped());
         const float toVariance = out.spp > 1 ? 1.0f / float(out.spp - 1) : 0.0f; // unbiased sample variance
         for (size_t i = 0; i < out.variance.pixels.size(); ++i)
             out.variance.pixels[i] = std::max(m2[i], 0.0f) * toVariance;
     }
     if (s.quality != Quality::Raster) {
-        const auto* c = static_cast<const gpu::PathCountersGpu*>(t.pathCountersReadback.mapped());
+        const auto* c = static_cast<const gpu::PathCountersGpu*>(r.pathCounters.mapped());
         PathStats& p = out.paths;
         p.paths = uint64_t(s.width) * s.height * out.spp;
         for (size_t i = 0; i < size_t(s.width) * s.height; ++i) {
@@ -183,7 +182,7 @@ void unpackReadbacks(const FrameTargets& t, const RenderSettings& s, bool hostIm
     if (!isDataView(s.debugView)) out.exposure.ev = s.exposure;
     if (metersExposure(s)) {
         gpu::ExposureGpu e{};
-        std::memcpy(&e, t.exposure.readback.mapped(), sizeof(e));
+        std::memcpy(&e, r.exposure.mapped(), sizeof(e));
         out.exposure.metered = true;
         out.exposure.meteredEv = e.ev;
         out.exposure.logAverage = e.logAverage;
@@ -195,7 +194,7 @@ void unpackReadbacks(const FrameTargets& t, const RenderSettings& s, bool hostIm
         static_assert(std::size(channels) == gpu::kGBufferAttachments);
         for (size_t i = 0; i < gpu::kGBufferAttachments; ++i) {
             *channels[i] = ImageU32(s.width, s.height);
-            std::memcpy(channels[i]->pixels.data(), t.gbufferReadback[i].mapped(), channels[i]->pixels.size() * 4);
+            std::memcpy(channels[i]->pixels.data(), r.gbuffer[i].mapped(), channels[i]->pixels.size() * 4);
         }
     }
 }

@@ -1,7 +1,10 @@
 // What one frame writes, kept for the next frame of the same size and display format (an
 // interactive viewer's): the G-buffer, the running mean and M2, the path counters, the
-// display image, the host-visible copies a frame asks for, the gather's buffers. TargetCache
-// also knows what the mean holds, so a frame of the same scene and settings goes on from it.
+// display image, the gather's buffers. TargetCache also knows what the mean holds, so a frame
+// of the same scene and settings goes on from it. Frames in flight share these: the device
+// runs them in submission order and the recorder's barriers order each frame's uses after the
+// last frame's. Only the host-visible copies (FrameReadbacks) are per frame in flight, as the
+// host reads one frame's while the device writes the next one's.
 #pragma once
 
 #include <array>
@@ -21,20 +24,18 @@ namespace penumbra::render {
 
 struct FrameTargets {
     GBuffer gbuffer;
-    vk::Image display;       // Penumbra's own (a host's image replaces it)
-    vk::Buffer mean, m2;     // one vec4 per pixel each
-    vk::Buffer pathCounters; // gpu::PathCountersGpu per pixel (path tracing)
-    vk::Buffer displayReadback, pathCountersReadback;
-    vk::Buffer meanReadback, m2Readback;                              // RenderSettings::readBackRadiance
-    std::array<vk::Buffer, gpu::kGBufferAttachments> gbufferReadback; // RenderSettings::readBackGBuffer
-    ExposureTargets exposure;                                         // metered exposure (and what encode binds)
-    std::optional<DofTargets> dof;                                    // DepthOfField::Gather
-    std::optional<WavefrontTargets> wavefront;                        // path tracing
+    vk::Image display;                         // Penumbra's own (a host's image replaces it)
+    vk::Buffer mean, m2;                       // one vec4 per pixel each
+    vk::Buffer pathCounters;                   // gpu::PathCountersGpu per pixel (path tracing)
+    ExposureTargets exposure;                  // metered exposure (and what encode binds)
+    std::optional<DofTargets> dof;             // DepthOfField::Gather
+    std::optional<WavefrontTargets> wavefront; // path tracing
     uint32_t width = 0, height = 0;
 
     // The gather's buffers, made the first time a frame of these targets needs them.
     Result<const DofTargets*> gatherTargets(RenderDevice& device);
-    // The wavefront's path state for this shape (made anew when it changes).
+    // The wavefront's path state for this shape (made anew when it changes, once the device
+    // has finished the frames in flight that use the old one).
     Result<const WavefrontTargets*> wavefrontTargets(RenderDevice& device, uint32_t capacity, uint32_t shadowSlots,
                                                      uint32_t keys);
 };
@@ -42,17 +43,34 @@ struct FrameTargets {
 // What the device can bind for these settings' targets, checked before anything is allocated.
 Result<void> checkTargetLimits(const vk::Context& ctx, const RenderSettings& s);
 
+// The host-visible copies of one frame: one set per frame in flight, so the host reads a
+// finished frame's while the device writes the next frame's.
+struct FrameReadbacks {
+    vk::Buffer display;                                       // unless a host's image took the frame
+    vk::Buffer pathCounters;                                  // path tracing
+    vk::Buffer mean, m2;                                      // RenderSettings::readBackRadiance
+    std::array<vk::Buffer, gpu::kGBufferAttachments> gbuffer; // RenderSettings::readBackGBuffer
+    vk::Buffer exposure;                                      // metered exposure
+    uint32_t width = 0, height = 0;
+
+    // Makes the copies a frame of `s` needs that are not made yet (all anew at another size).
+    // Only while no frame in flight uses them.
+    Result<void> prepare(RenderDevice& device, const RenderSettings& s, bool hostImage);
+};
+
 class TargetCache {
 public:
     // The targets for this frame: the last frame's when the size and display format are the
-    // same (else made anew, and the accumulation starts again), with the readbacks `s` asks for.
+    // same (else made anew, once the device has finished the frames in flight that use the old
+    // ones, and the accumulation starts again).
     Result<FrameTargets*> get(RenderDevice& device, const RenderSettings& s, VkFormat displayFormat);
     // The sample this frame starts at: the samples the mean holds when it was made from the
     // same scene with the same settings (all but spp and what is read back), camera and focus
     // distance (`focus`, resolved: focusAt and the focus distance it gives are the same lens);
     // else 0.
     uint32_t firstSample(uint64_t scene, const RenderSettings& s, const Camera& camera, float focus) const;
-    // After a frame that finished: what the mean holds now (when `s` accumulates).
+    // After a frame was submitted: what the mean holds once it has finished (when `s`
+    // accumulates); the next frame's samples run after it on the device.
     void finished(uint64_t scene, const RenderSettings& s, const Camera& camera, float focus, uint32_t samples);
     // Before a frame: until it has finished, the mean holds nothing to go on from.
     void startFrame() { m_accumulated.reset(); }
@@ -74,14 +92,14 @@ private:
     std::optional<Accumulated> m_accumulated;
 };
 
-// The copies to the host a frame's settings ask for: the display image (unless a host's image
+// The copies into `r` a frame's settings ask for: the display image (unless a host's image
 // took it), `radiance` (the mean, or the gather's image) and M2, the path counters, the
 // G-buffer, the metered exposure; then makes them visible to the host.
-void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const vk::Buffer& radiance, const RenderSettings& s,
-                     bool hostImage);
+void recordReadbacks(vk::Recorder& rec, const FrameTargets& t, const FrameReadbacks& r, const vk::Buffer& radiance,
+                     const RenderSettings& s, bool hostImage);
 
-// The frame's results into `out`, from the host-visible copies: the display image (unless a
+// The frame's results into `out`, from its host-visible copies: the display image (unless a
 // host's image took it), mean and variance, the path counters, the G-buffer, the exposure.
-void unpackReadbacks(const FrameTargets& t, const RenderSettings& s, bool hostImage, RenderOutput& out);
+void unpackReadbacks(const FrameReadbacks& r, const RenderSettings& s, bool hostImage, RenderOutput& out);
 
 } // namespace penumbra::render

@@ -9,10 +9,13 @@
 // copies to the host.
 // Each pass declares what it reads and writes (render/passes/), and the frame recorder places
 // the barriers (vk/recorder.h). SceneResources builds what a frame's effects need; TargetCache
-// keeps the targets and what their mean has accumulated; FrameSubmission submits.
+// keeps the targets and what their mean has accumulated; FrameSubmission submits. A frame is
+// submitted into one of kMaxFramesInFlight slots (its timestamp pools, its host-visible copies,
+// what wait() needs to finish its RenderOutput); render() is submit, then wait.
 #include "penumbra/renderer.h"
 #include "penumbra/vulkan_host.h"
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <functional>
@@ -65,15 +68,55 @@ struct PreparedScene::Impl {
     uint64_t serial = 0; // unique per renderer: what progressive accumulation continues
     render::SceneResources scene;
     double prepareMs = 0.0;
+    // The renderer's submitter and the timeline value of the last frame of this scene: its
+    // resources outlive that frame's work on the device.
+    vk::Submitter* submitter = nullptr;
+    uint64_t lastUse = 0;
+
+    void waitForFrames() const {
+        if (submitter && lastUse) (void)submitter->wait(lastUse); // a lost device answers at once
+    }
 };
 
 PreparedScene::PreparedScene(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
 PreparedScene::PreparedScene(PreparedScene&&) noexcept = default;
-PreparedScene& PreparedScene::operator=(PreparedScene&&) noexcept = default;
-PreparedScene::~PreparedScene() = default;
+PreparedScene& PreparedScene::operator=(PreparedScene&& o) noexcept {
+    if (this != &o) {
+        if (m_impl) m_impl->waitForFrames();
+        m_impl = std::move(o.m_impl);
+    }
+    return *this;
+}
+PreparedScene::~PreparedScene() {
+    if (m_impl) m_impl->waitForFrames();
+}
 double PreparedScene::prepareMs() const {
     return m_impl->prepareMs;
 }
+
+using KernelStatsReader = std::function<std::vector<render::WavefrontKernelStats>()>;
+
+// One frame in flight, or a free place for one (frame == 0).
+struct FrameSlot {
+    render::FrameSubmission::Pools timers; // one timestamp pool per command buffer of the frame in flight
+    render::FrameReadbacks readbacks;
+    uint64_t frame = 0;    // FrameTicket::frame
+    uint64_t timeline = 0; // FrameTicket::timeline
+    RenderSettings settings;
+    bool hostImage = false;
+    RenderOutput out; // what was known at submit: filled in by wait()
+    // The wavefront's kernel statistics, read from its (shared) state once the frame finished.
+    KernelStatsReader kernelStats;
+
+    void release() {
+        frame = timeline = 0;
+        out = {};
+        kernelStats = nullptr;
+    }
+};
+
+// Tickets name their renderer: one of another is refused, not mistaken for one of this one's.
+std::atomic<uint64_t> g_nextRenderer{1};
 
 struct Renderer::Impl {
     // Declaration order is destruction order reversed: the context goes last.
@@ -84,12 +127,14 @@ struct Renderer::Impl {
     render::TextureSetLayout textureLayout;
     render::StandIns standIns; // bound where a pipeline reads nothing
     std::optional<render::PassCache> passes;
-    render::FrameSubmission::Pools timers; // one timestamp pool per command buffer in flight
+    std::array<FrameSlot, Renderer::kMaxFramesInFlight> frameSlots;
     render::TargetCache targets;
-    // The wavefront's kernel statistics of the frame being rendered, read once it finished.
-    std::function<std::vector<render::WavefrontKernelStats>()> kernelStats;
+    // The wavefront's kernel statistics of the frame being recorded (moved to its slot).
+    KernelStatsReader kernelStats;
     DeviceReport report;
     uint64_t nextSceneSerial = 1;
+    uint64_t nextFrame = 1;
+    uint64_t id = g_nextRenderer.fetch_add(1);
 
     // Penumbra's submissions finish before anything they use is destroyed (a render that
     // failed half-way may leave some in flight); the host's device is not waited for.
@@ -101,8 +146,25 @@ struct Renderer::Impl {
     Result<void> usable() const;
     Result<void> check(const RenderSettings& s, size_t cameraCount, const HostImage* host = nullptr) const;
     Result<PreparedScene::Impl> prepare(const Scene& scene);
-    Result<RenderOutput> render(PreparedScene::Impl& prepared, const RenderSettings& s, const HostImage* host,
-                                const ProgressCallback& progress);
+    Result<FrameTicket> submit(PreparedScene::Impl& prepared, const RenderSettings& s, const HostImage* host,
+                               const ProgressCallback& progress);
+    Result<RenderOutput> wait(const FrameTicket& ticket);
+    // The slot of this ticket's frame in flight, or the error that says why there is none.
+    Result<FrameSlot*> slotOf(const FrameTicket& ticket);
+    const FrameSlot* findSlot(const FrameTicket& ticket) const;
+    uint32_t inFlight() const;
+    // Reads the kernel statistics of the frames in flight that have them, once the device has
+    // finished those frames: before the wavefront state they live in is written again.
+    Result<void> settleKernelStats();
+    // After a failure: what the targets' SyncStates say was recorded may never have run, so the
+    // next frame makes them anew, once the device is idle (the frames in flight that read the
+    // wavefront state get their statistics first).
+    void dropTargets() {
+        if (submitter.waitIdle()) (void)settleKernelStats();
+        for (FrameSlot& slot : frameSlots)
+            slot.kernelStats = nullptr;
+        targets.drop();
+    }
 
     // One frame of `s` from `camera`, its effects decided.
     struct Frame {
@@ -119,9 +181,20 @@ struct Renderer::Impl {
     }
     Result<void> rasterSamples(render::FrameSubmission& submission, const Frame& frame, uint32_t first);
     Result<void> tracedSamples(render::FrameSubmission& submission, const Frame& frame, uint32_t first);
-    Result<void> resolve(render::FrameSubmission& submission, const Frame& frame, uint32_t samples,
-                         const HostImage* host);
+    Result<uint64_t> resolve(render::FrameSubmission& submission, const Frame& frame, uint32_t samples,
+                             const HostImage* host, const render::FrameReadbacks& readbacks);
 };
+
+namespace {
+
+std::vector<KernelStats> kernelStatsOf(const KernelStatsReader& read) {
+    std::vector<KernelStats> out;
+    for (const render::WavefrontKernelStats& k : read())
+        out.push_back({k.name, k.shade ? render::shadeKeyName(k.shadeBits) : "", k.dispatches, k.items, k.lanes});
+    return out;
+}
+
+} // namespace
 
 // The settings, against the device and a scene with `cameraCount` cameras.
 Result<void> Renderer::Impl::check(const RenderSettings& s, size_t cameraCount, const HostImage* host) const {
@@ -143,16 +216,71 @@ Result<PreparedScene::Impl> Renderer::Impl::prepare(const Scene& scene) {
     PENUMBRA_ASSIGN(p.scene, render::SceneResources::prepare(*device, textureLayout, standIns, scene));
     p.prepareMs = msSince(t0);
     p.serial = nextSceneSerial++;
+    p.submitter = &submitter;
     return p;
 }
 
-Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const RenderSettings& s,
-                                            const HostImage* host, const ProgressCallback& progress) {
+uint32_t Renderer::Impl::inFlight() const {
+    uint32_t n = 0;
+    for (const FrameSlot& slot : frameSlots)
+        n += slot.frame != 0;
+    return n;
+}
+
+const FrameSlot* Renderer::Impl::findSlot(const FrameTicket& ticket) const {
+    if (ticket.renderer != id || ticket.frame == 0) return nullptr;
+    for (const FrameSlot& slot : frameSlots)
+        if (slot.frame == ticket.frame) return &slot;
+    return nullptr;
+}
+
+Result<FrameSlot*> Renderer::Impl::slotOf(const FrameTicket& ticket) {
+    if (const FrameSlot* slot = findSlot(ticket)) return const_cast<FrameSlot*>(slot);
+    const std::string frame = "frame ticket " + std::to_string(ticket.frame);
+    if (ticket.frame == 0 && ticket.renderer == 0)
+        return badInput("an empty frame ticket: no frame was submitted with it");
+    if (ticket.renderer != id) return badInput(frame + " is another renderer's");
+    if (ticket.frame >= nextFrame) return badInput(frame + " was never submitted");
+    return badInput(frame + " was waited for already (each frame is waited for once)");
+}
+
+Result<void> Renderer::Impl::settleKernelStats() {
+    for (FrameSlot& slot : frameSlots)
+        if (slot.frame && slot.kernelStats) {
+            PENUMBRA_TRY(submitter.wait(slot.timeline));
+            slot.out.paths.kernels = kernelStatsOf(slot.kernelStats);
+            slot.kernelStats = nullptr;
+        }
+    return {};
+}
+
+Result<FrameTicket> Renderer::Impl::submit(PreparedScene::Impl& prepared, const RenderSettings& s,
+                                           const HostImage* host, const ProgressCallback& progress) {
     const auto callStart = Clock::now();
     render::SceneResources& scene = prepared.scene;
     PENUMBRA_TRY(check(s, scene.cameras().size(), host));
+    FrameSlot* slot = nullptr;
+    for (FrameSlot& candidate : frameSlots)
+        if (!slot && candidate.frame == 0) slot = &candidate;
+    if (!slot) {
+        std::string frames;
+        for (const FrameSlot& busy : frameSlots)
+            frames += (frames.empty() ? "" : ", ") + std::to_string(busy.frame);
+        return badInput(std::to_string(frameSlots.size()) +
+                        " frames are in flight already (the most there may be; frames " + frames +
+                        "): wait for one before submitting another");
+    }
+    PENUMBRA_TRY(settleKernelStats());
     const Camera& camera = s.view ? *s.view : scene.cameras()[s.camera];
-    RenderOutput out;
+    RenderOutput& out = slot->out;
+    out = {};
+    // Whatever fails below leaves the slot free.
+    struct Release {
+        FrameSlot* slot;
+        ~Release() {
+            if (slot) slot->release();
+        }
+    } release{slot};
     PENUMBRA_ASSIGN(out.focusDistance, precompute::focusDistance(scene.world(), camera, s));
     out.features = features::decideFeatures(scene.traits(), s, camera, ctx->deviceInfo().kind == vk::DeviceKind::Cpu);
 
@@ -164,35 +292,61 @@ Result<RenderOutput> Renderer::Impl::render(PreparedScene::Impl& prepared, const
     t0 = Clock::now();
     render::FrameTargets* t = nullptr;
     PENUMBRA_ASSIGN(t, targets.get(*device, s, host ? host->format : render::displayFormatFor(s)));
+    PENUMBRA_TRY(slot->readbacks.prepare(*device, s, host != nullptr));
     const uint32_t first = targets.firstSample(prepared.serial, s, camera, out.focusDistance); // progressive: go on
     targets.startFrame();
     kernelStats = nullptr;
     out.spp = first + s.spp;
     const Frame frame{scene, s, camera, out.features, precompute::lensCamera(camera, s, out.focusDistance), *t};
-    render::FrameSubmission submission(*device, timers, out.timings, &progress, callStart);
+    render::FrameSubmission submission(*device, slot->timers, out.timings, &progress, callStart);
     Result<void> recorded = s.quality == Quality::Raster ? rasterSamples(submission, frame, first)
                                                          : tracedSamples(submission, frame, first);
-    if (recorded) recorded = resolve(submission, frame, out.spp, host);
-    if (!recorded) {
-        // What the targets' SyncStates say was recorded may never have run: make them anew.
-        (void)submitter.waitIdle();
+    Result<uint64_t> submitted =
+        recorded ? resolve(submission, frame, out.spp, host, slot->readbacks) : Result<uint64_t>(recorded.error());
+    if (!submitted) {
+        // Frames in flight before this one keep their own copies and finish as they would.
         kernelStats = nullptr;
-        targets.drop();
-        return recorded.error();
+        dropTargets();
+        return submitted.error();
     }
-    out.timings.renderMs = msSince(t0);
+    // The device runs the next frame's samples after this one's: it goes on from here.
     targets.finished(prepared.serial, s, camera, out.focusDistance, out.spp);
+    prepared.lastUse = *submitted;
+    out.timings.renderMs = msSince(t0); // wait() adds the time it waits for the device
+    release.slot = nullptr;
+    slot->frame = nextFrame++;
+    slot->timeline = *submitted;
+    slot->settings = s;
+    slot->settings.view.reset(); // what reading back needs; the camera may go
+    slot->hostImage = host != nullptr;
+    slot->kernelStats = std::move(kernelStats);
+    kernelStats = nullptr;
+    return FrameTicket{slot->frame, slot->timeline, id};
+}
 
-    t0 = Clock::now();
-    render::unpackReadbacks(*t, s, host != nullptr, out);
-    if (kernelStats) {
-        for (const render::WavefrontKernelStats& k : kernelStats())
-            out.paths.kernels.push_back(
-                {k.name, k.shade ? render::shadeKeyName(k.shadeBits) : "", k.dispatches, k.items, k.lanes});
-        kernelStats = nullptr;
+Result<RenderOutput> Renderer::Impl::wait(const FrameTicket& ticket) {
+    FrameSlot* slot = nullptr;
+    PENUMBRA_ASSIGN(slot, slotOf(ticket));
+    const std::string what = frameName(slot->settings) + (slot->hostImage ? " into the host's image" : "");
+    if (auto ok = usable(); !ok) {
+        slot->release();
+        return ok.error();
     }
+    auto t0 = Clock::now();
+    RenderOutput& out = slot->out;
+    if (auto done = render::FrameSubmission::complete(*device, slot->timers, out.timings, slot->timeline); !done) {
+        slot->release();
+        dropTargets(); // as after a failed submit
+        return during(what, done.error());
+    }
+    out.timings.renderMs += msSince(t0);
+    t0 = Clock::now();
+    render::unpackReadbacks(slot->readbacks, slot->settings, slot->hostImage, out);
+    if (slot->kernelStats) out.paths.kernels = kernelStatsOf(slot->kernelStats);
     out.timings.readbackMs = msSince(t0);
-    return out;
+    RenderOutput result = std::move(out);
+    slot->release();
+    return result;
 }
 
 // Per sample: the G-buffer with the sample's jitter, then the deferred pass shades it into the
@@ -270,8 +424,8 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
 
 // The gather (when its effect is on), the metering (automatic or meter exposure), the encode into Penumbra's display
 // image or the host's, the copies to the host. `samples`: how many the mean (and the path counters) hold.
-Result<void> Renderer::Impl::resolve(render::FrameSubmission& submission, const Frame& frame, uint32_t samples,
-                                     const HostImage* host) {
+Result<uint64_t> Renderer::Impl::resolve(render::FrameSubmission& submission, const Frame& frame, uint32_t samples,
+                                         const HostImage* host, const render::FrameReadbacks& readbacks) {
     const auto& [scene, s, camera, f, lens, t] = frame;
     const VkFormat format = host ? host->format : t.display.desc().format;
     const render::EncodePass* encode = nullptr;
@@ -313,7 +467,7 @@ Result<void> Renderer::Impl::resolve(render::FrameSubmission& submission, const 
             if (host)
                 rec.require(vk::Use::external(host->image, VK_IMAGE_ASPECT_COLOR_BIT, hostState,
                                               {host->nextStages, host->nextAccess, host->newLayout}));
-            render::recordReadbacks(rec, t, *radiance, s, host != nullptr);
+            render::recordReadbacks(rec, t, readbacks, *radiance, s, host != nullptr);
         },
         host ? std::span<const HostSemaphore>(host->wait) : std::span<const HostSemaphore>{}, signals);
 }
@@ -353,8 +507,10 @@ Result<Renderer> Renderer::Impl::onContext(std::unique_ptr<vk::Context> ctx) {
     PENUMBRA_ASSIGN(impl->textureLayout, render::TextureSetLayout::create(*impl->ctx));
     impl->passes.emplace(render::PassContext{*impl->ctx, impl->textureLayout.handle()});
     PENUMBRA_ASSIGN(impl->standIns, render::StandIns::create(*impl->device));
-    for (vk::TimestampQueries& timer : impl->timers)
-        PENUMBRA_ASSIGN(timer, vk::TimestampQueries::create(*impl->ctx, render::FrameSubmission::kTimestampsPerPool));
+    for (FrameSlot& slot : impl->frameSlots)
+        for (vk::TimestampQueries& timer : slot.timers)
+            PENUMBRA_ASSIGN(timer,
+                            vk::TimestampQueries::create(*impl->ctx, render::FrameSubmission::kTimestampsPerPool));
     impl->report = reportOf(impl->ctx->deviceIndex(), impl->ctx->deviceInfo());
     return Renderer(std::move(impl));
 }
@@ -390,9 +546,11 @@ Result<RenderOutput> Renderer::render(const Scene& scene, const RenderSettings& 
     PENUMBRA_TRY(m_impl->check(settings, scene.cameras.size())); // before the upload
     auto prepared = m_impl->prepare(scene);
     if (!prepared) return m_impl->during("preparing the scene", prepared.error());
-    auto out = m_impl->render(*prepared, settings, nullptr, progress);
-    if (!out) return m_impl->during(frameName(settings), out.error());
-    out->timings.uploadMs += prepared->prepareMs;
+    auto ticket = m_impl->submit(*prepared, settings, nullptr, progress);
+    if (!ticket) return m_impl->during(frameName(settings), ticket.error());
+    auto out = m_impl->wait(*ticket);
+    if (out) out->timings.uploadMs += prepared->prepareMs;
+    prepared->waitForFrames(); // a failed wait may leave work in flight
     return out;
 }
 
@@ -405,18 +563,50 @@ Result<PreparedScene> Renderer::prepare(const Scene& scene) {
 
 Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings,
                                       const ProgressCallback& progress) {
-    PENUMBRA_TRY(m_impl->usable());
-    auto out = m_impl->render(*scene.m_impl, settings, nullptr, progress);
-    if (!out) return m_impl->during(frameName(settings), out.error());
-    return out;
+    auto ticket = submit(scene, settings, progress);
+    PENUMBRA_TRY(ticket);
+    return wait(*ticket);
 }
 
 Result<RenderOutput> Renderer::render(const PreparedScene& scene, const RenderSettings& settings,
                                       const HostImage& target, const ProgressCallback& progress) {
+    auto ticket = submit(scene, settings, target, progress);
+    PENUMBRA_TRY(ticket);
+    return wait(*ticket);
+}
+
+Result<FrameTicket> Renderer::submit(const PreparedScene& scene, const RenderSettings& settings,
+                                     const ProgressCallback& progress) {
     PENUMBRA_TRY(m_impl->usable());
-    auto out = m_impl->render(*scene.m_impl, settings, &target, progress);
-    if (!out) return m_impl->during(frameName(settings) + " into the host's image", out.error());
-    return out;
+    auto ticket = m_impl->submit(*scene.m_impl, settings, nullptr, progress);
+    if (!ticket) return m_impl->during(frameName(settings), ticket.error());
+    return ticket;
+}
+
+Result<FrameTicket> Renderer::submit(const PreparedScene& scene, const RenderSettings& settings,
+                                     const HostImage& target, const ProgressCallback& progress) {
+    PENUMBRA_TRY(m_impl->usable());
+    auto ticket = m_impl->submit(*scene.m_impl, settings, &target, progress);
+    if (!ticket) return m_impl->during(frameName(settings) + " into the host's image", ticket.error());
+    return ticket;
+}
+
+Result<RenderOutput> Renderer::wait(const FrameTicket& frame) {
+    return m_impl->wait(frame);
+}
+
+bool Renderer::ready(const FrameTicket& frame) const {
+    const FrameSlot* slot = m_impl->findSlot(frame);
+    return !slot || m_impl->submitter.completedValue() >= slot->timeline || m_impl->ctx->lost();
+}
+
+uint32_t Renderer::framesInFlight() const {
+    return m_impl->inFlight();
+}
+
+HostSemaphore frameCompletion(const Renderer& renderer, const FrameTicket& frame) {
+    if (frame.renderer != renderer.m_impl->id || frame.frame == 0) return {VK_NULL_HANDLE, 0, VK_PIPELINE_STAGE_2_NONE};
+    return {renderer.m_impl->submitter.timeline(), frame.timeline, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT};
 }
 
 const DeviceReport& Renderer::device() const {

@@ -69,6 +69,7 @@ Result<void> SceneResources::applyEnvironment(RenderDevice& device, const Render
     if (s.environmentIntensity) env.intensity = *s.environmentIntensity;
     if (s.environmentRotation) env.rotationDegrees = *s.environmentRotation;
     if (env.intensity == m_environment.intensity && env.rotationDegrees == m_environment.rotationDegrees) return {};
+    PENUMBRA_TRY(device.submitter.waitIdle()); // frames in flight read what is replaced
     PENUMBRA_TRY(m_gpu.setEnvironment(device.ctx, device.alloc, device.submitter, env));
     m_environment = std::move(env);
     m_skybox = {}, m_skyboxFace = 0;
@@ -98,6 +99,7 @@ Result<void> SceneResources::buildSkybox(RenderDevice& device, const EnvCubePass
         envCube.record(rec, m_gpu.environment, m_gpu.environmentMap, *sky,
                        EnvCubePass::samplesFor(m_environment, face));
     }));
+    if (m_skyboxFace) PENUMBRA_TRY(device.submitter.waitIdle()); // frames in flight read the old cube
     m_skybox = std::move(*sky);
     m_skyboxFace = face;
     return {};
@@ -149,6 +151,7 @@ Result<void> SceneResources::buildTable(RenderDevice& device, vk::Buffer& buffer
 // The BVH over the world triangles at this quality (kept until a frame asks for another).
 Result<void> SceneResources::buildBvh(RenderDevice& device, BvhQuality quality) {
     if (m_bvh && m_bvhQuality == quality) return {};
+    if (m_bvh) PENUMBRA_TRY(device.submitter.waitIdle()); // frames in flight trace the old one
     m_bvh.reset();
     accel::BvhBuildOptions options;
     if (quality == BvhQuality::Fast) {

@@ -8,7 +8,8 @@
 //   Bvh                  the BVH over the world triangles, at the frame's build quality
 // Where a frame's pipelines bind something they never read, they bind the renderer's StandIns.
 // Everything here is ready for its readers when its own submission has finished, so a frame
-// that fails leaves a scene's resources as they were.
+// that fails leaves a scene's resources as they were. What frames still in flight on the
+// device read is replaced only once the device has finished them.
 #pragma once
 
 #include <cstdint>

@@ -44,7 +44,7 @@ Submitter::~Submitter() {
 
 uint64_t Submitter::completedValue() const {
     uint64_t v = 0;
-    vkGetSemaphoreCounterValue(m_ctx->device(), m_timeline, &v);
+    if (vkGetSemaphoreCounterValue(m_ctx->device(), m_timeline, &v) == VK_ERROR_DEVICE_LOST) m_ctx->markLost();
     return v;
 }
 

@@ -38,7 +38,8 @@ public:
     // submit(cmd), then wait for it: for uploads whose staging memory dies with the caller.
     Result<void> submitAndWait(VkCommandBuffer cmd);
     Result<void> waitIdle() { return wait(m_lastSubmitted); }
-    uint64_t completedValue() const;
+    uint64_t completedValue() const; // marks the context lost when the device says so
+    VkSemaphore timeline() const { return m_timeline; }
 
 private:
     struct Slot {
