@@ -61,7 +61,8 @@ penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/te
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
               render/path_trace_test.cpp render/wavefront_test.cpp render/progress_callback_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
               render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
-              render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp)
+              render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp
+              render/async_frames_test.cpp)
 
 foreach(case bad-out-dir negative-width unknown-option bad-extension bad-device bad-camera scene missing-scene
              corrupt-scene env-map env-damaged env-hdr env-hdr-damaged env-conflict env-bad-color help version

@@ -1,6 +1,7 @@
 // A host's device lent to Penumbra (penumbra/vulkan_host.h): requirements named when missing,
 // frames written into the host's image in its format and ordered by its semaphores, equal to
-// the frames of a Penumbra-owned device; and the view camera that a viewer moves.
+// the frames of a Penumbra-owned device, also with two frames in flight; and the view camera
+// that a viewer moves.
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -186,6 +187,73 @@ TEST_F(HostDeviceTest, TheRenderWaitsForAndSignalsTheHostsSemaphores) {
     }
     vkDestroySemaphore(d, ready, nullptr);
     vkDestroySemaphore(d, done, nullptr);
+    EXPECT_TRUE(test::noValidationMessagesSince(host->ctx->validationLog(), before));
+}
+
+// Two frames in flight into two host images (Renderer::submit): the host's own submission waits
+// on frameCompletion, Penumbra's timeline, on the device; then the images hold Penumbra's bits.
+TEST_F(HostDeviceTest, SubmittedFramesCompleteOnTheHostsQueue) {
+    auto host = test::ComputeDevice::create();
+    ASSERT_TRUE(host);
+    const size_t before = host->ctx->validationLog().count();
+    VkDevice d = host->ctx->device();
+    VkSemaphoreTypeCreateInfo type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
+    type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
+    VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &type};
+    VkSemaphore hostDone = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &hostDone), VK_SUCCESS);
+    {
+        auto lent = Renderer::createOnHostDevice(lend(*host->ctx));
+        ASSERT_TRUE(lent.ok()) << lent.error().message;
+        const Scene scene = makeDemoScene();
+        auto prepared = lent->prepare(scene);
+        ASSERT_TRUE(prepared.ok());
+        RenderSettings a = small(Quality::Raster), b = small(Quality::Raster);
+        b.seed = 11;
+        auto ownA = test::renderer().render(scene, a), ownB = test::renderer().render(scene, b);
+        ASSERT_TRUE(ownA.ok() && ownB.ok());
+        HostTarget ta = HostTarget::make(*host, a.width, a.height, VK_FORMAT_B8G8R8A8_SRGB);
+        HostTarget tb = HostTarget::make(*host, b.width, b.height, VK_FORMAT_R8G8B8A8_SRGB);
+        auto fa = lent->submit(*prepared, a, ta.target(a));
+        ASSERT_TRUE(fa.ok()) << fa.error().message;
+        auto fb = lent->submit(*prepared, b, tb.target(b));
+        ASSERT_TRUE(fb.ok()) << fb.error().message;
+
+        // The host's work after the second frame, ordered on the device by Penumbra's timeline.
+        const HostSemaphore done = frameCompletion(*lent, *fb);
+        ASSERT_NE(done.semaphore, VK_NULL_HANDLE);
+        EXPECT_EQ(done.value, fb->timeline);
+        VkSemaphoreSubmitInfo waitInfo{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+        waitInfo.semaphore = done.semaphore;
+        waitInfo.value = done.value;
+        waitInfo.stageMask = done.stages;
+        VkSemaphoreSubmitInfo signalInfo{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+        signalInfo.semaphore = hostDone;
+        signalInfo.value = 1;
+        signalInfo.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+        VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+        submit.waitSemaphoreInfoCount = 1;
+        submit.pWaitSemaphoreInfos = &waitInfo;
+        submit.signalSemaphoreInfoCount = 1;
+        submit.pSignalSemaphoreInfos = &signalInfo;
+        ASSERT_EQ(vkQueueSubmit2(host->ctx->queue(), 1, &submit, VK_NULL_HANDLE), VK_SUCCESS);
+        VkSemaphoreWaitInfo w{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
+        const uint64_t one = 1;
+        w.semaphoreCount = 1;
+        w.pSemaphores = &hostDone;
+        w.pValues = &one;
+        ASSERT_EQ(vkWaitSemaphores(d, &w, 60ull * 1000 * 1000 * 1000), VK_SUCCESS);
+        EXPECT_TRUE(lent->ready(*fa)); // the device finished both
+        EXPECT_TRUE(lent->ready(*fb));
+
+        EXPECT_EQ(ta.read(*host).pixels, ownA->display.pixels);
+        EXPECT_EQ(tb.read(*host).pixels, ownB->display.pixels);
+        auto outB = lent->wait(*fb), outA = lent->wait(*fa);
+        ASSERT_TRUE(outA.ok() && outB.ok());
+        EXPECT_TRUE(outA->display.pixels.empty());
+        EXPECT_EQ(outB->spp, b.spp);
+    }
+    vkDestroySemaphore(d, hostDone, nullptr);
     EXPECT_TRUE(test::noValidationMessagesSince(host->ctx->validationLog(), before));
 }
 
