@@ -2,7 +2,13 @@
 // when the window changed; acquire; Penumbra renders into the acquired image (waiting for the
 // acquire, signalling `rendered`); the overlay's render pass draws over it (or over black when
 // the frame could not be rendered), optionally after copying the image out for a screenshot;
-// present. One frame in flight: the overlay's fence is waited for before the next frame.
+// present. Two frames in flight in raster quality (--frames-in-flight): Penumbra's submit of
+// frame N+1 returns without waiting, so its recording, the panel and the events of N+1 run on
+// the CPU while the device renders frame N; frame N's output (the panel's figures, the metered
+// exposure) is waited for after N+1 is submitted. Each of the two frame slots has its own
+// command buffer, fence and semaphores, reused once its fence says the frame two back is done.
+// Slow frames, screenshots, a focus by pixel and the other qualities keep one frame in flight:
+// submitted, waited for, and the overlay's fence waited for before the next frame.
 #include "viewer.h"
 
 #define GLFW_INCLUDE_NONE
@@ -128,6 +134,8 @@ private:
     void handleDrops();
     void handleInput(double seconds);
     Result<void> frame(uint32_t index, bool screenshot, const std::string& screenshotPath);
+    bool retire();        // waits for the oldest frame in flight and takes its output; false: it failed
+    Result<void> drain(); // every frame's work finished and its output taken
     void adaptExposure();
     Result<void> writeScreenshot(const std::string& path, const RenderOutput& out);
     Result<void> resizeWindow(const std::string& size);
@@ -144,9 +152,26 @@ private:
     VkDescriptorPool m_imguiPool = VK_NULL_HANDLE;
     bool m_imguiGlfw = false;
     VkCommandPool m_pool = VK_NULL_HANDLE;
-    VkCommandBuffer m_cmd = VK_NULL_HANDLE;
-    VkFence m_fence = VK_NULL_HANDLE;
-    VkSemaphore m_acquired = VK_NULL_HANDLE, m_rendered = VK_NULL_HANDLE;
+    // What one frame in flight uses: the overlay's command buffer and fence (`submitted`: the
+    // fence is still to be waited for), the acquire's and Penumbra's semaphores.
+    struct FrameObjects {
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        VkFence fence = VK_NULL_HANDLE;
+        VkSemaphore acquired = VK_NULL_HANDLE, rendered = VK_NULL_HANDLE;
+        bool submitted = false;
+    };
+    std::array<FrameObjects, Renderer::kMaxFramesInFlight> m_frames;
+    uint32_t m_slot = 0; // m_frames' slot of the frame being made
+    Result<void> waitForSlot(FrameObjects& f);
+    // A frame Penumbra has been given and whose output is not taken yet.
+    struct Pending {
+        FrameTicket ticket;
+        double submitMs = 0.0; // Penumbra's submit call
+        bool focusAt = false;  // its settings focused by pixel: the distance it resolved stays
+        uint32_t spp = 0;
+    };
+    std::deque<Pending> m_pending;
+    double m_msPerSample = -1.0; // Penumbra's time per sample in the last frame (< 0: none yet)
     ReadbackBuffer m_readback;
     bool m_recreate = false;
 
@@ -180,6 +205,7 @@ private:
 
 App::~App() {
     if (m_device) vkDeviceWaitIdle(m_device->device());
+    m_pending.clear();  // their outputs go with the Renderer
     m_prepared.reset(); // Penumbra's objects before the device they live on
     m_renderer.reset();
     shutdownImGui();
@@ -189,9 +215,11 @@ App::~App() {
         VkDevice d = m_device->device();
         m_readback.release();
         if (m_imguiPool) vkDestroyDescriptorPool(d, m_imguiPool, nullptr);
-        if (m_fence) vkDestroyFence(d, m_fence, nullptr);
-        if (m_acquired) vkDestroySemaphore(d, m_acquired, nullptr);
-        if (m_rendered) vkDestroySemaphore(d, m_rendered, nullptr);
+        for (FrameObjects& f : m_frames) {
+            if (f.fence) vkDestroyFence(d, f.fence, nullptr);
+            if (f.acquired) vkDestroySemaphore(d, f.acquired, nullptr);
+            if (f.rendered) vkDestroySemaphore(d, f.rendered, nullptr);
+        }
         if (m_pool) vkDestroyCommandPool(d, m_pool, nullptr);
         m_swapchain.destroy();
     }
@@ -255,16 +283,18 @@ Result<void> App::createFrameObjects() {
     pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     pi.queueFamilyIndex = m_device->queueFamily();
     VIEWER_VK(vkCreateCommandPool(d, &pi, nullptr, &m_pool), "vkCreateCommandPool");
-    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    ai.commandPool = m_pool;
-    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ai.commandBufferCount = 1;
-    VIEWER_VK(vkAllocateCommandBuffers(d, &ai, &m_cmd), "vkAllocateCommandBuffers");
-    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VIEWER_VK(vkCreateFence(d, &fi, nullptr, &m_fence), "vkCreateFence");
-    VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    VIEWER_VK(vkCreateSemaphore(d, &si, nullptr, &m_acquired), "vkCreateSemaphore");
-    VIEWER_VK(vkCreateSemaphore(d, &si, nullptr, &m_rendered), "vkCreateSemaphore");
+    for (FrameObjects& f : m_frames) {
+        VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        ai.commandPool = m_pool;
+        ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        ai.commandBufferCount = 1;
+        VIEWER_VK(vkAllocateCommandBuffers(d, &ai, &f.cmd), "vkAllocateCommandBuffers");
+        VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        VIEWER_VK(vkCreateFence(d, &fi, nullptr, &f.fence), "vkCreateFence");
+        VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+        VIEWER_VK(vkCreateSemaphore(d, &si, nullptr, &f.acquired), "vkCreateSemaphore");
+        VIEWER_VK(vkCreateSemaphore(d, &si, nullptr, &f.rendered), "vkCreateSemaphore");
+    }
     const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16}};
     VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     dp.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
@@ -280,6 +310,7 @@ Result<void> App::createFrameObjects() {
 Result<void> App::recreateSwapchain() {
     int w = 0, h = 0;
     glfwGetFramebufferSize(m_window, &w, &h);
+    PENUMBRA_TRY(drain());
     vkDeviceWaitIdle(m_device->device());
     Swapchain::Options so;
     so.width = uint32_t(w), so.height = uint32_t(h);
@@ -315,18 +346,20 @@ Result<void> App::initImGui() {
     if (!ImGui_ImplVulkan_Init(&info, m_swapchain.loadPass()))
         return renderFailure("ImGui's Vulkan backend did not start");
     m_imguiFormat = m_swapchain.format();
-    // The font atlas, uploaded once.
+    // The font atlas, uploaded once (the frames are drained: the first slot is free).
+    FrameObjects& f = m_frames[0];
+    PENUMBRA_TRY(waitForSlot(f));
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VIEWER_VK(vkBeginCommandBuffer(m_cmd, &bi), "vkBeginCommandBuffer");
-    ImGui_ImplVulkan_CreateFontsTexture(m_cmd);
-    VIEWER_VK(vkEndCommandBuffer(m_cmd), "vkEndCommandBuffer");
+    VIEWER_VK(vkBeginCommandBuffer(f.cmd, &bi), "vkBeginCommandBuffer");
+    ImGui_ImplVulkan_CreateFontsTexture(f.cmd);
+    VIEWER_VK(vkEndCommandBuffer(f.cmd), "vkEndCommandBuffer");
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
-    si.pCommandBuffers = &m_cmd;
-    VIEWER_VK(vkQueueSubmit(m_device->queue(), 1, &si, m_fence), "vkQueueSubmit (fonts)");
-    VIEWER_VK(vkWaitForFences(m_device->device(), 1, &m_fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-    vkResetFences(m_device->device(), 1, &m_fence);
+    si.pCommandBuffers = &f.cmd;
+    VIEWER_VK(vkQueueSubmit(m_device->queue(), 1, &si, f.fence), "vkQueueSubmit (fonts)");
+    f.submitted = true;
+    PENUMBRA_TRY(waitForSlot(f));
     ImGui_ImplVulkan_DestroyFontUploadObjects();
     return {};
 }
@@ -363,6 +396,7 @@ Result<std::string> App::loadScene(const std::string& path) {
         return badInput(path + ": not a scene or environment (.gltf, .glb, .exr or .hdr)");
     }
     const bool newScene = !environment;
+    PENUMBRA_TRY(drain()); // the frames of the scene before end with it
     PENUMBRA_ASSIGN(m_prepared, m_renderer->prepare(next));
     ++m_preparations;
     m_scene = std::move(next);
@@ -506,8 +540,50 @@ void App::adaptExposure() {
     m_lastMetered = now;
 }
 
-// One frame into swapchain image `index` (acquired, signalling m_acquired).
+Result<void> App::waitForSlot(FrameObjects& f) {
+    if (!f.submitted) return {};
+    VIEWER_VK(vkWaitForFences(m_device->device(), 1, &f.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+    VIEWER_VK(vkResetFences(m_device->device(), 1, &f.fence), "vkResetFences");
+    f.submitted = false;
+    return {};
+}
+
+bool App::retire() {
+    const Pending p = m_pending.front();
+    m_pending.pop_front();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto out = m_renderer->wait(p.ticket);
+    const double renderMs = p.submitMs + msSince(t0); // Penumbra's calls: submit and wait
+    if (out) {
+        if (p.focusAt) { // resolved once: later frames keep the distance, not the pixel
+            m_settings.focusDistance = out->focusDistance;
+            m_settings.focusAt.reset();
+        }
+        if (p.spp) m_msPerSample = out->timings.renderMs / double(p.spp);
+        m_last = std::move(*out);
+        m_lastError.clear();
+        adaptExposure();
+    } else {
+        if (m_lastError != out.error().message) report(out.error().message, true);
+        m_lastError = out.error().message;
+        m_settings.focusAt.reset();
+    }
+    m_renderMs.push_back(renderMs);
+    m_allRenderMs.push_back(renderMs);
+    return out.ok();
+}
+
+Result<void> App::drain() {
+    while (!m_pending.empty())
+        retire();
+    for (FrameObjects& f : m_frames)
+        PENUMBRA_TRY(waitForSlot(f));
+    return {};
+}
+
+// One frame into swapchain image `index` (acquired, signalling the slot's `acquired`).
 Result<void> App::frame(uint32_t index, bool screenshot, const std::string& screenshotPath) {
+    FrameObjects& fo = m_frames[m_slot];
     const VkExtent2D extent = m_swapchain.extent();
     RenderSettings s = m_settings;
     s.width = extent.width, s.height = extent.height;
@@ -529,8 +605,14 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     target.newLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     target.nextStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT; // the panel's pass loads it
     target.nextAccess = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
-    target.wait = {{m_acquired, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
-    target.signal = {{m_rendered, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
+    target.wait = {{fo.acquired, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
+    target.signal = {{fo.rendered, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
+    // Two frames in flight for quick raster frames; one (submitted and waited for, hearing of its
+    // samples) for a frame that may be slow, a screenshot (its output is written at once) and a
+    // focus by pixel (the distance it resolves is the next frame's).
+    const bool quick = m_msPerSample >= 0.0 && m_msPerSample * double(s.spp) < 500.0;
+    const uint32_t inFlight =
+        m_o.framesInFlight > 1 && s.quality == Quality::Raster && quick && !screenshot && !s.focusAt ? 2 : 1;
     const auto t0 = std::chrono::steady_clock::now();
     // A slow frame (many samples, reference quality) keeps the window answering and says in
     // its title how far it has got; the title comes back once frames are quick again.
@@ -545,26 +627,26 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
         }
         return true;
     };
-    auto out = m_renderer->render(*m_prepared, s, target, progress);
+    auto ticket = m_renderer->submit(*m_prepared, s, target, inFlight == 1 ? progress : ProgressCallback{});
     if (titled) glfwSetWindowTitle(m_window, kProgram);
-    const double renderMs = msSince(t0);
-    const bool rendered = out.ok();
+    const double submitMs = msSince(t0);
+    const bool rendered = ticket.ok();
     if (rendered) {
-        if (s.focusAt) { // resolved once: later frames keep the distance, not the pixel
-            m_settings.focusDistance = out->focusDistance;
-            m_settings.focusAt.reset();
-        }
-        m_last = std::move(*out);
-        m_lastError.clear();
-        adaptExposure();
+        m_pending.push_back({*ticket, submitMs, s.focusAt.has_value(), s.spp});
     } else {
-        if (m_lastError != out.error().message) report(out.error().message, true);
-        m_lastError = out.error().message;
+        if (m_lastError != ticket.error().message) report(ticket.error().message, true);
+        m_lastError = ticket.error().message;
         m_settings.focusAt.reset();
         screenshot = false;
+        m_renderMs.push_back(submitMs);
+        m_allRenderMs.push_back(submitMs);
     }
-    m_renderMs.push_back(renderMs);
-    m_allRenderMs.push_back(renderMs);
+    // With two in flight the frame before is taken now (the device has done it first, or does it
+    // while this waits); with one, this frame; after a frame that failed, the one before it.
+    bool done = true;
+    while (m_pending.size() > (rendered ? inFlight - 1 : 0))
+        done = retire();
+    if (!done) screenshot = false; // this frame's wait failed (reported)
 
     // The overlay.
     ImGui_ImplVulkan_NewFrame();
@@ -596,9 +678,10 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     while (m_renderMs.size() > 30)
         m_renderMs.pop_front();
 
+    VkCommandBuffer cmd = fo.cmd;
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VIEWER_VK(vkBeginCommandBuffer(m_cmd, &bi), "vkBeginCommandBuffer");
+    VIEWER_VK(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
     VkImage image = m_swapchain.image(index);
     VkClearValue black{};
     VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
@@ -607,9 +690,9 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     rp.renderArea = {{0, 0}, extent};
     rp.clearValueCount = 1;
     rp.pClearValues = &black;
-    vkCmdBeginRenderPass(m_cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
-    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), m_cmd);
-    vkCmdEndRenderPass(m_cmd);
+    vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
+    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+    vkCmdEndRenderPass(cmd);
     if (screenshot) { // what is shown: Penumbra's image and the panel over it
         PENUMBRA_TRY(m_readback.ensure(*m_device, VkDeviceSize(extent.width) * extent.height * 4));
         VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
@@ -620,12 +703,12 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
         b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
         b.image = image;
         b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        vkCmdPipelineBarrier(m_cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0,
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0,
                              nullptr, 0, nullptr, 1, &b);
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {extent.width, extent.height, 1};
-        vkCmdCopyImageToBuffer(m_cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, m_readback.buffer, 1, &region);
+        vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, m_readback.buffer, 1, &region);
         b.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
         b.dstAccessMask = 0; // presentation needs no access mask: the semaphore orders it
         b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
@@ -633,14 +716,14 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
         VkMemoryBarrier host{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
         host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
         host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(m_cmd, VK_PIPELINE_STAGE_TRANSFER_BIT,
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT,
                              VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &host, 0, nullptr,
                              1, &b);
     }
-    VIEWER_VK(vkEndCommandBuffer(m_cmd), "vkEndCommandBuffer");
+    VIEWER_VK(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
 
     // After Penumbra's signal, or straight after the acquire when it could not render.
-    const VkSemaphore waitFor = rendered ? m_rendered : m_acquired;
+    const VkSemaphore waitFor = rendered ? fo.rendered : fo.acquired;
     const VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
     const VkSemaphore presentReady = m_swapchain.presentReady(index);
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -648,10 +731,11 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     si.pWaitSemaphores = &waitFor;
     si.pWaitDstStageMask = &waitStage;
     si.commandBufferCount = 1;
-    si.pCommandBuffers = &m_cmd;
+    si.pCommandBuffers = &cmd;
     si.signalSemaphoreCount = 1;
     si.pSignalSemaphores = &presentReady;
-    VIEWER_VK(vkQueueSubmit(m_device->queue(), 1, &si, m_fence), "vkQueueSubmit (overlay)");
+    VIEWER_VK(vkQueueSubmit(m_device->queue(), 1, &si, fo.fence), "vkQueueSubmit (overlay)");
+    fo.submitted = true;
     VkSwapchainKHR sc = m_swapchain.handle();
     VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
     pi.waitSemaphoreCount = 1;
@@ -664,8 +748,8 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
         m_recreate = true;
     else
         VIEWER_VK(presented, "vkQueuePresentKHR");
-    VIEWER_VK(vkWaitForFences(m_device->device(), 1, &m_fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-    VIEWER_VK(vkResetFences(m_device->device(), 1, &m_fence), "vkResetFences");
+    if (inFlight == 1) PENUMBRA_TRY(waitForSlot(fo)); // else the slot's next frame waits for it
+    m_slot = (m_slot + 1) % uint32_t(m_frames.size());
 
     if (screenshot) PENUMBRA_TRY(writeScreenshot(screenshotPath, *m_last));
 
@@ -731,9 +815,12 @@ Result<void> App::run() {
         last = t0;
         handleInput(seconds);
 
+        // The slot's semaphores and command buffer are free once its last overlay (two frames
+        // back) has finished.
+        PENUMBRA_TRY(waitForSlot(m_frames[m_slot]));
         uint32_t index = 0;
         const VkResult acquired = vkAcquireNextImageKHR(m_device->device(), m_swapchain.handle(), UINT64_MAX,
-                                                        m_acquired, VK_NULL_HANDLE, &index);
+                                                        m_frames[m_slot].acquired, VK_NULL_HANDLE, &index);
         if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
             m_recreate = true;
             continue;
@@ -760,6 +847,7 @@ Result<void> App::run() {
             m_frameMs.pop_front();
         ++frameIndex;
     }
+    PENUMBRA_TRY(drain()); // the last frame's output, for the figures below
     if (m_o.frames) {
         // Steady state: the first two frames build pipelines and scene data (kept when there is
         // nothing else).
@@ -772,10 +860,11 @@ Result<void> App::run() {
         for (size_t i = skip; i < m_allRenderMs.size(); ++i)
             render += m_allRenderMs[i] / double(m_allRenderMs.size() - skip);
         const VkExtent2D e = m_swapchain.extent();
-        std::printf("%s: %u frames at %ux%u, %s on %s: frame %.1f ms mean, %.1f ms median, Penumbra's render "
-                    "call %.1f ms mean (frames %zu..%u); %u spp accumulated; %u scene preparation(s)\n",
+        std::printf("%s: %u frames at %ux%u, %s on %s, at most %u in flight: frame %.1f ms mean, %.1f ms median, "
+                    "Penumbra's render call %.1f ms mean (frames %zu..%u); %u spp accumulated; %u scene "
+                    "preparation(s)\n",
                     kProgram, frameIndex, e.width, e.height, std::string(toString(m_settings.quality)).c_str(),
-                    m_device->name().c_str(), steady.empty() ? 0.0 : mean / double(steady.size()),
+                    m_device->name().c_str(), m_o.framesInFlight, steady.empty() ? 0.0 : mean / double(steady.size()),
                     steady.empty() ? 0.0 : steady[steady.size() / 2], render, skip + 1, frameIndex,
                     m_last ? m_last->spp : 0u, m_preparations);
     }
@@ -814,6 +903,11 @@ Result<ViewerOptions> parseViewerOptions(int argc, const char* const* argv) {
             o.screenshot = std::string(*v);
             static const char* const kPng[] = {".png", nullptr};
             PENUMBRA_TRY(checkOutputPath(o.screenshot, kPng));
+        } else if (a == "--frames-in-flight") {
+            auto v = value("--frames-in-flight");
+            PENUMBRA_TRY(v);
+            if (*v != "1" && *v != "2") return badInput("--frames-in-flight: '" + std::string(*v) + "' is not 1 or 2");
+            o.framesInFlight = *v == "1" ? 1 : 2;
         } else if (a == "--vsync") {
             auto v = value("--vsync");
             PENUMBRA_TRY(v);
@@ -853,6 +947,8 @@ Every penumbra-render option sets the viewer's start (--scene, --env, --quality,
 frame, --width/--height of the window, default 1280x720, ...; --out is not used).
 
   --vsync on|off         present with vsync (fifo, the default) or without (immediate/mailbox)
+  --frames-in-flight 1|2 raster frames Penumbra has on the device at once (default 2: the next
+                         frame is recorded while the device renders this one); 1 waits for each
   --fly                  start in fly mode (F toggles orbit and fly)
   --no-overlay           hide the panel (Tab toggles it)
   --frames N             render N frames, then exit, printing the frame times

@@ -11,12 +11,13 @@
 namespace penumbra::viewer {
 
 struct ViewerOptions {
-    cli::CliOptions render; // the same options as penumbra-render (scene, environment, settings)
-    uint32_t frames = 0;    // --frames N: render N frames, then exit (0: until the window closes)
-    std::string screenshot; // --screenshot FILE.png: written after the last frame (and FILE.exr)
-    bool vsync = true;      // --vsync on|off
-    bool fly = false;       // --fly: start in fly mode
-    bool overlay = true;    // --no-overlay hides the panel (Tab toggles it)
+    cli::CliOptions render;      // the same options as penumbra-render (scene, environment, settings)
+    uint32_t frames = 0;         // --frames N: render N frames, then exit (0: until the window closes)
+    std::string screenshot;      // --screenshot FILE.png: written after the last frame (and FILE.exr)
+    bool vsync = true;           // --vsync on|off
+    uint32_t framesInFlight = 2; // --frames-in-flight 1|2 (raster quality; the others keep 1)
+    bool fly = false;            // --fly: start in fly mode
+    bool overlay = true;         // --no-overlay hides the panel (Tab toggles it)
     struct At {
         uint32_t frame = 0;
         std::string what; // "WxH" for a resize, a path for a drop
