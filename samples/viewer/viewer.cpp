@@ -172,6 +172,7 @@ private:
     };
     std::deque<Pending> m_pending;
     double m_msPerSample = -1.0; // Penumbra's time per sample in the last frame (< 0: none yet)
+    uint32_t m_overlapped = 0;   // frames submitted while the frame before was still in flight
     ReadbackBuffer m_readback;
     bool m_recreate = false;
 
@@ -607,10 +608,12 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     target.nextAccess = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
     target.wait = {{fo.acquired, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
     target.signal = {{fo.rendered, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT}};
-    // Two frames in flight for quick raster frames; one (submitted and waited for, hearing of its
-    // samples) for a frame that may be slow, a screenshot (its output is written at once) and a
-    // focus by pixel (the distance it resolves is the next frame's).
-    const bool quick = m_msPerSample >= 0.0 && m_msPerSample * double(s.spp) < 500.0;
+    // Two frames in flight for raster frames; one (submitted and waited for, hearing of its
+    // samples) for a frame of several samples that may take over half a second (the callback's
+    // title then says how far it has got; of one sample it only hears at the end), a screenshot
+    // (its output is written at once) and a focus by pixel (the distance it resolves is the next
+    // frame's).
+    const bool quick = s.spp == 1 || (m_msPerSample >= 0.0 && m_msPerSample * double(s.spp) < 500.0);
     const uint32_t inFlight =
         m_o.framesInFlight > 1 && s.quality == Quality::Raster && quick && !screenshot && !s.focusAt ? 2 : 1;
     const auto t0 = std::chrono::steady_clock::now();
@@ -632,6 +635,7 @@ Result<void> App::frame(uint32_t index, bool screenshot, const std::string& scre
     const double submitMs = msSince(t0);
     const bool rendered = ticket.ok();
     if (rendered) {
+        m_overlapped += !m_pending.empty();
         m_pending.push_back({*ticket, submitMs, s.focusAt.has_value(), s.spp});
     } else {
         if (m_lastError != ticket.error().message) report(ticket.error().message, true);
@@ -860,11 +864,12 @@ Result<void> App::run() {
         for (size_t i = skip; i < m_allRenderMs.size(); ++i)
             render += m_allRenderMs[i] / double(m_allRenderMs.size() - skip);
         const VkExtent2D e = m_swapchain.extent();
-        std::printf("%s: %u frames at %ux%u, %s on %s, at most %u in flight: frame %.1f ms mean, %.1f ms median, "
-                    "Penumbra's render call %.1f ms mean (frames %zu..%u); %u spp accumulated; %u scene "
-                    "preparation(s)\n",
+        std::printf("%s: %u frames at %ux%u, %s on %s, at most %u in flight (%u submitted with the one before in "
+                    "flight): frame %.1f ms mean, %.1f ms median, Penumbra's render call %.1f ms mean (frames "
+                    "%zu..%u); %u spp accumulated; %u scene preparation(s)\n",
                     kProgram, frameIndex, e.width, e.height, std::string(toString(m_settings.quality)).c_str(),
-                    m_device->name().c_str(), m_o.framesInFlight, steady.empty() ? 0.0 : mean / double(steady.size()),
+                    m_device->name().c_str(), m_o.framesInFlight, m_overlapped,
+                    steady.empty() ? 0.0 : mean / double(steady.size()),
                     steady.empty() ? 0.0 : steady[steady.size() / 2], render, skip + 1, frameIndex,
                     m_last ? m_last->spp : 0u, m_preparations);
     }
