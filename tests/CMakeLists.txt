@@ -61,7 +61,8 @@ penumbra_test(penumbra_render_tests GPU SOURCES render/render_test.cpp render/te
               render/normal_map_test.cpp render/normal_strategy_test.cpp render/raster_test.cpp render/encoding_test.cpp
               render/path_trace_test.cpp render/wavefront_test.cpp render/progress_callback_test.cpp render/dof_test.cpp render/progressive_test.cpp render/geometry_hard_cases_test.cpp
               render/environment_render_test.cpp render/features_test.cpp render/host_device_test.cpp
-              render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp)
+              render/device_fault_test.cpp render/soak_test.cpp render/exposure_render_test.cpp
+              render/async_frames_test.cpp)
 
 # The product scene (tests/data/product): loads as a normal-mapped, 2048-texel asset and renders
 # validation-clean. Its own binary: it only reads the scene and renders one small frame.
