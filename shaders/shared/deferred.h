@@ -20,6 +20,7 @@ const uint kBindDeferredDfg = 11;         // storage buffer, vec2[]: the split s
 const uint kBindDeferredSkybox = 12;      // combined image sampler: the environment cube at display size
 const uint kBindDeferredTiles = 13;       // storage buffer uint[]: the tile lists (below), read
 const uint kDeferredTile = 8;             // 8x8 threads per workgroup
+const uint kClassifyTilesPerGroup = 8;    // the classification: one thread per tile, a row of 8 tiles per workgroup
 
 // Tile lists (passes/deferred_classify.comp): the code an 8x8 tile's pixels need. The
 // deferred pipeline's kTiles (kSpecDeferredTiles) says which list it shades, or the whole image.

@@ -95,8 +95,9 @@ void DeferredPass::record(vk::Recorder& rec, const GpuScene& scene, const Deferr
         c.storageImage(gpu::kBindClassifySurface, gbuffer.channels[gpu::kGBufferSurface], kComputeRead)
             .storageBuffer(gpu::kBindClassifyHeads, tiles.heads, kComputeReadWrite)
             .storageBuffer(gpu::kBindClassifyTiles, tiles.tiles, kComputeWrite);
+        const glm::uvec2 tileGrid = (params.size + gpu::kDeferredTile - 1u) / gpu::kDeferredTile;
         rec.dispatch(m_classify, gpu::DeferredClassifyParams{params.size, tiles.capacity, 0u}, c,
-                     groupsFor(params.size, gpu::kDeferredTile));
+                     {(tileGrid.x + gpu::kClassifyTilesPerGroup - 1u) / gpu::kClassifyTilesPerGroup, tileGrid.y, 1u});
         for (uint32_t l = 0; l < gpu::kDeferredTileLists; ++l)
             rec.dispatchIndirect(m_list[l], params, b, tiles.heads, l * sizeof(gpu::DeferredTileListGpu));
     }
