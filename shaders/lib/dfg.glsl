@@ -1,7 +1,8 @@
 // The split sum's table of the specular lobe's directional albedo (shared/env_lighting.h),
 // read by the raster's environment shading and by multiple-scattering compensation
 // (shared/brdf.h, BrdfSurface::energyBoost) in every pass. The including shader declares
-// `dfgTable` (vec2[]).
+// `dfgTexels` (a samplerBuffer of R32G32_SFLOAT: on lavapipe a texel fetch at per-lane
+// addresses costs far fewer instructions than a storage-buffer load, docs/techniques.md 5.12).
 #ifndef PENUMBRA_LIB_DFG_GLSL
 #define PENUMBRA_LIB_DFG_GLSL
 #include "shared/brdf.h"
@@ -11,8 +12,8 @@
 // this model, roughness and N.V: bilinear in the table (shared/env_lighting.h).
 vec2 specularAlbedo(uint model, float roughness, float nv) {
     DfgCell c = dfgCell(model, kBrdfModelCount, roughness, nv);
-    vec2 low = mix(dfgTable[c.entries.x], dfgTable[c.entries.y], c.weights.x);
-    vec2 high = mix(dfgTable[c.entries.z], dfgTable[c.entries.w], c.weights.x);
+    vec2 low = mix(texelFetch(dfgTexels, int(c.entries.x)).xy, texelFetch(dfgTexels, int(c.entries.y)).xy, c.weights.x);
+    vec2 high = mix(texelFetch(dfgTexels, int(c.entries.z)).xy, texelFetch(dfgTexels, int(c.entries.w)).xy, c.weights.x);
     return mix(low, high, c.weights.y);
 }
 

@@ -62,7 +62,7 @@ layout(set = 0, binding = kBindPathEmitters) uniform usamplerBuffer emitterTable
 layout(set = 0, binding = kBindPathEmitterProbability) uniform samplerBuffer emitterProbability;
 layout(set = 0, binding = kBindPathGBufferHit, rgba32ui) uniform readonly uimage2D gbufferHit;
 layout(scalar, set = 0, binding = kBindPathCounters) buffer Counters { PathCountersGpu counters[]; };
-layout(scalar, set = 0, binding = kBindPathDfg) readonly buffer Dfg { vec2 dfgTable[]; };
+layout(set = 0, binding = kBindPathDfg) uniform samplerBuffer dfgTexels;
 
 uint raysTraced = 0u;
 layout(scalar, push_constant) uniform Push { PENUMBRA_PATH_PARAMS params; };

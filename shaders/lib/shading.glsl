@@ -1,7 +1,7 @@
 // Direct shading: the punctual lights (lib/lights.glsl) through shared/brdf.h, and the light from all around, diffuse and specular: the environment
 // (shared/env_lighting.h) where there is one, else the hemispherical ambient term. The
 // including shader declares `lightTexels` (usamplerBuffer of LightGpu), `scene` (SceneUniforms), `irradianceSh`
-// (IrradianceGpu), `prefilteredEnvironment` (samplerCube) and `dfgTable` (vec2[]).
+// (IrradianceGpu), `prefilteredEnvironment` (samplerCube) and `dfgTexels` (samplerBuffer).
 #ifndef PENUMBRA_LIB_SHADING_GLSL
 #define PENUMBRA_LIB_SHADING_GLSL
 #include "shared/brdf.h"

@@ -39,7 +39,7 @@ layout(scalar, set = 0, binding = kBindDeferredScene) readonly buffer Scene { Sc
 layout(set = 0, binding = kBindDeferredLights) uniform usamplerBuffer lightTexels;
 layout(scalar, set = 0, binding = kBindDeferredIrradiance) readonly buffer Irradiance { IrradianceGpu irradianceSh; };
 layout(set = 0, binding = kBindDeferredPrefiltered) uniform samplerCube prefilteredEnvironment;
-layout(scalar, set = 0, binding = kBindDeferredDfg) readonly buffer Dfg { vec2 dfgTable[]; };
+layout(set = 0, binding = kBindDeferredDfg) uniform samplerBuffer dfgTexels;
 layout(set = 0, binding = kBindDeferredSkybox) uniform samplerCube skybox;
 layout(scalar, set = 0, binding = kBindDeferredTiles) readonly buffer Tiles { uint tiles[]; };
 layout(scalar, push_constant) uniform Push { DeferredParams params; };

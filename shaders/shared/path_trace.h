@@ -26,7 +26,7 @@ const uint kBindPathEmitterProbability = 14; // uniform texel buffer R32_SFLOAT:
                                              // probability of being chosen (0: does not emit)
 const uint kBindPathGBufferHit = 15;         // storage image rgba32ui: the G-buffer's hit channel (hybrid)
 const uint kBindPathCounters = 16;           // storage buffer PathCountersGpu[], one per pixel, accumulated
-const uint kBindPathDfg = 17;                // storage buffer vec2[]: the split sum's table (energy compensation)
+const uint kBindPathDfg = 17;                // uniform texel buffer R32G32_SFLOAT: the split sum's table (energy compensation)
 const uint kPathTile = 8;                    // 8x8 threads per workgroup
 
 // How paths find the environment and emissive triangles (specialisation constant 11);

@@ -229,7 +229,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {&lighting, sizeof(lighting), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
          &g.environmentLighting},
         {precompute::dfgTable().data(), precompute::dfgTable().size() * sizeof(glm::vec2),
-         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.dfg},
+         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.dfg},
         {emitterTable.data(), emitterTable.size() * sizeof(gpu::AliasEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
          &g.emitterTable},
         {emitterProbability.data(), emitterProbability.size() * sizeof(float), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
@@ -244,7 +244,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     } views[] = {{&g.materials, VK_FORMAT_R32G32B32A32_UINT, &g.materialTexels},
                  {&g.lights, VK_FORMAT_R32G32B32A32_UINT, &g.lightTexels},
                  {&g.emitterTable, VK_FORMAT_R32G32B32A32_UINT, &g.emitterTableTexels},
-                 {&g.emitterProbability, VK_FORMAT_R32_SFLOAT, &g.emitterProbabilityTexels}};
+                 {&g.emitterProbability, VK_FORMAT_R32_SFLOAT, &g.emitterProbabilityTexels},
+                 {&g.dfg, VK_FORMAT_R32G32_SFLOAT, &g.dfgTexels}};
     for (const auto& v : views) {
         PENUMBRA_ASSIGN(*v.view, vk::BufferView::create(ctx.device(), *v.buffer, v.format));
     }

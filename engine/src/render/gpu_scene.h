@@ -59,6 +59,9 @@ struct GpuScene {
     vk::Buffer environmentLighting; // gpu::EnvironmentGpu: the environment as a light (without a sun
                                     // a directional light stands for, SkyDescription::sunIsLight)
     vk::Buffer dfg;                 // vec2[2 kDfgSize^2]: the split sum's table (precompute/dfg_table.h)
+    vk::BufferView dfgTexels;       // R32G32_SFLOAT view of `dfg`: read as a texel buffer, which lavapipe
+                                    // fetches for far fewer instructions than a storage buffer at
+                                    // per-lane addresses (docs/techniques.md 5.12)
     // The emissive triangles (precompute/emitters.h): an alias table by power whose entries carry their
     // world triangle id in pad0, and each world triangle's probability of being chosen (0 for
     // those that do not emit), both read as texel buffers; emitterCount 0 without emitters.

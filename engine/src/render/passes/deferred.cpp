@@ -45,7 +45,7 @@ Result<DeferredPass> DeferredPass::create(const PassContext& pc, const Variant& 
                                      {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                                      {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
-                                     {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                                      {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                                      {gpu::kBindDeferredTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
     DeferredPass p;
@@ -82,7 +82,7 @@ void DeferredPass::record(vk::Recorder& rec, const GpuScene& scene, const Deferr
         .storageBuffer(gpu::kBindDeferredIrradiance, *lighting.irradiance, kComputeRead)
         .sampledImage(gpu::kBindDeferredPrefiltered, lighting.prefiltered->image(), lighting.prefiltered->cubeView(),
                       lighting.prefiltered->sampler(), kComputeSampled)
-        .storageBuffer(gpu::kBindDeferredDfg, scene.dfg, kComputeRead)
+        .texelBuffer(gpu::kBindDeferredDfg, scene.dfg, scene.dfgTexels, kComputeTexels)
         .sampledImage(gpu::kBindDeferredSkybox, lighting.skybox->image(), lighting.skybox->cubeView(),
                       lighting.skybox->sampler(), kComputeSampled)
         .storageBuffer(gpu::kBindDeferredTiles, tiles.tiles, kComputeRead);

@@ -44,7 +44,7 @@ Result<PathTracePass> PathTracePass::create(const PassContext& pc, const Variant
                      {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
                      {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindPathDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
+                     {gpu::kBindPathDfg, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
     const VkDescriptorSetLayout sets[] = {pc.textures};
     PathTracePass p;
     PENUMBRA_ASSIGN(p.m_pipeline, vk::Pipeline::compute(pc.ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,
@@ -75,7 +75,7 @@ void PathTracePass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBv
                      kComputeTexels)
         .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit], kComputeRead)
         .storageBuffer(gpu::kBindPathCounters, counters, kComputeReadWrite)
-        .storageBuffer(gpu::kBindPathDfg, scene.dfg, kComputeRead);
+        .texelBuffer(gpu::kBindPathDfg, scene.dfg, scene.dfgTexels, kComputeTexels);
     scene.textures.declare(b, kComputeSampled);
     const VkDescriptorSet sets[] = {scene.textures.set()};
     rec.beginPass(kName);

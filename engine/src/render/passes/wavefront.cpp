@@ -47,7 +47,7 @@ std::vector<vk::BindingDesc> bindingsFor() {
                        {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                        {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
                        {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                       {gpu::kBindPathDfg, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
+                       {gpu::kBindPathDfg, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
     for (uint32_t binding = gpu::kBindWfRayOrigin; binding <= gpu::kBindWfStats; ++binding)
         b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage});
     return b;
@@ -212,7 +212,7 @@ void WavefrontPass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBv
                      kComputeTexels)
         .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit], kComputeRead)
         .storageBuffer(gpu::kBindPathCounters, counters, kComputeReadWrite)
-        .storageBuffer(gpu::kBindPathDfg, scene.dfg, kComputeRead);
+        .texelBuffer(gpu::kBindPathDfg, scene.dfg, scene.dfgTexels, kComputeTexels);
     const vk::Buffer* stateBuffers[] = {&state.rayOrigin, &state.rayDir,     &state.hits,       &state.throughput,
                                         &state.radiance,  &state.pathCounts, &state.shadowRays, &state.shadowLight,
                                         &state.headsA,    &state.headsB,     &state.queues,     &state.stats};
