@@ -9,7 +9,7 @@
 #include "lib/color.glsl"
 #include "shared/tonemap.h"
 
-layout(scalar, set = 0, binding = kBindEncodeRadiance) readonly buffer Radiance { vec4 radiance[]; };
+layout(set = 0, binding = kBindEncodeRadiance) uniform samplerBuffer radianceTexels;
 layout(scalar, set = 0, binding = kBindEncodeCounters) readonly buffer Counters { uvec4 counters[]; }; // PathCountersGpu
 layout(scalar, set = 0, binding = kBindEncodeExposure) readonly buffer Exposure { ExposureGpu exposure; };
 layout(scalar, push_constant) uniform Push { EncodeParams params; };
@@ -33,7 +33,7 @@ void main() {
     float scale = (kMode & kEncodeAutoExposure) != 0u ? exposure.scale : params.exposureScale;
     vec3 c = (kMode & kEncodeSourcePathLength) != 0u
                  ? heat(float(counters[pixel].z) * scale) // .z: interactions
-                 : tonemap(kTonemap, radiance[pixel].rgb * scale);
+                 : tonemap(kTonemap, texelFetch(radianceTexels, int(pixel)).rgb * scale);
     if (mode == kEncodeSrgbExact) c = encodeSrgbExact(c);
     else if (mode == kEncodePow22) c = encodePow22(c);
     else if (mode == kEncodeLinearOnSrgb) c = decodeSrgbExact(c);

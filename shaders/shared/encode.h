@@ -5,7 +5,7 @@
 
 PENUMBRA_GPU_BEGIN
 
-const uint kBindEncodeRadiance = 0; // storage buffer vec4[], read: linear radiance (mean), row-major
+const uint kBindEncodeRadiance = 0; // uniform texel buffer R32G32B32A32_SFLOAT: linear radiance (mean), row-major
 const uint kBindEncodeCounters = 1; // storage buffer PathCountersGpu[] (shared/path_trace.h), read: path-length view
 const uint kBindEncodeExposure = 2; // storage buffer ExposureGpu (shared/exposure.h), read: automatic exposure
 

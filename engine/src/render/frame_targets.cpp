@@ -24,9 +24,11 @@ Result<FrameTargets> createTargets(RenderDevice& device, uint32_t w, uint32_t h,
                         d, device.alloc,
                         {w, h, displayFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}));
     const VkDeviceSize floatBytes = VkDeviceSize(w) * h * 16;
-    const VkBufferUsageFlags accum = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    const VkBufferUsageFlags accum =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
     for (vk::Buffer* buffer : {&t.mean, &t.pathCounters, &t.m2})
         PENUMBRA_ASSIGN(*buffer, vk::Buffer::create(d, device.alloc, floatBytes, accum, vk::MemoryUsage::GpuOnly));
+    PENUMBRA_ASSIGN(t.meanTexels, vk::BufferView::create(d, t.mean, VK_FORMAT_R32G32B32A32_SFLOAT));
     PENUMBRA_ASSIGN(t.exposure, ExposureTargets::create(d, device.alloc, w * h));
     return t;
 }
@@ -69,6 +71,12 @@ Result<void> checkTargetLimits(const vk::Context& ctx, const RenderSettings& s) 
         return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " needs " +
                            std::to_string(bytes >> 20) + " MiB per accumulation buffer; " + name + " binds at most " +
                            std::to_string(limits.maxStorageBufferRange >> 20) + " MiB (maxStorageBufferRange)");
+    // The encode pass reads the radiance as a texel buffer of one texel per pixel.
+    const uint64_t pixels = uint64_t(s.width) * s.height;
+    if (pixels > limits.maxTexelBufferElements)
+        return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " has " +
+                           std::to_string(pixels) + " pixels; " + name + "'s texel buffers hold at most " +
+                           std::to_string(limits.maxTexelBufferElements) + " (maxTexelBufferElements)");
     return {};
 }
 

@@ -461,15 +461,17 @@ Result<uint64_t> Renderer::Impl::resolve(render::FrameSubmission& submission, co
     return submission.finish(
         [&](vk::Recorder& rec) {
             const vk::Buffer* radiance = &t.mean;
+            const vk::BufferView* radianceTexels = &t.meanTexels;
             if (gather) {
                 // The pinhole's own G-buffer at the pixel centres (the samples' were jittered, or
                 // were never made), then the gather from the mean.
                 gbuffer->record(rec, scene.gpu(), t.gbuffer, precompute::rasterParams(camera, s));
                 dof->record(rec, t.mean, t.gbuffer, *dofTargets, dofParams);
                 radiance = &dofTargets->image;
+                radianceTexels = &dofTargets->imageTexels;
             }
             if (exposure) exposure->record(rec, *radiance, t.exposure); // before encode reads it
-            encode->record(rec, *radiance, t.pathCounters, t.exposure.result, target, encodeSetup.params);
+            encode->record(rec, *radiance, *radianceTexels, t.pathCounters, t.exposure.result, target, encodeSetup.params);
             if (host)
                 rec.require(vk::Use::external(host->image, VK_IMAGE_ASPECT_COLOR_BIT, hostState,
                                               {host->nextStages, host->nextAccess, host->newLayout}));

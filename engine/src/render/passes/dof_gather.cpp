@@ -15,7 +15,9 @@ Result<DofTargets> DofTargets::create(VkDevice device, vk::MemoryAllocator& allo
     const std::pair<vk::Buffer*, VkDeviceSize> buffers[] = {
         {&t.cocs, 8 * pixels}, {&t.tiles, 4 * tiles}, {&t.image, 16 * pixels}};
     for (const auto& [buffer, bytes] : buffers)
-        PENUMBRA_ASSIGN(*buffer, vk::Buffer::create(device, alloc, bytes, usage, vk::MemoryUsage::GpuOnly));
+        PENUMBRA_ASSIGN(*buffer, vk::Buffer::create(device, alloc, bytes, usage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+                                                    vk::MemoryUsage::GpuOnly));
+    PENUMBRA_ASSIGN(t.imageTexels, vk::BufferView::create(device, t.image, VK_FORMAT_R32G32B32A32_SFLOAT));
     return t;
 }
 

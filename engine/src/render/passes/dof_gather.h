@@ -17,6 +17,7 @@ struct DofTargets {
     vk::Buffer cocs;  // 8 bytes a pixel: each pixel's radius and depth
     vk::Buffer tiles; // 4 bytes per kDofTile^2 tile: the largest radius over it
     vk::Buffer image; // the result, one vec4 per pixel
+    vk::BufferView imageTexels; // R32G32B32A32_SFLOAT view of `image`, as the encode pass reads it
     static Result<DofTargets> create(VkDevice device, vk::MemoryAllocator& alloc, uint32_t width, uint32_t height);
 };
 

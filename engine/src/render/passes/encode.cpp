@@ -83,7 +83,7 @@ Result<EncodePass> EncodePass::create(const PassContext& pc, const Variant& vari
     d.fragment = PENUMBRA_SPIRV(kSpirv_encode_frag);
     d.fragmentConstants = constants(variant);
     d.colorFormats = {variant.format};
-    d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+    d.bindings = {{gpu::kBindEncodeRadiance, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
                   {gpu::kBindEncodeCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
                   {gpu::kBindEncodeExposure, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.pushConstantBytes = sizeof(gpu::EncodeParams);
@@ -93,10 +93,11 @@ Result<EncodePass> EncodePass::create(const PassContext& pc, const Variant& vari
     return p;
 }
 
-void EncodePass::record(vk::Recorder& rec, const vk::Buffer& radiance, const vk::Buffer& counters,
+void EncodePass::record(vk::Recorder& rec, const vk::Buffer& radiance, const vk::BufferView& radianceTexels,
+                        const vk::Buffer& counters,
                         const vk::Buffer& exposure, const EncodeTarget& target, const gpu::EncodeParams& params) const {
     vk::Bindings b;
-    b.storageBuffer(gpu::kBindEncodeRadiance, radiance, vk::use::kFragmentRead)
+    b.texelBuffer(gpu::kBindEncodeRadiance, radiance, radianceTexels, vk::use::kFragmentTexels)
         .storageBuffer(gpu::kBindEncodeCounters, counters, vk::use::kFragmentRead)
         .storageBuffer(gpu::kBindEncodeExposure, exposure, vk::use::kFragmentRead);
     vk::RenderTargets targets;

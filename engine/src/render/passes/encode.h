@@ -61,10 +61,13 @@ public:
     static Result<EncodePass> create(const PassContext& pc, const Variant& variant);
     // Its pipeline's specialisation constants for `variant` (shared/spec_constants.h).
     static std::vector<vk::SpecConstant> constants(const Variant& variant);
-    // Reads `radiance` (one vec4 per pixel), for the path-length view `counters`
+    // Reads `radiance` (one vec4 per pixel, through its R32G32B32A32_SFLOAT view `radianceTexels`:
+    // on lavapipe a texel fetch costs far fewer instructions than a storage-buffer load at
+    // per-lane addresses, docs/techniques.md 5.12), for the path-length view `counters`
     // (gpu::PathCountersGpu per pixel), and with kEncodeAutoExposure `exposure` (a
     // gpu::ExposureGpu the exposure pass wrote); writes every pixel of `target`.
-    void record(vk::Recorder& rec, const vk::Buffer& radiance, const vk::Buffer& counters, const vk::Buffer& exposure,
+    void record(vk::Recorder& rec, const vk::Buffer& radiance, const vk::BufferView& radianceTexels,
+                const vk::Buffer& counters, const vk::Buffer& exposure,
                 const EncodeTarget& target, const gpu::EncodeParams& params) const;
 
 private:
