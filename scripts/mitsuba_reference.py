@@ -133,7 +133,7 @@ def ceiling_lamp(center, half_x, half_z, material):
             "material": material}
 
 
-STAGE_ENV = "../shared/assets/env/StageEnvLatLong.exr"  # relative to the repo root
+STAGE_ENV = "tests/data/env/StageEnvLatLong.exr"  # relative to the repo root
 ORIENTATION_ENV = "tests/data/env/OrientationLatLong.exr"
 
 SCENES = {

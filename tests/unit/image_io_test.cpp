@@ -263,14 +263,10 @@ TEST(ImageIo, TiledRgbaMipmapFileReadsLevelZero) {
     EXPECT_EQ(img->at(63, 31)[2], 0.125f);
 }
 
-// OpenEXR's StageEnvLatLong.exr (tiled, mip-mapped, 1000 x 500, 2.4 MB) is not in the
-// repository; where the shared assets are present it must load at level 0.
-TEST(ImageIo, SharedStageEnvLatLongWhenPresent) {
-    const fs::path stage = "/work/shared/assets/env/StageEnvLatLong.exr";
-    if (!fs::exists(stage)) {
-        std::printf("%s not present: only the tiled mip-mapped files this suite writes were checked\n", stage.c_str());
-        return;
-    }
+// OpenEXR's StageEnvLatLong.exr (tiled, mip-mapped, 1000 x 500, 2.4 MB; tests/data/env)
+// loads at level 0.
+TEST(ImageIo, StageEnvLatLongLoadsAtLevelZero) {
+    const fs::path stage = PENUMBRA_TEST_DATA_DIR "/env/StageEnvLatLong.exr";
     const auto t0 = std::chrono::steady_clock::now();
     auto img = readExr(stage);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
