@@ -44,8 +44,9 @@ const bool kMicrofacetNormals = kNormalStrategy == kNormalStrategyMicrofacet;
 #define PENUMBRA_BVH_COUNT_VISITS
 #include "lib/bvh.glsl"
 
-layout(scalar, set = 0, binding = kBindPathVertices) readonly buffer Vertices { VertexGpu vertices[]; };
-layout(scalar, set = 0, binding = kBindPathIndices) readonly buffer Indices { uint indices[]; };
+layout(set = 0, binding = kBindPathVertices) uniform usamplerBuffer vertexTexels;
+layout(set = 0, binding = kBindPathIndices) uniform usamplerBuffer indexTexels;
+#include "lib/vertices.glsl"
 layout(set = 0, binding = kBindPathMaterials) uniform usamplerBuffer materialTexels;
 layout(set = 0, binding = kBindPathLights) uniform usamplerBuffer lightTexels;
 // Storage buffers, not uniform buffers: lavapipe compiles a shader variant with the values
@@ -93,9 +94,9 @@ const UvGradients kNoFootprint = UvGradients(vec2(0.0), vec2(0.0), vec2(0.0), ve
 
 // The three corners of world triangle `tri`.
 void loadCorners(uint tri, out VertexGpu a, out VertexGpu b, out VertexGpu c) {
-    a = vertices[indices[3u * tri]];
-    b = vertices[indices[3u * tri + 1u]];
-    c = vertices[indices[3u * tri + 2u]];
+    a = vertexAt(indexAt(3u * tri));
+    b = vertexAt(indexAt(3u * tri + 1u));
+    c = vertexAt(indexAt(3u * tri + 2u));
 }
 
 bool visible(vec3 from, vec3 dir, float distance) {

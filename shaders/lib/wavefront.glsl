@@ -81,7 +81,7 @@ void pushShadow(bool want, uint p) {
 
 // The shade key of world triangle `tri`'s material (MaterialGpu::shadeKey, texel 5's z).
 uint shadeKeyOf(uint tri) {
-    uint material = vertices[indices[3u * tri]].material;
+    uint material = vertexMaterialAt(indexAt(3u * tri));
     return texelFetch(materialTexels, int(material * kMaterialTexels + 5u)).z;
 }
 

@@ -1,6 +1,6 @@
 // G-buffer pass, vertex stage. The draw is not indexed: vertex k of the draw is corner k % 3
 // of triangle k / 3 (the world triangle order the BVH numbers), pulled through the index
-// and vertex storage buffers. Each corner gets its own barycentric pair, so the fragment
+// and vertex texel buffers (lib/vertices.glsl). Each corner gets its own barycentric pair, so the fragment
 // stage receives the rasteriser's perspective-correct barycentrics of the triangle it hit,
 // and the triangle's id from its provoking (first) vertex. This sample's sub-pixel jitter
 // is applied in clip space.
@@ -9,8 +9,9 @@
 #include "shared/raster.h"
 #include "shared/scene_gpu.h"
 
-layout(scalar, set = 0, binding = kBindRasterVertices) readonly buffer Vertices { VertexGpu vertices[]; };
-layout(scalar, set = 0, binding = kBindRasterIndices) readonly buffer Indices { uint indices[]; };
+layout(set = 0, binding = kBindRasterVertices) uniform usamplerBuffer vertexTexels;
+layout(set = 0, binding = kBindRasterIndices) uniform usamplerBuffer indexTexels;
+#include "lib/vertices.glsl"
 layout(scalar, push_constant) uniform Push { RasterParams params; };
 
 layout(location = 0) out vec3 outWorldPos;
@@ -23,7 +24,7 @@ layout(location = 6) out vec2 outBarycentrics;
 
 void main() {
     uint corner = uint(gl_VertexIndex) % 3u;
-    VertexGpu v = vertices[indices[gl_VertexIndex]];
+    VertexGpu v = vertexAt(indexAt(uint(gl_VertexIndex)));
     vec4 clip = params.clipFromWorld * vec4(v.position, 1.0);
     clip.xy += params.jitterNdc * clip.w;
     gl_Position = clip;

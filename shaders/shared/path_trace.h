@@ -7,8 +7,8 @@
 PENUMBRA_GPU_BEGIN
 
 const uint kBindPathBvh = 0;            // first of kBvhBindingCount BVH texel buffers (lib/bvh.glsl)
-const uint kBindPathVertices = 2;       // storage buffer, VertexGpu[]
-const uint kBindPathIndices = 3;        // storage buffer, uint[3 per triangle], world triangle order
+const uint kBindPathVertices = 2;       // uniform texel buffer R32G32B32A32_UINT, VertexGpu[] (lib/vertices.glsl)
+const uint kBindPathIndices = 3;        // uniform texel buffer R32_UINT, 3 per triangle, world triangle order
 const uint kBindPathMaterials = 4;      // uniform texel buffer R32G32B32A32_UINT, MaterialGpu[]
 const uint kBindPathLights = 5;         // uniform texel buffer R32G32B32A32_UINT, LightGpu[]
 const uint kBindPathScene = 6;          // storage buffer, SceneUniforms

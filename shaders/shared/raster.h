@@ -6,8 +6,8 @@
 
 PENUMBRA_GPU_BEGIN
 
-const uint kBindRasterVertices = 0;  // storage buffer, VertexGpu[]
-const uint kBindRasterIndices = 1;   // storage buffer, uint[3 per triangle], world triangle order
+const uint kBindRasterVertices = 0;  // uniform texel buffer R32G32B32A32_UINT, VertexGpu[] (lib/vertices.glsl)
+const uint kBindRasterIndices = 1;   // uniform texel buffer R32_UINT, 3 per triangle, world triangle order
 const uint kBindRasterMaterials = 2; // uniform texel buffer R32G32B32A32_UINT, MaterialGpu[]
 
 // 88 bytes (within the 128 bytes every Vulkan device offers).

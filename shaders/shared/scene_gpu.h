@@ -7,8 +7,11 @@
 
 PENUMBRA_GPU_BEGIN
 
-// One vertex, pulled from a storage buffer by gl_VertexIndex (no vertex input state), so
-// the path tracer can later read the same buffer. 76 bytes.
+// One vertex, pulled by gl_VertexIndex (no vertex input state) from a buffer the path
+// tracers read too, as kVertexTexels R32G32B32A32_UINT texels (lib/vertices.glsl): on lavapipe
+// a texel fetch costs far fewer instructions than a storage-buffer load at per-lane addresses
+// (docs/techniques.md 5.12). 80 bytes.
+const uint kVertexTexels = 5;
 struct VertexGpu {
     vec3 position; // world space
     vec3 normal;   // world space, unit length
@@ -17,8 +20,16 @@ struct VertexGpu {
     vec2 uv1;
     vec4 color;    // linear RGBA, multiplies the base colour; 1 when the mesh has none
     uint material; // index into the material buffer
+    uint pad0;
 };
-PENUMBRA_GPU_SIZE(VertexGpu, 76);
+PENUMBRA_GPU_SIZE(VertexGpu, 80);
+PENUMBRA_GPU_OFFSET(VertexGpu, position, 0);
+PENUMBRA_GPU_OFFSET(VertexGpu, normal, 12);
+PENUMBRA_GPU_OFFSET(VertexGpu, tangent, 24);
+PENUMBRA_GPU_OFFSET(VertexGpu, uv0, 40);
+PENUMBRA_GPU_OFFSET(VertexGpu, uv1, 48);
+PENUMBRA_GPU_OFFSET(VertexGpu, color, 56);
+PENUMBRA_GPU_OFFSET(VertexGpu, material, 72);
 
 // Matches penumbra::Procedural.
 const uint kPatternPlain = 0;

@@ -1,11 +1,14 @@
 // Device faults (vk/faults.h injects them): out of device memory while preparing or rendering
 // is reported with what was being done, and the Renderer goes on working; a lost device is
 // reported, and every later call on that Renderer refuses at once without crashing.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "gpu_test.h"
 #include "penumbra/renderer.h"
 #include "penumbra/scene.h"
+#include "shared/scene_gpu.h"
 #include "vk/faults.h"
 
 using namespace penumbra;
@@ -28,6 +31,7 @@ protected:
     void TearDown() override {
         vk::faults().allocation = 0;
         vk::faults().submission = 0;
+        vk::faults().texelBufferElements = 0;
         test::GpuTest::TearDown();
     }
 };
@@ -88,24 +92,28 @@ TEST_F(DeviceFault, ALostDeviceIsReportedAndRefusedFromThenOn) {
     // Destroyed here, prepared scene first: no crash, no hang, no validation message.
 }
 
-// A scene larger than the device binds is refused before anything is built, naming the limit
-// (lavapipe binds 128 MiB per storage buffer: 1.8 million world-space vertices of 76 bytes).
+// A scene larger than the device binds is refused before anything is built, naming the limit.
+// Vertices are read as texel buffers of kVertexTexels texels each (lavapipe holds 2^27 texels
+// in one: 26.8 million vertices, more than a test can build), so the device's limit is capped
+// here to what the demo scene just exceeds.
 TEST_F(DeviceFault, ASceneLargerThanTheDeviceBindsIsRefused) {
-    Scene scene = makeDemoScene();
-    const uint32_t copies = 600000; // one triangle each: 1.8 million vertices, 137 MB
-    Mesh tri;
-    tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-    tri.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
-    tri.indices = {0, 1, 2};
-    scene.meshes.push_back(tri);
-    scene.instances.reserve(scene.instances.size() + copies);
-    for (uint32_t i = 0; i < copies; ++i)
-        scene.instances.push_back({uint32_t(scene.meshes.size() - 1), glm::mat4(1.0f)});
+    const Scene scene = makeDemoScene();
+    uint64_t vertices = 0, indices = 0;
+    for (const Instance& inst : scene.instances) {
+        vertices += scene.meshes[inst.mesh].positions.size();
+        indices += scene.meshes[inst.mesh].indices.size();
+    }
+    const uint64_t need = std::max(vertices * gpu::kVertexTexels, indices); // texels of the largest buffer
+    vk::faults().texelBufferElements = uint32_t(need - 1);
     auto prepared = test::renderer().prepare(scene);
-    if (prepared.ok()) GTEST_SKIP() << "this device binds more than 137 MB per storage buffer";
+    ASSERT_FALSE(prepared.ok());
     EXPECT_EQ(prepared.error().kind, ErrorKind::Unsupported);
-    EXPECT_TRUE(contains(prepared.error().message, "MiB of vertex data in one storage buffer"))
+    EXPECT_TRUE(contains(prepared.error().message, std::to_string(vertices) + " vertices"))
         << prepared.error().message;
-    EXPECT_TRUE(contains(prepared.error().message, "maxStorageBufferRange")) << prepared.error().message;
+    EXPECT_TRUE(contains(prepared.error().message, "(maxTexelBufferElements " + std::to_string(need - 1) + ")"))
+        << prepared.error().message;
+    vk::faults().texelBufferElements = uint32_t(need); // exactly enough
+    EXPECT_TRUE(test::renderer().prepare(scene).ok());
+    vk::faults().texelBufferElements = 0;
     EXPECT_TRUE(test::renderer().prepare(makeDemoScene()).ok()); // and the renderer goes on
 }

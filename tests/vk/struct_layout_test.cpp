@@ -1,7 +1,7 @@
 // Host and shader must agree on every shared struct byte for byte: member offsets from
 // the SPIR-V that renders (OpMemberDecorate Offset) against offsetof in C++, and the
 // member lists must match exactly, so a new member cannot be forgotten here. (BvhNodeGpu
-// and BvhTriangleGpu, MaterialGpu, TextureSlotGpu and LightGpu are read as texels, not through a
+// and BvhTriangleGpu, VertexGpu, MaterialGpu, TextureSlotGpu and LightGpu are read as texels, not through a
 // block: their byte offsets are fixed by PENUMBRA_GPU_OFFSET static_asserts in shared/bvh.h,
 // shared/scene_gpu.h and shared/textures.h instead.)
 #include <cstring>
@@ -97,9 +97,6 @@ std::map<std::string, Layout> reflect(const uint32_t* words, size_t count) {
     { #m, offsetof(penumbra::gpu::S, m) }
 const std::map<std::string, Layout>& hostLayouts() {
     static const std::map<std::string, Layout> layouts = {
-        {"VertexGpu",
-         {MEMBER(VertexGpu, position), MEMBER(VertexGpu, normal), MEMBER(VertexGpu, tangent), MEMBER(VertexGpu, uv0),
-          MEMBER(VertexGpu, uv1), MEMBER(VertexGpu, color), MEMBER(VertexGpu, material)}},
         {"SceneUniforms",
          {MEMBER(SceneUniforms, ambientSky), MEMBER(SceneUniforms, lightCount), MEMBER(SceneUniforms, ambientGround),
           MEMBER(SceneUniforms, pad0)}},
@@ -263,11 +260,11 @@ TEST(StructLayout, ReflectedOffsetsMatchOffsetof) {
 
 TEST(StructLayout, ReflectionSeesADeliberateMismatch) {
     // The same comparison must fail when a host offset is wrong.
-    auto layouts = reflect(kSpirv_gbuffer_vert, sizeof(kSpirv_gbuffer_vert) / 4);
-    Layout wrong = hostLayouts().at("VertexGpu");
-    wrong["normal"] = 16; // std430 would put a vec3 after a vec3 at 16, scalar at 12
-    EXPECT_NE(layouts.at("VertexGpu"), wrong);
-    EXPECT_EQ(layouts.at("VertexGpu").at("normal"), 12u);
+    auto layouts = reflect(kSpirv_deferred_comp, sizeof(kSpirv_deferred_comp) / 4);
+    Layout wrong = hostLayouts().at("SceneUniforms");
+    wrong["ambientGround"] = 12; // where a member that overlapped lightCount would be
+    EXPECT_NE(layouts.at("SceneUniforms"), wrong);
+    EXPECT_EQ(layouts.at("SceneUniforms").at("ambientGround"), 16u);
 }
 
 namespace {

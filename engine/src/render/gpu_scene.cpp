@@ -2,6 +2,7 @@
 #include "render/gpu_scene.h"
 
 #include "precompute/dfg_table.h"
+#include "vk/faults.h"
 #include "precompute/emitters.h"
 #include "precompute/env_distribution.h"
 #include "vk/context.h"
@@ -161,22 +162,18 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
                                   const TextureSetLayout& textureLayout, const Scene& scene,
                                   const WorldTriangles& world) {
     // What the device binds, checked before anything is built: vertices and indices are one
-    // storage buffer each, the per-triangle emitter probabilities one texel buffer.
+    // buffer each, read as texel buffers as the per-triangle emitter probabilities are.
     const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
     const uint64_t triangles = world.indices.size() / 3;
-    const std::pair<const char*, uint64_t> storage[] = {
-        {"vertex", uint64_t(world.positions.size()) * sizeof(gpu::VertexGpu)},
-        {"index", uint64_t(world.indices.size()) * sizeof(uint32_t)}};
-    for (const auto& [what, bytes] : storage)
-        if (bytes > limits.maxStorageBufferRange)
-            return unsupported("scene: " + std::to_string(triangles) + " triangles need " +
-                               std::to_string(bytes >> 20) + " MiB of " + what + " data in one storage buffer; " +
-                               ctx.deviceInfo().name + " binds at most " +
-                               std::to_string(limits.maxStorageBufferRange >> 20) + " MiB (maxStorageBufferRange)");
-    if (triangles > limits.maxTexelBufferElements)
-        return unsupported("scene: " + std::to_string(triangles) + " triangles, more than " + ctx.deviceInfo().name +
+    // Vertices (kVertexTexels texels each) and indices (one each) are read as texel buffers too.
+    const uint64_t texels = std::max({triangles, uint64_t(world.positions.size()) * gpu::kVertexTexels,
+                                      uint64_t(world.indices.size())});
+    const uint32_t maxTexels = vk::faults().capTexelBufferElements(limits.maxTexelBufferElements);
+    if (texels > maxTexels)
+        return unsupported("scene: " + std::to_string(triangles) + " triangles (" +
+                           std::to_string(world.positions.size()) + " vertices), more than " + ctx.deviceInfo().name +
                            "'s texel buffers hold (maxTexelBufferElements " +
-                           std::to_string(limits.maxTexelBufferElements) + ")");
+                           std::to_string(maxTexels) + ")");
     const precompute::PreparedTextures prepared = precompute::prepareTextures(scene);
     // Instances are flattened into world space: one vertex buffer for all, in the order of
     // `world`, whose indices (the BVH's triangle order) index it as they index its positions.
@@ -216,9 +213,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     for (const ShadeKey& k : g.shadeKeys)
         g.features |= k.features;
     const vk::BufferUpload parts[] = {
-        {vertices.data(), vertices.size() * sizeof(gpu::VertexGpu), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.vertices},
-        {indices.data(), indices.size() * sizeof(uint32_t),
-         VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &g.indices},
+        {vertices.data(), vertices.size() * sizeof(gpu::VertexGpu), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+         &g.vertices},
+        {indices.data(), indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.indices},
         {materials.data(), materials.size() * sizeof(gpu::MaterialGpu), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
          &g.materials},
         {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
@@ -241,7 +238,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         const vk::Buffer* buffer;
         VkFormat format;
         vk::BufferView* view;
-    } views[] = {{&g.materials, VK_FORMAT_R32G32B32A32_UINT, &g.materialTexels},
+    } views[] = {{&g.vertices, VK_FORMAT_R32G32B32A32_UINT, &g.vertexTexels},
+                 {&g.indices, VK_FORMAT_R32_UINT, &g.indexTexels},
+                 {&g.materials, VK_FORMAT_R32G32B32A32_UINT, &g.materialTexels},
                  {&g.lights, VK_FORMAT_R32G32B32A32_UINT, &g.lightTexels},
                  {&g.emitterTable, VK_FORMAT_R32G32B32A32_UINT, &g.emitterTableTexels},
                  {&g.emitterProbability, VK_FORMAT_R32_SFLOAT, &g.emitterProbabilityTexels},

@@ -47,7 +47,9 @@ struct ShadeKey {
 
 struct GpuScene {
     vk::Buffer vertices;           // gpu::VertexGpu[]
+    vk::BufferView vertexTexels;   // R32G32B32A32_UINT view of `vertices` (lib/vertices.glsl)
     vk::Buffer indices;            // uint32_t[]
+    vk::BufferView indexTexels;    // R32_UINT view of `indices`
     vk::Buffer materials;          // gpu::MaterialGpu[]
     vk::BufferView materialTexels; // R32G32B32A32_UINT view of `materials`, as the raster pass reads it
     vk::Buffer uniforms;           // gpu::SceneUniforms

@@ -39,6 +39,7 @@ constexpr Access kComputeReadWrite{kCompute, kStorageRead | kStorageWrite, VK_IM
 constexpr Access kComputeTexels{kCompute, kSampledRead}; // a uniform texel buffer
 constexpr Access kComputeSampled{kCompute, kSampledRead, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
 constexpr Access kVertexRead{kVertex, kStorageRead};
+constexpr Access kVertexTexels{kVertex, kSampledRead}; // a uniform texel buffer
 constexpr Access kFragmentRead{kFragment, kStorageRead};
 constexpr Access kFragmentTexels{kFragment, kSampledRead};
 constexpr Access kFragmentSampled{kFragment, kSampledRead, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};

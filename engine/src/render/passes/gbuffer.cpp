@@ -29,8 +29,8 @@ Result<GBufferPass> GBufferPass::create(const PassContext& pc, const Variant& fe
     d.colorFormats.assign(gpu::kGBufferAttachments, kGBufferFormat);
     d.depthFormat = kDepthFormat;
     d.cullMode = VK_CULL_MODE_NONE; // thin and open geometry is shaded from both sides
-    d.bindings = {{gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
-                  {gpu::kBindRasterIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+    d.bindings = {{gpu::kBindRasterVertices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+                  {gpu::kBindRasterIndices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
                   {gpu::kBindRasterMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
     d.extraSets = {pc.textures};
     d.pushConstantBytes = sizeof(gpu::RasterParams);
@@ -44,8 +44,8 @@ Result<GBufferPass> GBufferPass::create(const PassContext& pc, const Variant& fe
 void GBufferPass::record(vk::Recorder& rec, const GpuScene& scene, const GBuffer& gbuffer,
                          const gpu::RasterParams& params) const {
     vk::Bindings b;
-    b.storageBuffer(gpu::kBindRasterVertices, scene.vertices, vk::use::kVertexRead)
-        .storageBuffer(gpu::kBindRasterIndices, scene.indices, vk::use::kVertexRead)
+    b.texelBuffer(gpu::kBindRasterVertices, scene.vertices, scene.vertexTexels, vk::use::kVertexTexels)
+        .texelBuffer(gpu::kBindRasterIndices, scene.indices, scene.indexTexels, vk::use::kVertexTexels)
         .texelBuffer(gpu::kBindRasterMaterials, scene.materials, scene.materialTexels, vk::use::kFragmentTexels);
     scene.textures.declare(b, vk::use::kFragmentSampled);
     vk::RenderTargets targets;

@@ -29,8 +29,8 @@ Result<PathTracePass> PathTracePass::create(const PassContext& pc, const Variant
     std::vector<vk::BindingDesc> bindings;
     GpuBvh::addBindings(bindings, gpu::kBindPathBvh, kStage);
     bindings.insert(bindings.end(),
-                    {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                    {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                     {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
@@ -58,8 +58,8 @@ void PathTracePass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBv
     using namespace vk::use;
     vk::Bindings b;
     bvh.bind(b, gpu::kBindPathBvh, kComputeTexels);
-    b.storageBuffer(gpu::kBindPathVertices, scene.vertices, kComputeRead)
-        .storageBuffer(gpu::kBindPathIndices, scene.indices, kComputeRead)
+    b.texelBuffer(gpu::kBindPathVertices, scene.vertices, scene.vertexTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathIndices, scene.indices, scene.indexTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathMaterials, scene.materials, scene.materialTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathLights, scene.lights, scene.lightTexels, kComputeTexels)
         .storageBuffer(gpu::kBindPathScene, scene.uniforms, kComputeRead)

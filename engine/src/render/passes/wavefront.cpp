@@ -32,8 +32,8 @@ std::vector<vk::BindingDesc> bindingsFor() {
     constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
     std::vector<vk::BindingDesc> b;
     GpuBvh::addBindings(b, gpu::kBindPathBvh, kStage);
-    b.insert(b.end(), {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                       {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+    b.insert(b.end(), {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                       {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                        {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                        {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                        {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
@@ -195,8 +195,8 @@ void WavefrontPass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBv
     using namespace vk::use;
     vk::Bindings b;
     bvh.bind(b, gpu::kBindPathBvh, kComputeTexels);
-    b.storageBuffer(gpu::kBindPathVertices, scene.vertices, kComputeRead)
-        .storageBuffer(gpu::kBindPathIndices, scene.indices, kComputeRead)
+    b.texelBuffer(gpu::kBindPathVertices, scene.vertices, scene.vertexTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathIndices, scene.indices, scene.indexTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathMaterials, scene.materials, scene.materialTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathLights, scene.lights, scene.lightTexels, kComputeTexels)
         .storageBuffer(gpu::kBindPathScene, scene.uniforms, kComputeRead)
