@@ -1,7 +1,9 @@
 // Direct shading: the punctual lights (lib/lights.glsl) through shared/brdf.h, and the light from all around, diffuse and specular: the environment
 // (shared/env_lighting.h) where there is one, else the hemispherical ambient term. The
-// including shader declares `lightTexels` (usamplerBuffer of LightGpu), `scene` (SceneUniforms), `irradianceSh`
-// (IrradianceGpu), `prefilteredEnvironment` (samplerCube) and `dfgTexels` (samplerBuffer).
+// including shader declares `lightTexels` (usamplerBuffer of LightGpu), `scene` (SceneUniforms), `irradianceTexels`
+// (samplerBuffer of IrradianceGpu's nine coefficients; a texel buffer because lavapipe's
+// storage-buffer loads cost tens of instructions a lane even at one address for all,
+// docs/techniques.md 5.12), `prefilteredEnvironment` (samplerCube) and `dfgTexels` (samplerBuffer).
 #ifndef PENUMBRA_LIB_SHADING_GLSL
 #define PENUMBRA_LIB_SHADING_GLSL
 #include "shared/brdf.h"
@@ -59,7 +61,9 @@ vec3 shadeAmbient(BrdfSurface s, vec3 n, vec3 v) {
 // from the prefiltered cube's mip for this roughness along the mirror direction.
 vec3 shadeEnvironment(BrdfSurface s, vec3 n, vec3 v) {
     float nv = max(dot(n, v), kBrdfMinCosine);
-    vec3 diffuseIn = irradiance(irradianceSh, n) / kBrdfPi;
+    IrradianceGpu sh;
+    for (int i = 0; i < 9; ++i) sh.c[i] = texelFetch(irradianceTexels, i);
+    vec3 diffuseIn = irradiance(sh, n) / kBrdfPi;
     float levels = float(textureQueryLevels(prefilteredEnvironment));
     float lod = clamp(s.roughness, 0.0, 1.0) * (levels - 1.0);
     vec3 specularIn = textureLod(prefilteredEnvironment, reflect(-v, n), lod).rgb;

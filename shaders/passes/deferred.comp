@@ -37,7 +37,7 @@ layout(set = 0, binding = kBindDeferredMaterials) uniform usamplerBuffer materia
 // the uniform buffers that decide its branches inlined, and keeps each (see path_trace.comp).
 layout(scalar, set = 0, binding = kBindDeferredScene) readonly buffer Scene { SceneUniforms scene; };
 layout(set = 0, binding = kBindDeferredLights) uniform usamplerBuffer lightTexels;
-layout(scalar, set = 0, binding = kBindDeferredIrradiance) readonly buffer Irradiance { IrradianceGpu irradianceSh; };
+layout(set = 0, binding = kBindDeferredIrradiance) uniform samplerBuffer irradianceTexels;
 layout(set = 0, binding = kBindDeferredPrefiltered) uniform samplerCube prefilteredEnvironment;
 layout(set = 0, binding = kBindDeferredDfg) uniform samplerBuffer dfgTexels;
 layout(set = 0, binding = kBindDeferredSkybox) uniform samplerCube skybox;

@@ -1,7 +1,8 @@
 // Host and shader must agree on every shared struct byte for byte: member offsets from
 // the SPIR-V that renders (OpMemberDecorate Offset) against offsetof in C++, and the
 // member lists must match exactly, so a new member cannot be forgotten here. (BvhNodeGpu
-// and BvhTriangleGpu, VertexGpu, MaterialGpu, TextureSlotGpu and LightGpu are read as texels, not through a
+// and BvhTriangleGpu, VertexGpu, MaterialGpu, TextureSlotGpu, LightGpu and IrradianceGpu (nine vec4
+// texels, its size asserted) are read as texels, not through a
 // block: their byte offsets are fixed by PENUMBRA_GPU_OFFSET static_asserts in shared/bvh.h,
 // shared/scene_gpu.h and shared/textures.h instead.)
 #include <cstring>
@@ -139,7 +140,6 @@ const std::map<std::string, Layout>& hostLayouts() {
         {"PrefilterParams",
          {MEMBER(PrefilterParams, size), MEMBER(PrefilterParams, roughness), MEMBER(PrefilterParams, sourceTexels),
           MEMBER(PrefilterParams, sourceLevels)}},
-        {"IrradianceGpu", {MEMBER(IrradianceGpu, c)}},
         {"EnvCubeParams",
          {MEMBER(EnvCubeParams, size), MEMBER(EnvCubeParams, samples), MEMBER(EnvCubeParams, pad0),
           MEMBER(EnvCubeParams, pad1)}},

@@ -73,7 +73,7 @@ Result<void> SceneResources::applyEnvironment(RenderDevice& device, const Render
     PENUMBRA_TRY(m_gpu.setEnvironment(device.ctx, device.alloc, device.submitter, env));
     m_environment = std::move(env);
     m_skybox = {}, m_skyboxFace = 0;
-    m_prefiltered = {}, m_irradiance = {};
+    m_prefiltered = {}, m_irradianceTexels = {}, m_irradiance = {};
     m_tableTexels = {}, m_sphereTexels = {}, m_table = {}, m_sphere = {}, m_tableSize = {0, 0};
     return {};
 }
@@ -81,7 +81,8 @@ Result<void> SceneResources::applyEnvironment(RenderDevice& device, const Render
 DeferredLighting SceneResources::deferredLighting(const DeferredVariant& v) const {
     const StandIns& none = *m_standIns;
     return {v.skybox ? &m_skybox : &none.cube, v.environmentLit ? &m_prefiltered : &none.cube,
-            v.environmentLit ? &m_irradiance : &none.irradiance};
+            v.environmentLit ? &m_irradiance : &none.irradiance,
+            v.environmentLit ? &m_irradianceTexels : &none.irradianceTexels};
 }
 
 LightingTable SceneResources::lightingTable(uint32_t envSampling) const {
@@ -132,8 +133,10 @@ Result<void> SceneResources::buildLighting(RenderDevice& device, const EnvCubePa
     const gpu::IrradianceGpu irradiance =
         precompute::irradianceFromCube(static_cast<const float*>(readback->mapped()), kIrradianceFace);
     const vk::BufferUpload parts[] = {
-        {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &m_irradiance}};
+        {&irradiance, sizeof(irradiance), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &m_irradiance}};
     PENUMBRA_TRY(vk::uploadBuffers(device.ctx, device.alloc, device.submitter, parts));
+    PENUMBRA_ASSIGN(m_irradianceTexels,
+                    vk::BufferView::create(device.ctx.device(), m_irradiance, VK_FORMAT_R32G32B32A32_SFLOAT));
     m_prefiltered = std::move(*prefiltered);
     return {};
 }
@@ -175,10 +178,12 @@ Result<StandIns> StandIns::create(RenderDevice& device) {
         device.runAndWait([&](vk::Recorder& rec) { rec.require(vk::Use::of(s.cube.image(), vk::use::kSampled)); }));
     const gpu::IrradianceGpu zero{};
     const gpu::AliasEntry noEntry{};
-    const vk::BufferUpload parts[] = {{&zero, sizeof(zero), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, &s.irradiance},
+    const vk::BufferUpload parts[] = {{&zero, sizeof(zero), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &s.irradiance},
                                       {&noEntry, sizeof(noEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &s.table}};
     PENUMBRA_TRY(vk::uploadBuffers(device.ctx, device.alloc, device.submitter, parts));
     PENUMBRA_ASSIGN(s.tableTexels, vk::BufferView::create(device.ctx.device(), s.table, VK_FORMAT_R32G32B32A32_UINT));
+    PENUMBRA_ASSIGN(s.irradianceTexels,
+                    vk::BufferView::create(device.ctx.device(), s.irradiance, VK_FORMAT_R32G32B32A32_SFLOAT));
     return s;
 }
 

@@ -38,7 +38,7 @@ namespace penumbra::render {
 struct StandIns {
     EnvironmentCube cube;
     vk::Buffer irradiance, table;
-    vk::BufferView tableTexels;
+    vk::BufferView irradianceTexels, tableTexels;
     static Result<StandIns> create(RenderDevice& device);
 };
 
@@ -87,6 +87,7 @@ private:
     uint32_t m_skyboxFace = 0;
     EnvironmentCube m_prefiltered; // made with m_irradiance
     vk::Buffer m_irradiance;       // gpu::IrradianceGpu
+    vk::BufferView m_irradianceTexels; // its R32G32B32A32_SFLOAT view, nine texels
     vk::Buffer m_table, m_sphere;  // gpu::AliasEntry[]: by texel (m_tableSize), by sphere triangle
     vk::BufferView m_tableTexels, m_sphereTexels;
     glm::uvec2 m_tableSize{0, 0};

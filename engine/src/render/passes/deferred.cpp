@@ -43,7 +43,7 @@ Result<DeferredPass> DeferredPass::create(const PassContext& pc, const Variant& 
                                      {gpu::kBindDeferredMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                                      {gpu::kBindDeferredScene, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                                      {gpu::kBindDeferredLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                                     {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindDeferredIrradiance, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                                      {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                                      {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                                      {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
@@ -79,7 +79,7 @@ void DeferredPass::record(vk::Recorder& rec, const GpuScene& scene, const Deferr
         .texelBuffer(gpu::kBindDeferredMaterials, scene.materials, scene.materialTexels, kComputeTexels)
         .storageBuffer(gpu::kBindDeferredScene, scene.uniforms, kComputeRead)
         .texelBuffer(gpu::kBindDeferredLights, scene.lights, scene.lightTexels, kComputeTexels)
-        .storageBuffer(gpu::kBindDeferredIrradiance, *lighting.irradiance, kComputeRead)
+        .texelBuffer(gpu::kBindDeferredIrradiance, *lighting.irradiance, *lighting.irradianceTexels, kComputeTexels)
         .sampledImage(gpu::kBindDeferredPrefiltered, lighting.prefiltered->image(), lighting.prefiltered->cubeView(),
                       lighting.prefiltered->sampler(), kComputeSampled)
         .texelBuffer(gpu::kBindDeferredDfg, scene.dfg, scene.dfgTexels, kComputeTexels)

@@ -38,6 +38,7 @@ struct DeferredLighting {
     const EnvironmentCube* skybox = nullptr;
     const EnvironmentCube* prefiltered = nullptr;
     const vk::Buffer* irradiance = nullptr; // gpu::IrradianceGpu
+    const vk::BufferView* irradianceTexels = nullptr; // its nine R32G32B32A32_SFLOAT texels
 };
 
 // The tile lists of the shaded view (passes/deferred_classify.comp): the lists' dispatch
