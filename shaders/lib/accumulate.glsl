@@ -1,10 +1,16 @@
 // Folding one sample into a pixel's running mean and M2 with Welford's update, which stays
 // accurate for thousands of samples where sum / sum-of-squares would cancel; the per-pixel
 // sample variance follows as M2 / (n - 1). The including shader declares `means` and `m2s`
-// (vec4[], one per pixel, row-major). They are storage buffers: on lavapipe a buffer access
-// costs a fraction of a storage-image access.
+// (vec4[], one per pixel, row-major), storage buffers that this code writes, and defines
+// loadMean(pixel) and loadM2(pixel), which read them: on lavapipe a storage-buffer store costs
+// less than a storage-image or storage-texel-buffer store, while a storage-buffer load at
+// per-lane addresses costs many times a texel fetch, so the deferred pass reads through texel
+// buffer views of the same buffers (docs/techniques.md 5.12).
 #ifndef PENUMBRA_LIB_ACCUMULATE_GLSL
 #define PENUMBRA_LIB_ACCUMULATE_GLSL
+
+vec4 loadMean(uint pixel);
+vec4 loadM2(uint pixel);
 
 // The first sample (index 0): the mean is the sample, M2 zero; nothing is read.
 void accumulateFirst(uint pixel, vec4 x) {
@@ -14,10 +20,10 @@ void accumulateFirst(uint pixel, vec4 x) {
 
 // A later sample, sampleIndex > 0.
 void accumulateNext(uint pixel, uint sampleIndex, vec4 x) {
-    vec4 mean = means[pixel];
+    vec4 mean = loadMean(pixel);
     vec4 delta = x - mean;
     mean += delta / float(sampleIndex + 1u);
-    m2s[pixel] += delta * (x - mean);
+    m2s[pixel] = loadM2(pixel) + delta * (x - mean);
     means[pixel] = mean;
 }
 

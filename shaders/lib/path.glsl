@@ -68,6 +68,8 @@ layout(set = 0, binding = kBindPathDfg) uniform samplerBuffer dfgTexels;
 uint raysTraced = 0u;
 layout(scalar, push_constant) uniform Push { PENUMBRA_PATH_PARAMS params; };
 #include "lib/accumulate.glsl"
+vec4 loadMean(uint pixel) { return means[pixel]; }
+vec4 loadM2(uint pixel) { return m2s[pixel]; }
 #include "lib/dfg.glsl"
 // The scene's environment kind (kEnvironment*, both the full and the lighting environment's).
 layout(constant_id = kSpecPathEnvironmentKind) const uint kEnvironmentKind = kEnvironmentAnyKind;

@@ -9,8 +9,8 @@ PENUMBRA_GPU_BEGIN
 
 // Bindings 0..3 are the G-buffer attachments, as storage images, in shared/gbuffer.h's order.
 const uint kBindDeferredGBuffer = 0;
-const uint kBindDeferredMean = 4;         // storage buffer vec4[], read-write: running mean
-const uint kBindDeferredM2 = 5;           // storage buffer vec4[], read-write: sum of squared deviations
+const uint kBindDeferredMean = 4;         // storage buffer vec4[], written: running mean
+const uint kBindDeferredM2 = 5;           // storage buffer vec4[], written: sum of squared deviations
 const uint kBindDeferredMaterials = 6;    // uniform texel buffer R32G32B32A32_UINT, MaterialGpu[]
 const uint kBindDeferredScene = 7;        // storage buffer, SceneUniforms
 const uint kBindDeferredLights = 8;       // uniform texel buffer R32G32B32A32_UINT, LightGpu[SceneUniforms::lightCount]
@@ -19,6 +19,8 @@ const uint kBindDeferredPrefiltered = 10; // combined image sampler: the prefilt
 const uint kBindDeferredDfg = 11;         // uniform texel buffer R32G32_SFLOAT: the split sum's table (shared/env_lighting.h)
 const uint kBindDeferredSkybox = 12;      // combined image sampler: the environment cube at display size
 const uint kBindDeferredTiles = 13;       // storage buffer uint[]: the tile lists (below), read
+const uint kBindDeferredMeanTexels = 14;  // uniform texel buffer R32G32B32A32_SFLOAT over the mean: read
+const uint kBindDeferredM2Texels = 15;    // uniform texel buffer R32G32B32A32_SFLOAT over M2: read
 const uint kDeferredTile = 8;             // 8x8 threads per workgroup
 const uint kClassifyTilesPerGroup = 8;    // the classification: one thread per tile, a row of 8 tiles per workgroup
 

@@ -27,7 +27,7 @@ struct FrameTargets {
     GBuffer gbuffer;
     vk::Image display;                         // Penumbra's own (a host's image replaces it)
     vk::Buffer mean, m2;                       // one vec4 per pixel each
-    vk::BufferView meanTexels;                 // R32G32B32A32_SFLOAT view of `mean`, as the encode pass reads it
+    vk::BufferView meanTexels, m2Texels;       // R32G32B32A32_SFLOAT views, as the deferred and encode passes read them
     vk::Buffer pathCounters;                   // gpu::PathCountersGpu per pixel (path tracing)
     ExposureTargets exposure;                  // metered exposure (and what encode binds)
     std::optional<DofTargets> dof;             // DepthOfField::Gather

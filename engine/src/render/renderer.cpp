@@ -373,7 +373,7 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
         shade.jitterNdc = raster.jitterNdc;
         shade.sampleIndex = i;
         gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
-        (i == 0 ? deferredFirst : deferred)->record(rec, scene.gpu(), lighting, t.gbuffer, *tiles, t.mean, t.m2, shade);
+        (i == 0 ? deferredFirst : deferred)->record(rec, scene.gpu(), lighting, t.gbuffer, *tiles, t.mean, t.meanTexels, t.m2, t.m2Texels, shade);
     });
 }
 

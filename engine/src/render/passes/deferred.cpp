@@ -47,7 +47,9 @@ Result<DeferredPass> DeferredPass::create(const PassContext& pc, const Variant& 
                                      {gpu::kBindDeferredPrefiltered, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                                      {gpu::kBindDeferredDfg, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                                      {gpu::kBindDeferredSkybox, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
-                                     {gpu::kBindDeferredTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage}});
+                                     {gpu::kBindDeferredTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                                     {gpu::kBindDeferredMeanTexels, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                                     {gpu::kBindDeferredM2Texels, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
     DeferredPass p;
     const auto pipeline = [&](uint32_t tiles) {
         return vk::Pipeline::compute(pc.ctx, PENUMBRA_SPIRV(kSpirv_deferred_comp), bindings,
@@ -69,13 +71,16 @@ Result<DeferredPass> DeferredPass::create(const PassContext& pc, const Variant& 
 
 void DeferredPass::record(vk::Recorder& rec, const GpuScene& scene, const DeferredLighting& lighting,
                           const GBuffer& gbuffer, const DeferredTiles& tiles, const vk::Buffer& mean,
-                          const vk::Buffer& m2, const gpu::DeferredParams& params) const {
+                          const vk::BufferView& meanTexels, const vk::Buffer& m2, const vk::BufferView& m2Texels,
+                          const gpu::DeferredParams& params) const {
     using namespace vk::use;
     vk::Bindings b;
     for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i)
         b.storageImage(gpu::kBindDeferredGBuffer + i, gbuffer.channels[i], kComputeRead);
     b.storageBuffer(gpu::kBindDeferredMean, mean, kComputeReadWrite)
         .storageBuffer(gpu::kBindDeferredM2, m2, kComputeReadWrite)
+        .texelBuffer(gpu::kBindDeferredMeanTexels, mean, meanTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindDeferredM2Texels, m2, m2Texels, kComputeTexels)
         .texelBuffer(gpu::kBindDeferredMaterials, scene.materials, scene.materialTexels, kComputeTexels)
         .storageBuffer(gpu::kBindDeferredScene, scene.uniforms, kComputeRead)
         .texelBuffer(gpu::kBindDeferredLights, scene.lights, scene.lightTexels, kComputeTexels)
