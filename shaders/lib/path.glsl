@@ -52,9 +52,33 @@ layout(set = 0, binding = kBindPathLights) uniform usamplerBuffer lightTexels;
 // Storage buffers, not uniform buffers: lavapipe compiles a shader variant with the values
 // of the uniform buffers that decide its branches inlined, and pushed descriptors made that a
 // new compilation (milliseconds, and megabytes never freed) for every dispatch.
-layout(scalar, set = 0, binding = kBindPathScene) readonly buffer Scene { SceneUniforms scene; };
-layout(scalar, set = 0, binding = kBindPathEnvironment) readonly buffer Environment { EnvironmentGpu environment; };
-layout(scalar, set = 0, binding = kBindPathLighting) readonly buffer Lighting { EnvironmentGpu lighting; };
+// The scene's uniforms and both environments, read as R32G32B32A32_UINT texels into these
+// globals by loadPathUniforms() at the start of every kernel: lavapipe's storage-buffer loads
+// cost tens of instructions a lane even where every lane reads one address, a texel fetch a
+// few (docs/techniques.md 5.12); the fetches of members a kernel does not use are removed.
+layout(set = 0, binding = kBindPathScene) uniform usamplerBuffer sceneTexels;
+layout(set = 0, binding = kBindPathEnvironment) uniform usamplerBuffer environmentTexels;
+layout(set = 0, binding = kBindPathLighting) uniform usamplerBuffer lightingTexels;
+SceneUniforms scene;
+EnvironmentGpu environment;
+EnvironmentGpu lighting;
+
+EnvironmentGpu environmentFromTexels(usamplerBuffer t) {
+    uvec4 a = texelFetch(t, 0), b = texelFetch(t, 1), c = texelFetch(t, 2), d = texelFetch(t, 3);
+    uvec4 e = texelFetch(t, 4), f = texelFetch(t, 5), g = texelFetch(t, 6);
+    SkyGpu sky = SkyGpu(uintBitsToFloat(c.xyz), uintBitsToFloat(c.w), uintBitsToFloat(d.xyz), uintBitsToFloat(d.w),
+                        uintBitsToFloat(e.xyz), uintBitsToFloat(e.w), uintBitsToFloat(f.xyz), uintBitsToFloat(f.w),
+                        uintBitsToFloat(g.xyz), uintBitsToFloat(g.w));
+    return EnvironmentGpu(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.x), uintBitsToFloat(b.y), uintBitsToFloat(b.z),
+                          b.w, sky);
+}
+
+void loadPathUniforms() {
+    uvec4 s0 = texelFetch(sceneTexels, 0), s1 = texelFetch(sceneTexels, 1);
+    scene = SceneUniforms(uintBitsToFloat(s0.xyz), s0.w, uintBitsToFloat(s1.xyz), s1.w);
+    environment = environmentFromTexels(environmentTexels);
+    lighting = environmentFromTexels(lightingTexels);
+}
 layout(set = 0, binding = kBindPathEnvironmentMap) uniform sampler2D environmentMap;
 layout(scalar, set = 0, binding = kBindPathMean) buffer Mean { vec4 means[]; };
 layout(scalar, set = 0, binding = kBindPathM2) buffer M2 { vec4 m2s[]; };

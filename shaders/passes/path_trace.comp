@@ -27,6 +27,7 @@
 layout(local_size_x = kPathTile, local_size_y = kPathTile) in;
 
 void main() {
+    loadPathUniforms();
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(uvec2(pixel), params.size))) return;
     vec4 r0 = pathRandom(pixel, 0u);

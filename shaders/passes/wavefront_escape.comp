@@ -11,6 +11,7 @@
 #include "lib/wavefront.glsl"
 
 void main() {
+    loadPathUniforms();
     uint count = headsB[kWfQueueEscape].count;
     wfCount(kWfKernelEscape, count, 1u);
     uint i = gl_GlobalInvocationID.x;

@@ -11,6 +11,7 @@
 #include "lib/wavefront.glsl"
 
 void main() {
+    loadPathUniforms();
     uint q = gl_GlobalInvocationID.x;
     wfCount(kWfKernelFinish, params.pathCount, params.batch);
     if (q >= params.stripePixels) return;

@@ -44,6 +44,7 @@ void takeLightSample(uint p, vec3 l, float distance, vec3 arriving) {
 }
 
 void main() {
+    loadPathUniforms();
     uint key = params.kernel - kWfKernelShade;
     uint count = headsB[kWfQueueShade + key].count;
     wfCount(params.kernel, count, 1u);

@@ -11,6 +11,7 @@
 #include "lib/wavefront.glsl"
 
 void main() {
+    loadPathUniforms();
     uint count = headsA[kWfQueueShadow].count;
     wfCount(kWfKernelShadow, count, 1u);
     uint i = gl_GlobalInvocationID.x;

@@ -14,6 +14,7 @@
 #include "lib/wavefront.glsl"
 
 void main() {
+    loadPathUniforms();
     uint p = gl_GlobalInvocationID.x;
     wfCount(kWfKernelStart, params.pathCount, 1u);
     if (p >= params.pathCount) return;

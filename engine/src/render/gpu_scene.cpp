@@ -20,6 +20,11 @@ namespace penumbra::render {
 
 namespace {
 
+// The scene's uniforms and environments: a uniform or storage buffer for the passes that bind
+// them so, a uniform texel buffer for the path tracers (lib/path.glsl, loadPathUniforms).
+constexpr VkBufferUsageFlags kUniformUsage =
+    VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+
 // The scene's lights as the shaders read them (shared/scene_gpu.h).
 std::vector<gpu::LightGpu> lightsFor(const Scene& scene) {
     std::vector<gpu::LightGpu> out;
@@ -218,13 +223,10 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         {indices.data(), indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.indices},
         {materials.data(), materials.size() * sizeof(gpu::MaterialGpu), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
          &g.materials},
-        {&uniforms, sizeof(uniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-         &g.uniforms},
+        {&uniforms, sizeof(uniforms), kUniformUsage, &g.uniforms},
         {lights.data(), lights.size() * sizeof(gpu::LightGpu), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.lights},
-        {&environment, sizeof(environment), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-         &g.environment},
-        {&lighting, sizeof(lighting), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-         &g.environmentLighting},
+        {&environment, sizeof(environment), kUniformUsage, &g.environment},
+        {&lighting, sizeof(lighting), kUniformUsage, &g.environmentLighting},
         {precompute::dfgTable().data(), precompute::dfgTable().size() * sizeof(glm::vec2),
          VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, &g.dfg},
         {emitterTable.data(), emitterTable.size() * sizeof(gpu::AliasEntry), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
@@ -238,7 +240,10 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
         const vk::Buffer* buffer;
         VkFormat format;
         vk::BufferView* view;
-    } views[] = {{&g.vertices, VK_FORMAT_R32G32B32A32_UINT, &g.vertexTexels},
+    } views[] = {{&g.uniforms, VK_FORMAT_R32G32B32A32_UINT, &g.uniformTexels},
+                 {&g.environment, VK_FORMAT_R32G32B32A32_UINT, &g.environmentTexels},
+                 {&g.environmentLighting, VK_FORMAT_R32G32B32A32_UINT, &g.environmentLightingTexels},
+                 {&g.vertices, VK_FORMAT_R32G32B32A32_UINT, &g.vertexTexels},
                  {&g.indices, VK_FORMAT_R32_UINT, &g.indexTexels},
                  {&g.materials, VK_FORMAT_R32G32B32A32_UINT, &g.materialTexels},
                  {&g.lights, VK_FORMAT_R32G32B32A32_UINT, &g.lightTexels},
@@ -257,12 +262,17 @@ Result<void> GpuScene::setEnvironment(vk::Context& ctx, vk::MemoryAllocator& all
                                       const Environment& env) {
     const gpu::EnvironmentGpu full = environmentUniforms(env);
     const gpu::EnvironmentGpu lighting = environmentUniforms(lightingEnvironmentOf(env));
-    constexpr VkBufferUsageFlags kUsage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     vk::Buffer newFull, newLighting;
-    const vk::BufferUpload parts[] = {{&full, sizeof(full), kUsage, &newFull},
-                                      {&lighting, sizeof(lighting), kUsage, &newLighting}};
+    const vk::BufferUpload parts[] = {{&full, sizeof(full), kUniformUsage, &newFull},
+                                      {&lighting, sizeof(lighting), kUniformUsage, &newLighting}};
     PENUMBRA_TRY(vk::uploadBuffers(ctx, alloc, submitter, parts));
-    environment = std::move(newFull); // only once both are made: a failure changes nothing
+    vk::BufferView newFullTexels, newLightingTexels;
+    PENUMBRA_ASSIGN(newFullTexels, vk::BufferView::create(ctx.device(), newFull, VK_FORMAT_R32G32B32A32_UINT));
+    PENUMBRA_ASSIGN(newLightingTexels, vk::BufferView::create(ctx.device(), newLighting, VK_FORMAT_R32G32B32A32_UINT));
+    // Only once all are made: a failure changes nothing. The views go before their buffers.
+    environmentTexels = std::move(newFullTexels);
+    environmentLightingTexels = std::move(newLightingTexels);
+    environment = std::move(newFull);
     environmentLighting = std::move(newLighting);
     return {};
 }

@@ -60,6 +60,8 @@ struct GpuScene {
     EnvironmentMap environmentMap;
     vk::Buffer environmentLighting; // gpu::EnvironmentGpu: the environment as a light (without a sun
                                     // a directional light stands for, SkyDescription::sunIsLight)
+    vk::BufferView uniformTexels, environmentTexels, environmentLightingTexels; // R32G32B32A32_UINT views of
+                                   // `uniforms`, `environment` and `environmentLighting` (the path tracers)
     vk::Buffer dfg;                 // vec2[2 kDfgSize^2]: the split sum's table (precompute/dfg_table.h)
     vk::BufferView dfgTexels;       // R32G32_SFLOAT view of `dfg`: read as a texel buffer, which lavapipe
                                     // fetches for far fewer instructions than a storage buffer at

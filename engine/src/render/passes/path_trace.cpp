@@ -33,9 +33,9 @@ Result<PathTracePass> PathTracePass::create(const PassContext& pc, const Variant
                      {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
+                     {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                     {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
+                     {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
                      {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
                      {gpu::kBindPathMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
                      {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
@@ -62,9 +62,9 @@ void PathTracePass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBv
         .texelBuffer(gpu::kBindPathIndices, scene.indices, scene.indexTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathMaterials, scene.materials, scene.materialTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathLights, scene.lights, scene.lightTexels, kComputeTexels)
-        .storageBuffer(gpu::kBindPathScene, scene.uniforms, kComputeRead)
-        .storageBuffer(gpu::kBindPathEnvironment, scene.environment, kComputeRead)
-        .storageBuffer(gpu::kBindPathLighting, scene.environmentLighting, kComputeRead)
+        .texelBuffer(gpu::kBindPathScene, scene.uniforms, scene.uniformTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathEnvironment, scene.environment, scene.environmentTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathLighting, scene.environmentLighting, scene.environmentLightingTexels, kComputeTexels)
         .sampledImage(gpu::kBindPathEnvironmentMap, scene.environmentMap.image(), scene.environmentMap.view(),
                       scene.environmentMap.sampler(), kComputeSampled)
         .storageBuffer(gpu::kBindPathMean, mean, kComputeReadWrite)
