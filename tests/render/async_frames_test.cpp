@@ -12,6 +12,7 @@
 #include "gpu_test.h"
 #include "penumbra/renderer.h"
 #include "penumbra/vulkan_host.h"
+#include "host_lend.h"
 
 using namespace penumbra;
 
@@ -52,22 +53,6 @@ void expectSameFrame(const RenderOutput& got, const RenderOutput& want, const st
 
 bool contains(const std::string& s, const std::string& part) {
     return s.find(part) != std::string::npos;
-}
-
-// A test "host" that lends its context: its validation log outlives the Renderer, so the
-// Renderer's destruction is validated too.
-HostDevice lend(const vk::Context& ctx) {
-    HostDevice h;
-    h.instance = ctx.instance();
-    h.physicalDevice = ctx.physicalDevice();
-    h.device = ctx.device();
-    h.queueFamily = ctx.queueFamily();
-    h.queue = ctx.queue();
-    h.apiVersion = VK_API_VERSION_1_3;
-    const HostRequirements need = hostRequirements();
-    h.extensions.assign(need.extensions.begin(), need.extensions.end());
-    h.features = need.features;
-    return h;
 }
 
 class AsyncFrames : public test::GpuTest {
@@ -278,7 +263,7 @@ TEST_F(AsyncFrames, DestroyingWithFramesInFlightIsClean) {
     auto wantA = test::renderer().render(makeDemoScene(), a), wantB = test::renderer().render(makeDemoScene(), b);
     ASSERT_TRUE(wantA && wantB);
     {
-        auto r = Renderer::createOnHostDevice(lend(*host->ctx));
+        auto r = Renderer::createOnHostDevice(test::lend(*host->ctx));
         ASSERT_TRUE(r) << r.error().message;
         auto scene = r->prepare(makeDemoScene());
         ASSERT_TRUE(scene);

@@ -11,6 +11,7 @@
 #include "penumbra/renderer.h"
 #include "penumbra/scene.h"
 #include "penumbra/vulkan_host.h"
+#include "host_lend.h"
 
 using namespace penumbra;
 
@@ -26,21 +27,6 @@ RenderSettings small(Quality q) {
     s.maxDepth = 3;
     s.readBackRadiance = false;
     return s;
-}
-
-// A test "host": a context made as any host would, lent as a whole.
-HostDevice lend(const vk::Context& ctx) {
-    HostDevice h;
-    h.instance = ctx.instance();
-    h.physicalDevice = ctx.physicalDevice();
-    h.device = ctx.device();
-    h.queueFamily = ctx.queueFamily();
-    h.queue = ctx.queue();
-    h.apiVersion = VK_API_VERSION_1_3;
-    const HostRequirements need = hostRequirements();
-    h.extensions.assign(need.extensions.begin(), need.extensions.end());
-    h.features = need.features;
-    return h;
 }
 
 // The host's image and what it reads back: a colour attachment that can be copied.
@@ -102,7 +88,7 @@ class HostDeviceTest : public test::GpuTest {};
 TEST_F(HostDeviceTest, MissingRequirementsAreNamed) {
     auto host = test::ComputeDevice::create();
     ASSERT_TRUE(host);
-    HostDevice h = lend(*host->ctx);
+    HostDevice h = test::lend(*host->ctx);
     h.extensions.clear();
     h.features.dynamicRendering = false;
     h.apiVersion = VK_API_VERSION_1_2;
@@ -111,7 +97,7 @@ TEST_F(HostDeviceTest, MissingRequirementsAreNamed) {
     EXPECT_EQ(r.error().kind, ErrorKind::Unsupported);
     for (const char* named : {"VK_KHR_push_descriptor enabled", "dynamicRendering enabled", "Vulkan 1.3"})
         EXPECT_NE(r.error().message.find(named), std::string::npos) << r.error().message;
-    h = lend(*host->ctx);
+    h = test::lend(*host->ctx);
     h.queueFamily = 99;
     r = Renderer::createOnHostDevice(h);
     ASSERT_FALSE(r.ok());
@@ -124,7 +110,7 @@ TEST_F(HostDeviceTest, FramesInTheHostsImageEqualPenumbrasOwn) {
     ASSERT_TRUE(host);
     const size_t before = host->ctx->validationLog().count();
     {
-        auto lent = Renderer::createOnHostDevice(lend(*host->ctx));
+        auto lent = Renderer::createOnHostDevice(test::lend(*host->ctx));
         ASSERT_TRUE(lent.ok()) << lent.error().message;
         EXPECT_FALSE(lent->validationEnabled()); // the host's messenger reports
         const Scene scene = makeDemoScene();
@@ -166,7 +152,7 @@ TEST_F(HostDeviceTest, TheRenderWaitsForAndSignalsTheHostsSemaphores) {
     ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &ready), VK_SUCCESS);
     ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &done), VK_SUCCESS);
     {
-        auto lent = Renderer::createOnHostDevice(lend(*host->ctx));
+        auto lent = Renderer::createOnHostDevice(test::lend(*host->ctx));
         ASSERT_TRUE(lent.ok()) << lent.error().message;
         auto prepared = lent->prepare(makeDemoScene());
         ASSERT_TRUE(prepared.ok());
@@ -203,7 +189,7 @@ TEST_F(HostDeviceTest, SubmittedFramesCompleteOnTheHostsQueue) {
     VkSemaphore hostDone = VK_NULL_HANDLE;
     ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &hostDone), VK_SUCCESS);
     {
-        auto lent = Renderer::createOnHostDevice(lend(*host->ctx));
+        auto lent = Renderer::createOnHostDevice(test::lend(*host->ctx));
         ASSERT_TRUE(lent.ok()) << lent.error().message;
         const Scene scene = makeDemoScene();
         auto prepared = lent->prepare(scene);
@@ -260,7 +246,7 @@ TEST_F(HostDeviceTest, SubmittedFramesCompleteOnTheHostsQueue) {
 TEST_F(HostDeviceTest, BadHostImagesAreRefusedBeforeAnyWork) {
     auto host = test::ComputeDevice::create();
     ASSERT_TRUE(host);
-    auto lent = Renderer::createOnHostDevice(lend(*host->ctx));
+    auto lent = Renderer::createOnHostDevice(test::lend(*host->ctx));
     ASSERT_TRUE(lent.ok());
     auto prepared = lent->prepare(makeDemoScene());
     ASSERT_TRUE(prepared.ok());
