@@ -16,6 +16,18 @@ import zlib
 TEX = 256  # texture side
 
 
+def png_file(path, width, height, raw):
+    """Writes an 8-bit RGB PNG whose filtered scanlines (a filter byte, then the row) are `raw`."""
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n")
+        f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)))
+        f.write(chunk(b"IDAT", zlib.compress(bytes(raw), 9)))
+        f.write(chunk(b"IEND", b""))
+
+
 def png(path, width, height, pixel):
     """An 8-bit RGB PNG from pixel(x, y) -> (r, g, b) in 0..255."""
     rows = bytearray()
@@ -23,15 +35,7 @@ def png(path, width, height, pixel):
         rows.append(0)
         for x in range(width):
             rows.extend(bytes(max(0, min(255, int(round(c)))) for c in pixel(x, y)))
-
-    def chunk(kind, data):
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n")
-        f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)))
-        f.write(chunk(b"IDAT", zlib.compress(bytes(rows), 9)))
-        f.write(chunk(b"IEND", b""))
+    png_file(path, width, height, rows)
 
 
 def normal_pixel(dx, dy):
@@ -167,24 +171,10 @@ def quad_floor(half, uv_scale):
     return pos, nrm, uv, tan, [0, 1, 2, 0, 2, 3]
 
 
-def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else "."
-    os.makedirs(out, exist_ok=True)
-    textures = {
-        "vase_color.png": vase_color, "vase_normal.png": vase_normal, "metal_mr.png": metal_mr,
-        "tile_color.png": tile_color, "tile_normal.png": tile_normal, "floor_color.png": floor_color,
-    }
-    for name, f in textures.items():
-        png(os.path.join(out, name), TEX, TEX, f)
-
-    vase_profile = [(0.0, 0.0), (0.16, 0.0), (0.22, 0.08), (0.26, 0.2), (0.25, 0.32), (0.18, 0.45),
-                    (0.11, 0.55), (0.10, 0.63), (0.14, 0.70), (0.15, 0.72)]
-    meshes = [
-        ("vase", lathe(vase_profile, 64), 0),
-        ("sphere", sphere(0.18, (0.55, 0.18, 0.15)), 1),
-        ("box", box((0.17, 0.17, 0.17), (-0.55, 0.17, -0.1), 1.0), 2),
-        ("floor", quad_floor(2.0, 4.0), 3),
-    ]
+def pack_meshes(meshes):
+    """The glTF buffer of `meshes` ((name, (positions, normals, uvs, tangents, indices),
+    material) each): the binary blob, its buffer views and accessors, one mesh and one node per
+    entry, each view on a 4-byte boundary."""
     blob = bytearray()
     views, accessors, gltf_meshes, nodes = [], [], [], []
 
@@ -214,6 +204,28 @@ def main():
         gltf_meshes.append({"name": name, "primitives": [
             {"attributes": attrs, "indices": indices, "material": material}]})
         nodes.append({"name": name, "mesh": len(gltf_meshes) - 1})
+    return blob, views, accessors, gltf_meshes, nodes
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else "."
+    os.makedirs(out, exist_ok=True)
+    textures = {
+        "vase_color.png": vase_color, "vase_normal.png": vase_normal, "metal_mr.png": metal_mr,
+        "tile_color.png": tile_color, "tile_normal.png": tile_normal, "floor_color.png": floor_color,
+    }
+    for name, f in textures.items():
+        png(os.path.join(out, name), TEX, TEX, f)
+
+    vase_profile = [(0.0, 0.0), (0.16, 0.0), (0.22, 0.08), (0.26, 0.2), (0.25, 0.32), (0.18, 0.45),
+                    (0.11, 0.55), (0.10, 0.63), (0.14, 0.70), (0.15, 0.72)]
+    meshes = [
+        ("vase", lathe(vase_profile, 64), 0),
+        ("sphere", sphere(0.18, (0.55, 0.18, 0.15)), 1),
+        ("box", box((0.17, 0.17, 0.17), (-0.55, 0.17, -0.1), 1.0), 2),
+        ("floor", quad_floor(2.0, 4.0), 3),
+    ]
+    blob, views, accessors, gltf_meshes, nodes = pack_meshes(meshes)
     nodes.append({"name": "camera", "camera": 0, "translation": [0.0, 0.62, 1.9],
                   "rotation": [-0.1045, 0.0, 0.0, 0.9945]})
 

@@ -20,10 +20,8 @@ import argparse
 import json
 import math
 import os
-import struct
-import zlib
 
-from make_gallery_scene import box, hash01, lathe, quad_floor, sphere
+from make_gallery_scene import box, hash01, lathe, pack_meshes, png_file, quad_floor, sphere
 
 
 def write_png(path, side, rows, channels=3):
@@ -35,14 +33,7 @@ def write_png(path, side, rows, channels=3):
         raw.append(0)  # filter none: repeats along a row and between rows are what deflate finds
         raw.extend(row)
 
-    def chunk(kind, data):
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n")
-        f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", side, side, 8, 2, 0, 0, 0)))
-        f.write(chunk(b"IDAT", zlib.compress(bytes(raw), 9)))
-        f.write(chunk(b"IEND", b""))
+    png_file(path, side, side, raw)
 
 
 def px(c):
@@ -315,35 +306,7 @@ def main():
         ("ball", sphere(0.055, (0.27, 0.055, 0.14), 64, 32), 4),
         ("floor", quad_floor(1.5, 3.0), 3),
     ]
-    blob = bytearray()
-    views, accessors, gltf_meshes, nodes = [], [], [], []
-
-    def add(data, fmt, count, comps, kind, target, minmax=None):
-        while len(blob) % 4:
-            blob.append(0)
-        offset = len(blob)
-        for d in data:
-            blob.extend(struct.pack(fmt, *(d if isinstance(d, tuple) else (d,))))
-        views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(blob) - offset, "target": target})
-        acc = {"bufferView": len(views) - 1, "componentType": comps, "count": count, "type": kind}
-        if minmax:
-            acc["min"], acc["max"] = minmax
-        accessors.append(acc)
-        return len(accessors) - 1
-
-    for name, (pos, nrm, uv, tan, idx), material in meshes:
-        lo = [min(p[k] for p in pos) for k in range(3)]
-        hi = [max(p[k] for p in pos) for k in range(3)]
-        attrs = {
-            "POSITION": add(pos, "<3f", len(pos), 5126, "VEC3", 34962, (lo, hi)),
-            "NORMAL": add(nrm, "<3f", len(nrm), 5126, "VEC3", 34962),
-            "TEXCOORD_0": add(uv, "<2f", len(uv), 5126, "VEC2", 34962),
-            "TANGENT": add(tan, "<4f", len(tan), 5126, "VEC4", 34962),
-        }
-        indices = add(idx, "<I", len(idx), 5125, "SCALAR", 34963)
-        gltf_meshes.append({"name": name, "primitives": [
-            {"attributes": attrs, "indices": indices, "material": material}]})
-        nodes.append({"name": name, "mesh": len(gltf_meshes) - 1})
+    blob, views, accessors, gltf_meshes, nodes = pack_meshes(meshes)
     # The camera: a metre away, level with the shoulder, looking 12 degrees down at the label.
     pitch = math.radians(-12.0)
     nodes.append({"name": "camera", "camera": 0, "translation": [0.05, 0.42, 1.0],
