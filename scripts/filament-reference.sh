@@ -20,28 +20,9 @@ venv="${PENUMBRA_FILAMENT_VENV:-$repo/build/filament-venv}" # override for tests
 py="$venv/bin/python"
 name="filament-reference.sh"
 
-ready() {
-    [ -x "$py" ] && "$py" -c 'import numpy, OpenEXR, filly; assert filly.__version__ == "0.2.1"' >/dev/null 2>&1
-}
-
-if ! ready; then
-    command -v python3 >/dev/null 2>&1 || { echo "$name: error: python3 not found" >&2; exit 1; }
-    mkdir -p "$repo/build"
-    if ! python3 -m venv "$venv" >/dev/null 2>&1; then
-        echo "$name: error: 'python3 -m venv $venv' failed (is the python3-venv package installed?)" >&2
-        exit 1
-    fi
-    log="$venv/pip-install.log"
-    echo "$name: installing filly==0.2.1, numpy and openexr==3.5.3 into $venv (once)" >&2
-    if ! "$venv/bin/python" -m pip install --disable-pip-version-check "filly==0.2.1" "numpy>=1.24,<3" \
-        "openexr==3.5.3" >"$log" 2>&1; then
-        echo "$name: error: pip install filly==0.2.1 numpy openexr==3.5.3 failed (see $log)" >&2
-        exit 1
-    fi
-    if ! ready; then
-        echo "$name: error: $venv has no working filly 0.2.1 after pip install (see $log)" >&2
-        exit 1
-    fi
-fi
+# shellcheck source=scripts/reference-venv.sh
+. "$repo/scripts/reference-venv.sh"
+reference_venv "$name" "$venv" 'import numpy, OpenEXR, filly; assert filly.__version__ == "0.2.1"' \
+    "filly==0.2.1, numpy and openexr==3.5.3" "filly==0.2.1" "numpy>=1.24,<3" "openexr==3.5.3"
 
 exec "$py" "$repo/scripts/filament_reference.py" "$@"
