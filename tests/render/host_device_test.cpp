@@ -29,6 +29,14 @@ RenderSettings small(Quality q) {
     return s;
 }
 
+// A timeline semaphore of the host's, at value 0.
+VkResult createTimeline(VkDevice d, VkSemaphore* semaphore) {
+    VkSemaphoreTypeCreateInfo type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
+    type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
+    VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &type};
+    return vkCreateSemaphore(d, &info, nullptr, semaphore);
+}
+
 // The host's image and what it reads back: a colour attachment that can be copied.
 struct HostTarget {
     vk::Image image;
@@ -145,12 +153,9 @@ TEST_F(HostDeviceTest, TheRenderWaitsForAndSignalsTheHostsSemaphores) {
     ASSERT_TRUE(host);
     const size_t before = host->ctx->validationLog().count();
     VkDevice d = host->ctx->device();
-    VkSemaphoreTypeCreateInfo type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
-    type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
-    VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &type};
     VkSemaphore ready = VK_NULL_HANDLE, done = VK_NULL_HANDLE;
-    ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &ready), VK_SUCCESS);
-    ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &done), VK_SUCCESS);
+    ASSERT_EQ(createTimeline(d, &ready), VK_SUCCESS);
+    ASSERT_EQ(createTimeline(d, &done), VK_SUCCESS);
     {
         auto lent = Renderer::createOnHostDevice(test::lend(*host->ctx));
         ASSERT_TRUE(lent.ok()) << lent.error().message;
@@ -183,11 +188,8 @@ TEST_F(HostDeviceTest, SubmittedFramesCompleteOnTheHostsQueue) {
     ASSERT_TRUE(host);
     const size_t before = host->ctx->validationLog().count();
     VkDevice d = host->ctx->device();
-    VkSemaphoreTypeCreateInfo type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
-    type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
-    VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &type};
     VkSemaphore hostDone = VK_NULL_HANDLE;
-    ASSERT_EQ(vkCreateSemaphore(d, &info, nullptr, &hostDone), VK_SUCCESS);
+    ASSERT_EQ(createTimeline(d, &hostDone), VK_SUCCESS);
     {
         auto lent = Renderer::createOnHostDevice(test::lend(*host->ctx));
         ASSERT_TRUE(lent.ok()) << lent.error().message;
