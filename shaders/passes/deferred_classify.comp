@@ -22,8 +22,7 @@ layout(scalar, push_constant) uniform Push { DeferredClassifyParams params; };
 
 void main() {
     uvec2 tile = uvec2(gl_GlobalInvocationID.x, gl_WorkGroupID.y);
-    uvec2 tilesPerImage = (params.size + kDeferredTile - 1u) / kDeferredTile;
-    if (tile.x >= tilesPerImage.x) return;
+    if (tile.x >= deferredTileGrid(params.size).x) return;
     uvec2 origin = tile * kDeferredTile;
     uvec2 end = min(origin + kDeferredTile, params.size); // a partial tile at the right and bottom edges
     uint seen = 0u; // bit 0: a pixel without a hit; bit 1: a pixel with one

@@ -54,9 +54,15 @@ struct DeferredClassifyParams {
 };
 PENUMBRA_GPU_SIZE(DeferredClassifyParams, 16);
 
+// The tiles across and down an image.
+PENUMBRA_FN uvec2 deferredTileGrid(uvec2 size) {
+    return (size + kDeferredTile - 1u) / kDeferredTile;
+}
+
 // The tiles of an image (and each list's room).
 PENUMBRA_FN uint deferredTileCount(uvec2 size) {
-    return ((size.x + kDeferredTile - 1u) / kDeferredTile) * ((size.y + kDeferredTile - 1u) / kDeferredTile);
+    uvec2 grid = deferredTileGrid(size);
+    return grid.x * grid.y;
 }
 
 // 116 bytes (within the 128 bytes every Vulkan device offers).

@@ -170,9 +170,10 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::MemoryAllocator& alloc, 
     // buffer each, read as texel buffers as the per-triangle emitter probabilities are.
     const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
     const uint64_t triangles = world.indices.size() / 3;
-    // Vertices (kVertexTexels texels each) and indices (one each) are read as texel buffers too.
-    const uint64_t texels = std::max({triangles, uint64_t(world.positions.size()) * gpu::kVertexTexels,
-                                      uint64_t(world.indices.size())});
+    // The largest texel buffer of the scene: its vertices (kVertexTexels texels each) or its
+    // indices (one each, so never fewer than the BVH's texels of one per triangle).
+    const uint64_t texels =
+        std::max(uint64_t(world.positions.size()) * gpu::kVertexTexels, uint64_t(world.indices.size()));
     const uint32_t maxTexels = vk::faults().capTexelBufferElements(limits.maxTexelBufferElements);
     if (texels > maxTexels)
         return unsupported("scene: " + std::to_string(triangles) + " triangles (" +

@@ -100,7 +100,7 @@ void DeferredPass::record(vk::Recorder& rec, const GpuScene& scene, const Deferr
         c.storageImage(gpu::kBindClassifySurface, gbuffer.channels[gpu::kGBufferSurface], kComputeRead)
             .storageBuffer(gpu::kBindClassifyHeads, tiles.heads, kComputeReadWrite)
             .storageBuffer(gpu::kBindClassifyTiles, tiles.tiles, kComputeWrite);
-        const glm::uvec2 tileGrid = (params.size + gpu::kDeferredTile - 1u) / gpu::kDeferredTile;
+        const glm::uvec2 tileGrid = gpu::deferredTileGrid(params.size);
         rec.dispatch(m_classify, gpu::DeferredClassifyParams{params.size, tiles.capacity, 0u}, c,
                      {(tileGrid.x + gpu::kClassifyTilesPerGroup - 1u) / gpu::kClassifyTilesPerGroup, tileGrid.y, 1u});
         for (uint32_t l = 0; l < gpu::kDeferredTileLists; ++l)
