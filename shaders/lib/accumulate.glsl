@@ -12,6 +12,19 @@
 vec4 loadMean(uint pixel);
 vec4 loadM2(uint pixel);
 
+// Sample `sampleIndex` (0 for the first) folded into a mean and M2 held in registers: the
+// same operations as accumulateFirst and accumulateNext below, so the same bits.
+void welfordUpdate(inout vec4 mean, inout vec4 m2, uint sampleIndex, vec4 x) {
+    if (sampleIndex == 0u) {
+        mean = x;
+        m2 = vec4(0.0);
+    } else {
+        vec4 delta = x - mean;
+        mean += delta / float(sampleIndex + 1u);
+        m2 = m2 + delta * (x - mean);
+    }
+}
+
 // The first sample (index 0): the mean is the sample, M2 zero; nothing is read.
 void accumulateFirst(uint pixel, vec4 x) {
     means[pixel] = x;

@@ -92,8 +92,17 @@ layout(set = 0, binding = kBindPathDfg) uniform samplerBuffer dfgTexels;
 uint raysTraced = 0u;
 layout(scalar, push_constant) uniform Push { PENUMBRA_PATH_PARAMS params; };
 #include "lib/accumulate.glsl"
-vec4 loadMean(uint pixel) { return means[pixel]; }
-vec4 loadM2(uint pixel) { return m2s[pixel]; }
+// The accumulation is written as storage buffers and read through texel views of them
+// (docs/techniques.md 5.12), so a kernel reads what the dispatches before it left, never
+// what it has written itself.
+layout(set = 0, binding = kBindPathMeanTexels) uniform samplerBuffer meanTexels;
+layout(set = 0, binding = kBindPathM2Texels) uniform samplerBuffer m2Texels;
+layout(set = 0, binding = kBindPathCounterTexels) uniform usamplerBuffer counterTexels;
+vec4 loadMean(uint pixel) { return texelFetch(meanTexels, int(pixel)); }
+vec4 loadM2(uint pixel) { return texelFetch(m2Texels, int(pixel)); }
+// PathCountersGpu's four words in order.
+uvec4 loadCounters(uint pixel) { return texelFetch(counterTexels, int(pixel)); }
+void storeCounters(uint pixel, uvec4 c) { counters[pixel] = PathCountersGpu(c.x, c.y, c.z, c.w); }
 #include "lib/dfg.glsl"
 // The scene's environment kind (kEnvironment*, both the full and the lighting environment's).
 layout(constant_id = kSpecPathEnvironmentKind) const uint kEnvironmentKind = kEnvironmentAnyKind;

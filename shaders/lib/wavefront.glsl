@@ -13,18 +13,74 @@ layout(constant_id = kSpecWfShadeKeys) const uint kShadeKeys = 1u;
 
 layout(local_size_x = kWfGroup) in;
 
-layout(scalar, set = 0, binding = kBindWfRayOrigin) buffer RayOrigins { vec4 rayOrigin[]; };
-layout(scalar, set = 0, binding = kBindWfRayDir) buffer RayDirs { vec4 rayDir[]; };
-layout(scalar, set = 0, binding = kBindWfHit) buffer Hits { uvec4 hits[]; };
-layout(scalar, set = 0, binding = kBindWfThroughput) buffer Throughputs { vec4 throughputs[]; };
-layout(scalar, set = 0, binding = kBindWfRadiance) buffer Radiances { vec4 radiances[]; };
-layout(scalar, set = 0, binding = kBindWfPathCounters) buffer PathCounts { uvec4 pathCounts[]; };
-layout(scalar, set = 0, binding = kBindWfShadowRays) buffer ShadowRays { vec4 shadowRays[]; };
-layout(scalar, set = 0, binding = kBindWfShadowLight) buffer ShadowLights { vec4 shadowLight[]; };
+layout(scalar, set = 0, binding = kBindWfPathA) writeonly buffer PathA { uvec4 pathA[]; };
+layout(scalar, set = 0, binding = kBindWfPathB) writeonly buffer PathB { uvec4 pathB[]; };
+layout(scalar, set = 0, binding = kBindWfShadow) writeonly buffer Shadow { uvec4 shadowState[]; };
 layout(scalar, set = 0, binding = kBindWfHeadsA) buffer HeadsA { QueueHeadGpu headsA[]; };
 layout(scalar, set = 0, binding = kBindWfHeadsB) buffer HeadsB { QueueHeadGpu headsB[]; };
-layout(scalar, set = 0, binding = kBindWfQueues) buffer Queues { uint queues[]; };
+layout(scalar, set = 0, binding = kBindWfQueues) writeonly buffer Queues { uint queues[]; };
 layout(scalar, set = 0, binding = kBindWfStats) buffer Stats { KernelStatsGpu stats[]; };
+layout(set = 0, binding = kBindWfPathATexels) uniform usamplerBuffer pathATexels;
+layout(set = 0, binding = kBindWfPathBTexels) uniform usamplerBuffer pathBTexels;
+layout(set = 0, binding = kBindWfShadowTexels) uniform usamplerBuffer shadowTexels;
+layout(set = 0, binding = kBindWfQueueTexels) uniform usamplerBuffer queueTexels;
+
+// Path p's state as the dispatches before this one left it, and its new values (written
+// whole: the w components nothing reads are 0).
+int wfWord(uint k, uint p) {
+    return int(k * params.capacity + p);
+}
+vec3 wfRayOrigin(uint p) {
+    return uintBitsToFloat(texelFetch(pathATexels, wfWord(kWfRayOrigin, p)).xyz);
+}
+vec3 wfRayDir(uint p) {
+    return uintBitsToFloat(texelFetch(pathATexels, wfWord(kWfRayDir, p)).xyz);
+}
+uvec4 wfHit(uint p) {
+    return texelFetch(pathATexels, wfWord(kWfHit, p));
+}
+vec4 wfThroughput(uint p) {
+    return uintBitsToFloat(texelFetch(pathBTexels, wfWord(kWfThroughput, p)));
+}
+vec3 wfRadiance(uint p) {
+    return uintBitsToFloat(texelFetch(pathBTexels, wfWord(kWfRadiance, p)).xyz);
+}
+uvec4 wfPathCounts(uint p) {
+    return texelFetch(pathBTexels, wfWord(kWfPathCounts, p));
+}
+void wfSetRayOrigin(uint p, vec3 origin) {
+    pathA[wfWord(kWfRayOrigin, p)] = uvec4(floatBitsToUint(origin), 0u);
+}
+void wfSetRayDir(uint p, vec3 dir) {
+    pathA[wfWord(kWfRayDir, p)] = uvec4(floatBitsToUint(dir), 0u);
+}
+void wfSetHit(uint p, uvec4 hit) {
+    pathA[wfWord(kWfHit, p)] = hit;
+}
+void wfSetThroughput(uint p, vec4 throughputPdf) {
+    pathB[wfWord(kWfThroughput, p)] = floatBitsToUint(throughputPdf);
+}
+void wfSetRadiance(uint p, vec3 radiance) {
+    pathB[wfWord(kWfRadiance, p)] = uvec4(floatBitsToUint(radiance), 0u);
+}
+void wfSetPathCounts(uint p, uvec4 counts) {
+    pathB[wfWord(kWfPathCounts, p)] = counts;
+}
+// Shadow slot s of path p: the ray (xyz direction, w distance) and what it brings.
+vec4 wfShadowRay(uint s, uint p) {
+    return uintBitsToFloat(texelFetch(shadowTexels, wfWord(kWfShadowWords * s + kWfShadowRay, p)));
+}
+vec3 wfShadowLight(uint s, uint p) {
+    return uintBitsToFloat(texelFetch(shadowTexels, wfWord(kWfShadowWords * s + kWfShadowLight, p)).xyz);
+}
+void wfSetShadow(uint s, uint p, vec4 ray, vec3 arriving) {
+    shadowState[wfWord(kWfShadowWords * s + kWfShadowRay, p)] = floatBitsToUint(ray);
+    shadowState[wfWord(kWfShadowWords * s + kWfShadowLight, p)] = uvec4(floatBitsToUint(arriving), 0u);
+}
+// Entry i of queue `entry` (kWfEntry*).
+uint wfQueued(uint entry, uint i) {
+    return texelFetch(queueTexels, wfWord(entry, i)).x;
+}
 
 // The pixel of path p, and its sample.
 ivec2 wfPixel(uint p) {
@@ -70,13 +126,13 @@ void wfCount(uint kernel, uint items, uint perLane) {
 void pushExtend(bool want, uint p) {
     uint slot;
     PENUMBRA_WF_PUSH(headsA[kWfQueueExtend], want, slot);
-    if (want) queues[kWfEntryExtend * params.capacity + slot] = p;
+    if (want) queues[wfWord(kWfEntryExtend, slot)] = p;
 }
 
 void pushShadow(bool want, uint p) {
     uint slot;
     PENUMBRA_WF_PUSH(headsA[kWfQueueShadow], want, slot);
-    if (want) queues[kWfEntryShadow * params.capacity + slot] = p;
+    if (want) queues[wfWord(kWfEntryShadow, slot)] = p;
 }
 
 // The shade key of world triangle `tri`'s material (MaterialGpu::shadeKey, texel 5's z).
@@ -91,13 +147,13 @@ void classify(uint p, uint triangle, uint depth) {
     bool escaped = triangle == kBvhNoHit;
     uint slot;
     PENUMBRA_WF_PUSH(headsB[kWfQueueEscape], escaped, slot);
-    if (escaped) queues[kWfEntryEscape * params.capacity + slot] = p;
+    if (escaped) queues[wfWord(kWfEntryEscape, slot)] = p;
     bool shade = !escaped && depth < params.maxDepth;
     uint key = shade ? shadeKeyOf(triangle) : 0u;
     for (uint k = 0u; k < kShadeKeys; ++k) {
         bool mine = shade && key == k;
         PENUMBRA_WF_PUSH(headsB[kWfQueueShade + k], mine, slot);
-        if (mine) queues[(kWfEntryShade + k) * params.capacity + slot] = p;
+        if (mine) queues[wfWord(kWfEntryShade + k, slot)] = p;
     }
 }
 

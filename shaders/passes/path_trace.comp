@@ -190,12 +190,7 @@ void main() {
     if (finite && params.radianceClamp > 0.0 && largest > params.radianceClamp)
         radiance *= params.radianceClamp / largest;
     uvec4 sums = uvec4(raysTraced, bvhNodeVisits, interactions, finite ? 0u : 1u);
-    if (params.sampleIndex != 0u) // the first sample starts the sums
-        sums += uvec4(counters[index].rays, counters[index].nodeVisits, counters[index].interactions,
-                      counters[index].rejected);
-    counters[index].rays = sums.x;
-    counters[index].nodeVisits = sums.y;
-    counters[index].interactions = sums.z;
-    counters[index].rejected = sums.w;
+    if (params.sampleIndex != 0u) sums += loadCounters(index); // the first sample starts the sums
+    storeCounters(index, sums);
     accumulateSample(index, params.sampleIndex, vec4(finite ? radiance : vec3(0.0), 1.0));
 }

@@ -16,19 +16,19 @@ void main() {
     wfCount(kWfKernelEscape, count, 1u);
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
-    uint p = queues[kWfEntryEscape * params.capacity + i];
-    vec3 dir = rayDir[p].xyz;
-    vec3 radiance = radiances[p].xyz;
+    uint p = wfQueued(kWfEntryEscape, i);
+    vec3 dir = wfRayDir(p);
+    vec3 radiance = wfRadiance(p);
     if (params.depth == 0u) {
         radiance += environmentRadianceOf(environment, dir);
     } else {
-        vec4 throughput = throughputs[p];
-        bool lastDelta = (pathCounts[p].w & kWfFlagDelta) != 0u;
+        vec4 throughput = wfThroughput(p);
+        bool lastDelta = (wfPathCounts(p).w & kWfFlagDelta) != 0u;
         const bool envLight = kEnvSampling != kEnvSamplingNone;
         float weight = 1.0;
         if (envLight && kSampling == kSamplingNee && !lastDelta) weight = 0.0;
         if (envLight && kSampling == kSamplingMis && !lastDelta) weight = powerHeuristic(throughput.w, lightingPdf(dir));
         radiance += throughput.xyz * environmentRadianceOf(lighting, dir) * weight;
     }
-    radiances[p].xyz = radiance;
+    wfSetRadiance(p, radiance);
 }

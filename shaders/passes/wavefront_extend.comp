@@ -16,9 +16,9 @@ void main() {
     wfCount(kWfKernelExtend, count, 1u);
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
-    uint p = queues[kWfEntryExtend * params.capacity + i];
-    BvhHitGpu hit = bvhClosestHit(BvhRayGpu(rayOrigin[p].xyz, 0.0, rayDir[p].xyz, kBvhInfinity));
-    hits[p] = uvec4(hit.triangle, floatBitsToUint(hit.t), floatBitsToUint(hit.barycentrics));
-    pathCounts[p].xy += uvec2(1u, bvhNodeVisits);
+    uint p = wfQueued(kWfEntryExtend, i);
+    BvhHitGpu hit = bvhClosestHit(BvhRayGpu(wfRayOrigin(p), 0.0, wfRayDir(p), kBvhInfinity));
+    wfSetHit(p, uvec4(hit.triangle, floatBitsToUint(hit.t), floatBitsToUint(hit.barycentrics)));
+    wfSetPathCounts(p, wfPathCounts(p) + uvec4(1u, bvhNodeVisits, 0u, 0u));
     classify(p, hit.triangle, params.depth);
 }

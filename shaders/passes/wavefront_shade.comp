@@ -37,9 +37,7 @@ uint shadowRayCount = 0u;
 
 // A light sample of path p: the shadow ray from the path's origin and what arrives along it.
 void takeLightSample(uint p, vec3 l, float distance, vec3 arriving) {
-    uint slot = shadowRayCount * params.capacity + p;
-    shadowRays[slot] = vec4(l, distance);
-    shadowLight[slot] = vec4(arriving, 0.0);
+    wfSetShadow(shadowRayCount, p, vec4(l, distance), arriving);
     ++shadowRayCount;
 }
 
@@ -50,19 +48,19 @@ void main() {
     wfCount(params.kernel, count, 1u);
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
-    uint p = queues[(kWfEntryShade + key) * params.capacity + i];
+    uint p = wfQueued(kWfEntryShade + key, i);
     ivec2 pixel = wfPixel(p);
     pathSampleIndex = wfSample(p);
     uint depth = params.depth;
-    uvec4 h = hits[p];
+    uvec4 h = wfHit(p);
     BvhHitGpu hit = BvhHitGpu(h.x, uintBitsToFloat(h.y), uintBitsToFloat(h.zw), 0u);
-    vec3 origin = rayOrigin[p].xyz, dir = rayDir[p].xyz;
-    vec4 throughputPdf = throughputs[p];
+    vec3 origin = wfRayOrigin(p), dir = wfRayDir(p);
+    vec4 throughputPdf = wfThroughput(p);
     vec3 throughput = throughputPdf.xyz;
     float lastPdf = throughputPdf.w;
-    uvec4 counts = pathCounts[p];
+    uvec4 counts = wfPathCounts(p);
     bool lastDelta = (counts.w & kWfFlagDelta) != 0u;
-    vec3 radiance = radiances[p].xyz;
+    vec3 radiance = wfRadiance(p);
     ++counts.z;
 
     VertexGpu a, b, c;
@@ -94,7 +92,7 @@ void main() {
     bool cutOut = kAnyAlphaMask && (m.flags & kMaterialAlphaMask) != 0u && base.a < m.alphaCutoff;
     bool extend = cutOut;
     if (cutOut) { // the path goes on through (an interaction all the same)
-        rayOrigin[p].xyz = offsetRayOrigin(position, positionError, ng, -ng);
+        wfSetRayOrigin(p, offsetRayOrigin(position, positionError, ng, -ng));
     } else {
         MaterialPoint mp = materialPoint(m, n, tangent, ng, v, uv0, uv1, kNoFootprint,
                                          kMicrofacetNormals ? kNormalStrategyNone : kNormalStrategy);
@@ -115,7 +113,7 @@ void main() {
         if (kEnergyCompensation) s.energyBoost = energyBoostAt(kBrdfModel, s.roughness, dot(n, v));
         if (mp.diffuse) s = lambertOf(s); // the switch strategy
         vec3 from = offsetRayOrigin(position, positionError, ng, ng); // shared/ray_offset.h
-        rayOrigin[p].xyz = from;
+        wfSetRayOrigin(p, from);
         if (!kMirror) {
             // A metal mirror reflects nothing a light sample can find: no shadow rays for it.
             bool deltaOnly = brdfIsMirror(s.roughness) && s.metallic >= 1.0;
@@ -180,12 +178,12 @@ void main() {
             }
         }
         if (extend) {
-            rayDir[p].xyz = l;
-            throughputs[p] = vec4(throughput, lastPdf);
+            wfSetRayDir(p, l);
+            wfSetThroughput(p, vec4(throughput, lastPdf));
         }
     }
-    radiances[p].xyz = radiance;
-    pathCounts[p] = uvec4(counts.xyz, (lastDelta ? kWfFlagDelta : 0u) | (shadowRayCount << kWfShadowShift));
+    wfSetRadiance(p, radiance);
+    wfSetPathCounts(p, uvec4(counts.xyz, (lastDelta ? kWfFlagDelta : 0u) | (shadowRayCount << kWfShadowShift)));
     pushExtend(extend, p);
     pushShadow(shadowRayCount > 0u, p);
 }

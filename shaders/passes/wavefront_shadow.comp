@@ -16,15 +16,15 @@ void main() {
     wfCount(kWfKernelShadow, count, 1u);
     uint i = gl_GlobalInvocationID.x;
     if (i >= count) return;
-    uint p = queues[kWfEntryShadow * params.capacity + i];
-    uvec4 counts = pathCounts[p];
+    uint p = wfQueued(kWfEntryShadow, i);
+    uvec4 counts = wfPathCounts(p);
     uint rays = counts.w >> kWfShadowShift;
-    vec3 from = rayOrigin[p].xyz;
-    vec3 radiance = radiances[p].xyz;
+    vec3 from = wfRayOrigin(p);
+    vec3 radiance = wfRadiance(p);
     for (uint s = 0u; s < rays; ++s) {
-        vec4 ray = shadowRays[s * params.capacity + p];
-        if (visible(from, ray.xyz, ray.w)) radiance += shadowLight[s * params.capacity + p].xyz;
+        vec4 ray = wfShadowRay(s, p);
+        if (visible(from, ray.xyz, ray.w)) radiance += wfShadowLight(s, p);
     }
-    radiances[p].xyz = radiance;
-    pathCounts[p] = uvec4(counts.x + raysTraced, counts.y + bvhNodeVisits, counts.z, counts.w & kWfFlagDelta);
+    wfSetRadiance(p, radiance);
+    wfSetPathCounts(p, uvec4(counts.x + raysTraced, counts.y + bvhNodeVisits, counts.z, counts.w & kWfFlagDelta));
 }

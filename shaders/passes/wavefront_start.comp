@@ -33,10 +33,10 @@ void main() {
         origin = params.camera.position;
         dir = normalize(focalOffset(params.camera, ndc));
     }
-    throughputs[p] = vec4(1.0, 1.0, 1.0, 0.0);
-    radiances[p] = vec4(0.0);
-    pathCounts[p] = uvec4(0u);
-    rayOrigin[p] = vec4(origin, 0.0);
+    wfSetThroughput(p, vec4(1.0, 1.0, 1.0, 0.0));
+    wfSetRadiance(p, vec3(0.0));
+    wfSetPathCounts(p, uvec4(0u));
+    wfSetRayOrigin(p, origin);
     if (kFromGBuffer) { // the first hit is the rasteriser's
         uvec4 first = imageLoad(gbufferHit, pixel);
         uint tri = first.x == kGBufferNoHit ? kBvhNoHit : first.x;
@@ -50,11 +50,11 @@ void main() {
             t = length(position - origin);
             dir = (position - origin) / t;
         }
-        rayDir[p] = vec4(dir, 0.0);
-        hits[p] = uvec4(tri, floatBitsToUint(t), first.yz);
+        wfSetRayDir(p, dir);
+        wfSetHit(p, uvec4(tri, floatBitsToUint(t), first.yz));
         classify(p, tri, 0u);
     } else {
-        rayDir[p] = vec4(dir, 0.0);
+        wfSetRayDir(p, dir);
         pushExtend(true, p);
     }
 }

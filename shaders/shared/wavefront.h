@@ -13,18 +13,32 @@ PENUMBRA_GPU_BEGIN
 // one sample (path p is pixel pathBase + p, row-major) or, for small images, several samples
 // of the whole image at once (path p is pixel p % stripePixels of sample sampleIndex +
 // p / stripePixels), so that each dispatch has enough paths to pay for itself.
-const uint kBindWfRayOrigin = 18;    // vec4[]: xyz the ray's origin (after shading: the offset surface point)
-const uint kBindWfRayDir = 19;       // vec4[]: xyz the ray's unit direction
-const uint kBindWfHit = 20;          // uvec4[]: triangle (kBvhNoHit), t, barycentrics (float bits)
-const uint kBindWfThroughput = 21;   // vec4[]: xyz throughput, w the pdf of the sample that made the ray
-const uint kBindWfRadiance = 22;     // vec4[]: xyz the radiance gathered so far
-const uint kBindWfPathCounters = 23; // uvec4[]: rays, node visits, interactions, kWfFlag* | shadow rays << 8
-const uint kBindWfShadowRays = 24;   // vec4[slot * capacity + p]: xyz unit direction, w the distance it may go
-const uint kBindWfShadowLight = 25;  // vec4[slot * capacity + p]: xyz what arrives if nothing is in the way
-const uint kBindWfHeadsA = 26;       // QueueHeadGpu[2]: kWfQueueExtend, kWfQueueShadow
-const uint kBindWfHeadsB = 27;       // QueueHeadGpu[1 + shade keys]: kWfQueueEscape, then one per shade key
-const uint kBindWfQueues = 28;       // uint[queue * capacity + i]: the paths in each queue (kWfEntry*)
-const uint kBindWfStats = 29;        // KernelStatsGpu[kWfKernel* + shade keys]
+// The path state, written as storage buffers (uvec4 words, floats as their bits) and read
+// through R32G32B32A32_UINT texel views of the same buffers (lib/wavefront.glsl): on
+// lavapipe a storage-buffer load at per-lane addresses costs many times a texel fetch
+// (docs/techniques.md 5.12). A kernel reads only what earlier dispatches wrote.
+const uint kBindWfPathA = 18;        // uvec4[k * capacity + p], k: kWfRayOrigin, kWfRayDir, kWfHit
+const uint kBindWfPathB = 19;        // uvec4[k * capacity + p], k: kWfThroughput, kWfRadiance, kWfPathCounts
+const uint kBindWfShadow = 20;       // uvec4[(2 slot + k) * capacity + p], k: kWfShadowRay, kWfShadowLight
+const uint kBindWfHeadsA = 21;       // QueueHeadGpu[2]: kWfQueueExtend, kWfQueueShadow
+const uint kBindWfHeadsB = 22;       // QueueHeadGpu[1 + shade keys]: kWfQueueEscape, then one per shade key
+const uint kBindWfQueues = 23;       // uint[queue * capacity + i]: the paths in each queue (kWfEntry*)
+const uint kBindWfStats = 24;        // KernelStatsGpu[kWfKernel* + shade keys]
+const uint kBindWfPathATexels = 25;  // the texel views of kBindWfPathA, kBindWfPathB, kBindWfShadow (RGBA32UI)
+const uint kBindWfPathBTexels = 26;  //   and kBindWfQueues (R32UI), in that order
+const uint kBindWfShadowTexels = 27;
+const uint kBindWfQueueTexels = 28;
+
+const uint kWfRayOrigin = 0;   // in A: xyz the ray's origin (after shading: the offset surface point)
+const uint kWfRayDir = 1;      // in A: xyz the ray's unit direction
+const uint kWfHit = 2;         // in A: triangle (kBvhNoHit), t, barycentrics
+const uint kWfThroughput = 0;  // in B: xyz throughput, w the pdf of the sample that made the ray
+const uint kWfRadiance = 1;    // in B: xyz the radiance gathered so far
+const uint kWfPathCounts = 2;  // in B: rays, node visits, interactions, kWfFlag* | shadow rays << 8
+const uint kWfStateWords = 3;  // words a path has in A and in B
+const uint kWfShadowRay = 0;   // in a shadow slot: xyz unit direction, w the distance it may go
+const uint kWfShadowLight = 1; // in a shadow slot: xyz what arrives if nothing is in the way
+const uint kWfShadowWords = 2; // words a path has in each shadow slot
 
 const uint kWfGroup = 64; // threads per workgroup of every wavefront kernel (x only)
 

@@ -8,12 +8,14 @@
 #include <cstring>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "gpu_test.h"
 #include "penumbra/renderer.h"
 #include "penumbra/scene.h"
+#include "vk/faults.h"
 
 using namespace penumbra;
 
@@ -60,14 +62,22 @@ bool sameBits(const ImageF& a, const ImageF& b) {
            std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
 }
 
-void expectSame(const Scene& scene, RenderSettings s, const std::string& what) {
+// The wavefront's paths against the megakernel's; `texelCap` (0: none) caps the device's
+// maxTexelBufferElements for the wavefront's render only, after the scene is prepared.
+void expectSame(const Scene& scene, RenderSettings s, const std::string& what, uint32_t texelCap = 0,
+                std::vector<KernelStats>* kernels = nullptr) {
     SCOPED_TRACE(what);
+    auto prepared = test::renderer().prepare(scene);
+    ASSERT_TRUE(prepared) << prepared.error().message;
     s.pathKernel = PathKernel::Megakernel;
-    auto mega = test::renderer().render(scene, s);
+    auto mega = test::renderer().render(*prepared, s);
     ASSERT_TRUE(mega) << mega.error().message;
     s.pathKernel = PathKernel::Wavefront;
-    auto wave = test::renderer().render(scene, s);
+    vk::faults().texelBufferElements = texelCap;
+    auto wave = test::renderer().render(*prepared, s);
+    vk::faults().texelBufferElements = 0;
     ASSERT_TRUE(wave) << wave.error().message;
+    if (kernels) *kernels = wave->paths.kernels;
     EXPECT_FALSE(mega->features.active(Effect::Wavefront));
     EXPECT_TRUE(wave->features.active(Effect::Wavefront));
     EXPECT_TRUE(mega->paths.kernels.empty());
@@ -129,6 +139,27 @@ TEST_F(Wavefront, TracesTheMegakernelsPathsToTheBit) {
         RenderSettings s = small(c.quality);
         c.change(s);
         expectSame(*c.scene, s, c.name);
+    }
+}
+
+// A device whose buffers hold fewer paths than the image has pixels gets the image in stripes
+// (WavefrontPass::launchFor), each stripe's state in the same buffers: the same bits. Capping
+// maxTexelBufferElements at 1024 leaves room for 128 or 256 paths (the largest view has 4 to
+// 8 texels a path), so the 640 pixels take three or more stripes.
+TEST_F(Wavefront, StripesAnImageLargerThanItsStateToTheBit) {
+    for (Quality q : {Quality::Reference, Quality::Hybrid}) {
+        RenderSettings s = small(q);
+        if (q == Quality::Hybrid) s.apertureRadius = 0.0f;
+        std::vector<KernelStats> kernels;
+        expectSame(demoWithCutOutAndEmitter(), s, q == Quality::Hybrid ? "hybrid" : "reference", 1024, &kernels);
+        bool sawStart = false;
+        for (const KernelStats& k : kernels)
+            if (k.name == "start") {
+                sawStart = true;
+                EXPECT_GE(k.dispatches, 3u * s.spp) << "three or more stripes a sample";
+                EXPECT_EQ(k.items, uint64_t(s.width) * s.height * s.spp);
+            }
+        EXPECT_TRUE(sawStart);
     }
 }
 

@@ -302,8 +302,9 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
            : s.pathKernel == PathKernel::Megakernel
                ? "--path-kernel megakernel: one shader follows each path"
                : "auto on " + device +
-                     ": the megakernel, measured faster than the wavefront on lavapipe (its per-stage state "
-                     "traffic costs more than the divergence it saves)",
+                     ": the megakernel; on lavapipe the wavefront's path pass is faster (docs/techniques.md 6.0) "
+                     "but it compiles a pipeline per stage and shade key where the megakernel compiles one, "
+                     "so a short render's wall clock is the same or longer",
            false);
     return f;
 }

@@ -30,6 +30,7 @@ Result<FrameTargets> createTargets(RenderDevice& device, uint32_t w, uint32_t h,
         PENUMBRA_ASSIGN(*buffer, vk::Buffer::create(d, device.alloc, floatBytes, accum, vk::MemoryUsage::GpuOnly));
     PENUMBRA_ASSIGN(t.meanTexels, vk::BufferView::create(d, t.mean, VK_FORMAT_R32G32B32A32_SFLOAT));
     PENUMBRA_ASSIGN(t.m2Texels, vk::BufferView::create(d, t.m2, VK_FORMAT_R32G32B32A32_SFLOAT));
+    PENUMBRA_ASSIGN(t.pathCounterTexels, vk::BufferView::create(d, t.pathCounters, VK_FORMAT_R32G32B32A32_UINT));
     PENUMBRA_ASSIGN(t.exposure, ExposureTargets::create(d, device.alloc, w * h));
     return t;
 }
@@ -72,7 +73,8 @@ Result<void> checkTargetLimits(const vk::Context& ctx, const RenderSettings& s) 
         return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " needs " +
                            std::to_string(bytes >> 20) + " MiB per accumulation buffer; " + name + " binds at most " +
                            std::to_string(limits.maxStorageBufferRange >> 20) + " MiB (maxStorageBufferRange)");
-    // The deferred and encode passes read mean and M2 as texel buffers of one texel a pixel.
+    // The deferred, encode and path passes read mean and M2 (the path passes their counters too)
+    // as texel buffers of one texel a pixel.
     const uint64_t pixels = uint64_t(s.width) * s.height;
     if (pixels > limits.maxTexelBufferElements)
         return unsupported("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " has " +

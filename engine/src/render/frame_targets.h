@@ -29,6 +29,7 @@ struct FrameTargets {
     vk::Buffer mean, m2;                       // one vec4 per pixel each
     vk::BufferView meanTexels, m2Texels;       // R32G32B32A32_SFLOAT views, as the deferred and encode passes read them
     vk::Buffer pathCounters;                   // gpu::PathCountersGpu per pixel (path tracing)
+    vk::BufferView pathCounterTexels;          // its R32G32B32A32_UINT view, as the path tracers read it
     ExposureTargets exposure;                  // metered exposure (and what encode binds)
     std::optional<DofTargets> dof;             // DepthOfField::Gather
     std::optional<WavefrontTargets> wavefront; // path tracing

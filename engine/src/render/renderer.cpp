@@ -420,11 +420,11 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
             raster.jitterNdc = params.jitterNdc = precompute::jitter(s.seed, i, s) * pixelToNdc;
             gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
         }
+        const render::PathAccumulation accum{t.mean, t.meanTexels, t.m2, t.m2Texels, t.pathCounters, t.pathCounterTexels};
         if (wavefront)
-            wavefront->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, t.mean, t.m2, t.pathCounters, *state,
-                              params, n, i == first);
+            wavefront->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, accum, *state, params, n, i == first);
         else
-            path->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, t.mean, t.m2, t.pathCounters, params);
+            path->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, accum, params);
     });
 }
 

@@ -24,39 +24,37 @@ std::vector<vk::SpecConstant> PathTracePass::constants(const Variant& variant) {
     return c;
 }
 
-Result<PathTracePass> PathTracePass::create(const PassContext& pc, const Variant& variant) {
+std::vector<vk::BindingDesc> PathTracePass::bindings() {
     constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
-    std::vector<vk::BindingDesc> bindings;
-    GpuBvh::addBindings(bindings, gpu::kBindPathBvh, kStage);
-    bindings.insert(bindings.end(),
-                    {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
-                     {gpu::kBindPathMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindPathLightingTable, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathEmitters, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                     {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
-                     {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                     {gpu::kBindPathDfg, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
-    const VkDescriptorSetLayout sets[] = {pc.textures};
-    PathTracePass p;
-    PENUMBRA_ASSIGN(p.m_pipeline, vk::Pipeline::compute(pc.ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings,
-                                                        sizeof(gpu::PathTraceParams), constants(variant), sets));
-    return p;
+    constexpr VkDescriptorType kTexels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    constexpr VkDescriptorType kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    std::vector<vk::BindingDesc> b;
+    GpuBvh::addBindings(b, gpu::kBindPathBvh, kStage);
+    b.insert(b.end(), {{gpu::kBindPathVertices, kTexels, kStage},
+                       {gpu::kBindPathIndices, kTexels, kStage},
+                       {gpu::kBindPathMaterials, kTexels, kStage},
+                       {gpu::kBindPathLights, kTexels, kStage},
+                       {gpu::kBindPathScene, kTexels, kStage},
+                       {gpu::kBindPathEnvironment, kTexels, kStage},
+                       {gpu::kBindPathLighting, kTexels, kStage},
+                       {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
+                       {gpu::kBindPathMean, kStorage, kStage},
+                       {gpu::kBindPathM2, kStorage, kStage},
+                       {gpu::kBindPathLightingTable, kTexels, kStage},
+                       {gpu::kBindPathEmitters, kTexels, kStage},
+                       {gpu::kBindPathEmitterProbability, kTexels, kStage},
+                       {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
+                       {gpu::kBindPathCounters, kStorage, kStage},
+                       {gpu::kBindPathDfg, kTexels, kStage},
+                       {gpu::kBindPathMeanTexels, kTexels, kStage},
+                       {gpu::kBindPathM2Texels, kTexels, kStage},
+                       {gpu::kBindPathCounterTexels, kTexels, kStage}});
+    return b;
 }
 
-void PathTracePass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
-                           const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2,
-                           const vk::Buffer& counters, const gpu::PathTraceParams& params) const {
+void PathTracePass::bind(vk::Bindings& b, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
+                         const GBuffer& gbuffer, const PathAccumulation& accum) {
     using namespace vk::use;
-    vk::Bindings b;
     bvh.bind(b, gpu::kBindPathBvh, kComputeTexels);
     b.texelBuffer(gpu::kBindPathVertices, scene.vertices, scene.vertexTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathIndices, scene.indices, scene.indexTexels, kComputeTexels)
@@ -67,16 +65,34 @@ void PathTracePass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBv
         .texelBuffer(gpu::kBindPathLighting, scene.environmentLighting, scene.environmentLightingTexels, kComputeTexels)
         .sampledImage(gpu::kBindPathEnvironmentMap, scene.environmentMap.image(), scene.environmentMap.view(),
                       scene.environmentMap.sampler(), kComputeSampled)
-        .storageBuffer(gpu::kBindPathMean, mean, kComputeReadWrite)
-        .storageBuffer(gpu::kBindPathM2, m2, kComputeReadWrite)
+        .storageBuffer(gpu::kBindPathMean, accum.mean, kComputeReadWrite)
+        .storageBuffer(gpu::kBindPathM2, accum.m2, kComputeReadWrite)
         .texelBuffer(gpu::kBindPathLightingTable, *table.buffer, *table.texels, kComputeTexels)
         .texelBuffer(gpu::kBindPathEmitters, scene.emitterTable, scene.emitterTableTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathEmitterProbability, scene.emitterProbability, scene.emitterProbabilityTexels,
                      kComputeTexels)
         .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit], kComputeRead)
-        .storageBuffer(gpu::kBindPathCounters, counters, kComputeReadWrite)
-        .texelBuffer(gpu::kBindPathDfg, scene.dfg, scene.dfgTexels, kComputeTexels);
+        .storageBuffer(gpu::kBindPathCounters, accum.counters, kComputeReadWrite)
+        .texelBuffer(gpu::kBindPathDfg, scene.dfg, scene.dfgTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathMeanTexels, accum.mean, accum.meanTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathM2Texels, accum.m2, accum.m2Texels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathCounterTexels, accum.counters, accum.counterTexels, kComputeTexels);
     scene.textures.declare(b, kComputeSampled);
+}
+
+Result<PathTracePass> PathTracePass::create(const PassContext& pc, const Variant& variant) {
+    const VkDescriptorSetLayout sets[] = {pc.textures};
+    PathTracePass p;
+    PENUMBRA_ASSIGN(p.m_pipeline, vk::Pipeline::compute(pc.ctx, PENUMBRA_SPIRV(kSpirv_path_trace_comp), bindings(),
+                                                        sizeof(gpu::PathTraceParams), constants(variant), sets));
+    return p;
+}
+
+void PathTracePass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
+                           const GBuffer& gbuffer, const PathAccumulation& accum,
+                           const gpu::PathTraceParams& params) const {
+    vk::Bindings b;
+    bind(b, scene, bvh, table, gbuffer, accum);
     const VkDescriptorSet sets[] = {scene.textures.set()};
     rec.beginPass(kName);
     rec.dispatch(m_pipeline, params, b, groupsFor(params.size, gpu::kPathTile), sets);

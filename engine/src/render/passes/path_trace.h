@@ -39,6 +39,19 @@ struct LightingTable {
     const vk::BufferView* texels = nullptr;
 };
 
+// What a path pass folds its samples into: the running mean and M2 (one vec4 per pixel) and
+// the cost counters (gpu::PathCountersGpu per pixel), each read through its texel view and
+// written as a storage buffer (docs/techniques.md 5.12: on lavapipe a storage-buffer load
+// costs many times a texel fetch, a storage-buffer store less than an image store).
+struct PathAccumulation {
+    const vk::Buffer& mean;
+    const vk::BufferView& meanTexels;
+    const vk::Buffer& m2;
+    const vk::BufferView& m2Texels;
+    const vk::Buffer& counters;
+    const vk::BufferView& counterTexels;
+};
+
 class PathTracePass {
 public:
     using Variant = PathVariant;
@@ -46,12 +59,15 @@ public:
     static Result<PathTracePass> create(const PassContext& pc, const Variant& variant);
     // Its pipeline's specialisation constants for `variant` (shared/spec_constants.h).
     static std::vector<vk::SpecConstant> constants(const Variant& variant);
+    // The path tracers' common bindings in set 0 (shared/path_trace.h), and what they bind:
+    // the scene, the lighting table, the G-buffer's hit channel and the accumulation.
+    static std::vector<vk::BindingDesc> bindings();
+    static void bind(vk::Bindings& b, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
+                     const GBuffer& gbuffer, const PathAccumulation& accum);
     // Reads the scene (BVH, vertices, materials, textures, lights, environments, emitters),
-    // the lighting table and, hybrid, the G-buffer's hit channel; reads and writes `mean` and
-    // `m2` (one vec4 per pixel) and `counters` (gpu::PathCountersGpu per pixel).
+    // the lighting table and, hybrid, the G-buffer's hit channel; folds its sample into `accum`.
     void record(vk::Recorder& rec, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
-                const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2, const vk::Buffer& counters,
-                const gpu::PathTraceParams& params) const;
+                const GBuffer& gbuffer, const PathAccumulation& accum, const gpu::PathTraceParams& params) const;
 
 private:
     vk::Pipeline m_pipeline;

@@ -9,6 +9,7 @@
 #include "shared/spec_constants.h"
 #include "shared/textures.h"
 #include "vk/context.h"
+#include "vk/faults.h"
 #include "wavefront_escape.comp.spv.h"
 #include "wavefront_extend.comp.spv.h"
 #include "wavefront_finish.comp.spv.h"
@@ -27,29 +28,16 @@ uint32_t queueCount(uint32_t keys) {
     return gpu::kWfEntryShade + keys;
 }
 
-// Every kernel binds the same set: the path tracer's scene and the state.
+// Every kernel binds the same set: the path tracer's scene and accumulation, and the state.
 std::vector<vk::BindingDesc> bindingsFor() {
-    constexpr VkShaderStageFlags kStage = VK_SHADER_STAGE_COMPUTE_BIT;
-    std::vector<vk::BindingDesc> b;
-    GpuBvh::addBindings(b, gpu::kBindPathBvh, kStage);
-    b.insert(b.end(), {{gpu::kBindPathVertices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathIndices, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathMaterials, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathLights, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathScene, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathEnvironment, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathLighting, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kStage},
-                       {gpu::kBindPathMean, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                       {gpu::kBindPathM2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                       {gpu::kBindPathLightingTable, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathEmitters, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathEmitterProbability, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage},
-                       {gpu::kBindPathGBufferHit, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kStage},
-                       {gpu::kBindPathCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage},
-                       {gpu::kBindPathDfg, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStage}});
-    for (uint32_t binding = gpu::kBindWfRayOrigin; binding <= gpu::kBindWfStats; ++binding)
-        b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kStage});
+    std::vector<vk::BindingDesc> b = PathTracePass::bindings();
+    for (uint32_t binding = gpu::kBindWfPathA; binding <= gpu::kBindWfStats; ++binding)
+        b.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT});
+    for (uint32_t binding = gpu::kBindWfPathATexels; binding <= gpu::kBindWfQueueTexels; ++binding)
+        b.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT});
+    // Pushed descriptors: every device has maxPushDescriptors >= 32 (lavapipe exactly 32), which
+    // is why the state is three buffers of several words a path, not one buffer per quantity.
+    assert(b.size() <= 32);
     return b;
 }
 
@@ -85,7 +73,7 @@ std::string shadeKeyName(uint32_t bits) {
 
 Result<WavefrontTargets> WavefrontTargets::create(RenderDevice& device, uint32_t capacity, uint32_t shadowSlots,
                                                   uint32_t keys) {
-    constexpr VkBufferUsageFlags kState = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    constexpr VkBufferUsageFlags kState = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
     constexpr VkBufferUsageFlags kHeads =
         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     WavefrontTargets t;
@@ -98,20 +86,20 @@ Result<WavefrontTargets> WavefrontTargets::create(RenderDevice& device, uint32_t
         vk::Buffer* buffer;
         VkDeviceSize bytes;
         VkBufferUsageFlags usage;
-    } buffers[] = {{&t.rayOrigin, kVec4 * paths, kState},
-                   {&t.rayDir, kVec4 * paths, kState},
-                   {&t.hits, kVec4 * paths, kState},
-                   {&t.throughput, kVec4 * paths, kState},
-                   {&t.radiance, kVec4 * paths, kState},
-                   {&t.pathCounts, kVec4 * paths, kState},
-                   {&t.shadowRays, kVec4 * paths * slots, kState},
-                   {&t.shadowLight, kVec4 * paths * slots, kState},
+    } buffers[] = {{&t.pathA, kVec4 * gpu::kWfStateWords * paths, kState},
+                   {&t.pathB, kVec4 * gpu::kWfStateWords * paths, kState},
+                   {&t.shadow, kVec4 * gpu::kWfShadowWords * paths * slots, kState},
                    {&t.headsA, 2 * sizeof(gpu::QueueHeadGpu), kHeads},
                    {&t.headsB, (1 + keys) * sizeof(gpu::QueueHeadGpu), kHeads},
                    {&t.queues, 4 * paths * queueCount(keys), kState}};
     for (const auto& b : buffers)
         PENUMBRA_ASSIGN(*b.buffer, vk::Buffer::create(device.ctx.device(), device.alloc, b.bytes, b.usage,
                                                       vk::MemoryUsage::GpuOnly));
+    VkDevice d = device.ctx.device();
+    PENUMBRA_ASSIGN(t.pathATexels, vk::BufferView::create(d, t.pathA, VK_FORMAT_R32G32B32A32_UINT));
+    PENUMBRA_ASSIGN(t.pathBTexels, vk::BufferView::create(d, t.pathB, VK_FORMAT_R32G32B32A32_UINT));
+    PENUMBRA_ASSIGN(t.shadowTexels, vk::BufferView::create(d, t.shadow, VK_FORMAT_R32G32B32A32_UINT));
+    PENUMBRA_ASSIGN(t.queueTexels, vk::BufferView::create(d, t.queues, VK_FORMAT_R32_UINT));
     PENUMBRA_ASSIGN(t.stats, vk::Buffer::create(device.ctx.device(), device.alloc,
                                                 (gpu::kWfKernelShade + keys) * sizeof(gpu::KernelStatsGpu),
                                                 kState | VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback));
@@ -127,11 +115,17 @@ uint32_t WavefrontPass::shadowSlots(const Variant& variant, uint32_t lightCount)
 
 WavefrontPass::Launch WavefrontPass::launchFor(const vk::Context& ctx, const Variant& variant, uint64_t pixels,
                                                uint32_t spp, uint32_t shadowSlots) {
-    const uint64_t range = ctx.properties().limits.maxStorageBufferRange;
+    const VkPhysicalDeviceLimits& limits = ctx.properties().limits;
     const uint32_t keys = uint32_t(variant.keys.size());
-    // The largest buffers: the shadow slots, and the queues.
-    const uint64_t perPath = std::max<uint64_t>(kVec4 * std::max(shadowSlots, 1u), 4 * queueCount(keys));
-    const uint64_t fits = std::max<uint64_t>(range / perPath / gpu::kWfGroup * gpu::kWfGroup, gpu::kWfGroup);
+    // The largest buffers: state A and B, the shadow slots, the queues; in bytes for a storage
+    // buffer's range, in texels for its view.
+    const uint64_t texels = std::max<uint64_t>({gpu::kWfStateWords, gpu::kWfShadowWords * std::max(shadowSlots, 1u),
+                                                queueCount(keys)});
+    const uint64_t bytes = std::max<uint64_t>(kVec4 * std::max<uint64_t>(gpu::kWfStateWords, gpu::kWfShadowWords * std::max(shadowSlots, 1u)),
+                                              4 * queueCount(keys));
+    const uint64_t maxTexels = vk::faults().capTexelBufferElements(limits.maxTexelBufferElements);
+    const uint64_t paths = std::min(limits.maxStorageBufferRange / bytes, maxTexels / texels);
+    const uint64_t fits = std::max<uint64_t>(paths / gpu::kWfGroup * gpu::kWfGroup, gpu::kWfGroup);
     // A dispatch over the launch has one workgroup per kWfGroup paths, in x.
     const uint64_t groups = uint64_t(ctx.properties().limits.maxComputeWorkGroupCount[0]) * gpu::kWfGroup;
     const uint64_t most = std::min(fits, groups);
@@ -189,36 +183,19 @@ Result<WavefrontPass> WavefrontPass::create(const PassContext& pc, const Variant
 }
 
 void WavefrontPass::record(vk::Recorder& rec, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
-                           const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2,
-                           const vk::Buffer& counters, const WavefrontTargets& state,
+                           const GBuffer& gbuffer, const PathAccumulation& accum, const WavefrontTargets& state,
                            const gpu::PathTraceParams& params, uint32_t samples, bool resetStats) const {
     using namespace vk::use;
     vk::Bindings b;
-    bvh.bind(b, gpu::kBindPathBvh, kComputeTexels);
-    b.texelBuffer(gpu::kBindPathVertices, scene.vertices, scene.vertexTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathIndices, scene.indices, scene.indexTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathMaterials, scene.materials, scene.materialTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathLights, scene.lights, scene.lightTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathScene, scene.uniforms, scene.uniformTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathEnvironment, scene.environment, scene.environmentTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathLighting, scene.environmentLighting, scene.environmentLightingTexels, kComputeTexels)
-        .sampledImage(gpu::kBindPathEnvironmentMap, scene.environmentMap.image(), scene.environmentMap.view(),
-                      scene.environmentMap.sampler(), kComputeSampled)
-        .storageBuffer(gpu::kBindPathMean, mean, kComputeReadWrite)
-        .storageBuffer(gpu::kBindPathM2, m2, kComputeReadWrite)
-        .texelBuffer(gpu::kBindPathLightingTable, *table.buffer, *table.texels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathEmitters, scene.emitterTable, scene.emitterTableTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathEmitterProbability, scene.emitterProbability, scene.emitterProbabilityTexels,
-                     kComputeTexels)
-        .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit], kComputeRead)
-        .storageBuffer(gpu::kBindPathCounters, counters, kComputeReadWrite)
-        .texelBuffer(gpu::kBindPathDfg, scene.dfg, scene.dfgTexels, kComputeTexels);
-    const vk::Buffer* stateBuffers[] = {&state.rayOrigin, &state.rayDir,     &state.hits,       &state.throughput,
-                                        &state.radiance,  &state.pathCounts, &state.shadowRays, &state.shadowLight,
-                                        &state.headsA,    &state.headsB,     &state.queues,     &state.stats};
+    PathTracePass::bind(b, scene, bvh, table, gbuffer, accum);
+    const vk::Buffer* stateBuffers[] = {&state.pathA,  &state.pathB,  &state.shadow, &state.headsA,
+                                        &state.headsB, &state.queues, &state.stats};
     for (uint32_t i = 0; i < std::size(stateBuffers); ++i)
-        b.storageBuffer(gpu::kBindWfRayOrigin + i, *stateBuffers[i], kComputeReadWrite);
-    scene.textures.declare(b, kComputeSampled);
+        b.storageBuffer(gpu::kBindWfPathA + i, *stateBuffers[i], kComputeReadWrite);
+    b.texelBuffer(gpu::kBindWfPathATexels, state.pathA, state.pathATexels, kComputeTexels)
+        .texelBuffer(gpu::kBindWfPathBTexels, state.pathB, state.pathBTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindWfShadowTexels, state.shadow, state.shadowTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindWfQueueTexels, state.queues, state.queueTexels, kComputeTexels);
     const VkDescriptorSet sets[] = {scene.textures.set()};
 
     rec.beginPass(kName);

@@ -35,9 +35,10 @@ struct WavefrontVariant {
 
 // The path state and queues for `capacity` paths with `shadowSlots` light samples each.
 struct WavefrontTargets {
-    vk::Buffer rayOrigin, rayDir, hits, throughput, radiance, pathCounts; // 16 bytes a path each
-    vk::Buffer shadowRays, shadowLight;                                   // 16 bytes a path and slot each
+    vk::Buffer pathA, pathB; // gpu::kWfStateWords 16-byte words a path each (shared/wavefront.h)
+    vk::Buffer shadow;       // gpu::kWfShadowWords words a path and slot
     vk::Buffer headsA, headsB, queues;
+    vk::BufferView pathATexels, pathBTexels, shadowTexels, queueTexels; // what the kernels read
     vk::Buffer stats; // gpu::KernelStatsGpu per kernel, host-visible
     uint32_t capacity = 0, shadowSlots = 0, keys = 0;
 
@@ -78,12 +79,11 @@ public:
     static Launch launchFor(const vk::Context& ctx, const Variant& variant, uint64_t pixels, uint32_t spp,
                             uint32_t shadowSlots);
 
-    // Samples params.sampleIndex .. + `samples` - 1 of every pixel into `mean`, `m2` and
-    // `counters`, as that many path tracing passes do (`samples` > 1 needs a state of
-    // pixels * samples paths); `resetStats` zeroes the statistics first (a render's first).
+    // Samples params.sampleIndex .. + `samples` - 1 of every pixel into `accum`, as that many
+    // path tracing passes do (`samples` > 1 needs a state of pixels * samples paths);
+    // `resetStats` zeroes the statistics first (a render's first).
     void record(vk::Recorder& rec, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
-                const GBuffer& gbuffer, const vk::Buffer& mean, const vk::Buffer& m2, const vk::Buffer& counters,
-                const WavefrontTargets& state, const gpu::PathTraceParams& params, uint32_t samples,
+                const GBuffer& gbuffer, const PathAccumulation& accum, const WavefrontTargets& state, const gpu::PathTraceParams& params, uint32_t samples,
                 bool resetStats) const;
 
     // The statistics `state` holds (after the render's submissions finished).
