@@ -462,10 +462,10 @@ usage: penumbra-render [options]
   --sampler S            path tracing's random numbers: sobol (default: Owen-scrambled Sobol,
                          stratified at every power-of-two spp, converges faster) or
                          independent (a hash per sample and dimension)
-  --path-kernel K        path tracing: auto (default: the megakernel on a CPU device, the
-                         wavefront on a GPU; --explain says why), megakernel (one shader per
-                         path) or wavefront (a kernel per stage, queues between them); the
-                         same image
+  --path-kernel K        path tracing: auto (default: the wavefront on a GPU, and on a CPU
+                         device from 2^21 paths, pixels x spp, on; else the megakernel;
+                         --explain says why), megakernel (one shader per path) or wavefront
+                         (a kernel per stage, queues between them); the same image
   --bvh-quality Q        path tracing: sah (default: 32 SAH bins, leaves of at most 4
                          triangles) or fast (4 bins, leaves of up to 7: a quicker build, a
                          slower trace)

@@ -16,6 +16,7 @@
 #include "gpu_test.h"
 #include "penumbra/features.h"
 #include "penumbra/renderer.h"
+#include "features/feature_set.h"
 #include "render/variants.h"
 #include "shared/textures.h"
 
@@ -292,6 +293,41 @@ TEST(FeatureVariants, SkippedEffectsHaveNoCodeInThePipelines) {
     EXPECT_FALSE(d.skybox);
     EXPECT_FALSE(d.environmentLit);
     EXPECT_TRUE(render::deferredVariantFor(analyzeFeatures(makeDemoScene(), raster), raster).skybox);
+}
+
+// PathKernel::Auto: the wavefront on a GPU; on a CPU device from kWavefrontPathsOnCpu paths
+// (pixels x spp) on, or for an accumulating host, since below that its pipeline compiles cost
+// more than its faster path pass saves; the explanation says which and why.
+TEST(FeatureKernels, AutoTakesTheWavefrontOnACpuForLongRendersOnly) {
+    const features::SceneTraits traits = features::sceneTraits(makeDemoScene());
+    RenderSettings s;
+    s.quality = Quality::Reference;
+    s.width = 1024;
+    s.height = 1024;
+    s.spp = 1; // 2^20 paths
+    auto wavefront = [&](std::optional<bool> cpu) {
+        return features::decideFeatures(traits, s, Camera{}, cpu).active(Effect::Wavefront);
+    };
+    EXPECT_FALSE(wavefront(true));
+    EXPECT_FALSE(wavefront(std::nullopt)); // no device: as a CPU
+    EXPECT_TRUE(wavefront(false));
+    const std::string why = features::decideFeatures(traits, s, Camera{}, true)[Effect::Wavefront].reason;
+    EXPECT_NE(why.find("1024x1024 x 1 sample = 1048576 paths, under 2097152"), std::string::npos) << why;
+    s.spp = 2; // 2^21 paths
+    EXPECT_TRUE(wavefront(true));
+    EXPECT_NE(features::decideFeatures(traits, s, Camera{}, true)[Effect::Wavefront].reason.find("at least 2097152"),
+              std::string::npos);
+    s.spp = 1;
+    s.accumulate = true;
+    EXPECT_TRUE(wavefront(true));
+    s.pathKernel = PathKernel::Megakernel;
+    EXPECT_FALSE(wavefront(false));
+    s.pathKernel = PathKernel::Wavefront;
+    s.accumulate = false;
+    s.width = s.height = 8;
+    EXPECT_TRUE(wavefront(true));
+    s.quality = Quality::Raster; // no paths at all
+    EXPECT_FALSE(wavefront(false));
 }
 
 TEST(FeatureNames, RoundTripAndOnlyNeutralEffectsCanBeForced) {

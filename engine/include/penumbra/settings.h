@@ -145,11 +145,18 @@ std::optional<SampleSequence> parseSampleSequence(std::string_view s);
 // How the path tracer runs on the device (docs/techniques.md, "Path tracer kernels"): the
 // same paths, the same numbers to the bit, either way.
 enum class PathKernel {
-    Auto,       // the default: the one measured faster on the device's type (FeatureSet says which)
+    Auto,       // the default: the wavefront on a GPU; on a CPU device the wavefront for a render of
+                // kWavefrontPathsOnCpu paths or more (pixels x spp) and for an accumulating host
+                // (the viewer), else the megakernel (FeatureSet says which and why)
     Megakernel, // one shader follows each path through all its bounces
     Wavefront,  // a kernel per stage (start, extend, escape, shade per material key, shadow,
                 // finish) with queues between them, so each runs only the paths with its work
 };
+
+// On a CPU device (lavapipe) the wavefront's path pass is faster (1.07-1.5x, docs/techniques.md
+// 6.0), but it compiles 5 + shade-key pipelines where the megakernel compiles one (0.2-0.3 s
+// more with Mesa's shader cache warm, 0.7-1.0 s cold): it pays from about this many paths.
+inline constexpr uint64_t kWavefrontPathsOnCpu = uint64_t(1) << 21;
 
 std::string_view toString(PathKernel k);
 std::optional<PathKernel> parsePathKernel(std::string_view s);

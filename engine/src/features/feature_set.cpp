@@ -2,6 +2,7 @@
 // FeatureSet's text and JSON forms.
 #include "features/feature_set.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -288,23 +289,33 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
     decide(Effect::Bvh, traced,
            std::string(toString(s.bvhQuality)) + ", " + plural(scene.triangles, "triangle", "triangles"),
            "path tracing walks it", "raster quality traces no rays: no BVH is built");
-    // Both kernels trace the same paths to the bit; which is faster depends on the device.
+    // Both kernels trace the same paths to the bit; which is faster depends on the device and,
+    // on a CPU, on how long the render is (kWavefrontPathsOnCpu).
     const bool cpu = cpuDevice.value_or(true);
-    const bool wavefront = s.pathKernel == PathKernel::Wavefront || (s.pathKernel == PathKernel::Auto && !cpu);
+    const uint64_t paths = uint64_t(s.width) * s.height * std::max(s.spp, 1u);
+    const bool long_ = paths >= kWavefrontPathsOnCpu || s.accumulate;
+    const bool wavefront =
+        s.pathKernel == PathKernel::Wavefront || (s.pathKernel == PathKernel::Auto && (!cpu || long_));
     const std::string device = cpuDevice ? (cpu ? "this CPU device" : "this GPU") : "a CPU device (lavapipe)";
+    const std::string work = std::to_string(s.width) + "x" + std::to_string(s.height) + " x " +
+                             plural(std::max(s.spp, 1u), "sample", "samples") + " = " +
+                             std::to_string(paths) + " paths";
+    const std::string threshold = std::to_string(kWavefrontPathsOnCpu);
     decide(Effect::Wavefront, traced && wavefront, "",
-           s.pathKernel == PathKernel::Wavefront
-               ? "--path-kernel wavefront: a kernel per stage, queues between them"
-               : "auto on " + device +
-                     ": a kernel per stage with queues between them, so each runs full lanes of one kind of "
-                     "work (not yet measured against the megakernel on a GPU)",
+           s.pathKernel == PathKernel::Wavefront ? "--path-kernel wavefront: a kernel per stage, queues between them"
+           : !cpu ? "auto on " + device +
+                        ": a kernel per stage with queues between them, so each runs full lanes of one kind of "
+                        "work (not yet measured against the megakernel on a GPU)"
+                  : "auto on " + device + ": " +
+                        (s.accumulate ? std::string("an accumulating host renders frame after frame")
+                                      : work + ", at least " + threshold) +
+                        ", so its faster path pass pays for its pipelines (a kernel per stage and shade key)",
            !traced ? "raster quality traces no paths"
            : s.pathKernel == PathKernel::Megakernel
                ? "--path-kernel megakernel: one shader follows each path"
-               : "auto on " + device +
-                     ": the megakernel; on lavapipe the wavefront's path pass is faster (docs/techniques.md 6.0) "
-                     "but it compiles a pipeline per stage and shade key where the megakernel compiles one, "
-                     "so a short render's wall clock is the same or longer",
+               : "auto on " + device + ": the megakernel for " + work + ", under " + threshold +
+                     ": the wavefront's path pass is faster on lavapipe, but compiling its pipelines (a kernel "
+                     "per stage and shade key) costs more than it saves in a render this short",
            false);
     return f;
 }
