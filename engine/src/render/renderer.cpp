@@ -420,7 +420,8 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
             raster.jitterNdc = params.jitterNdc = precompute::jitter(s.seed, i, s) * pixelToNdc;
             gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
         }
-        const render::PathAccumulation accum{t.mean, t.meanTexels, t.m2, t.m2Texels, t.pathCounters, t.pathCounterTexels};
+        const render::PathAccumulation accum{t.mean, t.meanTexels, t.m2, t.m2Texels,
+                                             t.pathCounters, t.pathCounterTexels};
         if (wavefront)
             wavefront->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, accum, *state, params, n, i == first);
         else

@@ -73,7 +73,8 @@ std::string shadeKeyName(uint32_t bits) {
 
 Result<WavefrontTargets> WavefrontTargets::create(RenderDevice& device, uint32_t capacity, uint32_t shadowSlots,
                                                   uint32_t keys) {
-    constexpr VkBufferUsageFlags kState = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    constexpr VkBufferUsageFlags kState =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
     constexpr VkBufferUsageFlags kHeads =
         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     WavefrontTargets t;
@@ -119,10 +120,10 @@ WavefrontPass::Launch WavefrontPass::launchFor(const vk::Context& ctx, const Var
     const uint32_t keys = uint32_t(variant.keys.size());
     // The largest buffers: state A and B, the shadow slots, the queues; in bytes for a storage
     // buffer's range, in texels for its view.
-    const uint64_t texels = std::max<uint64_t>({gpu::kWfStateWords, gpu::kWfShadowWords * std::max(shadowSlots, 1u),
-                                                queueCount(keys)});
-    const uint64_t bytes = std::max<uint64_t>(kVec4 * std::max<uint64_t>(gpu::kWfStateWords, gpu::kWfShadowWords * std::max(shadowSlots, 1u)),
-                                              4 * queueCount(keys));
+    const uint64_t slotWords = gpu::kWfShadowWords * std::max(shadowSlots, 1u);
+    const uint64_t texels = std::max<uint64_t>({gpu::kWfStateWords, slotWords, queueCount(keys)});
+    const uint64_t bytes =
+        std::max<uint64_t>(kVec4 * std::max<uint64_t>(gpu::kWfStateWords, slotWords), 4 * queueCount(keys));
     const uint64_t maxTexels = vk::faults().capTexelBufferElements(limits.maxTexelBufferElements);
     const uint64_t paths = std::min(limits.maxStorageBufferRange / bytes, maxTexels / texels);
     const uint64_t fits = std::max<uint64_t>(paths / gpu::kWfGroup * gpu::kWfGroup, gpu::kWfGroup);

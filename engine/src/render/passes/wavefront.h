@@ -83,8 +83,8 @@ public:
     // path tracing passes do (`samples` > 1 needs a state of pixels * samples paths);
     // `resetStats` zeroes the statistics first (a render's first).
     void record(vk::Recorder& rec, const GpuScene& scene, const GpuBvh& bvh, const LightingTable& table,
-                const GBuffer& gbuffer, const PathAccumulation& accum, const WavefrontTargets& state, const gpu::PathTraceParams& params, uint32_t samples,
-                bool resetStats) const;
+                const GBuffer& gbuffer, const PathAccumulation& accum, const WavefrontTargets& state,
+                const gpu::PathTraceParams& params, uint32_t samples, bool resetStats) const;
 
     // The statistics `state` holds (after the render's submissions finished).
     std::vector<WavefrontKernelStats> stats(const WavefrontTargets& state) const;
