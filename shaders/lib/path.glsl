@@ -91,18 +91,25 @@ layout(set = 0, binding = kBindPathDfg) uniform samplerBuffer dfgTexels;
 
 uint raysTraced = 0u;
 layout(scalar, push_constant) uniform Push { PENUMBRA_PATH_PARAMS params; };
-#include "lib/accumulate.glsl"
-// The accumulation is written as storage buffers and read through texel views of them
-// (docs/techniques.md 5.12), so a kernel reads what the dispatches before it left, never
-// what it has written itself.
+// The accumulation and the counters are written as storage buffers and read through texel
+// views of them (lib/accumulate.glsl), so a kernel reads what the dispatches before it left,
+// never what it has written itself.
 layout(set = 0, binding = kBindPathMeanTexels) uniform samplerBuffer meanTexels;
 layout(set = 0, binding = kBindPathM2Texels) uniform samplerBuffer m2Texels;
 layout(set = 0, binding = kBindPathCounterTexels) uniform usamplerBuffer counterTexels;
-vec4 loadMean(uint pixel) { return texelFetch(meanTexels, int(pixel)); }
-vec4 loadM2(uint pixel) { return texelFetch(m2Texels, int(pixel)); }
+#include "lib/accumulate.glsl"
 // PathCountersGpu's four words in order.
 uvec4 loadCounters(uint pixel) { return texelFetch(counterTexels, int(pixel)); }
 void storeCounters(uint pixel, uvec4 c) { counters[pixel] = PathCountersGpu(c.x, c.y, c.z, c.w); }
+// A path's radiance as the accumulation takes it: a non-finite sample would poison the
+// pixel's mean for good, so it is dropped (zero, `finite` false, counted by the caller); with
+// `clamp` (params.radianceClamp) > 0 it is scaled down to that largest component (a bias).
+vec3 sampleRadiance(vec3 radiance, float clamp, out bool finite) {
+    finite = !any(isnan(radiance)) && !any(isinf(radiance));
+    float largest = max(radiance.r, max(radiance.g, radiance.b));
+    if (finite && clamp > 0.0 && largest > clamp) radiance *= clamp / largest;
+    return finite ? radiance : vec3(0.0);
+}
 #include "lib/dfg.glsl"
 // The scene's environment kind (kEnvironment*, both the full and the lighting environment's).
 layout(constant_id = kSpecPathEnvironmentKind) const uint kEnvironmentKind = kEnvironmentAnyKind;

@@ -46,8 +46,6 @@ layout(scalar, push_constant) uniform Push { DeferredParams params; };
 layout(set = 0, binding = kBindDeferredMeanTexels) uniform samplerBuffer meanTexels; // `means`, read
 layout(set = 0, binding = kBindDeferredM2Texels) uniform samplerBuffer m2Texels;     // `m2s`, read
 #include "lib/accumulate.glsl"
-vec4 loadMean(uint pixel) { return texelFetch(meanTexels, int(pixel)); }
-vec4 loadM2(uint pixel) { return texelFetch(m2Texels, int(pixel)); }
 #include "lib/shading.glsl"
 
 // A colour that tells neighbouring ids apart.

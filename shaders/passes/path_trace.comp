@@ -184,13 +184,10 @@ void main() {
         dir = l;
     }
     uint index = uint(pixel.y) * params.size.x + uint(pixel.x);
-    // A non-finite sample would poison the pixel's mean for good: it is dropped, and counted.
-    bool finite = !any(isnan(radiance)) && !any(isinf(radiance));
-    float largest = max(radiance.r, max(radiance.g, radiance.b));
-    if (finite && params.radianceClamp > 0.0 && largest > params.radianceClamp)
-        radiance *= params.radianceClamp / largest;
+    bool finite;
+    vec3 x = sampleRadiance(radiance, params.radianceClamp, finite);
     uvec4 sums = uvec4(raysTraced, bvhNodeVisits, interactions, finite ? 0u : 1u);
     if (params.sampleIndex != 0u) sums += loadCounters(index); // the first sample starts the sums
     storeCounters(index, sums);
-    accumulateSample(index, params.sampleIndex, vec4(finite ? radiance : vec3(0.0), 1.0));
+    accumulateSample(index, params.sampleIndex, vec4(x, 1.0));
 }

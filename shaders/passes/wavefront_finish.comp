@@ -26,14 +26,10 @@ void main() {
     }
     for (uint j = 0u; j < params.batch; ++j) {
         uint p = j * params.stripePixels + q;
-        vec3 radiance = wfRadiance(p);
-        // A non-finite sample would poison the pixel's mean for good: it is dropped, and counted.
-        bool finite = !any(isnan(radiance)) && !any(isinf(radiance));
-        float largest = max(radiance.r, max(radiance.g, radiance.b));
-        if (finite && params.radianceClamp > 0.0 && largest > params.radianceClamp)
-            radiance *= params.radianceClamp / largest;
+        bool finite;
+        vec3 x = sampleRadiance(wfRadiance(p), params.radianceClamp, finite);
         sums += uvec4(wfPathCounts(p).xyz, finite ? 0u : 1u);
-        welfordUpdate(mean, m2, params.sampleIndex + j, vec4(finite ? radiance : vec3(0.0), 1.0));
+        welfordUpdate(mean, m2, params.sampleIndex + j, vec4(x, 1.0));
     }
     means[index] = mean;
     m2s[index] = m2;

@@ -27,7 +27,7 @@ const uint kBindPathEmitterProbability = 14; // uniform texel buffer R32_SFLOAT:
 const uint kBindPathGBufferHit = 15;         // storage image rgba32ui: the G-buffer's hit channel (hybrid)
 const uint kBindPathCounters = 16;           // storage buffer PathCountersGpu[], one per pixel, accumulated
 const uint kBindPathDfg = 17;                // uniform texel buffer R32G32_SFLOAT: the split sum's table (energy compensation)
-// 18..29: the wavefront's state (shared/wavefront.h)
+// 18..28: the wavefront's state (shared/wavefront.h)
 const uint kBindPathMeanTexels = 30;    // uniform texel buffer R32G32B32A32_SFLOAT over kBindPathMean: its reads
 const uint kBindPathM2Texels = 31;      // uniform texel buffer R32G32B32A32_SFLOAT over kBindPathM2: its reads
 const uint kBindPathCounterTexels = 32; // uniform texel buffer R32G32B32A32_UINT over kBindPathCounters: its reads
