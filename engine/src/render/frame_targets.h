@@ -27,7 +27,7 @@ struct FrameTargets {
     GBuffer gbuffer;
     vk::Image display;                         // Penumbra's own (a host's image replaces it)
     vk::Buffer mean, m2;                       // one vec4 per pixel each
-    vk::BufferView meanTexels, m2Texels;       // R32G32B32A32_SFLOAT views, as the deferred and encode passes read them
+    vk::BufferView meanTexels, m2Texels;       // R32G32B32A32_SFLOAT views, as the passes read them
     vk::Buffer pathCounters;                   // gpu::PathCountersGpu per pixel (path tracing)
     vk::BufferView pathCounterTexels;          // its R32G32B32A32_UINT view, as the path tracers read it
     ExposureTargets exposure;                  // metered exposure (and what encode binds)
@@ -36,6 +36,9 @@ struct FrameTargets {
     std::optional<DeferredTiles> deferredTiles; // raster: the deferred pass's tile lists
     uint32_t width = 0, height = 0;
 
+    // What the deferred and path passes fold their samples into.
+    Accumulation accumulation() const { return {mean, meanTexels, m2, m2Texels}; }
+    PathAccumulation pathAccumulation() const { return {accumulation(), pathCounters, pathCounterTexels}; }
     // The gather's buffers, made the first time a frame of these targets needs them.
     Result<const DofTargets*> gatherTargets(RenderDevice& device);
     // The deferred pass's tile lists, made the first time a frame of these targets shades.

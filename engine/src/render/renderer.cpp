@@ -367,13 +367,14 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
     PENUMBRA_ASSIGN(tiles, t.tileLists(*device));
     gpu::RasterParams raster = precompute::rasterParams(camera, s);
     gpu::DeferredParams shade = precompute::deferredParams(camera, s, raster);
+    const render::Accumulation accum = t.accumulation();
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     return submission.samples(first, s.spp, 1, [&](vk::Recorder& rec, uint32_t i, uint32_t) {
         raster.jitterNdc = precompute::jitter(s.seed, i, s) * pixelToNdc;
         shade.jitterNdc = raster.jitterNdc;
         shade.sampleIndex = i;
         gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
-        (i == 0 ? deferredFirst : deferred)->record(rec, scene.gpu(), lighting, t.gbuffer, *tiles, t.mean, t.meanTexels, t.m2, t.m2Texels, shade);
+        (i == 0 ? deferredFirst : deferred)->record(rec, scene.gpu(), lighting, t.gbuffer, *tiles, accum, shade);
     });
 }
 
@@ -412,6 +413,7 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
     params.emitterCount = scene.gpu().emitterCount;
     params.radianceClamp = s.radianceClamp;
     const render::LightingTable table = scene.lightingTable(variant.envSampling);
+    const render::PathAccumulation accum = t.pathAccumulation();
     gpu::RasterParams raster = precompute::rasterParams(camera, s);
     const glm::vec2 pixelToNdc = 2.0f / glm::vec2(float(s.width), float(s.height));
     return submission.samples(first, s.spp, launch.batch, [&](vk::Recorder& rec, uint32_t i, uint32_t n) {
@@ -420,8 +422,6 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
             raster.jitterNdc = params.jitterNdc = precompute::jitter(s.seed, i, s) * pixelToNdc;
             gbuffer->record(rec, scene.gpu(), t.gbuffer, raster);
         }
-        const render::PathAccumulation accum{t.mean, t.meanTexels, t.m2, t.m2Texels,
-                                             t.pathCounters, t.pathCounterTexels};
         if (wavefront)
             wavefront->record(rec, scene.gpu(), scene.bvh(), table, t.gbuffer, accum, *state, params, n, i == first);
         else

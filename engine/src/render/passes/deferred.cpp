@@ -70,17 +70,16 @@ Result<DeferredPass> DeferredPass::create(const PassContext& pc, const Variant& 
 }
 
 void DeferredPass::record(vk::Recorder& rec, const GpuScene& scene, const DeferredLighting& lighting,
-                          const GBuffer& gbuffer, const DeferredTiles& tiles, const vk::Buffer& mean,
-                          const vk::BufferView& meanTexels, const vk::Buffer& m2, const vk::BufferView& m2Texels,
+                          const GBuffer& gbuffer, const DeferredTiles& tiles, const Accumulation& accum,
                           const gpu::DeferredParams& params) const {
     using namespace vk::use;
     vk::Bindings b;
     for (uint32_t i = 0; i < gpu::kGBufferAttachments; ++i)
         b.storageImage(gpu::kBindDeferredGBuffer + i, gbuffer.channels[i], kComputeRead);
-    b.storageBuffer(gpu::kBindDeferredMean, mean, kComputeReadWrite)
-        .storageBuffer(gpu::kBindDeferredM2, m2, kComputeReadWrite)
-        .texelBuffer(gpu::kBindDeferredMeanTexels, mean, meanTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindDeferredM2Texels, m2, m2Texels, kComputeTexels)
+    b.storageBuffer(gpu::kBindDeferredMean, accum.mean, kComputeReadWrite)
+        .storageBuffer(gpu::kBindDeferredM2, accum.m2, kComputeReadWrite)
+        .texelBuffer(gpu::kBindDeferredMeanTexels, accum.mean, accum.meanTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindDeferredM2Texels, accum.m2, accum.m2Texels, kComputeTexels)
         .texelBuffer(gpu::kBindDeferredMaterials, scene.materials, scene.materialTexels, kComputeTexels)
         .storageBuffer(gpu::kBindDeferredScene, scene.uniforms, kComputeRead)
         .texelBuffer(gpu::kBindDeferredLights, scene.lights, scene.lightTexels, kComputeTexels)

@@ -62,12 +62,10 @@ public:
     // Its pipelines' specialisation constants for `variant` and the tiles they shade
     // (gpu::kDeferredTiles*; shared/spec_constants.h).
     static std::vector<vk::SpecConstant> constants(const Variant& variant, uint32_t tiles = gpu::kDeferredTilesAll);
-    // Reads `gbuffer` and the scene's materials, lights and lighting; reads and writes `mean`
-    // and `m2` (one vec4 per pixel; read through their R32G32B32A32_SFLOAT views); the shaded view writes the lists in `tiles` first.
+    // Reads `gbuffer` and the scene's materials, lights and lighting; folds its sample into
+    // `accum`; the shaded view writes the lists in `tiles` first.
     void record(vk::Recorder& rec, const GpuScene& scene, const DeferredLighting& lighting, const GBuffer& gbuffer,
-                const DeferredTiles& tiles, const vk::Buffer& mean, const vk::BufferView& meanTexels,
-                const vk::Buffer& m2, const vk::BufferView& m2Texels,
-                const gpu::DeferredParams& params) const;
+                const DeferredTiles& tiles, const Accumulation& accum, const gpu::DeferredParams& params) const;
 
 private:
     vk::Pipeline m_whole;                                     // debug views: the whole image

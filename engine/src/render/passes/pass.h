@@ -28,6 +28,17 @@ struct PassContext {
     VkDescriptorSetLayout textures; // set gpu::kTextureSet of the passes that read materials
 };
 
+// The running mean and M2 (one vec4 per pixel) that the deferred and path passes fold their
+// samples into: written as storage buffers and read through their R32G32B32A32_SFLOAT views
+// (lib/accumulate.glsl; docs/techniques.md 5.12: on lavapipe a storage-buffer load costs many
+// times a texel fetch, a storage-buffer store less than an image store).
+struct Accumulation {
+    const vk::Buffer& mean;
+    const vk::BufferView& meanTexels;
+    const vk::Buffer& m2;
+    const vk::BufferView& m2Texels;
+};
+
 // Workgroups covering `size` with tile x tile threads each, for each of `layers` (a cube's faces).
 inline glm::uvec3 groupsFor(glm::uvec2 size, uint32_t tile, uint32_t layers = 1) {
     return {(size.x + tile - 1) / tile, (size.y + tile - 1) / tile, layers};

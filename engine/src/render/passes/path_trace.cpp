@@ -65,8 +65,8 @@ void PathTracePass::bind(vk::Bindings& b, const GpuScene& scene, const GpuBvh& b
         .texelBuffer(gpu::kBindPathLighting, scene.environmentLighting, scene.environmentLightingTexels, kComputeTexels)
         .sampledImage(gpu::kBindPathEnvironmentMap, scene.environmentMap.image(), scene.environmentMap.view(),
                       scene.environmentMap.sampler(), kComputeSampled)
-        .storageBuffer(gpu::kBindPathMean, accum.mean, kComputeReadWrite)
-        .storageBuffer(gpu::kBindPathM2, accum.m2, kComputeReadWrite)
+        .storageBuffer(gpu::kBindPathMean, accum.radiance.mean, kComputeReadWrite)
+        .storageBuffer(gpu::kBindPathM2, accum.radiance.m2, kComputeReadWrite)
         .texelBuffer(gpu::kBindPathLightingTable, *table.buffer, *table.texels, kComputeTexels)
         .texelBuffer(gpu::kBindPathEmitters, scene.emitterTable, scene.emitterTableTexels, kComputeTexels)
         .texelBuffer(gpu::kBindPathEmitterProbability, scene.emitterProbability, scene.emitterProbabilityTexels,
@@ -74,8 +74,8 @@ void PathTracePass::bind(vk::Bindings& b, const GpuScene& scene, const GpuBvh& b
         .storageImage(gpu::kBindPathGBufferHit, gbuffer.channels[gpu::kGBufferHit], kComputeRead)
         .storageBuffer(gpu::kBindPathCounters, accum.counters, kComputeReadWrite)
         .texelBuffer(gpu::kBindPathDfg, scene.dfg, scene.dfgTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathMeanTexels, accum.mean, accum.meanTexels, kComputeTexels)
-        .texelBuffer(gpu::kBindPathM2Texels, accum.m2, accum.m2Texels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathMeanTexels, accum.radiance.mean, accum.radiance.meanTexels, kComputeTexels)
+        .texelBuffer(gpu::kBindPathM2Texels, accum.radiance.m2, accum.radiance.m2Texels, kComputeTexels)
         .texelBuffer(gpu::kBindPathCounterTexels, accum.counters, accum.counterTexels, kComputeTexels);
     scene.textures.declare(b, kComputeSampled);
 }

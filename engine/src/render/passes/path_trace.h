@@ -39,15 +39,11 @@ struct LightingTable {
     const vk::BufferView* texels = nullptr;
 };
 
-// What a path pass folds its samples into: the running mean and M2 (one vec4 per pixel) and
-// the cost counters (gpu::PathCountersGpu per pixel), each read through its texel view and
-// written as a storage buffer (docs/techniques.md 5.12: on lavapipe a storage-buffer load
-// costs many times a texel fetch, a storage-buffer store less than an image store).
+// What a path pass folds its samples into: the accumulation and the cost counters
+// (gpu::PathCountersGpu per pixel, written as a storage buffer, read through its
+// R32G32B32A32_UINT view, as the accumulation is).
 struct PathAccumulation {
-    const vk::Buffer& mean;
-    const vk::BufferView& meanTexels;
-    const vk::Buffer& m2;
-    const vk::BufferView& m2Texels;
+    Accumulation radiance;
     const vk::Buffer& counters;
     const vk::BufferView& counterTexels;
 };
