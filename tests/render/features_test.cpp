@@ -297,8 +297,9 @@ TEST(FeatureVariants, SkippedEffectsHaveNoCodeInThePipelines) {
 
 // PathKernel::Auto: the wavefront on a GPU; on a CPU device from kWavefrontPathsOnCpu paths
 // (pixels x spp) on, or for an accumulating host, since below that its pipeline compiles cost
-// more than its faster path pass saves; the explanation says which and why.
-TEST(FeatureKernels, AutoTakesTheWavefrontOnACpuForLongRendersOnly) {
+// more than its faster path pass saves, and from kWavefrontBuiltPathsOnCpu paths where the
+// renderer holds its pipelines already; the explanation says which and why.
+TEST(FeatureKernels, AutoOnACpuTakesTheWavefrontForLongRendersOrWhereItIsBuilt) {
     const features::SceneTraits traits = features::sceneTraits(makeDemoScene());
     RenderSettings s;
     s.quality = Quality::Reference;
@@ -306,16 +307,16 @@ TEST(FeatureKernels, AutoTakesTheWavefrontOnACpuForLongRendersOnly) {
     s.height = 1024;
     s.spp = 1; // 2^20 paths
     auto wavefront = [&](std::optional<bool> cpu) {
-        return features::decideFeatures(traits, s, Camera{}, cpu).active(Effect::Wavefront);
+        return features::decideFeatures(traits, s, Camera{}, {cpu}).active(Effect::Wavefront);
     };
     EXPECT_FALSE(wavefront(true));
     EXPECT_FALSE(wavefront(std::nullopt)); // no device: as a CPU
     EXPECT_TRUE(wavefront(false));
-    const std::string why = features::decideFeatures(traits, s, Camera{}, true)[Effect::Wavefront].reason;
+    const std::string why = features::decideFeatures(traits, s, Camera{}, {true})[Effect::Wavefront].reason;
     EXPECT_NE(why.find("1024x1024 x 1 sample = 1048576 paths, under 2097152"), std::string::npos) << why;
     s.spp = 2; // 2^21 paths
     EXPECT_TRUE(wavefront(true));
-    EXPECT_NE(features::decideFeatures(traits, s, Camera{}, true)[Effect::Wavefront].reason.find("at least 2097152"),
+    EXPECT_NE(features::decideFeatures(traits, s, Camera{}, {true})[Effect::Wavefront].reason.find("at least 2097152"),
               std::string::npos);
     s.spp = 1;
     s.accumulate = true;
@@ -328,6 +329,56 @@ TEST(FeatureKernels, AutoTakesTheWavefrontOnACpuForLongRendersOnly) {
     EXPECT_TRUE(wavefront(true));
     s.quality = Quality::Raster; // no paths at all
     EXPECT_FALSE(wavefront(false));
+    s.quality = Quality::Reference;
+    s.pathKernel = PathKernel::Auto; // short, on a CPU: the wavefront only where it is built already
+    s.width = 128;
+    s.height = 64; // 2^13 paths
+    EXPECT_FALSE(features::decideFeatures(traits, s, Camera{}, {true, false}).active(Effect::Wavefront));
+    const EffectDecision built = features::decideFeatures(traits, s, Camera{}, {true, true})[Effect::Wavefront];
+    EXPECT_TRUE(built.active);
+    EXPECT_NE(built.reason.find("an earlier frame built its pipelines for this scene, and 128x64 x 1 sample = "
+                                "8192 paths, at least 8192"),
+              std::string::npos)
+        << built.reason;
+    s.height = 63; // built, but too few paths for its dispatches to pay
+    const EffectDecision few = features::decideFeatures(traits, s, Camera{}, {true, true})[Effect::Wavefront];
+    EXPECT_FALSE(few.active);
+    EXPECT_NE(few.reason.find("8064 paths, under 8192: the wavefront's pipelines are built"), std::string::npos)
+        << few.reason;
+    s.height = 64;
+    s.pathKernel = PathKernel::Megakernel; // asked for: built or not
+    EXPECT_FALSE(features::decideFeatures(traits, s, Camera{}, {true, true}).active(Effect::Wavefront));
+}
+
+// On a renderer of its own (no other test's pipelines in its cache): a short render on the CPU
+// takes the megakernel until a frame has built the wavefront for the scene, then (from
+// kWavefrontBuiltPathsOnCpu paths) the wavefront, with the same image to the bit.
+TEST(FeatureKernels, AutoTakesTheWavefrontOnceARendererHoldsItsPipelines) {
+    auto r = Renderer::create({});
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    auto prepared = r->prepare(makeDemoScene());
+    ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+    RenderSettings s;
+    s.quality = Quality::Reference;
+    s.width = 64;
+    s.height = 64;
+    s.spp = 2; // kWavefrontBuiltPathsOnCpu paths
+    s.maxDepth = 3;
+    auto first = r->render(*prepared, s);
+    ASSERT_TRUE(first.ok()) << first.error().message;
+    EXPECT_FALSE(first->features.active(Effect::Wavefront));
+    EXPECT_TRUE(first->paths.kernels.empty()); // the megakernel ran
+    s.pathKernel = PathKernel::Wavefront;
+    ASSERT_TRUE(r->render(*prepared, s).ok());
+    s.pathKernel = PathKernel::Auto;
+    auto later = r->render(*prepared, s);
+    ASSERT_TRUE(later.ok()) << later.error().message;
+    EXPECT_TRUE(later->features.active(Effect::Wavefront));
+    EXPECT_NE(later->features[Effect::Wavefront].reason.find("an earlier frame built its pipelines"),
+              std::string::npos);
+    EXPECT_FALSE(later->paths.kernels.empty());
+    EXPECT_EQ(later->mean.pixels, first->mean.pixels);
+    EXPECT_GT(*std::max_element(first->mean.pixels.begin(), first->mean.pixels.end()), 0.0f); // not black
 }
 
 TEST(FeatureNames, RoundTripAndOnlyNeutralEffectsCanBeForced) {

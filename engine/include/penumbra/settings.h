@@ -146,8 +146,10 @@ std::optional<SampleSequence> parseSampleSequence(std::string_view s);
 // same paths, the same numbers to the bit, either way.
 enum class PathKernel {
     Auto,       // the default: the wavefront on a GPU; on a CPU device the wavefront for a render of
-                // kWavefrontPathsOnCpu paths or more (pixels x spp) and for an accumulating host
-                // (the viewer), else the megakernel (FeatureSet says which and why)
+                // kWavefrontPathsOnCpu paths or more (pixels x spp), for an accumulating host (the
+                // viewer) and, once the renderer holds its pipelines for the scene, for a render of
+                // kWavefrontBuiltPathsOnCpu paths or more; else the megakernel (FeatureSet says
+                // which and why)
     Megakernel, // one shader follows each path through all its bounces
     Wavefront,  // a kernel per stage (start, extend, escape, shade per material key, shadow,
                 // finish) with queues between them, so each runs only the paths with its work
@@ -157,6 +159,10 @@ enum class PathKernel {
 // 6.0), but it compiles 5 + shade-key pipelines where the megakernel compiles one (0.2-0.3 s
 // more with Mesa's shader cache warm, 0.7-1.0 s cold): it pays from about this many paths.
 inline constexpr uint64_t kWavefrontPathsOnCpu = uint64_t(1) << 21;
+// Once a renderer holds the wavefront's pipelines for a scene (an earlier frame built them), its
+// path pass is the faster from about this many paths on a CPU device; below, its dispatches per
+// bounce (about 1 ms a render on lavapipe) cost more than it saves (docs/techniques.md 6.0).
+inline constexpr uint64_t kWavefrontBuiltPathsOnCpu = uint64_t(1) << 13;
 
 std::string_view toString(PathKernel k);
 std::optional<PathKernel> parsePathKernel(std::string_view s);

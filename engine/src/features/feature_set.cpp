@@ -158,7 +158,7 @@ SceneTraits sceneTraits(const Scene& scene) {
 }
 
 FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, const Camera& camera,
-                          std::optional<bool> cpuDevice) {
+                          KernelFacts kernel) {
     FeatureSet f;
     for (uint32_t i = 0; i < kEffectCount; ++i)
         f.effects[i].effect = Effect(i);
@@ -290,32 +290,43 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
            std::string(toString(s.bvhQuality)) + ", " + plural(scene.triangles, "triangle", "triangles"),
            "path tracing walks it", "raster quality traces no rays: no BVH is built");
     // Both kernels trace the same paths to the bit; which is faster depends on the device and,
-    // on a CPU, on how long the render is (kWavefrontPathsOnCpu).
-    const bool cpu = cpuDevice.value_or(true);
+    // on a CPU, on whether the wavefront's pipelines are built already and else on how long the
+    // render is (kWavefrontPathsOnCpu).
+    const bool cpu = kernel.cpuDevice.value_or(true);
     const uint64_t paths = uint64_t(s.width) * s.height * std::max(s.spp, 1u);
     const bool long_ = paths >= kWavefrontPathsOnCpu || s.accumulate;
+    const bool built = kernel.wavefrontBuilt && paths >= kWavefrontBuiltPathsOnCpu;
     const bool wavefront =
-        s.pathKernel == PathKernel::Wavefront || (s.pathKernel == PathKernel::Auto && (!cpu || long_));
-    const std::string device = cpuDevice ? (cpu ? "this CPU device" : "this GPU") : "a CPU device (lavapipe)";
+        s.pathKernel == PathKernel::Wavefront || (s.pathKernel == PathKernel::Auto && (!cpu || long_ || built));
+    const std::string device =
+        kernel.cpuDevice ? (cpu ? "this CPU device" : "this GPU") : "a CPU device (lavapipe)";
     const std::string work = std::to_string(s.width) + "x" + std::to_string(s.height) + " x " +
                              plural(std::max(s.spp, 1u), "sample", "samples") + " = " +
                              std::to_string(paths) + " paths";
     const std::string threshold = std::to_string(kWavefrontPathsOnCpu);
+    const std::string builtThreshold = std::to_string(kWavefrontBuiltPathsOnCpu);
     decide(Effect::Wavefront, traced && wavefront, "",
            s.pathKernel == PathKernel::Wavefront ? "--path-kernel wavefront: a kernel per stage, queues between them"
            : !cpu ? "auto on " + device +
                         ": a kernel per stage with queues between them, so each runs full lanes of one kind of "
                         "work (not yet measured against the megakernel on a GPU)"
-                  : "auto on " + device + ": " +
-                        (s.accumulate ? std::string("an accumulating host renders frame after frame")
-                                      : work + ", at least " + threshold) +
-                        ", so its faster path pass pays for its pipelines (a kernel per stage and shade key)",
+                  : long_ ? "auto on " + device + ": " +
+                                (s.accumulate ? std::string("an accumulating host renders frame after frame")
+                                              : work + ", at least " + threshold) +
+                                ", so its faster path pass pays for its pipelines (a kernel per stage and shade key)"
+                          : "auto on " + device + ": an earlier frame built its pipelines for this scene, and " +
+                                work + ", at least " + builtThreshold + ", run faster in it",
            !traced ? "raster quality traces no paths"
            : s.pathKernel == PathKernel::Megakernel
                ? "--path-kernel megakernel: one shader follows each path"
-               : "auto on " + device + ": the megakernel for " + work + ", under " + threshold +
-                     ": the wavefront's path pass is faster on lavapipe, but compiling its pipelines (a kernel "
-                     "per stage and shade key) costs more than it saves in a render this short",
+               : kernel.wavefrontBuilt
+                   ? "auto on " + device + ": the megakernel for " + work + ", under " + builtThreshold +
+                         ": the wavefront's pipelines are built, but its dispatches per bounce cost more than it "
+                         "saves on so few paths"
+                   : "auto on " + device + ": the megakernel for " + work + ", under " + threshold +
+                         ": the wavefront's path pass is faster on lavapipe, but compiling its pipelines (a kernel "
+                         "per stage and shade key) costs more than it saves in a render this short, and no earlier "
+                         "frame built them",
            false);
     return f;
 }

@@ -28,10 +28,18 @@ struct SceneTraits {
 
 SceneTraits sceneTraits(const Scene& scene);
 
+// What PathKernel::Auto weighs besides the render's length.
+struct KernelFacts {
+    // Whether the device is a CPU (lavapipe); unknown (no device yet, as for --explain) decides
+    // as for a CPU, the device every machine has.
+    std::optional<bool> cpuDevice;
+    // Whether the renderer holds the wavefront's pipelines for this scene's variant already
+    // (an earlier frame built them): then they cost nothing more and a short render takes them too.
+    bool wavefrontBuilt = false;
+};
+
 // `camera` is the camera the render uses (its aperture matters unless the settings override it).
-// `cpuDevice`: whether the device is a CPU (lavapipe), which decides PathKernel::Auto; unknown
-// (no device yet, as for --explain) decides as for a CPU, the device every machine has.
 FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& settings, const Camera& camera,
-                          std::optional<bool> cpuDevice = std::nullopt);
+                          KernelFacts kernel = {});
 
 } // namespace penumbra::features

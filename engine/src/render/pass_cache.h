@@ -26,6 +26,12 @@ public:
         return &passes.emplace(variant, std::move(*pass)).first->second;
     }
 
+    // Whether get<Pass>(variant) has made this variant already (no pipeline is compiled here).
+    template <typename Pass> bool has(const typename Pass::Variant& variant) const {
+        auto it = m_caches.find(std::type_index(typeid(Pass)));
+        return it != m_caches.end() && static_cast<const Of<Pass>&>(*it->second).passes.contains(variant);
+    }
+
 private:
     struct Base {
         virtual ~Base() = default;

@@ -57,6 +57,20 @@ DeviceReport reportOf(uint32_t index, const vk::DeviceCandidate& c) {
     return {index, c.name, std::string(vk::toString(c.kind)), c.driver, versionString(c.apiVersion), c.rejections};
 }
 
+// The path passes' variant for a frame with these effects (hybrid when its paths start at the
+// G-buffer), and the wavefront's with the scene's shade keys.
+render::PathVariant pathVariant(const render::SceneResources& scene, const FeatureSet& f, const RenderSettings& s) {
+    const bool hybrid = s.quality == Quality::Hybrid && f.active(Effect::GBuffer);
+    render::PathVariant variant = render::pathVariantFor(scene.gpu().features, f, s, hybrid);
+    variant.environmentKind = scene.gpu().environmentKind;
+    return variant;
+}
+
+render::WavefrontVariant wavefrontVariant(const render::SceneResources& scene, const FeatureSet& f,
+                                          const RenderSettings& s) {
+    return {pathVariant(scene, f, s), scene.gpu().shadeKeys};
+}
+
 std::string frameName(const RenderSettings& s) {
     return "rendering a " + std::to_string(s.width) + "x" + std::to_string(s.height) + " " +
            std::string(toString(s.quality)) + " frame";
@@ -282,12 +296,18 @@ Result<FrameTicket> Renderer::Impl::submit(PreparedScene::Impl& prepared, const 
         }
     } release{slot};
     PENUMBRA_ASSIGN(out.focusDistance, precompute::focusDistance(scene.world(), camera, s));
-    out.features = features::decideFeatures(scene.traits(), s, camera, ctx->deviceInfo().kind == vk::DeviceKind::Cpu);
+    const bool cpu = ctx->deviceInfo().kind == vk::DeviceKind::Cpu;
+    out.features = features::decideFeatures(scene.traits(), s, camera, {cpu});
 
     // Only what this frame's effects need is made: each once per scene, kept for later frames.
     auto t0 = Clock::now();
     PENUMBRA_TRY(scene.ensure(*device, *passes, out.features, s, camera));
     out.timings.uploadMs = msSince(t0);
+    // Auto's megakernel for a short render on a CPU saves the wavefront's pipeline compiles; where
+    // an earlier frame built them for this scene, the faster wavefront costs nothing more.
+    if (s.quality != Quality::Raster && !out.features.active(Effect::Wavefront) &&
+        passes->has<render::WavefrontPass>(wavefrontVariant(scene, out.features, s)))
+        out.features = features::decideFeatures(scene.traits(), s, camera, {cpu, true});
 
     t0 = Clock::now();
     render::FrameTargets* t = nullptr;
@@ -381,9 +401,8 @@ Result<void> Renderer::Impl::rasterSamples(render::FrameSubmission& submission, 
 // Per sample: one path per pixel (hybrid: from the sample's G-buffer), into the mean and M2.
 Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, const Frame& frame, uint32_t first) {
     const auto& [scene, s, camera, f, lens, t] = frame;
-    const bool hybrid = s.quality == Quality::Hybrid && f.active(Effect::GBuffer);
-    render::PathVariant variant = render::pathVariantFor(scene.gpu().features, f, s, hybrid);
-    variant.environmentKind = scene.gpu().environmentKind;
+    const render::PathVariant variant = pathVariant(scene, f, s);
+    const bool hybrid = variant.fromGBuffer;
     const bool megakernel = !f.active(Effect::Wavefront);
     const render::PathTracePass* path = nullptr;
     const render::WavefrontPass* wavefront = nullptr;
@@ -392,7 +411,7 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
     if (megakernel) {
         PENUMBRA_ASSIGN(path, passes->get<render::PathTracePass>(variant));
     } else {
-        const render::WavefrontVariant wv{variant, scene.gpu().shadeKeys};
+        const render::WavefrontVariant wv = wavefrontVariant(scene, f, s);
         PENUMBRA_ASSIGN(wavefront, passes->get<render::WavefrontPass>(wv));
         const uint32_t slots = render::WavefrontPass::shadowSlots(wv, scene.gpu().lightCount);
         const uint32_t keys = uint32_t(wv.keys.size());
