@@ -104,7 +104,7 @@ INSTANTIATE_TEST_SUITE_P(Qualities, ProgressCallbackTest,
                                            Case{Quality::Hybrid, PathKernel::Megakernel},
                                            Case{Quality::Reference, PathKernel::Megakernel},
                                            Case{Quality::Reference, PathKernel::Wavefront}),
-                         [](const auto& info) {
-                             return std::string(toString(info.param.quality)) + "_" +
-                                    std::string(toString(info.param.kernel));
+                         [](const auto& param) {
+                             return std::string(toString(param.param.quality)) + "_" +
+                                    std::string(toString(param.param.kernel));
                          });
