@@ -305,7 +305,8 @@ Result<FrameTicket> Renderer::Impl::submit(PreparedScene::Impl& prepared, const 
     out.timings.uploadMs = msSince(t0);
     // Auto's megakernel for a short render on a CPU saves the wavefront's pipeline compiles; where
     // an earlier frame built them for this scene, the faster wavefront costs nothing more.
-    if (s.quality != Quality::Raster && !out.features.active(Effect::Wavefront) &&
+    if (s.pathKernel == PathKernel::Auto && s.quality != Quality::Raster &&
+        !out.features.active(Effect::Wavefront) &&
         passes->has<render::WavefrontPass>(wavefrontVariant(scene, out.features, s)))
         out.features = features::decideFeatures(scene.traits(), s, camera, {cpu, true});
 
