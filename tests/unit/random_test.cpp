@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -106,6 +107,43 @@ TEST(Sobol, TheFirstPointsAreSobols) {
     // Dimension 3's last direction number (index bit 31), from the recurrence.
     EXPECT_EQ(gpu::sobol4(0x80000000u).w, 0x50050093u);
     EXPECT_EQ(gpu::sobol4(0x80000000u).z, 0xC5005555u);
+}
+
+// sobol4's straight-line form (dimensions 0 and 1 by bit tricks, 2 and 3 from the table)
+// equals the recurrences it stands for, read bit by bit: at every index below 2^17, at the
+// single bits, and at 2^18 hashed ones.
+TEST(Sobol, TheStraightLineFormIsTheRecurrence) {
+    const auto recurrence = [](uint32_t index) {
+        glm::uvec4 x(0u);
+        uint32_t v0 = 0x80000000u, v1 = 0x80000000u;
+        uint32_t v2a = 0x80000000u, v2b = 0xC0000000u;
+        uint32_t v3a = 0x80000000u, v3b = 0xC0000000u, v3c = 0x20000000u;
+        for (; index != 0u; index >>= 1u) {
+            if ((index & 1u) != 0u) x ^= glm::uvec4(v0, v1, v2a, v3a);
+            v0 >>= 1u;
+            v1 ^= v1 >> 1u;
+            const uint32_t n2 = v2a ^ (v2a >> 2u) ^ v2b;
+            v2a = v2b;
+            v2b = n2;
+            const uint32_t n3 = v3a ^ (v3a >> 3u) ^ v3b;
+            v3a = v3b;
+            v3b = v3c;
+            v3c = n3;
+        }
+        return x;
+    };
+    std::vector<uint32_t> indices;
+    for (uint32_t i = 0; i < (1u << 17); ++i)
+        indices.push_back(i);
+    for (uint32_t k = 0; k < 32; ++k)
+        indices.push_back(1u << k);
+    indices.push_back(0xFFFFFFFFu);
+    for (uint32_t i = 0; i < (1u << 18); ++i)
+        indices.push_back(gpu::pcg4d(glm::uvec4(i, 7u, 11u, 13u)).x);
+    uint32_t wrong = 0;
+    for (uint32_t i : indices)
+        wrong += gpu::sobol4(i) != recurrence(i) ? 1u : 0u;
+    EXPECT_EQ(wrong, 0u);
 }
 
 // Owen scrambling keeps Sobol's stratification: every power-of-two prefix of one pixel's
