@@ -37,13 +37,6 @@ PENUMBRA_FN vec4 random4(uint seed, uvec2 pixel, uint sampleIndex, uint group) {
     return vec4(unitFloat(h.x), unitFloat(h.y), unitFloat(h.z), unitFloat(h.w));
 }
 
-// Owen-scrambled Sobol (Burley 2020, "Practical Hash-based Owen Scrambling"): the same
-// signature as random4, but the samples of one pixel and dimension group are the first
-// points of a 4D Sobol sequence (Joe and Kuo's first four dimensions) whose index and each
-// coordinate are nested-uniform scrambled by hashes of (seed, pixel, group). Every sample is
-// uniform (unbiased) and every power-of-two prefix of a pixel's samples is stratified in
-// each group's four dimensions; the index shuffle keeps the groups independent.
-
 // The 32 bits in reverse order: GLSL's bitfieldReverse on the device (one intrinsic for the
 // driver to lower as it does best), the same swaps of halves, bytes, nibbles, pairs and bits
 // on the CPU.
@@ -61,6 +54,8 @@ uint reverseBits(uint x) {
 }
 #endif
 
+// Laine and Karras's hash, as Burley refines it: a random permutation of the bits' binary
+// tree when applied to the reversed bits (each bit flipped by a hash of the bits above it).
 PENUMBRA_FN uint nestedUniformScramble(uint x, uint seed) {
     x = reverseBits(x);
     x += seed;
@@ -135,6 +130,12 @@ PENUMBRA_FN uvec4 sobol4(uint index) {
 }
 #undef PENUMBRA_SOBOL_COLUMN
 
+// Owen-scrambled Sobol (Burley 2020, "Practical Hash-based Owen Scrambling"): the same
+// signature as random4, but the samples of one pixel and dimension group are the first
+// points of a 4D Sobol sequence (Joe and Kuo's first four dimensions) whose index and each
+// coordinate are nested-uniform scrambled by hashes of (seed, pixel, group). Every sample is
+// uniform (unbiased) and every power-of-two prefix of a pixel's samples is stratified in
+// each group's four dimensions; the index shuffle keeps the groups independent.
 PENUMBRA_FN vec4 sobol4Owen(uint seed, uvec2 pixel, uint sampleIndex, uint group) {
     uvec4 h = pcg4d(uvec4(pixel.x, pixel.y, group, seed ^ 0x5bd1e995u));
     uvec4 x = sobol4(nestedUniformScramble(sampleIndex, h.x));
