@@ -305,29 +305,33 @@ FeatureSet decideFeatures(const SceneTraits& scene, const RenderSettings& s, con
                              std::to_string(paths) + " paths";
     const std::string threshold = std::to_string(kWavefrontPathsOnCpu);
     const std::string builtThreshold = std::to_string(kWavefrontBuiltPathsOnCpu);
-    decide(Effect::Wavefront, traced && wavefront, "",
-           s.pathKernel == PathKernel::Wavefront ? "--path-kernel wavefront: a kernel per stage, queues between them"
-           : !cpu ? "auto on " + device +
-                        ": a kernel per stage with queues between them, so each runs full lanes of one kind of "
-                        "work (not yet measured against the megakernel on a GPU)"
-                  : long_ ? "auto on " + device + ": " +
-                                (s.accumulate ? std::string("an accumulating host renders frame after frame")
-                                              : work + ", at least " + threshold) +
-                                ", so its faster path pass pays for its pipelines (a kernel per stage and shade key)"
-                          : "auto on " + device + ": an earlier frame built its pipelines for this scene, and " +
-                                work + ", at least " + builtThreshold + ", run faster in it",
-           !traced ? "raster quality traces no paths"
-           : s.pathKernel == PathKernel::Megakernel
-               ? "--path-kernel megakernel: one shader follows each path"
-               : kernel.wavefrontBuilt
-                   ? "auto on " + device + ": the megakernel for " + work + ", under " + builtThreshold +
-                         ": the wavefront's pipelines are built, but its dispatches per bounce cost more than it "
-                         "saves on so few paths"
-                   : "auto on " + device + ": the megakernel for " + work + ", under " + threshold +
-                         ": the wavefront's path pass is faster on lavapipe, but compiling its pipelines (a kernel "
-                         "per stage and shade key) costs more than it saves in a render this short, and no earlier "
-                         "frame built them",
-           false);
+    const std::string autoOn = "auto on " + device + ": ";
+    const auto whyWavefront = [&]() -> std::string {
+        if (s.pathKernel == PathKernel::Wavefront)
+            return "--path-kernel wavefront: a kernel per stage, queues between them";
+        if (!cpu)
+            return autoOn + "a kernel per stage with queues between them, so each runs full lanes of one kind of "
+                            "work (not yet measured against the megakernel on a GPU)";
+        if (!long_)
+            return autoOn + "an earlier frame built its pipelines for this scene, and " + work + ", at least " +
+                   builtThreshold + ", run faster in it";
+        return autoOn +
+               (s.accumulate ? std::string("an accumulating host renders frame after frame")
+                             : work + ", at least " + threshold) +
+               ", so its faster path pass pays for its pipelines (a kernel per stage and shade key)";
+    };
+    const auto whyMegakernel = [&]() -> std::string {
+        if (!traced) return "raster quality traces no paths";
+        if (s.pathKernel == PathKernel::Megakernel) return "--path-kernel megakernel: one shader follows each path";
+        if (kernel.wavefrontBuilt)
+            return autoOn + "the megakernel for " + work + ", under " + builtThreshold +
+                   ": the wavefront's pipelines are built, but its dispatches per bounce cost more than it saves "
+                   "on so few paths";
+        return autoOn + "the megakernel for " + work + ", under " + threshold +
+               ": the wavefront's path pass is faster on lavapipe, but compiling its pipelines (a kernel per stage "
+               "and shade key) costs more than it saves in a render this short, and no earlier frame built them";
+    };
+    decide(Effect::Wavefront, traced && wavefront, "", whyWavefront(), whyMegakernel(), false);
     return f;
 }
 

@@ -58,7 +58,7 @@ DeviceReport reportOf(uint32_t index, const vk::DeviceCandidate& c) {
 }
 
 // The path passes' variant for a frame with these effects (hybrid when its paths start at the
-// G-buffer), and the wavefront's with the scene's shade keys.
+// G-buffer).
 render::PathVariant pathVariant(const render::SceneResources& scene, const FeatureSet& f, const RenderSettings& s) {
     const bool hybrid = s.quality == Quality::Hybrid && f.active(Effect::GBuffer);
     render::PathVariant variant = render::pathVariantFor(scene.gpu().features, f, s, hybrid);
@@ -66,9 +66,9 @@ render::PathVariant pathVariant(const render::SceneResources& scene, const Featu
     return variant;
 }
 
-render::WavefrontVariant wavefrontVariant(const render::SceneResources& scene, const FeatureSet& f,
-                                          const RenderSettings& s) {
-    return {pathVariant(scene, f, s), scene.gpu().shadeKeys};
+// The wavefront's: the path variant with the scene's shade keys.
+render::WavefrontVariant wavefrontVariant(const render::SceneResources& scene, const render::PathVariant& path) {
+    return {path, scene.gpu().shadeKeys};
 }
 
 std::string frameName(const RenderSettings& s) {
@@ -307,7 +307,7 @@ Result<FrameTicket> Renderer::Impl::submit(PreparedScene::Impl& prepared, const 
     // an earlier frame built them for this scene, the faster wavefront costs nothing more.
     if (s.pathKernel == PathKernel::Auto && s.quality != Quality::Raster &&
         !out.features.active(Effect::Wavefront) &&
-        passes->has<render::WavefrontPass>(wavefrontVariant(scene, out.features, s)))
+        passes->has<render::WavefrontPass>(wavefrontVariant(scene, pathVariant(scene, out.features, s))))
         out.features = features::decideFeatures(scene.traits(), s, camera, {cpu, true});
 
     t0 = Clock::now();
@@ -412,7 +412,7 @@ Result<void> Renderer::Impl::tracedSamples(render::FrameSubmission& submission, 
     if (megakernel) {
         PENUMBRA_ASSIGN(path, passes->get<render::PathTracePass>(variant));
     } else {
-        const render::WavefrontVariant wv = wavefrontVariant(scene, f, s);
+        const render::WavefrontVariant wv = wavefrontVariant(scene, variant);
         PENUMBRA_ASSIGN(wavefront, passes->get<render::WavefrontPass>(wv));
         const uint32_t slots = render::WavefrontPass::shadowSlots(wv, scene.gpu().lightCount);
         const uint32_t keys = uint32_t(wv.keys.size());
